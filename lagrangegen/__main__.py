@@ -1,0 +1,3 @@
+from lagrangegen.cli import main
+
+main()

@@ -1,0 +1,123 @@
+"""The `lagrangegen` command: derive and check.
+
+Exit statuses: 0 success, 1 `check` found a property violated, 2 bad input or usage,
+3 internal error (a traceback only with --debug).
+"""
+
+from __future__ import annotations
+
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from lagrangegen import __version__
+from lagrangegen.errors import SpecError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Equations of motion D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u "
+                       "from a YAML description of a mechanical system.")
+
+_debug = False
+
+
+class Format(str, Enum):
+    text = "text"
+
+
+_SUFFIX = {Format.text: ".txt"}
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"lagrangegen {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def options(
+    debug: bool = typer.Option(False, "--debug", help="Show a traceback on internal errors."),
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version."),
+) -> None:
+    global _debug
+    _debug = debug
+
+
+def _equations(spec_path: Path, step):
+    from lagrangegen.derive import derive as derive_equations
+    from lagrangegen.model import build_model
+    from lagrangegen.spec import load_spec
+
+    step("reading the description")
+    spec = load_spec(spec_path)
+    step("building the model")
+    model = build_model(spec)
+    step("deriving D, C, G, F, B")
+    return derive_equations(model)
+
+
+@app.command()
+def derive(
+    spec: Path = typer.Argument(..., help="The system description (YAML)."),
+    format: Format = typer.Option(Format.text, "--format", "-f", help="Output format."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o",
+                                          help="A folder for the generated files, or a file path for one-file formats."),
+) -> None:
+    """Derive the equations of motion and print or write them."""
+    from lagrangegen.emit.output import destinations, write_files
+    from lagrangegen.emit.text import render_text
+    from lagrangegen.progress import progress
+
+    with progress() as step:
+        equations = _equations(spec, step)
+        step("writing")
+        files = {equations.model.name + _SUFFIX[format]: render_text(equations)}
+    if output is None:
+        sys.stdout.write("".join(files.values()))
+    else:
+        write_files(destinations(output, files), protected=spec)
+
+
+@app.command()
+def check(spec: Path = typer.Argument(..., help="The system description (YAML).")) -> None:
+    """Validate a description and verify the properties of its equations."""
+    from lagrangegen.check import check as check_equations
+    from lagrangegen.progress import progress
+
+    with progress() as step:
+        equations = _equations(spec, step)
+        step("checking properties")
+        report = check_equations(equations)
+    n, m = report.degrees_of_freedom, len(report.inputs)
+    if m == 0:
+        actuation = "unactuated"
+    elif report.actuated_rank < n:
+        actuation = f"underactuated (rank B = {report.actuated_rank} < {n})"
+    else:
+        actuation = "fully actuated"
+    typer.echo(f"{equations.model.name}: {n} degree{'s' * (n != 1)} of freedom ({', '.join(report.coordinates)}), "
+               f"{m} input{'s' * (m != 1)}{' (' + ', '.join(report.inputs) + ')' if m else ''}: {actuation}")
+    if report.sampled_parameters:
+        typer.echo(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
+    for finding in report.findings:
+        typer.echo(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
+    if not report.ok:
+        raise typer.Exit(1)
+
+
+def main() -> None:
+    try:
+        app()
+    except SpecError as error:
+        typer.echo(f"error: {error}" if error.where is None else str(error), err=True)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except Exception:  # an internal error: short, unless --debug
+        if _debug or "--debug" in sys.argv:
+            raise
+        typer.echo("lagrangegen: internal error. Please report it with the description file; "
+                   "run with --debug for the traceback.", err=True)
+        sys.exit(3)

@@ -1,0 +1,3 @@
+from lagrangegen.derive.equations import Equations, derive
+
+__all__ = ["Equations", "derive"]

@@ -1,0 +1,49 @@
+"""Readable forms of derived entries, for people (text and LaTeX): angle sums recombined, terms
+grouped by mass or by trigonometric factor, whichever is shorter, and sin^2 or cos^2 kept,
+whichever is shorter. Every step is an identity; nothing here changes the maths.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from lagrangegen.trig import recombine_angle_sums
+
+
+def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
+    expr = sp.expand(expr)
+    if expr.is_Atom:
+        return expr
+    expr = _shorter_pythagoras(recombine_angle_sums(expr))
+    candidates = []
+    if masses:
+        candidates.append(sp.collect(expr, list(masses)))
+    factors = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key) + list(velocities)
+    candidates.append(_grouped(expr, factors))
+    candidates.append(sp.factor_terms(expr))
+    return min(candidates, key=_cost)
+
+
+def _grouped(expr: sp.Expr, factors: list[sp.Expr]) -> sp.Expr:
+    """Terms gathered by their product of trig and velocity factors, each coefficient factored."""
+    if not factors:
+        return sp.factor_terms(expr)
+    groups = sp.collect(expr, factors, evaluate=False, exact=False)
+    combined = sp.Add(*(sp.factor_terms(c) * k for k, c in groups.items()))
+    return sp.factor_terms(combined)
+
+
+def _shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
+    """cos(x)**2 written as 1 - sin(x)**2 where that is shorter (m l^2 sin^2 q, not m l^2 - m l^2 cos^2 q)."""
+    for cosine in sorted(expr.atoms(sp.cos), key=sp.default_sort_key):
+        if not expr.has(cosine**2):
+            continue
+        sine = sp.sin(cosine.args[0])
+        alternative = sp.expand(expr.subs(cosine**2, 1 - sine**2))
+        if _cost(alternative) < _cost(expr):
+            expr = alternative
+    return expr
+
+
+def _cost(expr: sp.Expr) -> tuple[int, int]:
+    return sp.count_ops(expr), len(str(expr))

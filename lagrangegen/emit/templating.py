@@ -1,0 +1,31 @@
+"""The Jinja environment over the top-level `templates/` folder (shipped in the wheel as
+`lagrangegen/templates`). Strict: an undefined variable in a template is an error, not blank."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import jinja2
+
+
+def template_folder() -> Path:
+    package = Path(__file__).resolve().parent.parent
+    installed = package / "templates"  # inside an installed wheel
+    return installed if installed.is_dir() else package.parent / "templates"  # a source checkout
+
+
+@lru_cache(maxsize=1)
+def environment() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(template_folder())),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        autoescape=False,
+    )
+
+
+def render(template: str, **context) -> str:
+    return environment().get_template(template).render(**context)

@@ -1,0 +1,97 @@
+"""The meaning of every declared name inside expressions.
+
+Coordinates and parameters are symbols; definitions and geared angles stand for their value,
+resolved when first used (so their order does not matter, and a cycle is an error); `dot(x)` is
+the total time derivative, with the velocity of coordinate q written as the symbol q'.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import sympy as sp
+
+from lagrangegen.errors import Location, SpecError
+from lagrangegen.spec.expressions import parse_expression
+from lagrangegen.spec.schema import Expr, Spec
+
+
+def velocity_symbol(coordinate: sp.Symbol) -> sp.Symbol:
+    # The prime cannot occur in a declared name, so q' never collides with a parameter.
+    return sp.Symbol(coordinate.name + "'", real=True)
+
+
+class SymbolTable:
+    def __init__(self, spec: Spec):
+        self.coordinates = tuple(sp.Symbol(n.text, real=True) for n in spec.coordinates)
+        self.velocities = tuple(velocity_symbol(q) for q in self.coordinates)
+        self.parameters = tuple(sp.Symbol(p.name.text, real=True) for p in spec.parameters)
+        self.inputs = tuple(sp.Symbol(i.name.text, real=True) for i in spec.inputs)
+        self._symbols = {s.name: s for s in self.coordinates + self.parameters}
+        self._velocity_of = dict(zip(self.coordinates, self.velocities))
+        self._kinds = {n.text: kind for kind, n in spec.declared_names()}
+        # Names whose value is another expression, computed on first use.
+        self._pending: dict[str, Callable[[], sp.Expr]] = {}
+        for definition in spec.definitions:
+            self._pending[definition.name.text] = (lambda d=definition: self.parse(d.value))
+        for gear in spec.gears:
+            self._pending[gear.driven.text] = (lambda g=gear: self._geared(g.driver, g.ratio))
+        self._values: dict[str, sp.Expr] = {}
+        self._resolving: list[str] = []
+
+    def parse(self, expr: Expr) -> sp.Expr:
+        return parse_expression(expr, self)
+
+    def parse_position(self, expr: Expr, what: str) -> sp.Expr:
+        """An expression that may depend on the coordinates but not on velocities."""
+        value = self.parse(expr)
+        if value.free_symbols & set(self.velocities):
+            raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
+        return value
+
+    # -- Namespace protocol -------------------------------------------------------------------
+
+    def value(self, name: str, where: Location) -> sp.Expr:
+        if name in self._symbols:
+            return self._symbols[name]
+        if name in self._pending:
+            return self._resolve(name, where)
+        kind = self._kinds.get(name)
+        if kind == "input":
+            raise SpecError(where, f"{name!r} is an input (a generalized force); inputs cannot appear in expressions")
+        if kind == "body":
+            raise SpecError(where, f"{name!r} is a body, not a value")
+        raise SpecError(where, f"undefined name {name!r}: declare it as a coordinate, parameter or definition")
+
+    def time_derivative(self, name: str, where: Location) -> sp.Expr:
+        if name in self._symbols and self._symbols[name] in self._velocity_of:
+            return self._velocity_of[self._symbols[name]]
+        if name in self._pending:
+            value = self._resolve(name, where)
+            if value.free_symbols & set(self.velocities):
+                raise SpecError(where, f"dot({name}): {name!r} already depends on velocities")
+            return self.total_derivative(value)
+        if name in self._symbols:
+            raise SpecError(where, f"dot({name}): {name!r} is a parameter, constant in time")
+        return self.value(name, where)  # raises the message for inputs, bodies and unknown names
+
+    # -- helpers ------------------------------------------------------------------------------
+
+    def total_derivative(self, position: sp.Expr) -> sp.Expr:
+        return sp.Add(*(sp.diff(position, q) * v for q, v in zip(self.coordinates, self.velocities)))
+
+    def _resolve(self, name: str, where: Location) -> sp.Expr:
+        if name not in self._values:
+            if name in self._resolving:
+                cycle = " -> ".join(self._resolving[self._resolving.index(name):] + [name])
+                raise SpecError(where, f"definitions refer to each other in a cycle: {cycle}")
+            self._resolving.append(name)
+            self._values[name] = self._pending[name]()
+            self._resolving.pop()
+        return self._values[name]
+
+    def _geared(self, driver, ratio: Expr) -> sp.Expr:
+        if driver.text in self._kinds and self._kinds[driver.text] not in ("coordinate", "definition", "geared angle"):
+            raise SpecError(driver.where, f"gear driver {driver.text!r} is a {self._kinds[driver.text]}; "
+                                          "it must be a coordinate or a definition")
+        return self.value(driver.text, driver.where) / self.parse_position(ratio, "a gear ratio")

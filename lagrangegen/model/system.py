@@ -1,0 +1,140 @@
+"""The model: a description turned into symbols and energies, ready for differentiation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from lagrangegen.errors import Location, SpecError
+from lagrangegen.model.bodies import Body, build_body
+from lagrangegen.model.namespace import SymbolTable
+from lagrangegen.spec.schema import Spec
+
+
+@dataclass(frozen=True)
+class Parameter:
+    symbol: sp.Symbol
+    default: float | None
+
+
+@dataclass(frozen=True)
+class Input:
+    symbol: sp.Symbol
+    on: sp.Expr  # the input does virtual work u * d(on); its column of B is grad(on)
+
+
+@dataclass(frozen=True)
+class Model:
+    name: str
+    description: str
+    source: str  # the description's path, as given
+    digest: str  # sha256 of the description file
+    coordinates: tuple[sp.Symbol, ...]
+    velocities: tuple[sp.Symbol, ...]
+    parameters: tuple[Parameter, ...]
+    inputs: tuple[Input, ...]
+    bodies: tuple[Body, ...]
+    gravity: sp.ImmutableMatrix | None
+    extra_kinetic: sp.Expr  # the description's `kinetic` terms, quadratic in the velocities
+    potential: sp.Expr  # V: gravity, springs and the `potential` terms
+    dissipation: sp.Expr  # R: Rayleigh's function of the dampers
+
+    @property
+    def masses(self) -> tuple[sp.Expr, ...]:
+        """Body masses that are plain symbols: the natural factors to group terms by."""
+        seen = []
+        for body in self.bodies:
+            if body.mass.is_Symbol and body.mass not in seen:
+                seen.append(body.mass)
+        return tuple(seen)
+
+    def kinetic_energy(self) -> sp.Expr:
+        qd = sp.Matrix(self.velocities)
+        total = self.extra_kinetic
+        for body in self.bodies:
+            if body.com is not None:
+                v = body.com.jacobian(self.coordinates) * qd
+                total += body.mass * (v.T * v)[0] / 2
+            if body.inertia is not None:
+                w = body.angular_jacobian * qd
+                total += (w.T * body.inertia * w)[0] / 2
+        return total
+
+
+def build_model(spec: Spec) -> Model:
+    table = SymbolTable(spec)
+    bodies = tuple(build_body(b, table) for b in spec.bodies)
+    gravity = _gravity(spec, table, bodies)
+
+    potential = sp.Integer(0)
+    if gravity is not None:
+        for body in bodies:
+            if body.com is not None:
+                potential -= body.mass * (gravity.T * body.com)[0]
+    for spring in spec.springs:
+        stretch = table.parse_position(spring.on, "a spring's 'on'")
+        if spring.rest is not None:
+            stretch -= table.parse_position(spring.rest, "a spring's rest length")
+        potential += table.parse_position(spring.stiffness, "a stiffness") * stretch**2 / 2
+    for term in spec.potential:
+        potential += table.parse_position(term, "a potential energy term")
+
+    dissipation = sp.Integer(0)
+    for damper in spec.dampers:
+        rate = table.total_derivative(table.parse_position(damper.on, "a damper's 'on'"))
+        dissipation += table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2
+
+    extra_kinetic = sp.Integer(0)
+    for term in spec.kinetic:
+        value = table.parse(term)
+        _require_quadratic(value, table.velocities, term.where)
+        extra_kinetic += value
+
+    inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}"))
+                   for symbol, i in zip(table.inputs, spec.inputs))
+    return Model(
+        name=spec.name.text,
+        description=spec.description,
+        source=spec.path,
+        digest=spec.digest,
+        coordinates=table.coordinates,
+        velocities=table.velocities,
+        parameters=tuple(Parameter(s, p.default) for s, p in zip(table.parameters, spec.parameters)),
+        inputs=inputs,
+        bodies=bodies,
+        gravity=gravity,
+        extra_kinetic=extra_kinetic,
+        potential=potential,
+        dissipation=dissipation,
+    )
+
+
+def _gravity(spec: Spec, table: SymbolTable, bodies: tuple[Body, ...]) -> sp.ImmutableMatrix | None:
+    sizes = {len(b.com) for b in bodies if b.com is not None}
+    if len(sizes) > 1:
+        raise SpecError(spec.bodies[0].name.where,
+                        "all centres of mass must have the same number of components (2 or 3)")
+    if spec.gravity is None:
+        return None
+    gravity = sp.ImmutableMatrix([table.parse_position(e, "gravity") for e in spec.gravity])
+    if sizes and sizes != {len(gravity)}:
+        raise SpecError(spec.gravity_where, f"gravity has {len(gravity)} components but the centres of mass "
+                                            f"have {sizes.pop()}")
+    return gravity
+
+
+def _require_quadratic(term: sp.Expr, velocities: tuple[sp.Symbol, ...], where: Location) -> None:
+    """T must be a quadratic form in q' whose matrix depends on q only (so D = Hessian of T)."""
+    velocity_set = set(velocities)
+    for product in sp.Add.make_args(sp.expand(term)):
+        degree = 0
+        for base, exponent in product.as_powers_dict().items():
+            if base in velocity_set:
+                degree += exponent
+            elif base.free_symbols & velocity_set:
+                degree = None
+                break
+        if degree != 2:
+            raise SpecError(where, "a kinetic energy term must be quadratic in the velocities "
+                                   f"(found the term {product})")

@@ -1,0 +1,3 @@
+from lagrangegen.spec.schema import Spec, load_spec
+
+__all__ = ["Spec", "load_spec"]

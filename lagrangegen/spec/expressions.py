@@ -1,0 +1,157 @@
+"""The expression language: Python's `ast` reads the text, and this module builds sympy
+objects node by node from a whitelist. Nothing is evaluated as Python; every construct that is
+not allowed is an error naming it and its place.
+"""
+
+from __future__ import annotations
+
+import ast
+from typing import Callable, Protocol
+
+import sympy as sp
+
+from lagrangegen.errors import Location, SpecError
+from lagrangegen.spec.names import FUNCTION_ARITY
+from lagrangegen.spec.schema import Expr
+
+MAX_LENGTH = 4000  # characters of one expression
+MAX_DEPTH = 100  # nesting of operations and calls
+MAX_EXPONENT = 64  # largest |n| of a numeric power x**n
+
+FUNCTIONS: dict[str, Callable[..., sp.Expr]] = {
+    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
+    "atan": sp.atan, "atan2": sp.atan2, "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh,
+    "exp": sp.exp, "log": sp.log, "sqrt": sp.sqrt, "abs": sp.Abs, "sign": sp.sign,
+}
+assert set(FUNCTIONS) == set(FUNCTION_ARITY)
+
+_BINARY = {ast.Add: sp.Add, ast.Sub: lambda a, b: a - b, ast.Mult: sp.Mul,
+           ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}
+
+# Friendly names for what is not allowed, so the message says what the user wrote.
+_CONSTRUCTS = {
+    ast.Attribute: "attribute access (a.b)", ast.Subscript: "subscripts (a[i])", ast.Lambda: "lambda",
+    ast.Compare: "comparisons", ast.BoolOp: "'and'/'or'", ast.IfExp: "conditional expressions",
+    ast.List: "lists", ast.Tuple: "tuples", ast.Dict: "dicts", ast.Set: "sets",
+    ast.ListComp: "comprehensions", ast.SetComp: "comprehensions", ast.DictComp: "comprehensions",
+    ast.GeneratorExp: "generator expressions", ast.Starred: "'*' unpacking",
+    ast.NamedExpr: "assignment expressions (:=)", ast.JoinedStr: "f-strings", ast.Await: "await",
+    ast.Yield: "yield", ast.YieldFrom: "yield", ast.FormattedValue: "f-strings", ast.Slice: "slices",
+}
+_OPERATORS = {
+    ast.FloorDiv: "'//'", ast.Mod: "'%'", ast.MatMult: "'@'", ast.BitXor: "'^' (use ** for powers)",
+    ast.BitAnd: "'&'", ast.BitOr: "'|'", ast.LShift: "'<<'", ast.RShift: "'>>'",
+    ast.Invert: "'~'", ast.Not: "'not'",
+}
+
+
+class Namespace(Protocol):
+    """What the names of an expression mean; raises SpecError at `where` for a name it refuses."""
+
+    def value(self, name: str, where: Location) -> sp.Expr: ...
+
+    def time_derivative(self, name: str, where: Location) -> sp.Expr: ...
+
+
+def parse_expression(expr: Expr, names: Namespace) -> sp.Expr:
+    """The sympy object for `expr`, built only from the whitelisted constructs."""
+    text = expr.text
+    if len(text) > MAX_LENGTH:
+        raise SpecError(expr.where, f"expression is {len(text)} characters long; the limit is {MAX_LENGTH}")
+    if "\n" in text.strip():
+        text = " ".join(text.split())  # a folded YAML scalar: positions past line one are approximate
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        column = (exc.offset or 1) - 1 + (len(text) - len(text.lstrip()))
+        raise SpecError(expr.where.shifted(column), f"cannot read the expression {text.strip()!r}: {exc.msg}") from None
+    except (ValueError, RecursionError, MemoryError):
+        raise SpecError(expr.where, "cannot read the expression: it is malformed or too deeply nested") from None
+    indent = len(text) - len(text.lstrip())
+    return _Builder(expr.where.shifted(indent), names).build(tree.body, 0)
+
+
+class _Builder:
+    def __init__(self, origin: Location, names: Namespace):
+        self.origin = origin
+        self.names = names
+
+    def at(self, node: ast.AST) -> Location:
+        return self.origin.shifted(getattr(node, "col_offset", 0))
+
+    def fail(self, node: ast.AST, message: str) -> SpecError:
+        return SpecError(self.at(node), message)
+
+    def build(self, node: ast.AST, depth: int) -> sp.Expr:
+        if depth > MAX_DEPTH:
+            raise self.fail(node, f"expression is nested more than {MAX_DEPTH} levels deep")
+        if isinstance(node, ast.BinOp):
+            return self.binary(node, depth)
+        if isinstance(node, ast.UnaryOp):
+            if isinstance(node.op, ast.USub):
+                return -self.build(node.operand, depth + 1)
+            if isinstance(node.op, ast.UAdd):
+                return self.build(node.operand, depth + 1)
+            raise self.fail(node, f"operator {_OPERATORS[type(node.op)]} is not allowed")
+        if isinstance(node, ast.Constant):
+            return self.constant(node)
+        if isinstance(node, ast.Name):
+            return self.name(node)
+        if isinstance(node, ast.Call):
+            return self.call(node, depth)
+        construct = _CONSTRUCTS.get(type(node), type(node).__name__)
+        raise self.fail(node, f"{construct} not allowed in expressions")
+
+    def binary(self, node: ast.BinOp, depth: int) -> sp.Expr:
+        combine = _BINARY.get(type(node.op))
+        if combine is None:
+            raise self.fail(node, f"operator {_OPERATORS.get(type(node.op), type(node.op).__name__)} is not allowed")
+        left = self.build(node.left, depth + 1)
+        right = self.build(node.right, depth + 1)
+        if isinstance(node.op, ast.Pow) and right.is_Number and abs(right) > MAX_EXPONENT:
+            raise self.fail(node.right, f"exponent {right} is too large (the limit is {MAX_EXPONENT})")
+        if isinstance(node.op, ast.Div) and right == 0:
+            raise self.fail(node, "division by zero")
+        result = combine(left, right)
+        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise self.fail(node, "this expression is undefined (division by zero?)")
+        return result
+
+    def constant(self, node: ast.Constant) -> sp.Expr:
+        value = node.value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            kind = "strings" if isinstance(value, (str, bytes)) else f"the constant {value!r}"
+            raise self.fail(node, f"{kind} not allowed in expressions")
+        if isinstance(value, int):
+            return sp.Integer(value)
+        if value != value or value in (float("inf"), float("-inf")):
+            raise self.fail(node, "number is not finite")
+        # Exact: 0.5 is 1/2, so that derived equations cancel exactly.
+        return sp.Rational(repr(value))
+
+    def name(self, node: ast.Name) -> sp.Expr:
+        if node.id == "pi":
+            return sp.pi
+        if node.id in FUNCTIONS or node.id == "dot":
+            raise self.fail(node, f"{node.id!r} is a function: write {node.id}(...)")
+        return self.names.value(node.id, self.at(node))
+
+    def call(self, node: ast.Call, depth: int) -> sp.Expr:
+        if not isinstance(node.func, ast.Name):
+            raise self.fail(node, "only the functions of the expression language may be called")
+        function = node.func.id
+        if node.keywords:
+            raise self.fail(node, f"{function}() takes no keyword arguments")
+        if function == "dot":
+            if len(node.args) != 1 or not isinstance(node.args[0], ast.Name):
+                raise self.fail(node, "dot() takes one name: dot(x) is the time derivative of x")
+            return self.names.time_derivative(node.args[0].id, self.at(node.args[0]))
+        if function not in FUNCTIONS:
+            raise self.fail(node, f"unknown function {function!r}; allowed: {', '.join(sorted(FUNCTIONS))}, dot")
+        arity = FUNCTION_ARITY[function]
+        if len(node.args) != arity:
+            raise self.fail(node, f"{function}() takes {arity} argument{'s' if arity > 1 else ''}, not {len(node.args)}")
+        result = FUNCTIONS[function](*(self.build(a, depth + 1) for a in node.args))
+        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise self.fail(node, f"{function}() is undefined here")
+        return result

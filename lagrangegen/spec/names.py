@@ -1,0 +1,48 @@
+"""Which names a description may declare.
+
+A declared name becomes a sympy symbol, a Python identifier, a C struct field and a LaTeX symbol,
+so it must be an identifier that none of those languages reserves.
+"""
+
+from __future__ import annotations
+
+import keyword
+import re
+
+IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+
+# The functions of the expression language, with their number of arguments.
+FUNCTION_ARITY = {
+    "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
+    "sinh": 1, "cosh": 1, "tanh": 1, "exp": 1, "log": 1, "sqrt": 1, "abs": 1, "sign": 1,
+}
+EXPRESSION_WORDS = set(FUNCTION_ARITY) | {"pi", "dot"}
+
+C_KEYWORDS = set("""
+auto break case char const continue default do double else enum extern float for goto if inline
+int long register restrict return short signed sizeof static struct switch typedef union unsigned
+void volatile while bool true false
+""".split())
+
+CPP_KEYWORDS = set("""
+alignas alignof and and_eq asm bitand bitor catch char8_t char16_t char32_t class compl concept
+const_cast consteval constexpr constinit co_await co_return co_yield decltype delete dynamic_cast
+explicit export friend mutable namespace new noexcept not not_eq nullptr operator or or_eq private
+protected public reinterpret_cast requires static_assert static_cast template this thread_local
+throw try typeid typename using virtual wchar_t xor xor_eq
+""".split())
+
+PYTHON_KEYWORDS = set(keyword.kwlist) | set(keyword.softkwlist)
+
+RESERVED = EXPRESSION_WORDS | C_KEYWORDS | CPP_KEYWORDS | PYTHON_KEYWORDS
+
+
+def name_problem(text: str) -> str | None:
+    """Why `text` cannot be a declared name, or None when it can."""
+    if not IDENTIFIER.match(text):
+        return (f"{text!r} is not a valid name: use a letter, then letters, digits or '_'")
+    if text in EXPRESSION_WORDS:
+        return f"{text!r} is a word of the expression language and cannot be declared"
+    if text in RESERVED:
+        return f"{text!r} is a reserved word of C, C++ or Python and cannot be a name"
+    return None

@@ -1,0 +1,369 @@
+"""The description as typed objects, validated against the YAML nodes it came from.
+
+Each check raises SpecError at the node it is about. Expressions are kept as located text here;
+the model stage parses them once all names are known.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NoReturn
+
+import yaml
+
+from lagrangegen.errors import Location, SpecError
+from lagrangegen.spec.names import name_problem
+from lagrangegen.spec.source import compose_file, location, scalar_text_location
+
+
+@dataclass(frozen=True)
+class Name:
+    text: str
+    where: Location
+
+
+@dataclass(frozen=True)
+class Expr:
+    """An expression as written; `where` is the position of its first character."""
+
+    text: str
+    where: Location
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    name: Name
+    default: float | None
+
+
+@dataclass(frozen=True)
+class InputSpec:
+    name: Name
+    on: Expr
+
+
+@dataclass(frozen=True)
+class DefinitionSpec:
+    name: Name
+    value: Expr
+
+
+@dataclass(frozen=True)
+class ElementaryRotation:
+    axis: str  # "x", "y" or "z": about the body's current axis
+    angle: Expr
+
+
+@dataclass(frozen=True)
+class BodySpec:
+    name: Name
+    mass: Expr | None
+    com: tuple[Expr, ...] | None
+    angle: Expr | None  # planar orientation
+    rotation_sequence: tuple[ElementaryRotation, ...] | None  # spatial, elementary rotations
+    rotation_matrix: tuple[tuple[Expr, ...], ...] | None  # spatial, world-from-body 3x3
+    inertia: tuple[Expr, ...] | None  # 1 (planar), 3, 6 or 9 (3x3 row-major) entries
+    inertia_where: Location | None
+
+
+@dataclass(frozen=True)
+class GearSpec:
+    driver: Name
+    driven: Name
+    ratio: Expr
+
+
+@dataclass(frozen=True)
+class SpringSpec:
+    stiffness: Expr
+    on: Expr
+    rest: Expr | None
+
+
+@dataclass(frozen=True)
+class DamperSpec:
+    coefficient: Expr
+    on: Expr
+
+
+@dataclass(frozen=True)
+class Spec:
+    path: str
+    digest: str  # sha256 of the file: names the description in generated headers
+    name: Name
+    description: str
+    coordinates: tuple[Name, ...]
+    parameters: tuple[ParameterSpec, ...]
+    inputs: tuple[InputSpec, ...]
+    gravity: tuple[Expr, ...] | None
+    gravity_where: Location | None
+    definitions: tuple[DefinitionSpec, ...]
+    bodies: tuple[BodySpec, ...]
+    gears: tuple[GearSpec, ...]
+    springs: tuple[SpringSpec, ...]
+    dampers: tuple[DamperSpec, ...]
+    potential: tuple[Expr, ...]
+    kinetic: tuple[Expr, ...]
+
+    def declared_names(self) -> list[tuple[str, Name]]:
+        """Every declared name with its kind, in declaration order."""
+        names = [("coordinate", n) for n in self.coordinates]
+        names += [("parameter", p.name) for p in self.parameters]
+        names += [("input", i.name) for i in self.inputs]
+        names += [("definition", d.name) for d in self.definitions]
+        names += [("geared angle", g.driven) for g in self.gears]
+        names += [("body", b.name) for b in self.bodies]
+        return names
+
+
+TOP_LEVEL_KEYS = (
+    "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
+    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain",
+)
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a description file."""
+    path = Path(path)
+    root = compose_file(path)
+    return _Reader(str(path)).spec(root, hashlib.sha256(path.read_bytes()).hexdigest())
+
+
+class _Reader:
+    """Turns YAML nodes into spec objects; every complaint names the node's place."""
+
+    def __init__(self, path: str):
+        self.path = path
+
+    def fail(self, node: yaml.Node, message: str) -> NoReturn:
+        raise SpecError(location(self.path, node), message)
+
+    # -- shapes -------------------------------------------------------------------------------
+
+    def mapping(self, node: yaml.Node, what: str, allowed: tuple[str, ...],
+                required: tuple[str, ...] = ()) -> dict[str, yaml.Node]:
+        """The mapping's values by key; unknown keys and missing required keys are errors."""
+        entries = self.entries(node, what)
+        for key, (key_node, _) in entries.items():
+            if key not in allowed:
+                self.fail(key_node, f"unknown key {key!r} in {what}; allowed keys: {', '.join(allowed)}")
+        for key in required:
+            if key not in entries:
+                self.fail(node, f"{what} needs the key {key!r}")
+        return {key: value for key, (_, value) in entries.items()}
+
+    def entries(self, node: yaml.Node, what: str) -> dict[str, tuple[yaml.Node, yaml.Node]]:
+        """A mapping with string keys, in order, as key -> (key node, value node)."""
+        if not isinstance(node, yaml.MappingNode):
+            self.fail(node, f"{what} must be a mapping (key: value lines)")
+        out = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:null":
+                self.fail(key_node, f"keys of {what} must be plain names")
+            out[key_node.value] = (key_node, value_node)
+        return out
+
+    def sequence(self, node: yaml.Node, what: str, lengths: tuple[int, ...] = ()) -> list[yaml.Node]:
+        if not isinstance(node, yaml.SequenceNode):
+            self.fail(node, f"{what} must be a list")
+        if lengths and len(node.value) not in lengths:
+            wanted = " or ".join(str(n) for n in lengths)
+            self.fail(node, f"{what} must have {wanted} entries, not {len(node.value)}")
+        return list(node.value)
+
+    def scalar(self, node: yaml.Node, what: str) -> yaml.ScalarNode:
+        if not isinstance(node, yaml.ScalarNode):
+            kind = "a list" if isinstance(node, yaml.SequenceNode) else "a mapping"
+            self.fail(node, f"{what} must be a single value, not {kind}")
+        return node
+
+    def text(self, node: yaml.Node, what: str) -> str:
+        return self.scalar(node, what).value
+
+    def name(self, node: yaml.Node, what: str) -> Name:
+        text = self.text(node, what)
+        problem = name_problem(text)
+        if problem:
+            self.fail(node, f"{what}: {problem}")
+        return Name(text, location(self.path, node))
+
+    def expr(self, node: yaml.Node, what: str) -> Expr:
+        scalar = self.scalar(node, what)
+        if scalar.tag in ("tag:yaml.org,2002:null", "tag:yaml.org,2002:bool") or not scalar.value.strip():
+            shown = scalar.value or "nothing"
+            self.fail(node, f"{what} must be an expression, not {shown!r}")
+        return Expr(scalar.value, scalar_text_location(self.path, scalar))
+
+    def exprs(self, node: yaml.Node, what: str, lengths: tuple[int, ...] = ()) -> tuple[Expr, ...]:
+        items = self.sequence(node, what, lengths)
+        return tuple(self.expr(item, f"{what}[{i + 1}]") for i, item in enumerate(items))
+
+    def number_or_null(self, node: yaml.Node, what: str) -> float | None:
+        scalar = self.scalar(node, what)
+        if scalar.tag == "tag:yaml.org,2002:null":
+            return None
+        if scalar.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float"):
+            try:
+                value = float(scalar.value.replace("_", ""))
+            except ValueError:
+                value = math.nan
+            if math.isfinite(value):
+                return value
+        self.fail(node, f"{what} must be a finite number or null (no default), not {scalar.value!r}")
+
+    # -- the description ---------------------------------------------------------------------
+
+    def spec(self, root: yaml.Node, digest: str) -> Spec:
+        top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
+        if "chain" in top:
+            self.fail(top["chain"], "'chain' (Denavit-Hartenberg arms) is not supported by this version yet; "
+                                    "describe the links as 'bodies'")
+        if "coordinates" not in top:
+            self.fail(root, "the description needs the key 'coordinates'")
+        gravity = top.get("gravity")
+        spec = Spec(
+            path=self.path,
+            digest=digest,
+            name=self.name(top["name"], "name"),
+            description=self.text(top["description"], "description") if "description" in top else "",
+            coordinates=self.coordinates(top["coordinates"]),
+            parameters=self.parameters(top["parameters"]) if "parameters" in top else (),
+            inputs=self.inputs(top["inputs"]) if "inputs" in top else (),
+            gravity=self.exprs(gravity, "gravity", (2, 3)) if gravity is not None else None,
+            gravity_where=location(self.path, gravity) if gravity is not None else None,
+            definitions=self.definitions(top["definitions"]) if "definitions" in top else (),
+            bodies=self.bodies(top["bodies"]) if "bodies" in top else (),
+            gears=self.listed(top, "gears", self.gear),
+            springs=self.listed(top, "springs", self.spring),
+            dampers=self.listed(top, "dampers", self.damper),
+            potential=self.terms(top, "potential"),
+            kinetic=self.terms(top, "kinetic"),
+        )
+        self.check_unique(spec)
+        return spec
+
+    def coordinates(self, node: yaml.Node) -> tuple[Name, ...]:
+        items = self.sequence(node, "coordinates")
+        if not items:
+            self.fail(node, "coordinates must name at least one coordinate")
+        return tuple(self.name(item, "coordinate") for item in items)
+
+    def parameters(self, node: yaml.Node) -> tuple[ParameterSpec, ...]:
+        return tuple(
+            ParameterSpec(self.name(key, "parameter"), self.number_or_null(value, f"parameter {text!r}"))
+            for text, (key, value) in self.entries(node, "parameters").items()
+        )
+
+    def inputs(self, node: yaml.Node) -> tuple[InputSpec, ...]:
+        out = []
+        for text, (key, value) in self.entries(node, "inputs").items():
+            what = f"input {text!r}"
+            if isinstance(value, yaml.MappingNode):
+                value = self.mapping(value, what, ("on",), required=("on",))["on"]
+            out.append(InputSpec(self.name(key, "input"), self.expr(value, f"{what}: on")))
+        return tuple(out)
+
+    def definitions(self, node: yaml.Node) -> tuple[DefinitionSpec, ...]:
+        return tuple(
+            DefinitionSpec(self.name(key, "definition"), self.expr(value, f"definition {text!r}"))
+            for text, (key, value) in self.entries(node, "definitions").items()
+        )
+
+    def bodies(self, node: yaml.Node) -> tuple[BodySpec, ...]:
+        return tuple(self.body(self.name(key, "body"), value)
+                     for _, (key, value) in self.entries(node, "bodies").items())
+
+    def body(self, name: Name, node: yaml.Node) -> BodySpec:
+        what = f"body {name.text!r}"
+        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia"))
+        if "angle" in keys and "rotation" in keys:
+            self.fail(keys["rotation"], f"{what}: give 'angle' (planar) or 'rotation' (spatial), not both")
+        sequence = matrix = None
+        if "rotation" in keys:
+            sequence, matrix = self.rotation(keys["rotation"], f"{what}: rotation")
+        inertia = None
+        if "inertia" in keys:
+            inertia = self.inertia(keys["inertia"], f"{what}: inertia", spatial="rotation" in keys)
+            if "angle" not in keys and "rotation" not in keys:
+                self.fail(keys["inertia"], f"{what}: an inertia needs an 'angle' (planar) or a 'rotation' (spatial)")
+        return BodySpec(
+            name=name,
+            mass=self.expr(keys["mass"], f"{what}: mass") if "mass" in keys else None,
+            com=self.exprs(keys["com"], f"{what}: com", (2, 3)) if "com" in keys else None,
+            angle=self.expr(keys["angle"], f"{what}: angle") if "angle" in keys else None,
+            rotation_sequence=sequence,
+            rotation_matrix=matrix,
+            inertia=inertia,
+            inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
+        )
+
+    def rotation(self, node: yaml.Node, what: str):
+        rows = self.sequence(node, what)
+        is_matrix = len(rows) == 3 and all(isinstance(r, yaml.SequenceNode) and len(r.value) == 3 for r in rows)
+        if is_matrix:
+            return None, tuple(self.exprs(row, f"{what} row {i + 1}", (3,)) for i, row in enumerate(rows))
+        steps = []
+        for i, row in enumerate(rows):
+            axis_node, angle_node = self.sequence(
+                row, f"{what}[{i + 1}] (an elementary rotation [axis, angle], or a row of a 3x3 matrix)", (2,))
+            axis = self.text(axis_node, f"{what}[{i + 1}] axis")
+            if axis not in ("x", "y", "z"):
+                self.fail(axis_node, f"{what}[{i + 1}]: axis must be x, y or z, not {axis!r}")
+            steps.append(ElementaryRotation(axis, self.expr(angle_node, f"{what}[{i + 1}] angle")))
+        if not steps:
+            self.fail(node, f"{what} must not be empty")
+        return tuple(steps), None
+
+    def inertia(self, node: yaml.Node, what: str, spatial: bool) -> tuple[Expr, ...]:
+        if not spatial:
+            if not isinstance(node, yaml.ScalarNode):
+                self.fail(node, f"{what}: a planar body (with 'angle') has a scalar inertia about its centre of mass")
+            return (self.expr(node, what),)
+        if isinstance(node, yaml.ScalarNode):
+            self.fail(node, f"{what}: a spatial body needs [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or a 3x3 matrix")
+        rows = self.sequence(node, what, (3, 6))
+        if len(rows) == 3 and all(isinstance(r, yaml.SequenceNode) for r in rows):
+            return tuple(e for i, row in enumerate(rows) for e in self.exprs(row, f"{what} row {i + 1}", (3,)))
+        return self.exprs(node, what, (3, 6))
+
+    def listed(self, top: dict[str, yaml.Node], key: str, read) -> tuple:
+        if key not in top:
+            return ()
+        return tuple(read(item, f"{key}[{i + 1}]") for i, item in enumerate(self.sequence(top[key], key)))
+
+    def gear(self, node: yaml.Node, what: str) -> GearSpec:
+        keys = self.mapping(node, what, ("driver", "driven", "ratio"), required=("driver", "driven", "ratio"))
+        driver = self.text(keys["driver"], f"{what}: driver")
+        return GearSpec(Name(driver, location(self.path, keys["driver"])),
+                        self.name(keys["driven"], f"{what}: driven"),
+                        self.expr(keys["ratio"], f"{what}: ratio"))
+
+    def spring(self, node: yaml.Node, what: str) -> SpringSpec:
+        keys = self.mapping(node, what, ("stiffness", "on", "rest"), required=("stiffness", "on"))
+        return SpringSpec(self.expr(keys["stiffness"], f"{what}: stiffness"),
+                          self.expr(keys["on"], f"{what}: on"),
+                          self.expr(keys["rest"], f"{what}: rest") if "rest" in keys else None)
+
+    def damper(self, node: yaml.Node, what: str) -> DamperSpec:
+        keys = self.mapping(node, what, ("coefficient", "on"), required=("coefficient", "on"))
+        return DamperSpec(self.expr(keys["coefficient"], f"{what}: coefficient"),
+                          self.expr(keys["on"], f"{what}: on"))
+
+    def terms(self, top: dict[str, yaml.Node], key: str) -> tuple[Expr, ...]:
+        if key not in top:
+            return ()
+        if isinstance(top[key], yaml.ScalarNode):  # a single term may stand alone
+            return (self.expr(top[key], key),)
+        return self.exprs(top[key], key)
+
+    def check_unique(self, spec: Spec) -> None:
+        seen: dict[str, tuple[str, Name]] = {}
+        for kind, name in spec.declared_names():
+            if name.text in seen:
+                first_kind, first = seen[name.text]
+                raise SpecError(name.where, f"{name.text!r} is declared twice: as a {first_kind} at "
+                                            f"line {first.where.line} and as a {kind} here")
+            seen[name.text] = (kind, name)

@@ -1,0 +1,94 @@
+"""Reading a description file into YAML nodes that know where they are.
+
+PyYAML is used only to *compose* the document (scalars, sequences, mappings with their marks);
+nothing is ever constructed from a tag, so no `!!python/...` object can come to life. Every
+scalar keeps its source text, which the expression parser reads itself.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from lagrangegen.errors import Location, SpecError
+
+MAX_FILE_BYTES = 1 << 20  # a description is a few kilobytes; a megabyte is hostile
+MAX_NODES = 100_000  # visits, aliases counted each time: stops "billion laughs" documents
+
+_STANDARD_TAGS = {
+    "tag:yaml.org,2002:" + name
+    for name in ("str", "int", "float", "bool", "null", "map", "seq")
+}
+
+
+def location(path: str, node: yaml.Node) -> Location:
+    mark = node.start_mark
+    return Location(path, mark.line + 1, mark.column + 1)
+
+
+def compose_file(path: Path) -> yaml.Node:
+    """The root node of the one YAML document in `path`, checked for size, tags and aliases."""
+    shown = str(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SpecError(Location(shown, 1, 1), f"file is {size} bytes; the limit is {MAX_FILE_BYTES}")
+        text = path.read_text(encoding="utf-8")
+    except SpecError:
+        raise
+    except UnicodeDecodeError as exc:
+        raise SpecError(Location(shown, 1, 1), f"file is not UTF-8 text ({exc.reason})") from None
+    except OSError as exc:
+        raise SpecError(None, f"{shown}: cannot read the description: {exc.strerror}") from None
+    return compose_text(text, shown)
+
+
+def compose_text(text: str, shown: str) -> yaml.Node:
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = Location(shown, mark.line + 1, mark.column + 1) if mark else Location(shown, 1, 1)
+        problem = exc.problem or exc.context or "invalid YAML"
+        raise SpecError(where, f"YAML syntax error: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise SpecError(Location(shown, 1, 1), f"YAML error: {exc}") from None
+    if root is None:
+        raise SpecError(Location(shown, 1, 1), "the description is empty")
+    _check_nodes(root, shown)
+    return root
+
+
+def _check_nodes(root: yaml.Node, shown: str) -> None:
+    """Reject non-standard tags and duplicate keys; bound the work an alias-heavy file causes."""
+    visits = 0
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        visits += 1
+        if visits > MAX_NODES:
+            raise SpecError(location(shown, node),
+                            f"the document expands to more than {MAX_NODES} nodes (too many aliases?)")
+        if node.tag not in _STANDARD_TAGS:
+            raise SpecError(location(shown, node), f"YAML tag {node.tag!r} is not allowed")
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[str, yaml.Node] = {}
+            for key, value in node.value:
+                if isinstance(key, yaml.ScalarNode):
+                    if key.value in seen:
+                        first = location(shown, seen[key.value])
+                        raise SpecError(location(shown, key),
+                                        f"key {key.value!r} appears twice in this mapping (first at line {first.line})")
+                    seen[key.value] = key
+                stack.extend((key, value))
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+
+
+def scalar_text_location(path: str, node: yaml.ScalarNode) -> Location:
+    """Where the first character of the scalar's text stands (inside the quotes, if quoted)."""
+    where = location(path, node)
+    if node.style in ("'", '"'):
+        return where.shifted(1)
+    return where

@@ -1,0 +1,116 @@
+"""Cheap, exact trigonometric normal forms, used instead of `simplify`.
+
+`canonical` writes an expression as an expanded polynomial in sin and cos of simple arguments
+(angle sums expanded, sin(x)**2 replaced by 1 - cos(x)**2). That form is unique for polynomials
+in sin/cos of independent angles, so identities cancel exactly (the q1 of a 2R arm's D vanishes),
+it costs one sin and one cos per angle in generated code, and it takes milliseconds.
+
+`recombine_angle_sums` goes the other way for people: cos a cos b - sin a sin b -> cos(a + b),
+and so on, term by term.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import sympy as sp
+
+_TRIG = (sp.sin, sp.cos)
+
+
+def canonical(expr: sp.Expr) -> sp.Expr:
+    expr = sp.sympify(expr)
+    if not expr.has(sp.sin, sp.cos, sp.tan):
+        return sp.expand(expr)
+    expr = sp.expand_trig(expr.rewrite(sp.tan, sp.sin) if expr.has(sp.tan) else expr)
+    arguments = sorted({a.args[0] for a in expr.atoms(*_TRIG)}, key=sp.default_sort_key)
+    # Placeholder symbols for sin(x) and cos(x); '#' keeps them apart from any declared name.
+    sines = {x: sp.Symbol(f"sin#{i}", real=True) for i, x in enumerate(arguments)}
+    cosines = {x: sp.Symbol(f"cos#{i}", real=True) for i, x in enumerate(arguments)}
+    forward = {sp.sin(x): sines[x] for x in arguments} | {sp.cos(x): cosines[x] for x in arguments}
+    polynomial = sp.expand(expr.xreplace(forward))
+    pythagoras = {sines[x]: cosines[x] for x in arguments}
+    reduced = sp.expand(sp.Add(*(_reduce_term(t, pythagoras) for t in sp.Add.make_args(polynomial))))
+    return reduced.xreplace({v: k for k, v in forward.items()})
+
+
+def _reduce_term(term: sp.Expr, pythagoras: dict[sp.Symbol, sp.Symbol]) -> sp.Expr:
+    """sin**k -> sin**(k mod 2) * (1 - cos**2)**(k div 2) in one product of powers."""
+    powers = term.as_powers_dict()
+    if not any(s in powers and powers[s] >= 2 for s in pythagoras):
+        return term
+    factors = []
+    for base, exponent in powers.items():
+        cosine = pythagoras.get(base)
+        if cosine is not None and exponent.is_Integer and exponent >= 2:
+            factors.append(base ** (exponent % 2) * (1 - cosine**2) ** (exponent // 2))
+        else:
+            factors.append(base**exponent)
+    return sp.Mul(*factors)
+
+
+def recombine_angle_sums(expr: sp.Expr) -> sp.Expr:
+    """Pairs of terms c*cos(a)cos(b)*M -/+ c*sin(a)sin(b)*M become c*cos(a +/- b)*M, likewise sin."""
+    terms = [_split(t) for t in sp.Add.make_args(sp.expand(expr))]
+    changed = True
+    while changed:
+        changed = False
+        index = defaultdict(list)
+        for i, (coefficient, trig) in enumerate(terms):
+            index[(coefficient, trig)].append(i)
+        used: set[int] = set()
+        merged = []
+        for i, (coefficient, trig) in enumerate(terms):
+            if i in used:
+                continue
+            partner = _find_partner(i, coefficient, trig, index, used)
+            if partner is None:
+                continue
+            j, combined = partner
+            used.update((i, j))
+            merged.append((coefficient, combined))
+        if merged:
+            changed = True
+            terms = [t for i, t in enumerate(terms) if i not in used] + [
+                _split(c * sp.Mul(*(f**e for f, e in trig))) for c, trig in merged
+            ]
+    return sp.Add(*(c * sp.Mul(*(f**e for f, e in trig)) for c, trig in terms))
+
+
+def _split(term: sp.Expr) -> tuple[sp.Expr, frozenset]:
+    """A product as (non-trig coefficient, frozenset of (sin/cos factor, exponent))."""
+    coefficient, trig = sp.Integer(1), []
+    for base, exponent in term.as_powers_dict().items():
+        if isinstance(base, _TRIG):
+            trig.append((base, exponent))
+        else:
+            coefficient *= base**exponent
+    return coefficient, frozenset(trig)
+
+
+def _find_partner(i, coefficient, trig, index, used):
+    singles = sorted((f for f, e in trig if e == 1), key=sp.default_sort_key)
+    for m, first in enumerate(singles):
+        for second in singles[m + 1:]:
+            rest = trig - {(first, 1), (second, 1)}
+            for other_first, other_second, sign, result in _identities(first, second):
+                partner_trig = rest | {(other_first, 1), (other_second, 1)}
+                for j in index.get((sign * coefficient, partner_trig), ()):
+                    if j != i and j not in used:
+                        return j, rest | {(result, 1)}
+    return None
+
+
+def _identities(f1, f2):
+    """For the product f1*f2: (partner factors, sign of the partner's coefficient, combined factor)."""
+    a, b = f1.args[0], f2.args[0]
+    if isinstance(f1, sp.cos) and isinstance(f2, sp.cos):  # cos a cos b -/+ sin a sin b
+        yield sp.sin(a), sp.sin(b), -1, sp.cos(a + b)
+        yield sp.sin(a), sp.sin(b), 1, sp.cos(a - b)
+    elif isinstance(f1, sp.sin) and isinstance(f2, sp.sin):
+        yield sp.cos(a), sp.cos(b), -1, sp.cos(a + b)
+        yield sp.cos(a), sp.cos(b), 1, sp.cos(a - b)
+    else:  # one sin, one cos: sin s cos c +/- cos s sin c
+        s, c = (a, b) if isinstance(f1, sp.sin) else (b, a)
+        yield sp.cos(s), sp.sin(c), 1, sp.sin(s + c)
+        yield sp.cos(s), sp.sin(c), -1, sp.sin(s - c)
