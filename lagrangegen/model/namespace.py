@@ -75,12 +75,17 @@ class SymbolTable:
             raise SpecError(where, f"dot({name}): {name!r} is a parameter, constant in time")
         return self.value(name, where)  # raises the message for inputs, bodies and unknown names
 
+    def resolve_all(self) -> None:
+        """Compute every definition and geared angle, used or not, so that each error shows."""
+        for name in self._pending:
+            self._resolve(name, None)
+
     # -- helpers ------------------------------------------------------------------------------
 
     def total_derivative(self, position: sp.Expr) -> sp.Expr:
         return sp.Add(*(sp.diff(position, q) * v for q, v in zip(self.coordinates, self.velocities)))
 
-    def _resolve(self, name: str, where: Location) -> sp.Expr:
+    def _resolve(self, name: str, where: Location | None) -> sp.Expr:
         if name not in self._values:
             if name in self._resolving:
                 cycle = " -> ".join(self._resolving[self._resolving.index(name):] + [name])

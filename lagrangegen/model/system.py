@@ -64,6 +64,7 @@ class Model:
 
 def build_model(spec: Spec) -> Model:
     table = SymbolTable(spec)
+    table.resolve_all()
     bodies = tuple(build_body(b, table) for b in spec.bodies)
     gravity = _gravity(spec, table, bodies)
 

@@ -1,0 +1,83 @@
+"""Structural properties for every example, checked independently of `check`, and `check`
+shown to detect violations."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+import sympy as sp
+
+from conftest import ALL_SPECS, SPECS, equations_of
+from lagrangegen.check import check
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_skew_symmetry_of_dD_dt_minus_2C(path):
+    eq = equations_of(path)
+    q, qd = eq.model.coordinates, eq.model.velocities
+    n = len(q)
+    D_dot = sp.zeros(n, n)
+    for coordinate, rate in zip(q, qd):
+        D_dot += eq.D.diff(coordinate) * rate
+    N = D_dot - 2 * eq.C
+    for i in range(n):
+        for j in range(i, n):
+            assert sp.simplify(N[i, j] + N[j, i]) == 0, (i, j)
+    assert eq.D == eq.D.T
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_check_passes_for_every_example(path):
+    report = check(equations_of(path))
+    assert report.ok, [f for f in report.findings if not f.ok]
+    assert len(report.findings) == 5
+
+
+def test_check_detects_a_wrong_coriolis_matrix():
+    eq = equations_of(SPECS / "two_link_planar.yaml")
+    doubled = {f.name.split(" at ")[0]: f.ok for f in check(dataclasses.replace(eq, C=eq.C * 2)).findings}
+    assert doubled["dD/dt - 2C skew-symmetric"] is False
+    # C^T keeps C + C^T, hence the skew property, but it gives other forces C q':
+    transposed = {f.name.split(" at ")[0]: f.ok for f in check(dataclasses.replace(eq, C=eq.C.T)).findings}
+    assert transposed["dD/dt - 2C skew-symmetric"] is True
+    assert transposed["D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq'"] is False
+
+
+def test_check_detects_a_wrong_gravity_vector():
+    eq = equations_of(SPECS / "two_link_planar.yaml")
+    broken = dataclasses.replace(eq, G=eq.G * 2)
+    assert not {f.name: f.ok for f in check(broken).findings}["G = dV/dq"]
+
+
+def test_check_command_exits_1_for_an_indefinite_inertia(write_spec, run_cli):
+    path = write_spec("""
+        name: negative_mass
+        coordinates: [x]
+        parameters: {m: 1.0}
+        kinetic: [-m/2*dot(x)**2]
+    """)
+    status, out, _ = run_cli("check", path)
+    assert status == 1
+    assert "FAIL  D positive definite" in out
+
+
+def test_check_command_reports_actuation(run_cli):
+    status, out, _ = run_cli("check", SPECS / "cart_pole.yaml")
+    assert status == 0
+    assert "2 degrees of freedom (x, theta), 1 input (force): underactuated" in out
+    status, out, _ = run_cli("check", SPECS / "two_link_planar.yaml")
+    assert "fully actuated" in out and out.count("  ok  ") == 5
+
+
+def test_parameters_without_default_are_sampled_and_said(write_spec, run_cli):
+    path = write_spec("""
+        name: no_defaults
+        coordinates: [x]
+        parameters: {m: null, k: 3.0}
+        inputs: {f: x}
+        bodies: {b: {mass: m, com: [x, 0]}}
+        springs: [{stiffness: k, on: x}]
+    """)
+    status, out, _ = run_cli("check", path)
+    assert status == 0 and "sampled in [0.5, 2]: m" in out
