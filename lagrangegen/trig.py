@@ -66,9 +66,9 @@ def recombine_angle_sums(expr: sp.Expr) -> sp.Expr:
             partner = _find_partner(i, coefficient, trig, index, used)
             if partner is None:
                 continue
-            j, combined = partner
+            j, factor, combined = partner
             used.update((i, j))
-            merged.append((coefficient, combined))
+            merged.append((factor * coefficient, combined))
         if merged:
             changed = True
             terms = [t for i, t in enumerate(terms) if i not in used] + [
@@ -93,24 +93,32 @@ def _find_partner(i, coefficient, trig, index, used):
     for m, first in enumerate(singles):
         for second in singles[m + 1:]:
             rest = trig - {(first, 1), (second, 1)}
-            for other_first, other_second, sign, result in _identities(first, second):
-                partner_trig = rest | {(other_first, 1), (other_second, 1)}
+            for other_first, other_second, sign, result, factor in _identities(first, second):
+                partner_trig = _times(_times(rest, other_first), other_second)
                 for j in index.get((sign * coefficient, partner_trig), ()):
                     if j != i and j not in used:
-                        return j, rest | {(result, 1)}
+                        return j, factor, _times(rest, result)
     return None
 
 
+def _times(trig: frozenset, factor: sp.Expr) -> frozenset:
+    """The product of a trig monomial (frozenset of (factor, exponent)) with one more factor."""
+    powers = dict(trig)
+    powers[factor] = powers.get(factor, 0) + 1
+    return frozenset(powers.items())
+
+
 def _identities(f1, f2):
-    """For the product f1*f2: (partner factors, sign of the partner's coefficient, combined factor)."""
+    """For the product f1*f2 with coefficient k: the partner's factors and coefficient sign, and the
+    combined factor with its sign: k f1 f2 + sign k p1 p2 = factor k combined."""
     a, b = f1.args[0], f2.args[0]
     if isinstance(f1, sp.cos) and isinstance(f2, sp.cos):  # cos a cos b -/+ sin a sin b
-        yield sp.sin(a), sp.sin(b), -1, sp.cos(a + b)
-        yield sp.sin(a), sp.sin(b), 1, sp.cos(a - b)
-    elif isinstance(f1, sp.sin) and isinstance(f2, sp.sin):
-        yield sp.cos(a), sp.cos(b), -1, sp.cos(a + b)
-        yield sp.cos(a), sp.cos(b), 1, sp.cos(a - b)
+        yield sp.sin(a), sp.sin(b), -1, sp.cos(a + b), 1
+        yield sp.sin(a), sp.sin(b), 1, sp.cos(a - b), 1
+    elif isinstance(f1, sp.sin) and isinstance(f2, sp.sin):  # sin a sin b -/+ cos a cos b
+        yield sp.cos(a), sp.cos(b), -1, sp.cos(a + b), -1
+        yield sp.cos(a), sp.cos(b), 1, sp.cos(a - b), 1
     else:  # one sin, one cos: sin s cos c +/- cos s sin c
         s, c = (a, b) if isinstance(f1, sp.sin) else (b, a)
-        yield sp.cos(s), sp.sin(c), 1, sp.sin(s + c)
-        yield sp.cos(s), sp.sin(c), -1, sp.sin(s - c)
+        yield sp.cos(s), sp.sin(c), 1, sp.sin(s + c), 1
+        yield sp.cos(s), sp.sin(c), -1, sp.sin(s - c), 1

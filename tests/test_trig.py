@@ -1,0 +1,68 @@
+"""The trigonometric normal form: equal to its input everywhere, and zero for identities."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+import sympy as sp
+
+from lagrangegen.trig import canonical, recombine_angle_sums
+
+a, b, c, k, n = sp.symbols("a b c k n", real=True)
+
+IDENTITIES = [
+    sp.sin(a)**2 + sp.cos(a)**2 - 1,
+    sp.sin(a + b) - sp.sin(a) * sp.cos(b) - sp.cos(a) * sp.sin(b),
+    sp.cos(2 * a) - 1 + 2 * sp.sin(a)**2,
+    (k * sp.cos(a) + sp.cos(a + b))**2 + (k * sp.sin(a) + sp.sin(a + b))**2 - k**2 - 1 - 2 * k * sp.cos(b),
+    sp.sin(a / n)**4 - sp.cos(a / n)**4 + sp.cos(2 * a / n),
+    sp.tan(a) * sp.cos(a) - sp.sin(a),
+]
+
+EXPRESSIONS = [
+    k * sp.sin(a + b + c) * sp.cos(a - b) ** 2,
+    sp.sin(a)**5 * sp.cos(b)**3 + k,
+    (sp.cos(a + b) + k * sp.sin(a))**3 / n,
+    sp.sin(a / n) * sp.cos(a),
+]
+
+
+@pytest.mark.parametrize("identity", IDENTITIES, ids=str)
+def test_identities_reduce_to_zero(identity):
+    assert canonical(identity) == 0
+
+
+@pytest.mark.parametrize("expr", EXPRESSIONS, ids=str)
+def test_normal_form_and_recombination_keep_values(expr):
+    rng = random.Random(1)
+    forms = [canonical(expr), recombine_angle_sums(canonical(expr))]
+    for _ in range(5):
+        point = {s: rng.uniform(-3, 3) for s in (a, b, c, k)} | {n: rng.uniform(1, 3)}
+        exact = complex(expr.evalf(subs=point))
+        for form in forms:
+            assert abs(complex(form.evalf(subs=point)) - exact) < 1e-9 * max(1, abs(exact))
+
+
+def test_normal_form_has_sin_to_the_first_power_only():
+    form = canonical(sp.sin(a)**4 * sp.cos(b)**2 + sp.sin(a + b)**3)
+    assert not any(p.base.func is sp.sin and p.exp >= 2 for p in form.atoms(sp.Pow))
+
+
+def test_recombination_finds_angle_sums_of_three():
+    expanded = canonical(k * sp.cos(a + b + c) + sp.sin(a - b))
+    assert recombine_angle_sums(expanded) == k * sp.cos(a + b + c) + sp.sin(a - b)
+
+
+def test_random_trig_polynomials_keep_their_values():
+    rng = random.Random(7)
+    factors = [sp.sin(a), sp.cos(a), sp.sin(b), sp.cos(b), sp.sin(a + b), sp.cos(a - c), sp.sin(c), k]
+    for _ in range(80):
+        expr = sum(rng.choice([-3, -1, 1, 2]) * sp.Mul(*rng.choices(factors, k=rng.randint(1, 4)))
+                   for _ in range(rng.randint(1, 5)))
+        normal = canonical(expr)
+        shown = recombine_angle_sums(normal)
+        point = {s: rng.uniform(-3, 3) for s in (a, b, c, k)}
+        exact = float(expr.subs(point))
+        assert abs(float(normal.subs(point)) - exact) < 1e-9 * max(1, abs(exact)), expr
+        assert abs(float(shown.subs(point)) - exact) < 1e-9 * max(1, abs(exact)), expr
