@@ -25,9 +25,25 @@ _debug = False
 
 class Format(str, Enum):
     text = "text"
+    latex = "latex"
+    python = "python"
+    c = "c"
 
 
-_SUFFIX = {Format.text: ".txt"}
+def _render(equations, format: Format, standalone: bool) -> dict[str, str]:
+    """The generated files by name; `--format c` gives two."""
+    name = equations.model.name
+    if format is Format.text:
+        from lagrangegen.emit.text import render_text
+        return {f"{name}.txt": render_text(equations)}
+    if format is Format.latex:
+        from lagrangegen.emit.latex import render_latex
+        return {f"{name}.tex": render_latex(equations, standalone)}
+    if format is Format.python:
+        from lagrangegen.emit.python import render_python
+        return {f"{name}.py": render_python(equations)}
+    from lagrangegen.emit.c import render_c
+    return render_c(equations)
 
 
 def _version(value: bool) -> None:
@@ -64,17 +80,22 @@ def derive(
     format: Format = typer.Option(Format.text, "--format", "-f", help="Output format."),
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="A folder for the generated files, or a file path for one-file formats."),
+    standalone: bool = typer.Option(False, "--standalone", help="LaTeX: a whole document instead of a fragment."),
 ) -> None:
     """Derive the equations of motion and print or write them."""
     from lagrangegen.emit.output import destinations, write_files
-    from lagrangegen.emit.text import render_text
     from lagrangegen.progress import progress
 
+    if standalone and format is not Format.latex:
+        raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
     with progress() as step:
         equations = _equations(spec, step)
-        step("writing")
-        files = {equations.model.name + _SUFFIX[format]: render_text(equations)}
+        step(f"generating {format.value}")
+        files = _render(equations, format, standalone)
     if output is None:
+        if len(files) > 1:
+            raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
+                                     param_hint="--output")
         sys.stdout.write("".join(files.values()))
     else:
         write_files(destinations(output, files), protected=spec)

@@ -20,6 +20,7 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
         candidates.append(sp.collect(expr, list(masses)))
     factors = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key) + list(velocities)
     candidates.append(_grouped(expr, factors))
+    candidates.append(-_grouped(-expr, factors))  # -a (b + c) rather than a (-b - c)
     candidates.append(sp.factor_terms(expr))
     return min(candidates, key=_cost)
 
@@ -45,5 +46,8 @@ def _shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
     return expr
 
 
-def _cost(expr: sp.Expr) -> tuple[int, int]:
-    return sp.count_ops(expr), len(str(expr))
+def _cost(expr: sp.Expr) -> tuple[int, ...]:
+    """Fewer operations (an overall sign is free), then fewer sums that open with a minus."""
+    ops = sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)
+    text = str(expr)
+    return ops, text.count("(-"), text.count("-"), len(text)

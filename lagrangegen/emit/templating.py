@@ -8,6 +8,8 @@ from pathlib import Path
 
 import jinja2
 
+from lagrangegen.emit import escape
+
 
 def template_folder() -> Path:
     package = Path(__file__).resolve().parent.parent
@@ -17,7 +19,7 @@ def template_folder() -> Path:
 
 @lru_cache(maxsize=1)
 def environment() -> jinja2.Environment:
-    return jinja2.Environment(
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(template_folder())),
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
@@ -25,6 +27,13 @@ def environment() -> jinja2.Environment:
         keep_trailing_newline=True,
         autoescape=False,
     )
+    env.filters["pyrepr"] = repr
+    env.filters["pytuple"] = lambda items: repr(tuple(items))
+    env.filters["docstring"] = escape.python_docstring
+    env.filters["c_comment"] = escape.c_comment
+    env.filters["latex_text"] = escape.latex_text
+    env.filters["comment_text"] = escape.comment_text
+    return env
 
 
 def render(template: str, **context) -> str:

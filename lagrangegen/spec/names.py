@@ -34,7 +34,16 @@ throw try typeid typename using virtual wchar_t xor xor_eq
 
 PYTHON_KEYWORDS = set(keyword.kwlist) | set(keyword.softkwlist)
 
-RESERVED = EXPRESSION_WORDS | C_KEYWORDS | CPP_KEYWORDS | PYTHON_KEYWORDS
+# Macros of <math.h>, which the generated C includes: a variable of that name would not compile.
+C_MATH_MACROS = set("""
+NAN INFINITY HUGE_VAL HUGE_VALF HUGE_VALL isnan isinf isfinite isnormal signbit fpclassify
+isgreater isgreaterequal isless islessequal islessgreater isunordered math_errhandling MATH_ERRNO
+MATH_ERREXCEPT FP_NAN FP_INFINITE FP_ZERO FP_SUBNORMAL FP_NORMAL FP_FAST_FMA FP_FAST_FMAF
+FP_FAST_FMAL FP_ILOGB0 FP_ILOGBNAN M_E M_LOG2E M_LOG10E M_LN2 M_LN10 M_PI M_PI_2 M_PI_4 M_1_PI
+M_2_PI M_2_SQRTPI M_SQRT2 M_SQRT1_2
+""".split())
+
+RESERVED = EXPRESSION_WORDS | C_KEYWORDS | CPP_KEYWORDS | PYTHON_KEYWORDS | C_MATH_MACROS
 
 
 def name_problem(text: str) -> str | None:
@@ -44,5 +53,5 @@ def name_problem(text: str) -> str | None:
     if text in EXPRESSION_WORDS:
         return f"{text!r} is a word of the expression language and cannot be declared"
     if text in RESERVED:
-        return f"{text!r} is a reserved word of C, C++ or Python and cannot be a name"
+        return f"{text!r} is a reserved word of C, C++ or Python (or a <math.h> macro) and cannot be a name"
     return None

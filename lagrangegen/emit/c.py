@@ -1,0 +1,79 @@
+"""`--format c`: NAME.h and NAME.c, C99 with <math.h> only, no allocation (section 5)."""
+
+from __future__ import annotations
+
+from lagrangegen.derive import Equations
+from lagrangegen.emit.code import CodeNames, Routine, routines
+from lagrangegen.emit.header import header_facts
+from lagrangegen.emit.printers import c_code
+from lagrangegen.emit.templating import render
+
+# (argument name in C, what it points to) per routine, in the contract's order.
+_SIGNATURES = {
+    "D": ["q"], "C": ["q", "qd"], "G": ["q"], "F": ["q", "qd"], "B": ["q"],
+    "forward_dynamics": ["q", "qd", "u"], "inverse_dynamics": ["q", "qd", "qdd"],
+}
+_RESULT = {"D": "D", "C": "C", "G": "G", "F": "F", "B": "B", "forward_dynamics": "qdd",
+           "inverse_dynamics": "tau"}
+_DOCS = {
+    "D": "Inertia matrix D(q): D[NQ*NQ], row-major.",
+    "C": "Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major.",
+    "G": "Gravity and spring forces G(q) = dV/dq: G[NQ].",
+    "F": "Dissipative forces F(q, qd) = dR/dqd: F[NQ].",
+    "B": "Input matrix B(q): B[NQ*NU], row-major.",
+    "forward_dynamics": "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by a Cholesky\n"
+                        " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
+                        " * (qdd is then left unspecified).",
+    "inverse_dynamics": "Forces tau[NQ] = D qdd + C qd + G + F.",
+}
+
+
+def render_c(equations: Equations) -> dict[str, str]:
+    """{"NAME.h": header, "NAME.c": source}."""
+    names = CodeNames(equations)
+    model = equations.model
+    n, m = len(model.coordinates), len(model.inputs)
+    sizes = {"D": n * n, "C": n * n, "B": n * m, "G": n, "F": n, "rhs": n, "tau": n}
+    context = dict(
+        header_facts(equations),
+        prefix=model.name,
+        macro=model.name.upper(),
+        n=n,
+        m=m,
+        parameters=[{"field": p.symbol.name, "local": names.of[p.symbol],
+                     "default": "NAN" if p.default is None else repr(float(p.default)),
+                     "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
+                    for p in model.parameters],
+        functions=[_function(r, sizes) for r in routines(equations, names)],
+        field_of={names.of[p.symbol]: p.symbol.name for p in model.parameters},
+    )
+    return {f"{model.name}.h": render("c/header.h.j2", **context),
+            f"{model.name}.c": render("c/source.c.j2", **context)}
+
+
+def _function(routine: Routine, sizes: dict[str, int]) -> dict:
+    arguments = _SIGNATURES[routine.name]
+    result = _RESULT[routine.name]
+    outputs = []
+    for key, entries in routine.outputs.items():
+        target = {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else result
+        written = dict(entries)
+        if routine.name == "forward_dynamics" and key == "D":
+            indices = sorted(written)  # only the upper triangle is read by the factorisation
+        else:
+            indices = range(sizes[key])
+        outputs.append([{"target": f"{target}[{k}]", "value": c_code(written[k]) if k in written else "0.0"}
+                        for k in indices])
+    used = {argument for _, argument, _ in routine.inputs}
+    return {
+        "name": routine.name,
+        "arguments": arguments,
+        "result": result,
+        "doc": _DOCS[routine.name],
+        "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
+        "inputs": routine.inputs,
+        "parameters": routine.parameters,
+        "temporaries": [{"name": t.name, "value": c_code(t.value)} for t in routine.temporaries],
+        "outputs": outputs,
+        "result_unused": sum(len(o) for o in outputs) == 0,
+    }

@@ -1,0 +1,22 @@
+"""Facts every generated file states at its top: what system, which tool, which description."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from lagrangegen import __version__
+from lagrangegen.derive import Equations
+
+
+def header_facts(equations: Equations) -> dict:
+    model = equations.model
+    return {
+        "name": model.name,
+        "description": model.description,
+        "version": __version__,
+        # The file name only: a generated file must not depend on where it was generated.
+        "source": Path(model.source).name,
+        "digest": model.digest,
+        "coordinates": [q.name for q in model.coordinates],
+        "inputs": [u.symbol.name for u in model.inputs],
+    }
