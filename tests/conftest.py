@@ -1,7 +1,10 @@
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 import textwrap
+from functools import lru_cache
 from pathlib import Path
 
 import pytest
@@ -15,8 +18,25 @@ SPECS = ROOT / "specs"
 ALL_SPECS = sorted(SPECS.glob("*.yaml"))
 
 
+@lru_cache(maxsize=None)
 def equations_of(path: Path):
+    """Derived once per test session: Equations are immutable."""
     return derive(build_model(load_spec(path)))
+
+
+def require_tool(name: str) -> str:
+    """The tool's path; the test is skipped where it is missing, but in CI that is a failure."""
+    found = shutil.which(name)
+    if found is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{name} is missing in CI: .ci/run must install it")
+        pytest.skip(f"{name} is not installed")
+    return found
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-golden", action="store_true",
+                     help="rewrite the golden files in tests/golden from the current output")
 
 
 @pytest.fixture

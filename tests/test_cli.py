@@ -40,3 +40,63 @@ def test_version_and_usage_errors(run_cli):
     assert status == 0 and __version__ in out
     status, _, err = run_cli("derive", SPECS / "spring_mass.yaml", "--format", "pdf")
     assert status == 2 and "pdf" in err
+
+
+def test_every_format_through_the_command(run_cli, tmp_path):
+    spec = SPECS / "two_link_planar.yaml"
+    for format, names in [("latex", ["two_link_planar.tex"]), ("python", ["two_link_planar.py"]),
+                          ("c", ["two_link_planar.c", "two_link_planar.h"])]:
+        folder = tmp_path / format
+        folder.mkdir()
+        status, _, err = run_cli("derive", spec, "--format", format, "--output", folder)
+        assert status == 0, err
+        assert sorted(p.name for p in folder.iterdir()) == names
+    status, out, _ = run_cli("derive", spec, "--format", "python")
+    assert status == 0 and out.startswith('"""two_link_planar: equations of motion')
+    status, out, _ = run_cli("derive", spec, "--format", "latex", "--standalone")
+    assert status == 0 and out.startswith("\\documentclass")
+
+
+def test_usage_errors_exit_2(run_cli, tmp_path):
+    spec = SPECS / "two_link_planar.yaml"
+    status, _, err = run_cli("derive", spec, "--format", "c")
+    assert status == 2 and "give a folder" in err
+    status, _, err = run_cli("derive", spec, "--standalone")
+    assert status == 2 and "--standalone goes with --format latex" in err
+
+
+def test_a_failed_multi_file_output_leaves_the_old_files(run_cli, tmp_path):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    (folder / "two_link_planar.h").write_text("old header")
+    (folder / "two_link_planar.c").mkdir()  # the source cannot be written
+    status, _, err = run_cli("derive", SPECS / "two_link_planar.yaml", "--format", "c", "--output", folder)
+    assert status == 2 and "it is a folder" in err
+    assert (folder / "two_link_planar.h").read_text() == "old header"
+    assert sorted(p.name for p in folder.iterdir()) == ["two_link_planar.c", "two_link_planar.h"]
+
+
+def test_a_rename_failing_midway_restores_what_was_replaced(tmp_path, monkeypatch):
+    import os
+    from lagrangegen.emit import output
+    from lagrangegen.errors import SpecError
+    first, second = tmp_path / "a.h", tmp_path / "b.c"
+    first.write_text("old a")
+    calls = []
+    real_replace = os.replace
+
+    def failing_replace(source, target):
+        calls.append(target)
+        if str(target) == str(second):
+            raise OSError("disk full")
+        return real_replace(source, target)
+
+    monkeypatch.setattr(output.os, "replace", failing_replace)
+    try:
+        output.write_files({first: "new a", second: "new b"}, protected=tmp_path / "spec.yaml")
+    except SpecError as error:
+        assert "disk full" in str(error)
+    else:
+        raise AssertionError("the failure was not reported")
+    assert first.read_text() == "old a" and not second.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.h"]

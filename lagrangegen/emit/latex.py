@@ -25,8 +25,13 @@ TITLES = {
 
 
 class _Printer(LatexPrinter):
+    """sympy's LaTeX with \\sin q_{2} for a plain symbol but \\sin(q_{1} + q_{2}) otherwise."""
+
     def __init__(self, names: dict[sp.Symbol, str]):
         super().__init__({"symbol_names": names, "fold_func_brackets": True})
+
+    def _needs_function_brackets(self, expr) -> bool:
+        return not expr.is_Symbol
 
 
 def _dotted(name: str, dots: int) -> str:

@@ -1,5 +1,6 @@
-"""Writing generated files: all or nothing, each atomically (a temporary file, then rename),
-so an error never leaves a half-written file and an existing output is only ever replaced whole."""
+"""Writing generated files: all or nothing. Each file is written to a temporary beside its target
+and renamed over it; if any step fails, the files already replaced get their old contents back,
+so an error never leaves a half-written file nor half of a multi-file output."""
 
 from __future__ import annotations
 
@@ -21,24 +22,37 @@ def destinations(output: Path, files: dict[str, str]) -> dict[Path, str]:
 
 
 def write_files(targets: dict[Path, str], protected: Path) -> None:
-    """Write every target, or none: temporaries first, renames only once all are written."""
     protected = protected.resolve()
     for path in targets:
         if path.resolve() == protected:
             raise SpecError(None, f"refusing to write {path}: it is the description being read")
-    temporaries: list[tuple[str, Path]] = []
+        if path.is_dir():
+            raise SpecError(None, f"cannot write {path}: it is a folder")
+    staged: list[tuple[str, Path]] = []  # (temporary, target)
+    replaced: list[tuple[Path, str | None]] = []  # (target, backup of its old contents or None)
     try:
         for path, text in targets.items():
             path.parent.mkdir(parents=True, exist_ok=True)
             handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-            temporaries.append((temporary, path))
+            staged.append((temporary, path))
             with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
                 stream.write(text)
-        for temporary, path in temporaries:
+        for temporary, path in staged:
+            backup = None
+            if path.exists():
+                backup = temporary + ".old"
+                os.link(path, backup)  # the old contents stay reachable until all renames are done
+            replaced.append((path, backup))
             os.replace(temporary, path)
     except OSError as exc:
+        for path, backup in reversed(replaced):
+            if backup is not None:
+                os.replace(backup, path)
+            elif path.exists():
+                path.unlink()
         raise SpecError(None, f"cannot write the output: {exc}") from None
     finally:
-        for temporary, _ in temporaries:
-            if os.path.exists(temporary):
-                os.unlink(temporary)
+        for temporary, _ in staged:
+            for leftover in (temporary, temporary + ".old"):
+                if os.path.exists(leftover):
+                    os.unlink(leftover)

@@ -31,8 +31,9 @@ class CPrinter(C99CodePrinter):
     def _print_Pow(self, expr):
         base, exponent = expr.as_base_exp()
         if exponent.is_Integer and 2 <= abs(exponent) <= _SMALL_POWER:
-            product = "*".join([self.parenthesize(base, 50)] * abs(int(exponent)))
-            return product if exponent > 0 else f"1.0/({product})"
+            # parenthesized: the Mul printer puts a power after '/' as it stands
+            product = "(" + "*".join([self.parenthesize(base, 50)] * abs(int(exponent))) + ")"
+            return product if exponent > 0 else f"1.0/{product}"
         if exponent == -1:
             return f"1.0/{self.parenthesize(base, 50)}"
         return super()._print_Pow(expr)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from lagrangegen import __version__
 from lagrangegen.derive import Equations
+from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import blocks
 from lagrangegen.emit.templating import render
 
@@ -29,12 +29,7 @@ def render_text(equations: Equations) -> str:
     ]
     return render(
         "text/equations.txt.j2",
-        name=model.name,
-        description=model.description,
-        version=__version__,
-        source=model.source,
-        coordinates=[q.name for q in model.coordinates],
-        inputs=[u.symbol.name for u in model.inputs],
+        **header_facts(equations),
         blocks=shown,
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],

@@ -1,0 +1,88 @@
+"""Helpers for the tests of generated code: write, import, compile and load it."""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import sympy as sp
+
+from lagrangegen.emit.c import render_c
+from lagrangegen.emit.python import render_python
+
+C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
+CXX_FLAGS = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
+
+
+def import_python(equations, folder: Path):
+    path = folder / f"{equations.model.name}.py"
+    path.write_text(render_python(equations))
+    spec = importlib.util.spec_from_file_location(f"generated_{equations.model.name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def write_c(equations, folder: Path) -> tuple[Path, Path]:
+    files = render_c(equations)
+    for name, text in files.items():
+        (folder / name).write_text(text)
+    name = equations.model.name
+    return folder / f"{name}.h", folder / f"{name}.c"
+
+
+class CModel:
+    """The generated C, compiled into a shared library and called through ctypes."""
+
+    def __init__(self, equations, folder: Path, extra_flags=()):
+        _, source = write_c(equations, folder)
+        library = folder / f"lib{equations.model.name}.so"
+        subprocess.run(["gcc", *C_FLAGS, "-O2", "-shared", "-fPIC", *extra_flags, str(source), "-o", str(library)],
+                       check=True, capture_output=True, text=True)
+        self.lib = ctypes.CDLL(str(library))
+        self.prefix = equations.model.name
+        self.n = len(equations.model.coordinates)
+        self.m = len(equations.model.inputs)
+        fields = [(p.symbol.name, ctypes.c_double) for p in equations.model.parameters] or [("no_parameters", ctypes.c_double)]
+        self.Params = type("Params", (ctypes.Structure,), {"_fields_": fields})
+
+    def params(self, values: dict | None = None):
+        p = self.Params()
+        getattr(self.lib, f"{self.prefix}_default_params")(ctypes.byref(p))
+        for key, value in (values or {}).items():
+            setattr(p, key, value)
+        return p
+
+    def call(self, function: str, arguments, size: int, params):
+        out = np.zeros(size)
+        pointer = lambda a: np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in arguments]
+        routine = getattr(self.lib, f"{self.prefix}_{function}")
+        status = routine(*[pointer(a) for a in arrays], ctypes.byref(params), pointer(out) if size else None)
+        return status, out
+
+
+def reference_functions(equations, values: dict):
+    """The symbolic result, lambdified here independently of the generated code."""
+    model = equations.model
+    q, qd = model.coordinates, model.velocities
+    fix = lambda M: sp.Matrix(M).xreplace({s: sp.Float(v) for s, v in values.items()})
+    return {
+        "D": sp.lambdify([q], fix(equations.D), "numpy"),
+        "C": sp.lambdify([q, qd], fix(equations.C), "numpy"),
+        "G": sp.lambdify([q], fix(equations.G), "numpy"),
+        "F": sp.lambdify([q, qd], fix(equations.F), "numpy"),
+        "B": sp.lambdify([q], fix(equations.B), "numpy"),
+    }
+
+
+def random_parameters(equations, rng) -> dict:
+    return {p.symbol: float(rng.uniform(0.5, 2.0)) for p in equations.model.parameters}
+
+
+def close(a, b, tolerance=1e-10) -> bool:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= tolerance * np.maximum(1.0, np.abs(b))))

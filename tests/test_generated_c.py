@@ -1,0 +1,76 @@
+"""The generated C compiles cleanly (C99 and C++), and agrees with the generated Python."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ALL_SPECS, SPECS, equations_of, require_tool
+from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
+    require_tool("gcc"), require_tool("g++")
+    header, source = write_c(equations_of(path), tmp_path)
+    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
+        result = subprocess.run([*command, "-c", str(source), "-o", str(tmp_path / "x.o")],
+                                capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+        assert result.stderr == ""
+    # the header alone, included from C++, names only what the contract says
+    user = tmp_path / "user.cpp"
+    user.write_text(f'#include "{header.name}"\nint main() {{ return {equations_of(path).model.name.upper()}_NQ > 0 ? 0 : 1; }}\n')
+    subprocess.run(["g++", *CXX_FLAGS[2:], "-I", str(tmp_path), "-c", str(user), "-o", str(tmp_path / "u.o")],
+                   check=True, capture_output=True)
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_c_agrees_with_python(path, tmp_path):
+    require_tool("gcc")
+    eq = equations_of(path)
+    c = CModel(eq, tmp_path)
+    py = import_python(eq, tmp_path)
+    n, m = c.n, c.m
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        values = {s.name: v for s, v in random_parameters(eq, rng).items()}
+        p = c.params(values)
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, n))
+        u = rng.uniform(-1, 1, m)
+        assert close(c.call("D", [q], n * n, p)[1].reshape(n, n), py.D(q, values))
+        assert close(c.call("C", [q, qd], n * n, p)[1].reshape(n, n), py.C(q, qd, values))
+        assert close(c.call("G", [q], n, p)[1], py.G(q, values))
+        assert close(c.call("F", [q, qd], n, p)[1], py.F(q, qd, values))
+        assert close(c.call("B", [q], n * m, p)[1].reshape(n, m), py.B(q, values))
+        status, qdd_c = c.call("forward_dynamics", [q, qd, u], n, p)
+        assert status == 0 and close(qdd_c, py.forward_dynamics(q, qd, u, values), 1e-9)
+        assert close(c.call("inverse_dynamics", [q, qd, qdd], n, p)[1], py.inverse_dynamics(q, qd, qdd, values))
+
+
+def test_default_params_match_the_description(tmp_path):
+    require_tool("gcc")
+    eq = equations_of(SPECS / "two_link_planar.yaml")
+    p = CModel(eq, tmp_path).params()
+    assert [getattr(p, name) for name, _ in p._fields_] == [1.0, 1.0, 1.0, 0.5, 0.5, 0.083, 0.083, 9.81]
+
+
+def test_forward_dynamics_reports_an_indefinite_inertia(tmp_path):
+    require_tool("gcc")
+    c = CModel(equations_of(SPECS / "two_link_planar.yaml"), tmp_path)
+    status, _ = c.call("forward_dynamics", [[0, 0], [0, 0], [1, 1]], 2, c.params({"m1": -10.0, "I1": -1.0}))
+    assert status == -1
+    status, _ = c.call("forward_dynamics", [[0, 0], [0, 0], [1, 1]], 2, c.params({"m1": float("nan")}))
+    assert status == -1
+
+
+def test_c_has_no_allocation_and_includes_only_math(tmp_path):
+    header, source = write_c(equations_of(SPECS / "two_link_planar.yaml"), tmp_path)
+    text = header.read_text() + source.read_text()
+    includes = [line for line in text.splitlines() if line.startswith("#include")]
+    assert includes == ['#include "two_link_planar.h"', "#include <math.h>"]
+    for word in ("malloc", "calloc", "realloc", "free", "alloca", "static double"):
+        assert not re.search(rf"\b{word}\b", text), word
