@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from lagrangegen.algebra import E, matrix_to_engine, terms, to_engine
 from lagrangegen.derive import Equations
+from lagrangegen.derive.equations import EXPAND_C_UP_TO_TERMS_OF_D
 from lagrangegen.trig import canonical
 
 SAMPLES = 20
@@ -61,7 +63,7 @@ def check(equations: Equations) -> Report:
     findings = (
         _symmetric(equations.D),
         _positive_definite(numeric, states),
-        _skew(equations),
+        _skew(equations, numeric, states),
         _gravity_gradient(equations),
         _euler_lagrange(equations, numeric, states),
     )
@@ -71,34 +73,44 @@ def check(equations: Equations) -> Report:
 
 
 class _Numeric:
-    """The equations as numpy functions at fixed parameter values."""
+    """The equations, and the energies they come from, as numpy functions at fixed parameters."""
 
     def __init__(self, equations: Equations, values: dict):
         model = equations.model
+        self.values = values
         q, qd = model.coordinates, model.velocities
         fixed = lambda m: sp.Matrix(m).xreplace(values)
-        self.D = sp.lambdify([q], fixed(equations.D), "numpy")
-        self.B = sp.lambdify([q], fixed(equations.B), "numpy")
+        self.D = sp.lambdify([q], fixed(equations.D), "numpy", cse=True)
+        self.B = sp.lambdify([q], fixed(equations.B), "numpy", cse=True)
         self.lhs = sp.lambdify([q, qd, _accelerations(q)], fixed(
             equations.D * sp.Matrix(_accelerations(q)) + equations.C * sp.Matrix(qd) + equations.G + equations.F),
-            "numpy")
-        self.euler_lagrange = sp.lambdify([q, qd, _accelerations(q)], fixed(_euler_lagrange_lhs(model)), "numpy")
+            "numpy", cse=True)
+        self.V = sp.lambdify([q], fixed(sp.Matrix([model.potential])), "numpy", cse=True)
+        self.R = sp.lambdify([q, qd], fixed(sp.Matrix([model.dissipation])), "numpy", cse=True)
+        self.friction = sp.lambdify([q, qd], fixed(sp.Matrix(model.friction)), "numpy", cse=True)
+
+    def euler_lagrange(self, q, qd, qdd, step=1e-5):
+        """d/dt(dT/dq') - dT/dq + dV/dq + dR/dq' + friction, with T = q'^T D q' / 2, by central
+        differences of D, V and R only: independent of the derived C and G."""
+        D = lambda x: np.asarray(self.D(x), dtype=float)
+        n = len(q)
+        dD = []  # dD[i] = dD/dq_i
+        grad_V = np.zeros(n)
+        grad_R = np.zeros(n)
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = step
+            dD.append((D(q + e) - D(q - e)) / (2 * step))
+            grad_V[i] = (float(self.V(q + e)[0][0]) - float(self.V(q - e)[0][0])) / (2 * step)
+            grad_R[i] = (float(self.R(q, qd + e)[0][0]) - float(self.R(q, qd - e)[0][0])) / (2 * step)
+        D_dot = sum(dD[i] * qd[i] for i in range(n))
+        dT_dq = np.array([qd @ dD[k] @ qd / 2 for k in range(n)])
+        friction = np.asarray(self.friction(q, qd), dtype=float).ravel()
+        return D(q) @ qdd + D_dot @ qd - dT_dq + grad_V + grad_R + friction
 
 
 def _accelerations(q) -> tuple[sp.Symbol, ...]:
     return tuple(sp.Symbol(s.name + "''", real=True) for s in q)
-
-
-def _euler_lagrange_lhs(model) -> sp.Matrix:
-    """d/dt(dL/dq') - dL/dq + dR/dq', straight from L = T - V."""
-    q, qd, qdd = model.coordinates, model.velocities, _accelerations(model.coordinates)
-    lagrangian = model.kinetic_energy() - model.potential
-    rows = []
-    for k in range(len(q)):
-        momentum = sp.diff(lagrangian, qd[k])
-        rate = sum(sp.diff(momentum, q[i]) * qd[i] + sp.diff(momentum, qd[i]) * qdd[i] for i in range(len(q)))
-        rows.append(rate - sp.diff(lagrangian, q[k]) + sp.diff(model.dissipation, qd[k]))
-    return sp.Matrix(rows)
 
 
 def _symmetric(D: sp.Matrix) -> Finding:
@@ -116,20 +128,39 @@ def _positive_definite(numeric: _Numeric, states) -> Finding:
     return Finding(f"D positive definite at {len(states)} sampled states", True)
 
 
-def _skew(equations: Equations) -> Finding:
+def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
+    """Symbolically, in the normal form; numerically where D is too large to expand C."""
     model = equations.model
-    D, C = equations.D, equations.C
-    n = D.shape[0]
-    D_dot = sum((D.diff(q) * v for q, v in zip(model.coordinates, model.velocities)), sp.zeros(n, n))
-    N = D_dot - 2 * C
-    bad = [(i + 1, j + 1) for i in range(n) for j in range(i, n) if canonical(N[i, j] + N[j, i]) != 0]
-    return Finding("dD/dt - 2C skew-symmetric", not bad, f"N + N^T is not zero at {bad}" if bad else "")
+    n = equations.D.shape[0]
+    name = "dD/dt - 2C skew-symmetric"
+    q, qd = [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities]
+    D, C = matrix_to_engine(equations.D), matrix_to_engine(equations.C)
+    if sum(len(terms(D[i, j])) for i in range(n) for j in range(n)) <= EXPAND_C_UP_TO_TERMS_OF_D:
+        D_dot = E.zeros(n, n)
+        for x, v in zip(q, qd):
+            D_dot += D.diff(x) * v
+        N = D_dot - 2 * C
+        bad = [(i + 1, j + 1) for i in range(n) for j in range(i, n) if canonical(N[i, j] + N[j, i]) != 0]
+        return Finding(name, not bad, f"N + N^T is not zero at {bad}" if bad else "")
+    C_numeric = sp.lambdify([model.coordinates, model.velocities], equations.C.xreplace(numeric.values),
+                            "numpy", cse=True)
+    step = 1e-5
+    for q_value, qd_value, _ in states:
+        D_dot = sum((np.asarray(numeric.D(q_value + step * e), dtype=float)
+                     - np.asarray(numeric.D(q_value - step * e), dtype=float)) / (2 * step) * v
+                    for e, v in zip(np.eye(n), qd_value))
+        N = D_dot - 2 * np.asarray(C_numeric(q_value, qd_value), dtype=float)
+        if np.abs(N + N.T).max() > 1e-6 * max(1.0, np.abs(D_dot).max()):
+            return Finding(name + f" at {len(states)} sampled states", False,
+                           f"|N + N^T| = {np.abs(N + N.T).max():.3g} at q = {np.round(q_value, 4).tolist()}")
+    return Finding(name + f" at {len(states)} sampled states", True)
 
 
 def _gravity_gradient(equations: Equations) -> Finding:
     model = equations.model
+    potential = to_engine(model.potential)
     bad = [k + 1 for k, q in enumerate(model.coordinates)
-           if canonical(equations.G[k] - sp.diff(model.potential, q)) != 0]
+           if canonical(to_engine(equations.G[k]) - potential.diff(to_engine(q))) != 0]
     return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")
 
 
@@ -137,8 +168,8 @@ def _euler_lagrange(equations: Equations, numeric: _Numeric, states) -> Finding:
     name = f"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq' at {len(states)} sampled states"
     for q, qd, qdd in states:
         ours = np.asarray(numeric.lhs(q, qd, qdd), dtype=float).ravel()
-        reference = np.asarray(numeric.euler_lagrange(q, qd, qdd), dtype=float).ravel()
+        reference = numeric.euler_lagrange(q, qd, qdd)
         error = np.abs(ours - reference).max()
-        if error > 1e-9 * max(1.0, np.abs(reference).max()):
+        if error > 1e-6 * max(1.0, np.abs(reference).max()):
             return Finding(name, False, f"differs by {error:.3g} at q = {np.round(q, 4).tolist()}")
     return Finding(name, True)

@@ -15,38 +15,62 @@ from collections import defaultdict
 
 import sympy as sp
 
+from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, powers, terms, to_engine
+
 _TRIG = (sp.sin, sp.cos)
 
 
-def canonical(expr: sp.Expr) -> sp.Expr:
-    expr = sp.sympify(expr)
-    if not expr.has(sp.sin, sp.cos, sp.tan):
-        return sp.expand(expr)
-    expr = sp.expand_trig(expr.rewrite(sp.tan, sp.sin) if expr.has(sp.tan) else expr)
-    arguments = sorted({a.args[0] for a in expr.atoms(*_TRIG)}, key=sp.default_sort_key)
+def expanded_trig(expr: sp.Expr) -> sp.Expr:
+    """sympy: tan as sin/cos, and sin/cos of sums and multiples expanded (the input of the normal form)."""
+    if expr.has(sp.tan):
+        expr = expr.rewrite(sp.tan, sp.sin)
+    if any(not a.args[0].is_Atom for a in expr.atoms(*_TRIG)):
+        expr = sp.expand_trig(expr)
+    return expr
+
+
+def canonical(expr):
+    """The normal form of an engine expression, or of a sympy one (returned as sympy)."""
+    if isinstance(expr, sp.Basic):
+        expr = expanded_trig(sp.sympify(expr))
+        if USE_SYMENGINE:
+            return Symbols(expr.free_symbols).to_sympy(_canonical(to_engine(expr)))
+    return _canonical(expr)
+
+
+def _canonical(expr):
+    """Expanded polynomial in sin/cos of the arguments present, sin**2 replaced by 1 - cos**2.
+
+    Works in either engine; the arguments' own sums must be expanded already (expanded_trig)."""
+    atoms = expr.atoms(E.sin, E.cos)
+    if not atoms:
+        return E.expand(expr)
+    arguments = sorted({a.args[0] for a in atoms}, key=str)
     # Placeholder symbols for sin(x) and cos(x); '#' keeps them apart from any declared name.
-    sines = {x: sp.Symbol(f"sin#{i}", real=True) for i, x in enumerate(arguments)}
-    cosines = {x: sp.Symbol(f"cos#{i}", real=True) for i, x in enumerate(arguments)}
-    forward = {sp.sin(x): sines[x] for x in arguments} | {sp.cos(x): cosines[x] for x in arguments}
-    polynomial = sp.expand(expr.xreplace(forward))
+    sines = {x: E.Symbol(f"sin#{i}") for i, x in enumerate(arguments)}
+    cosines = {x: E.Symbol(f"cos#{i}") for i, x in enumerate(arguments)}
+    forward = {E.sin(x): sines[x] for x in arguments}
+    forward.update({E.cos(x): cosines[x] for x in arguments})
+    polynomial = E.expand(expr.xreplace(forward))
     pythagoras = {sines[x]: cosines[x] for x in arguments}
-    reduced = sp.expand(sp.Add(*(_reduce_term(t, pythagoras) for t in sp.Add.make_args(polynomial))))
+    reduced = E.expand(E.Add(*[_reduce_term(t, pythagoras) for t in terms(polynomial)]))
     return reduced.xreplace({v: k for k, v in forward.items()})
 
 
-def _reduce_term(term: sp.Expr, pythagoras: dict[sp.Symbol, sp.Symbol]) -> sp.Expr:
+def _reduce_term(term, pythagoras):
     """sin**k -> sin**(k mod 2) * (1 - cos**2)**(k div 2) in one product of powers."""
-    powers = term.as_powers_dict()
-    if not any(s in powers and powers[s] >= 2 for s in pythagoras):
+    factors = powers(term)
+    if not any(base in pythagoras and exponent >= 2 for base, exponent in factors):
         return term
-    factors = []
-    for base, exponent in powers.items():
+    out = []
+    for base, exponent in factors:
         cosine = pythagoras.get(base)
-        if cosine is not None and exponent.is_Integer and exponent >= 2:
-            factors.append(base ** (exponent % 2) * (1 - cosine**2) ** (exponent // 2))
+        if cosine is not None and exponent >= 2 and int(exponent) == exponent:
+            k = int(exponent)
+            out.append(base ** (k % 2) * (1 - cosine**2) ** (k // 2))
         else:
-            factors.append(base**exponent)
-    return sp.Mul(*factors)
+            out.append(base**exponent)
+    return E.Mul(*out)
 
 
 def recombine_angle_sums(expr: sp.Expr) -> sp.Expr:

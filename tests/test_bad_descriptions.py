@@ -46,7 +46,22 @@ CASES = {
                    + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n"
                    + "".join(f"a{i}: &a{i} [*a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}, *a{i-1}]\n"
                              for i in range(1, 9)), None, None, "more than 100000 nodes"),
-    "chain not yet supported": ("name: broken\ncoordinates: [x]\nchain: {convention: dh}\n", 3, 8, "'chain'"),
+    "chain convention unknown": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dhx\n"
+                                 "  links: [{joint: revolute, coordinate: q1}]\n", 4, 15, "dh or modified_dh"),
+    "chain link needs a joint": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
+                                 "  links: [{coordinate: q1}]\n", 5, 11, "needs the key 'joint'"),
+    "revolute link with theta": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
+                                 "  links: [{joint: revolute, coordinate: q1, theta: 1}]\n", 5, 52, "give a constant part as 'offset'"),
+    "chain without gravity": ("name: broken\nchain:\n  convention: dh\n  links: [{joint: revolute, coordinate: q1}]\n",
+                              3, 3, "a chain needs 'gravity'"),
+    "chain coordinate not listed": ("name: broken\ncoordinates: [x]\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
+                                    "  links: [{joint: revolute, coordinate: q1}]\n", 6, 41, "not among the coordinates"),
+    "body on an unknown link frame": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
+                                      "  links: [{joint: revolute, coordinate: q1}]\nbodies:\n  tool: {frame: link7, mass: 1}\n",
+                                      7, 17, "frame 'link7' is not a chain link"),
+    "body named like a chain link": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
+                                     "  links: [{joint: revolute, coordinate: q1}]\nbodies:\n  link1: {mass: 1}\n",
+                                     7, 3, "'link1' is declared twice"),
     "definition cycle": (GOOD_HEAD + "definitions:\n  a: b + x\n  b: 2*a\npotential: [a]\n", None, None,
                          "cycle: a -> b -> a"),
     "input used in an expression": (GOOD_HEAD + "inputs: {u: x}\npotential: [u*x]\n", 5, 13, "'u' is an input"),

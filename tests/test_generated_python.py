@@ -49,17 +49,19 @@ def test_generated_python_takes_batches(path, tmp_path):
     rng = np.random.default_rng(1)
     q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, 4, 3, n))
     u = rng.uniform(-1, 1, (4, 3, m))
-    D = module.D(q)
-    assert D.shape == (4, 3, n, n) and module.C(q, qd).shape == (4, 3, n, n)
-    assert module.G(q).shape == (4, 3, n) and module.F(q, qd).shape == (4, 3, n)
-    assert module.B(q).shape == (4, 3, n, m)
-    batched = module.forward_dynamics(q, qd, u)
+    p = {s.name: v for s, v in random_parameters(eq, rng).items()}
+    D = module.D(q, p)
+    assert D.shape == (4, 3, n, n) and module.C(q, qd, p).shape == (4, 3, n, n)
+    assert module.G(q, p).shape == (4, 3, n) and module.F(q, qd, p).shape == (4, 3, n)
+    assert module.B(q, p).shape == (4, 3, n, m)
+    batched = module.forward_dynamics(q, qd, u, p)
     assert batched.shape == (4, 3, n)
+    inverse = module.inverse_dynamics(q, qd, qdd, p)
     for i in range(4):
         for j in range(3):
-            assert close(D[i, j], module.D(q[i, j]))
-            assert close(batched[i, j], module.forward_dynamics(q[i, j], qd[i, j], u[i, j]))
-            assert close(module.inverse_dynamics(q, qd, qdd)[i, j], module.inverse_dynamics(q[i, j], qd[i, j], qdd[i, j]))
+            assert close(D[i, j], module.D(q[i, j], p))
+            assert close(batched[i, j], module.forward_dynamics(q[i, j], qd[i, j], u[i, j], p), 1e-9)
+            assert close(inverse[i, j], module.inverse_dynamics(q[i, j], qd[i, j], qdd[i, j], p))
 
 
 def test_module_constants_and_parameter_errors(tmp_path):

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from lagrangegen.algebra import E, USE_SYMENGINE, to_engine
 from lagrangegen.derive import Equations
 
 # Names the templates use themselves, in Python or C: a declared name equal to one of them is
@@ -86,6 +87,56 @@ class CodeNames:
         return prefix
 
 
+def common_subexpressions(expressions: list[sp.Expr], prefix: str):
+    """One CSE pass over all the expressions, in the algebra engine: ([(temporary, value)], reduced),
+    the temporaries named prefix0, prefix1, ... in order of computation."""
+    if not USE_SYMENGINE:
+        return sp.cse(expressions, symbols=sp.numbered_symbols(prefix, real=True), order="canonical")
+    # SymEngine names its temporaries x0, x1, ...: hide our own symbols behind names no
+    # identifier can have while it works, so that a parameter called x0 stays apart.
+    ours = sorted(set().union(*(e.free_symbols for e in expressions)), key=lambda s: s.name)
+    hidden = {E.Symbol(s.name): E.Symbol("@" + s.name) for s in ours}
+    shown = {E.Symbol("@" + s.name): s for s in ours}
+    pairs, reduced = E.cse([to_engine(e).xreplace(hidden) for e in expressions])
+    renamed = {}
+    for index, (temporary, _) in enumerate(pairs):
+        renamed[temporary] = sp.Symbol(f"{prefix}{index}", real=True)
+
+    def back(e):
+        value = sp.sympify(e._sympy_())
+        return value.xreplace({s: shown.get(E.Symbol(s.name)) or renamed.get(E.Symbol(s.name), s)
+                               for s in value.free_symbols})
+
+    return [(renamed[t], back(v)) for t, v in pairs], [back(e) for e in reduced]
+
+
+MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
+
+
+def _split_long_sums(replacements, reduced, prefix: str):
+    """Sums of more than MAX_TERMS terms become sums of partial-sum temporaries."""
+    count = len(replacements)
+    out = []
+
+    def shorten(expr):
+        nonlocal count
+        while expr.is_Add and len(expr.args) > MAX_TERMS:
+            parts = []
+            for start in range(0, len(expr.args), MAX_TERMS):
+                symbol = sp.Symbol(f"{prefix}{count}", real=True)
+                count += 1
+                out.append((symbol, sp.Add(*expr.args[start:start + MAX_TERMS])))
+                parts.append(symbol)
+            expr = sp.Add(*parts)
+        return expr
+
+    for symbol, value in replacements:
+        value = shorten(value)
+        out.append((symbol, value))
+    reduced = [shorten(e) for e in reduced]
+    return out, reduced
+
+
 def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     """The functions of the contract, each with its outputs."""
     model = equations.model
@@ -121,8 +172,8 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     replaced = [e.xreplace(trig_symbols) for e in expressions]
     local = names.of
 
-    prefix = names.temporary_prefix
-    replacements, reduced = sp.cse(replaced, symbols=sp.numbered_symbols(prefix, real=True), order="canonical")
+    replacements, reduced = common_subexpressions(replaced, names.temporary_prefix)
+    replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
 
     code_symbols = {s: sp.Symbol(local[s], real=True) for s in local}
     to_code = lambda e: e.xreplace(code_symbols)

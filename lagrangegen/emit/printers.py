@@ -45,9 +45,14 @@ class CPrinter(C99CodePrinter):
         return f"{int(expr)}.0" if abs(int(expr)) < 2**53 else super()._print_Integer(expr)
 
 
+# order="none": terms as sympy stores them (a deterministic order), without sorting each sum again.
+_PYTHON = PythonPrinter({"fully_qualified_modules": True, "order": "none"})
+_C = CPrinter({"order": "none"})
+
+
 def python_code(expr: sp.Expr) -> str:
-    return PythonPrinter({"fully_qualified_modules": True}).doprint(expr)
+    return _PYTHON.doprint(expr)
 
 
 def c_code(expr: sp.Expr) -> str:
-    return CPrinter().doprint(expr)
+    return _C.doprint(expr)

@@ -1,8 +1,8 @@
-"""Rigid bodies: position of the centre of mass, angular velocity and inertia.
+"""Rigid bodies described explicitly: in world coordinates, or on a chain link's frame.
 
-A body's angular velocity is kept as a Jacobian in *body* axes (omega_body = J_w q'), where the
-inertia tensor is constant; for a list of elementary rotations it is built one rotation at a
-time, which keeps the expressions small.
+A body's velocities are kept as Jacobians, v_com = J_v q' and omega = J_w q' in body axes
+(where the inertia tensor is constant); for a list of elementary rotations J_w is built one
+rotation at a time, which keeps the expressions small.
 """
 
 from __future__ import annotations
@@ -12,77 +12,98 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
+from lagrangegen.model.kinematics import Frame, angular_jacobian, child_frame, point_height, point_jacobian, tidy
 from lagrangegen.model.namespace import SymbolTable
-from lagrangegen.spec.schema import BodySpec
-from lagrangegen.trig import canonical
+from lagrangegen.spec.schema import BodySpec, RotationSpec
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
 
 @dataclass(frozen=True)
 class Body:
+    """A body's mass and velocities, all in the algebra engine (lagrangegen.algebra.E)."""
+
     name: str
-    mass: sp.Expr
-    com: sp.ImmutableMatrix | None  # centre of mass in the world frame (column, 2 or 3 entries)
-    angular_jacobian: sp.ImmutableMatrix | None  # 1 x n (planar) or 3 x n (body axes)
-    inertia: sp.ImmutableMatrix | None  # 1 x 1 or 3 x 3, about the centre of mass, body axes
+    mass: object
+    linear_jacobian: object | None  # com velocity = J q', in any orthonormal axes
+    angular_jacobian: object | None  # 1 x n (planar) or 3 x n (body axes)
+    inertia: object | None  # 1 x 1 or 3 x 3, about the centre of mass, body axes
+    potential: object  # its gravitational potential energy
 
 
-def elementary_rotation(axis: str, angle: sp.Expr) -> sp.Matrix:
-    c, s = sp.cos(angle), sp.sin(angle)
+def elementary_rotation(axis: str, angle):
+    c, s = E.cos(angle), E.sin(angle)
     return {
-        "x": sp.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]]),
-        "y": sp.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
-        "z": sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
+        "x": E.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]]),
+        "y": E.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+        "z": E.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
     }[axis]
 
 
-def build_body(spec: BodySpec, table: SymbolTable) -> Body:
+def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Frame]) -> Body:
     what = f"body {spec.name.text!r}"
-    q = sp.Matrix(table.coordinates)
-    mass = table.parse_position(spec.mass, f"{what}: mass") if spec.mass else sp.Integer(0)
-    com = None
-    if spec.com:
-        com = sp.ImmutableMatrix([table.parse_position(e, f"{what}: com") for e in spec.com])
-    jacobian = inertia = None
+    q = E.Matrix(table.q)
+    mass = table.engine_position(spec.mass, f"{what}: mass") if spec.mass else E.Integer(0)
+    inertia = _inertia_matrix(spec, table) if spec.inertia is not None else None
+    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in spec.com]) if spec.com else None
+    if spec.frame is not None:
+        return _body_on_frame(spec, table, frames[spec.frame.text], mass, com, inertia)
+    linear = com.jacobian(q) if com is not None else None
+    potential = -mass * (gravity.T * com)[0, 0] if com is not None and gravity is not None else E.Integer(0)
+    jacobian = None
     if spec.angle is not None:
-        angle = table.parse_position(spec.angle, f"{what}: angle")
-        jacobian = sp.ImmutableMatrix([angle]).jacobian(q)
+        jacobian = E.Matrix([table.engine_position(spec.angle, f"{what}: angle")]).jacobian(q)
     elif spec.rotation_sequence is not None:
-        jacobian = _sequence_jacobian(spec, table, q)
+        jacobian = _sequence_jacobian(spec.rotation_sequence, spec.name.text, table)
     elif spec.rotation_matrix is not None:
-        jacobian = _matrix_jacobian(spec, table, q)
-    if spec.inertia is not None:
-        inertia = _inertia_matrix(spec, table)
-    return Body(spec.name.text, mass, com, jacobian, inertia)
+        rotation = rotation_matrix(RotationSpec(None, spec.rotation_matrix, spec.name.where), table, what)
+        jacobian = angular_jacobian(rotation, table.q)
+    return Body(spec.name.text, mass, linear, jacobian, inertia, potential)
 
 
-def _sequence_jacobian(spec: BodySpec, table: SymbolTable, q: sp.Matrix) -> sp.ImmutableMatrix:
+def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, inertia) -> Body:
+    """A body fixed to (or moving in) a chain link's frame: com and rotation in that frame."""
+    what = f"body {spec.name.text!r}"
+    point = com if com is not None else E.zeros(3, 1)
+    angular = None
+    if inertia is not None:
+        rotation = E.eye(3)
+        if spec.rotation_sequence is not None or spec.rotation_matrix is not None:
+            rotation = rotation_matrix(RotationSpec(spec.rotation_sequence, spec.rotation_matrix, spec.name.where),
+                                       table, what)
+        angular = child_frame(frame, rotation, point, table.q).angular
+    return Body(spec.name.text, mass, point_jacobian(frame, point), angular, inertia,
+                -mass * point_height(frame, point))
+
+
+def rotation_matrix(spec: RotationSpec, table: SymbolTable, what: str):
+    """The world-from-body (or parent-from-child) matrix of a rotation given either way."""
+    if spec.sequence is not None:
+        rotation = E.eye(3)
+        for step in spec.sequence:
+            rotation = rotation * elementary_rotation(step.axis, table.engine_position(step.angle, f"{what}: rotation"))
+        return rotation
+    rotation = sp.Matrix([[table.parse_position(e, f"{what}: rotation") for e in row] for row in spec.matrix])
+    _require_orthonormal(rotation, spec.matrix[0][0].where, what)
+    return E.Matrix([[to_engine(e) for e in row] for row in rotation.tolist()])
+
+
+def _sequence_jacobian(sequence, name: str, table: SymbolTable):
     """omega_body = sum_i (R_{i+1} ... R_k)^T e_i dtheta_i/dt, accumulated from the last rotation."""
-    jacobian = sp.zeros(3, len(q))
-    outer = sp.eye(3)  # R_{i+1} ... R_k
-    for step in reversed(spec.rotation_sequence):
-        angle = table.parse_position(step.angle, f"body {spec.name.text!r}: rotation angle")
-        axis = outer.T[:, _AXES[step.axis]]
-        jacobian += axis * sp.Matrix([angle]).jacobian(q)
+    q = E.Matrix(table.q)
+    jacobian = E.zeros(3, len(table.q))
+    outer = E.eye(3)  # R_{i+1} ... R_k
+    for step in reversed(sequence):
+        angle = table.engine_position(step.angle, f"body {name!r}: rotation angle")
+        axis = outer.T * E.Matrix([1 if _AXES[step.axis] == k else 0 for k in range(3)])
+        jacobian += axis * E.Matrix([angle]).jacobian(q)
         outer = elementary_rotation(step.axis, angle) * outer
-    return sp.ImmutableMatrix(jacobian.applyfunc(canonical))
+    return tidy(jacobian)
 
 
-def _matrix_jacobian(spec: BodySpec, table: SymbolTable, q: sp.Matrix) -> sp.ImmutableMatrix:
-    """Column j is vee(R^T dR/dq_j): the body-axes angular velocity per unit q_j'."""
-    what = f"body {spec.name.text!r}: rotation"
-    rotation = sp.Matrix([[table.parse_position(e, what) for e in row] for row in spec.rotation_matrix])
-    _require_orthonormal(rotation, spec, table)
-    columns = []
-    for coordinate in q:
-        skew = (rotation.T * rotation.diff(coordinate)).applyfunc(canonical)
-        columns.append([skew[2, 1], skew[0, 2], skew[1, 0]])
-    return sp.ImmutableMatrix(columns).T
-
-
-def _require_orthonormal(rotation: sp.Matrix, spec: BodySpec, table: SymbolTable) -> None:
+def _require_orthonormal(rotation: sp.Matrix, where, what: str) -> None:
     """R^T R = I at random states: a wrong matrix is the user's error, found before deriving."""
     symbols = sorted(rotation.free_symbols, key=lambda s: s.name)
     rng = random.Random(0)
@@ -91,22 +112,26 @@ def _require_orthonormal(rotation: sp.Matrix, spec: BodySpec, table: SymbolTable
         product = (rotation.T * rotation).evalf(subs=point)
         error = max(abs(product[i, j] - (1 if i == j else 0)) for i in range(3) for j in range(3))
         if error > 1e-9:
-            where = spec.rotation_matrix[0][0].where
-            raise SpecError(where, f"body {spec.name.text!r}: the rotation matrix is not orthonormal "
+            raise SpecError(where, f"{what}: the rotation matrix is not orthonormal "
                                    f"(R^T R differs from the identity by {error:.3g})")
 
 
-def _inertia_matrix(spec: BodySpec, table: SymbolTable) -> sp.ImmutableMatrix:
-    what = f"body {spec.name.text!r}: inertia"
-    values = [table.parse_position(e, what) for e in spec.inertia]
+def inertia_matrix(values: list, where, what: str):
+    """1 entry (planar), [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or a symmetric 3x3."""
     if len(values) == 1:
-        return sp.ImmutableMatrix([values])
+        return E.Matrix([values])
     if len(values) == 3:
-        return sp.ImmutableMatrix(sp.diag(*values))
+        xx, yy, zz = values
+        return E.Matrix([[xx, 0, 0], [0, yy, 0], [0, 0, zz]])
     if len(values) == 6:
         xx, yy, zz, xy, xz, yz = values
-        return sp.ImmutableMatrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-    matrix = sp.ImmutableMatrix(3, 3, values)
-    if any(sp.expand(matrix[i, j] - matrix[j, i]) != 0 for i in range(3) for j in range(i)):
-        raise SpecError(spec.inertia_where, f"{what}: the inertia matrix must be symmetric")
+        return E.Matrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    matrix = E.Matrix([values[0:3], values[3:6], values[6:9]])
+    if any(E.expand(matrix[i, j] - matrix[j, i]) != 0 for i in range(3) for j in range(i)):
+        raise SpecError(where, f"{what}: the inertia matrix must be symmetric")
     return matrix
+
+
+def _inertia_matrix(spec: BodySpec, table: SymbolTable):
+    what = f"body {spec.name.text!r}: inertia"
+    return inertia_matrix([table.engine_position(e, what) for e in spec.inertia], spec.inertia_where, what)

@@ -11,9 +11,11 @@ from typing import Callable
 
 import sympy as sp
 
+from lagrangegen.algebra import to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.spec.schema import Expr, Spec
+from lagrangegen.trig import expanded_trig
 
 
 def velocity_symbol(coordinate: sp.Symbol) -> sp.Symbol:
@@ -27,6 +29,9 @@ class SymbolTable:
         self.velocities = tuple(velocity_symbol(q) for q in self.coordinates)
         self.parameters = tuple(sp.Symbol(p.name.text, real=True) for p in spec.parameters)
         self.inputs = tuple(sp.Symbol(i.name.text, real=True) for i in spec.inputs)
+        # The same coordinates and velocities in the algebra engine, for the heavy work.
+        self.q = [to_engine(s) for s in self.coordinates]
+        self.qd = [to_engine(s) for s in self.velocities]
         self._symbols = {s.name: s for s in self.coordinates + self.parameters}
         self._velocity_of = dict(zip(self.coordinates, self.velocities))
         self._kinds = {n.text: kind for kind, n in spec.declared_names()}
@@ -43,11 +48,15 @@ class SymbolTable:
         return parse_expression(expr, self)
 
     def parse_position(self, expr: Expr, what: str) -> sp.Expr:
-        """An expression that may depend on the coordinates but not on velocities."""
+        """An expression that may depend on the coordinates but not on velocities; sums inside
+        sin and cos expanded, ready for the trigonometric normal form."""
         value = self.parse(expr)
         if value.free_symbols & set(self.velocities):
             raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
-        return value
+        return expanded_trig(value)
+
+    def engine_position(self, expr: Expr, what: str):
+        return to_engine(self.parse_position(expr, what))
 
     # -- Namespace protocol -------------------------------------------------------------------
 
@@ -59,7 +68,7 @@ class SymbolTable:
         kind = self._kinds.get(name)
         if kind == "input":
             raise SpecError(where, f"{name!r} is an input (a generalized force); inputs cannot appear in expressions")
-        if kind == "body":
+        if kind is not None and kind.endswith("body"):
             raise SpecError(where, f"{name!r} is a body, not a value")
         raise SpecError(where, f"undefined name {name!r}: declare it as a coordinate, parameter or definition")
 

@@ -6,8 +6,10 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from lagrangegen.algebra import Symbols, matrix_to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_body
+from lagrangegen.model.chain import build_chain
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import Spec
 
@@ -26,6 +28,8 @@ class Input:
 
 @dataclass(frozen=True)
 class Model:
+    """Symbols and energies in sympy; the bodies' kinematics in the algebra engine."""
+
     name: str
     description: str
     source: str  # the description's path, as given
@@ -35,44 +39,38 @@ class Model:
     parameters: tuple[Parameter, ...]
     inputs: tuple[Input, ...]
     bodies: tuple[Body, ...]
-    gravity: sp.ImmutableMatrix | None
     extra_kinetic: sp.Expr  # the description's `kinetic` terms, quadratic in the velocities
     potential: sp.Expr  # V: gravity, springs and the `potential` terms
-    dissipation: sp.Expr  # R: Rayleigh's function of the dampers
+    dissipation: sp.Expr  # R: Rayleigh's function of the dampers and joint damping
+    friction: tuple[sp.Expr, ...]  # generalized Coulomb friction forces, added to F = dR/dq'
+
+    @property
+    def symbols(self) -> Symbols:
+        """Converts engine expressions back to sympy with this model's symbols."""
+        return Symbols(self.coordinates + self.velocities + tuple(p.symbol for p in self.parameters))
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
         """Body masses that are plain symbols: the natural factors to group terms by."""
         seen = []
         for body in self.bodies:
-            if body.mass.is_Symbol and body.mass not in seen:
-                seen.append(body.mass)
+            mass = self.symbols.to_sympy(body.mass)
+            if mass.is_Symbol and mass not in seen:
+                seen.append(mass)
         return tuple(seen)
-
-    def kinetic_energy(self) -> sp.Expr:
-        qd = sp.Matrix(self.velocities)
-        total = self.extra_kinetic
-        for body in self.bodies:
-            if body.com is not None:
-                v = body.com.jacobian(self.coordinates) * qd
-                total += body.mass * (v.T * v)[0] / 2
-            if body.inertia is not None:
-                w = body.angular_jacobian * qd
-                total += (w.T * body.inertia * w)[0] / 2
-        return total
 
 
 def build_model(spec: Spec) -> Model:
     table = SymbolTable(spec)
     table.resolve_all()
-    bodies = tuple(build_body(b, table) for b in spec.bodies)
-    gravity = _gravity(spec, table, bodies)
+    gravity = _gravity(spec, table)
+    gravity = matrix_to_engine(gravity) if gravity is not None else None
+    chain = build_chain(spec.chain, table, gravity) if spec.chain else None
+    frames = chain.frames if chain else {}
+    bodies = (chain.bodies if chain else ()) + tuple(build_body(b, table, gravity, frames) for b in spec.bodies)
+    symbols = Symbols(table.coordinates + table.velocities + table.parameters)
 
-    potential = sp.Integer(0)
-    if gravity is not None:
-        for body in bodies:
-            if body.com is not None:
-                potential -= body.mass * (gravity.T * body.com)[0]
+    potential = sp.Add(*(symbols.to_sympy(body.potential) for body in bodies))
     for spring in spec.springs:
         stretch = table.parse_position(spring.on, "a spring's 'on'")
         if spring.rest is not None:
@@ -81,7 +79,7 @@ def build_model(spec: Spec) -> Model:
     for term in spec.potential:
         potential += table.parse_position(term, "a potential energy term")
 
-    dissipation = sp.Integer(0)
+    dissipation = symbols.to_sympy(chain.dissipation) if chain else sp.Integer(0)
     for damper in spec.dampers:
         rate = table.total_derivative(table.parse_position(damper.on, "a damper's 'on'"))
         dissipation += table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2
@@ -104,18 +102,22 @@ def build_model(spec: Spec) -> Model:
         parameters=tuple(Parameter(s, p.default) for s, p in zip(table.parameters, spec.parameters)),
         inputs=inputs,
         bodies=bodies,
-        gravity=gravity,
         extra_kinetic=extra_kinetic,
         potential=potential,
         dissipation=dissipation,
+        friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
     )
 
 
-def _gravity(spec: Spec, table: SymbolTable, bodies: tuple[Body, ...]) -> sp.ImmutableMatrix | None:
-    sizes = {len(b.com) for b in bodies if b.com is not None}
+def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
+    """The gravity vector, after checking that it and all world centres of mass agree in size."""
+    sizes = {len(b.com) for b in spec.bodies if b.com is not None and b.frame is None}
+    if spec.chain:
+        sizes.add(3)
     if len(sizes) > 1:
-        raise SpecError(spec.bodies[0].name.where,
-                        "all centres of mass must have the same number of components (2 or 3)")
+        where = spec.chain.where if spec.chain else spec.bodies[0].name.where
+        raise SpecError(where, "all centres of mass must have the same number of components (2 or 3; "
+                               "3 with a chain)")
     if spec.gravity is None:
         return None
     gravity = sp.ImmutableMatrix([table.parse_position(e, "gravity") for e in spec.gravity])

@@ -58,8 +58,18 @@ class ElementaryRotation:
 
 
 @dataclass(frozen=True)
+class RotationSpec:
+    """An orientation: elementary rotations about current axes, or a 3x3 matrix (row-major)."""
+
+    sequence: tuple[ElementaryRotation, ...] | None
+    matrix: tuple[tuple[Expr, ...], ...] | None
+    where: Location
+
+
+@dataclass(frozen=True)
 class BodySpec:
     name: Name
+    frame: Name | None  # a chain link whose frame com and rotation are given in, or None: world
     mass: Expr | None
     com: tuple[Expr, ...] | None
     angle: Expr | None  # planar orientation
@@ -67,6 +77,41 @@ class BodySpec:
     rotation_matrix: tuple[tuple[Expr, ...], ...] | None  # spatial, world-from-body 3x3
     inertia: tuple[Expr, ...] | None  # 1 (planar), 3, 6 or 9 (3x3 row-major) entries
     inertia_where: Location | None
+
+
+@dataclass(frozen=True)
+class MotorSpec:
+    inertia: Expr
+    ratio: Expr
+
+
+@dataclass(frozen=True)
+class LinkSpec:
+    where: Location
+    joint: str  # "revolute" or "prismatic"
+    coordinate: Name
+    a: Expr | None
+    alpha: Expr | None
+    d: Expr | None  # fixed for revolute joints
+    theta: Expr | None  # fixed for prismatic joints
+    offset: Expr | None
+    mass: Expr | None
+    com: tuple[Expr, ...] | None  # in the link's own frame
+    inertia: tuple[Expr, ...] | None  # 3, 6 or 9 entries, about the com, link axes
+    inertia_where: Location | None
+    motor: MotorSpec | None
+    damping: Expr | None  # viscous, b q'
+    coulomb: Expr | None  # fc sign(q'), or fc tanh(q'/eps) with coulomb_smoothing eps
+    coulomb_smoothing: Expr | None
+
+
+@dataclass(frozen=True)
+class ChainSpec:
+    where: Location
+    convention: str  # "dh" or "modified_dh"
+    links: tuple[LinkSpec, ...]
+    base_position: tuple[Expr, ...] | None  # frame 0 in the world; default the origin
+    base_rotation: RotationSpec | None
 
 
 @dataclass(frozen=True)
@@ -107,6 +152,8 @@ class Spec:
     dampers: tuple[DamperSpec, ...]
     potential: tuple[Expr, ...]
     kinetic: tuple[Expr, ...]
+    chain: ChainSpec | None = None
+    default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
 
     def declared_names(self) -> list[tuple[str, Name]]:
         """Every declared name with its kind, in declaration order."""
@@ -115,6 +162,10 @@ class Spec:
         names += [("input", i.name) for i in self.inputs]
         names += [("definition", d.name) for d in self.definitions]
         names += [("geared angle", g.driven) for g in self.gears]
+        if self.chain:  # before the bodies, so that a clash is reported at the user's body
+            names += [("chain link body", Name(f"link{i + 1}", link.where)) for i, link in enumerate(self.chain.links)]
+            names += [("motor body", Name(f"motor{i + 1}", link.where))
+                      for i, link in enumerate(self.chain.links) if link.motor]
         names += [("body", b.name) for b in self.bodies]
         return names
 
@@ -218,22 +269,47 @@ class _Reader:
 
     def spec(self, root: yaml.Node, digest: str) -> Spec:
         top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
-        if "chain" in top:
-            self.fail(top["chain"], "'chain' (Denavit-Hartenberg arms) is not supported by this version yet; "
-                                    "describe the links as 'bodies'")
-        if "coordinates" not in top:
-            self.fail(root, "the description needs the key 'coordinates'")
+        chain = self.chain(top["chain"]) if "chain" in top else None
+        if "coordinates" in top:
+            coordinates = self.coordinates(top["coordinates"])
+            if chain:
+                listed = {c.text for c in coordinates}
+                for link in chain.links:
+                    if link.coordinate.text not in listed:
+                        raise SpecError(link.coordinate.where, f"the chain's coordinate {link.coordinate.text!r} "
+                                                               "is not among the coordinates")
+        elif chain:
+            coordinates = tuple(link.coordinate for link in chain.links)
+        else:
+            self.fail(root, "the description needs the key 'coordinates' (or a 'chain')")
+        if chain:
+            seen = set()
+            for link in chain.links:
+                if link.coordinate.text in seen:
+                    raise SpecError(link.coordinate.where, f"coordinate {link.coordinate.text!r} drives two links")
+                seen.add(link.coordinate.text)
+        parameters = self.parameters(top["parameters"]) if "parameters" in top else ()
         gravity = top.get("gravity")
+        gravity_exprs = self.exprs(gravity, "gravity", (2, 3)) if gravity is not None else None
+        if chain and gravity is None:
+            if not any(p.name.text == "g" for p in parameters):
+                self.fail(top["chain"], "a chain needs 'gravity' (it defaults to [0, 0, -g] only when a parameter "
+                                        "'g' exists)")
+            gravity_exprs = tuple(Expr(t, chain.where) for t in ("0", "0", "-g"))
+        inputs = self.inputs(top["inputs"]) if "inputs" in top else ()
+        if chain and "inputs" not in top:
+            inputs = tuple(InputSpec(Name(f"tau_{link.coordinate.text}", link.where),
+                                     Expr(link.coordinate.text, link.where)) for link in chain.links)
         spec = Spec(
             path=self.path,
             digest=digest,
             name=self.name(top["name"], "name"),
             description=self.text(top["description"], "description") if "description" in top else "",
-            coordinates=self.coordinates(top["coordinates"]),
-            parameters=self.parameters(top["parameters"]) if "parameters" in top else (),
-            inputs=self.inputs(top["inputs"]) if "inputs" in top else (),
-            gravity=self.exprs(gravity, "gravity", (2, 3)) if gravity is not None else None,
-            gravity_where=location(self.path, gravity) if gravity is not None else None,
+            coordinates=coordinates,
+            parameters=parameters,
+            inputs=inputs,
+            gravity=gravity_exprs,
+            gravity_where=location(self.path, gravity) if gravity is not None else (chain.where if chain else None),
             definitions=self.definitions(top["definitions"]) if "definitions" in top else (),
             bodies=self.bodies(top["bodies"]) if "bodies" in top else (),
             gears=self.listed(top, "gears", self.gear),
@@ -241,8 +317,11 @@ class _Reader:
             dampers=self.listed(top, "dampers", self.damper),
             potential=self.terms(top, "potential"),
             kinetic=self.terms(top, "kinetic"),
+            chain=chain,
+            default_inputs=bool(chain) and "inputs" not in top,
         )
         self.check_unique(spec)
+        self.check_frames(spec)
         return spec
 
     def coordinates(self, node: yaml.Node) -> tuple[Name, ...]:
@@ -278,7 +357,9 @@ class _Reader:
 
     def body(self, name: Name, node: yaml.Node) -> BodySpec:
         what = f"body {name.text!r}"
-        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia"))
+        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia", "frame"))
+        if "frame" in keys and "angle" in keys:
+            self.fail(keys["angle"], f"{what}: a body on a chain link's frame is spatial: give 'rotation', not 'angle'")
         if "angle" in keys and "rotation" in keys:
             self.fail(keys["rotation"], f"{what}: give 'angle' (planar) or 'rotation' (spatial), not both")
         sequence = matrix = None
@@ -291,6 +372,7 @@ class _Reader:
                 self.fail(keys["inertia"], f"{what}: an inertia needs an 'angle' (planar) or a 'rotation' (spatial)")
         return BodySpec(
             name=name,
+            frame=self.name_reference(keys["frame"], f"{what}: frame") if "frame" in keys else None,
             mass=self.expr(keys["mass"], f"{what}: mass") if "mass" in keys else None,
             com=self.exprs(keys["com"], f"{what}: com", (2, 3)) if "com" in keys else None,
             angle=self.expr(keys["angle"], f"{what}: angle") if "angle" in keys else None,
@@ -299,6 +381,13 @@ class _Reader:
             inertia=inertia,
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
         )
+
+    def name_reference(self, node: yaml.Node, what: str) -> Name:
+        return Name(self.text(node, what), location(self.path, node))
+
+    def rotation_spec(self, node: yaml.Node, what: str) -> RotationSpec:
+        sequence, matrix = self.rotation(node, what)
+        return RotationSpec(sequence, matrix, location(self.path, node))
 
     def rotation(self, node: yaml.Node, what: str):
         rows = self.sequence(node, what)
@@ -328,6 +417,68 @@ class _Reader:
         if len(rows) == 3 and all(isinstance(r, yaml.SequenceNode) for r in rows):
             return tuple(e for i, row in enumerate(rows) for e in self.exprs(row, f"{what} row {i + 1}", (3,)))
         return self.exprs(node, what, (3, 6))
+
+    def chain(self, node: yaml.Node) -> ChainSpec:
+        keys = self.mapping(node, "chain", ("convention", "links", "base"), required=("convention", "links"))
+        convention = self.text(keys["convention"], "chain: convention")
+        if convention not in ("dh", "modified_dh"):
+            self.fail(keys["convention"], f"chain: convention must be dh or modified_dh, not {convention!r}")
+        position = rotation = None
+        if "base" in keys:
+            base = self.mapping(keys["base"], "chain: base", ("position", "rotation"))
+            if "position" in base:
+                position = self.exprs(base["position"], "chain: base: position", (3,))
+            if "rotation" in base:
+                rotation = self.rotation_spec(base["rotation"], "chain: base: rotation")
+        links = self.sequence(keys["links"], "chain: links")
+        if not links:
+            self.fail(keys["links"], "chain: links must not be empty")
+        return ChainSpec(location(self.path, node), convention,
+                         tuple(self.link(item, f"chain link {i + 1}") for i, item in enumerate(links)),
+                         position, rotation)
+
+    def link(self, node: yaml.Node, what: str) -> LinkSpec:
+        allowed = ("joint", "coordinate", "a", "alpha", "d", "theta", "offset", "mass", "com", "inertia",
+                   "motor", "damping", "coulomb", "coulomb_smoothing")
+        keys = self.mapping(node, what, allowed, required=("joint", "coordinate"))
+        joint = self.text(keys["joint"], f"{what}: joint")
+        if joint not in ("revolute", "prismatic"):
+            self.fail(keys["joint"], f"{what}: joint must be revolute or prismatic, not {joint!r}")
+        moving = "theta" if joint == "revolute" else "d"
+        if moving in keys:
+            self.fail(keys[moving], f"{what}: a {joint} joint moves {moving} by its coordinate; "
+                                    f"give a constant part as 'offset'")
+        if "coulomb_smoothing" in keys and "coulomb" not in keys:
+            self.fail(keys["coulomb_smoothing"], f"{what}: coulomb_smoothing goes with coulomb")
+        motor = None
+        if "motor" in keys:
+            parts = self.mapping(keys["motor"], f"{what}: motor", ("inertia", "ratio"), required=("inertia",))
+            motor = MotorSpec(self.expr(parts["inertia"], f"{what}: motor inertia"),
+                              self.expr(parts["ratio"], f"{what}: motor ratio") if "ratio" in parts
+                              else Expr("1", location(self.path, parts["inertia"])))
+        optional = lambda key: self.expr(keys[key], f"{what}: {key}") if key in keys else None
+        return LinkSpec(
+            where=location(self.path, node),
+            joint=joint,
+            coordinate=self.name(keys["coordinate"], f"{what}: coordinate"),
+            a=optional("a"), alpha=optional("alpha"), d=optional("d"), theta=optional("theta"),
+            offset=optional("offset"), mass=optional("mass"),
+            com=self.exprs(keys["com"], f"{what}: com", (3,)) if "com" in keys else None,
+            inertia=self.inertia(keys["inertia"], f"{what}: inertia", spatial=True) if "inertia" in keys else None,
+            inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
+            motor=motor, damping=optional("damping"), coulomb=optional("coulomb"),
+            coulomb_smoothing=optional("coulomb_smoothing"),
+        )
+
+    def check_frames(self, spec: Spec) -> None:
+        links = {f"link{i + 1}" for i in range(len(spec.chain.links))} if spec.chain else set()
+        for body in spec.bodies:
+            if body.frame is not None and body.frame.text not in links:
+                known = f"one of {', '.join(sorted(links))}" if links else "only a chain's link1, link2, ..."
+                raise SpecError(body.frame.where, f"body {body.name.text!r}: frame {body.frame.text!r} is not a "
+                                                  f"chain link ({known})")
+            if body.frame is not None and body.com is not None and len(body.com) != 3:
+                raise SpecError(body.frame.where, f"body {body.name.text!r}: a com in a link frame has 3 components")
 
     def listed(self, top: dict[str, yaml.Node], key: str, read) -> tuple:
         if key not in top:

@@ -1,0 +1,62 @@
+"""The algebra engine for the heavy work (kinematics, D, C, G): SymEngine when it is installed,
+else sympy. Both give the same equations; SymEngine is about a hundred times faster at the
+expansions and derivatives that dominate a derivation.
+
+Expressions are parsed into sympy (our parser builds sympy objects), moved into the engine with
+`to_engine`, and the results come back with `to_sympy`, which restores our real-valued symbols.
+Set LAGRANGEGEN_ENGINE=sympy to force pure sympy.
+"""
+
+from __future__ import annotations
+
+import os
+
+import sympy
+
+try:
+    import symengine
+except ImportError:  # an optional dependency
+    symengine = None
+
+USE_SYMENGINE = symengine is not None and os.environ.get("LAGRANGEGEN_ENGINE", "symengine") != "sympy"
+E = symengine if USE_SYMENGINE else sympy  # Symbol, Matrix, sin, cos, expand, zeros, eye, ...
+ENGINE_NAME = "symengine" if USE_SYMENGINE else "sympy"
+
+
+def to_engine(expr):
+    return symengine.sympify(expr) if USE_SYMENGINE else sympy.sympify(expr)
+
+
+def matrix_to_engine(matrix) -> "E.Matrix":
+    return E.Matrix([[to_engine(e) for e in row] for row in sympy.Matrix(matrix).tolist()])
+
+
+class Symbols:
+    """Converts engine results back to sympy with the model's own (real) symbols."""
+
+    def __init__(self, symbols):
+        self.by_name = {s.name: s for s in symbols}
+
+    def to_sympy(self, expr) -> sympy.Expr:
+        if not USE_SYMENGINE:
+            return expr
+        converted = sympy.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
+        return converted.xreplace({s: self.by_name[s.name] for s in converted.free_symbols if s.name in self.by_name})
+
+    def matrix_to_sympy(self, matrix, rows: int, columns: int) -> sympy.ImmutableMatrix:
+        return sympy.ImmutableMatrix(rows, columns, lambda i, j: self.to_sympy(matrix[int(i), int(j)]))
+
+
+def terms(expr):
+    """The terms of a sum (the expression itself if it is not one)."""
+    return expr.args if isinstance(expr, E.Add) else (expr,)
+
+
+def powers(term) -> list[tuple]:
+    """A product as [(base, exponent)]."""
+    factors = term.args if isinstance(term, E.Mul) else (term,)
+    return [tuple(f.args) if isinstance(f, E.Pow) else (f, 1) for f in factors]
+
+
+def is_zero(expr) -> bool:
+    return expr == 0

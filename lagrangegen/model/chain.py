@@ -1,0 +1,97 @@
+"""Serial chains by Denavit-Hartenberg parameters: frames, link bodies, motors and friction.
+
+Standard DH (distal): frame i from frame i-1 by Rz(theta) Tz(d) Tx(a) Rx(alpha).
+Modified DH (Craig, proximal): frame i from frame i-1 by Rx(alpha) Tx(a) Rz(theta) Tz(d).
+A revolute joint moves theta = q + offset, a prismatic one d = q + offset. Each link's
+velocities are propagated in its own frame (model.kinematics).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from lagrangegen.algebra import E, to_engine
+from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
+from lagrangegen.model.kinematics import Frame, child_frame, point_height, point_jacobian, world_frame
+from lagrangegen.model.namespace import SymbolTable
+from lagrangegen.spec.schema import ChainSpec, LinkSpec
+
+
+@dataclass(frozen=True)
+class Chain:
+    """The chain's bodies and forces, in the algebra engine (lagrangegen.algebra.E)."""
+
+    bodies: tuple[Body, ...]  # links, then motor rotors
+    frames: dict[str, Frame]  # "link1", ... for bodies given on a link's frame
+    dissipation: object  # viscous joint damping, Rayleigh's function
+    friction: tuple  # Coulomb friction forces, one per coordinate (sympy: sign and tanh)
+
+
+def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
+    q = table.q
+    n = len(q)
+    frame = world_frame(n, gravity)
+    if spec.base_position is not None or spec.base_rotation is not None:
+        position = E.Matrix([table.engine_position(e, "chain base position") for e in spec.base_position or ()]
+                            or [0, 0, 0])
+        rotation = (rotation_matrix(spec.base_rotation, table, "chain base") if spec.base_rotation is not None
+                    else E.eye(3))
+        frame = child_frame(frame, rotation, position, q)
+    links, motors, frames = [], [], {}
+    dissipation = E.Integer(0)
+    friction = [sp.Integer(0)] * n
+    for number, link in enumerate(spec.links, start=1):
+        what = f"chain link {number}"
+        coordinate = table.value(link.coordinate.text, link.coordinate.where)
+        index = table.coordinates.index(coordinate)
+        velocity = table.velocities[index]
+        rotation, offset = _dh_transform(spec.convention, link, to_engine(coordinate), table, what)
+        frame = child_frame(frame, rotation, offset, q)
+        frames[f"link{number}"] = frame
+        links.append(_link_body(f"link{number}", link, frame, table, what))
+        if link.motor is not None:
+            ratio = table.engine_position(link.motor.ratio, f"{what}: motor ratio")
+            rotor = E.zeros(1, n)
+            rotor[0, index] = ratio
+            inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
+            motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
+        if link.damping is not None:
+            dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
+        if link.coulomb is not None:
+            level = table.parse_position(link.coulomb, f"{what}: coulomb")
+            if link.coulomb_smoothing is not None:
+                width = table.parse_position(link.coulomb_smoothing, f"{what}: coulomb_smoothing")
+                friction[index] += level * sp.tanh(velocity / width)
+            else:
+                friction[index] += level * sp.sign(velocity)
+    return Chain(tuple(links + motors), frames, dissipation, tuple(friction))
+
+
+def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):
+    """(rotation child-to-parent, origin of the child in parent axes) of one DH row."""
+    value = lambda e: table.engine_position(e, f"{what}: DH parameter") if e is not None else E.Integer(0)
+    a, alpha, offset = value(link.a), value(link.alpha), value(link.offset)
+    if link.joint == "revolute":
+        theta, d = coordinate + offset, value(link.d)
+    else:
+        theta, d = value(link.theta), coordinate + offset
+    if convention == "dh":
+        rotation = elementary_rotation("z", theta) * elementary_rotation("x", alpha)
+        origin = E.Matrix([a * E.cos(theta), a * E.sin(theta), d])
+    else:
+        rotation = elementary_rotation("x", alpha) * elementary_rotation("z", theta)
+        origin = E.Matrix([a, -E.sin(alpha) * d, E.cos(alpha) * d])
+    return rotation, origin
+
+
+def _link_body(name: str, link: LinkSpec, frame: Frame, table: SymbolTable, what: str) -> Body:
+    mass = table.engine_position(link.mass, f"{what}: mass") if link.mass is not None else E.Integer(0)
+    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
+    inertia = None
+    if link.inertia is not None:
+        inertia = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
+                                 link.inertia_where, f"{what}: inertia")
+    return Body(name, mass, point_jacobian(frame, com), frame.angular if inertia is not None else None, inertia,
+                -mass * point_height(frame, com))
