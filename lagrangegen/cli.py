@@ -78,7 +78,7 @@ def _equations(spec_path: Path, step):
 def derive(
     spec: Path = typer.Argument(..., help="The system description (YAML)."),
     format: Format = typer.Option(Format.text, "--format", "-f", help="Output format."),
-    output: Optional[Path] = typer.Option(None, "--output", "-o",
+    output: Optional[str] = typer.Option(None, "--output", "-o",
                                           help="A folder for the generated files, or a file path for one-file formats."),
     standalone: bool = typer.Option(False, "--standalone", help="LaTeX: a whole document instead of a fragment."),
 ) -> None:

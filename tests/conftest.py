@@ -16,6 +16,10 @@ from lagrangegen.spec import load_spec
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 ALL_SPECS = sorted(SPECS.glob("*.yaml"))
+# The Panda takes about a minute to derive and emit: it has its own tests (test_chains, test_panda).
+SPECS_BUT_PANDA = [p for p in ALL_SPECS if p.stem != "panda"]
+# Described by explicit bodies, small enough for sympy's simplify in an independent check.
+EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
 
 
 @lru_cache(maxsize=None)
@@ -67,3 +71,7 @@ def run_cli(monkeypatch, capsys):
         return status, out.out, out.err
 
     return run
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: long-running (the Panda); run with -m slow or by default in CI")

@@ -25,6 +25,8 @@ def test_derive_writes_a_file_or_into_a_folder(run_cli, tmp_path):
     status, _, _ = run_cli("derive", SPECS / "spring_mass.yaml", "--output", folder)
     assert (folder / "spring_mass.txt").read_text() == target.read_text()
     assert [p.name for p in folder.iterdir()] == ["spring_mass.txt"]  # no temporary left behind
+    status, _, _ = run_cli("derive", SPECS / "spring_mass.yaml", "--output", f"{tmp_path}/new/")
+    assert status == 0 and (tmp_path / "new" / "spring_mass.txt").exists()  # a trailing slash: a folder
 
 
 def test_derive_never_overwrites_its_input(run_cli, tmp_path, write_spec):

@@ -8,11 +8,11 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import ALL_SPECS, SPECS, equations_of, require_tool
+from conftest import SPECS_BUT_PANDA, SPECS, equations_of, require_tool
 from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
     require_tool("gcc"), require_tool("g++")
     header, source = write_c(equations_of(path), tmp_path)
@@ -28,7 +28,7 @@ def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
                    check=True, capture_output=True)
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_c_agrees_with_python(path, tmp_path):
     require_tool("gcc")
     eq = equations_of(path)

@@ -6,7 +6,7 @@ import subprocess
 
 import pytest
 
-from conftest import ALL_SPECS, SPECS, equations_of, require_tool
+from conftest import SPECS_BUT_PANDA, SPECS, equations_of, require_tool
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
 
@@ -20,7 +20,7 @@ def pdflatex(folder, name):
     assert (folder / name).with_suffix(".pdf").exists()
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_latex_compiles_standalone_and_as_fragment(path, tmp_path):
     eq = equations_of(path)
     name = eq.model.name

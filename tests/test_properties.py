@@ -8,11 +8,14 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from conftest import ALL_SPECS, SPECS, equations_of
+import numpy as np
+
+from conftest import EXPLICIT_SPECS, SPECS, SPECS_BUT_PANDA, equations_of
+from generated import import_python, random_parameters
 from lagrangegen.check import check
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXPLICIT_SPECS, ids=lambda p: p.stem)
 def test_skew_symmetry_of_dD_dt_minus_2C(path):
     eq = equations_of(path)
     q, qd = eq.model.coordinates, eq.model.velocities
@@ -27,7 +30,24 @@ def test_skew_symmetry_of_dD_dt_minus_2C(path):
     assert eq.D == eq.D.T
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", [p for p in SPECS_BUT_PANDA if p not in EXPLICIT_SPECS], ids=lambda p: p.stem)
+def test_skew_symmetry_of_chains_numerically(path, tmp_path):
+    """dD/dt by central differences of the generated D; N = dD/dt - 2C must satisfy N + N^T = 0."""
+    eq = equations_of(path)
+    module = import_python(eq, tmp_path)
+    rng = np.random.default_rng(8)
+    n = len(eq.model.coordinates)
+    params = {s.name: v for s, v in random_parameters(eq, rng).items()}
+    for _ in range(10):
+        q, qd = rng.uniform(-np.pi, np.pi, (2, n))
+        h = 1e-6
+        D_dot = sum((module.D(q + h * e, params) - module.D(q - h * e, params)) / (2 * h) * v
+                    for e, v in zip(np.eye(n), qd))
+        N = D_dot - 2 * module.C(q, qd, params)
+        assert np.abs(N + N.T).max() < 1e-6 * max(1.0, np.abs(D_dot).max())
+
+
+@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_check_passes_for_every_example(path):
     report = check(equations_of(path))
     assert report.ok, [f for f in report.findings if not f.ok]

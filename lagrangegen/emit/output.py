@@ -11,14 +11,21 @@ from pathlib import Path
 from lagrangegen.errors import SpecError
 
 
-def destinations(output: Path, files: dict[str, str]) -> dict[Path, str]:
-    """Where each generated file goes: into `output` as a folder, or to `output` as a file when
-    there is one file and `output` is not an existing folder nor written with a trailing slash."""
-    as_folder = output.is_dir() or str(output).endswith(os.sep) or len(files) > 1
+def destinations(given: str, files: dict[str, str]) -> dict[Path, str]:
+    """Where each generated file goes: into `given` as a folder, or to `given` as a file when
+    there is one file and `given` is not an existing folder nor written with a trailing slash."""
+    output = Path(given)
+    as_folder = output.is_dir() or given.endswith(("/", os.sep)) or len(files) > 1
     if as_folder:
         return {output / name: text for name, text in files.items()}
     (text,) = files.values()
     return {output: text}
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_files(targets: dict[Path, str], protected: Path) -> None:
@@ -35,6 +42,7 @@ def write_files(targets: dict[Path, str], protected: Path) -> None:
             path.parent.mkdir(parents=True, exist_ok=True)
             handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
             staged.append((temporary, path))
+            os.chmod(temporary, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
             with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
                 stream.write(text)
         for temporary, path in staged:

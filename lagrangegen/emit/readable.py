@@ -10,9 +10,15 @@ import sympy as sp
 from lagrangegen.trig import recombine_angle_sums
 
 
+# Past this many terms an entry is shown as derived: regrouping it would take long and read no better.
+MAX_TERMS = 60
+
+
 def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
+    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
+        return expr
     expr = sp.expand(expr)
-    if expr.is_Atom:
+    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
     expr = _shorter_pythagoras(recombine_angle_sums(expr))
     candidates = []

@@ -30,9 +30,9 @@ void two_link_planar_D(const double *q, const two_link_planar_params *p, double 
     const double I2 = p->I2;
     const double cos_q2 = cos(q2);
     const double t0 = cos_q2*l1*lc2*m2;
-    const double t1 = I2 + (lc2*lc2)*m2;
+    const double t1 = I2 + m2*(lc2*lc2);
     const double t2 = t0 + t1;
-    D[0] = I1 + (l1*l1)*m2 + (lc1*lc1)*m1 + 2.0*t0 + t1;
+    D[0] = I1 + t1 + 2.0*t0 + m1*(lc1*lc1) + m2*(l1*l1);
     D[1] = t2;
     D[2] = t2;
     D[3] = t1;
@@ -48,10 +48,10 @@ void two_link_planar_C(const double *q, const double *qd, const two_link_planar_
     const double lc2 = p->lc2;
     const double sin_q2 = sin(q2);
     const double t0 = l1*lc2*m2*sin_q2;
-    const double t1 = q2_dot*t0;
+    const double t1 = -q2_dot*t0;
     const double t2 = q1_dot*t0;
-    C[0] = -t1;
-    C[1] = -t1 - t2;
+    C[0] = t1;
+    C[1] = t1 - t2;
     C[2] = t2;
     C[3] = 0.0;
 }
@@ -73,7 +73,7 @@ void two_link_planar_G(const double *q, const two_link_planar_params *p, double 
     const double t0 = cos_q1*g;
     const double t1 = m2*t0;
     const double t2 = cos_q2*lc2*t1 - g*lc2*m2*sin_q1*sin_q2;
-    G[0] = l1*t1 + lc1*m1*t0 + t2;
+    G[0] = t2 + l1*t1 + lc1*m1*t0;
     G[1] = t2;
 }
 
@@ -160,17 +160,19 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double cos_q1 = cos(q1);
     const double cos_q2 = cos(q2);
     const double t0 = l1*m2;
-    const double t1 = lc2*t0;
-    const double t2 = cos_q2*t1;
-    const double t3 = I2 + (lc2*lc2)*m2;
-    const double t4 = sin_q2*t1;
-    const double t5 = cos_q1*g;
-    const double t6 = cos_q2*lc2*m2*t5 - g*lc2*m2*sin_q1*sin_q2;
-    L[0] = I1 + (l1*l1)*m2 + (lc1*lc1)*m1 + 2.0*t2 + t3;
+    const double t1 = cos_q2*lc2;
+    const double t2 = t0*t1;
+    const double t3 = I2 + m2*(lc2*lc2);
+    const double t4 = cos_q1*g;
+    const double t5 = lc2*sin_q2;
+    const double t6 = t0*t5;
+    const double t7 = q1_dot*t6;
+    const double t8 = -m2*t1*t4 + g*m2*sin_q1*t5;
+    L[0] = I1 + t3 + 2.0*t2 + m1*(lc1*lc1) + m2*(l1*l1);
     L[1] = t2 + t3;
     L[3] = t3;
-    qdd[0] = l1*lc2*m2*q1_dot*q2_dot*sin_q2 - lc1*m1*t5 - q2_dot*(-q1_dot*t4 - q2_dot*t4) - t0*t5 - t6 + tau1;
-    qdd[1] = -(q1_dot*q1_dot)*t4 - t6 + tau2;
+    qdd[0] = t8 + tau1 + q2_dot*t7 - q2_dot*(-t7 - q2_dot*t6) - t0*t4 - lc1*m1*t4;
+    qdd[1] = t8 + tau2 - t6*(q1_dot*q1_dot);
     return two_link_planar_cholesky_solve(L, qdd);
 }
 
@@ -197,13 +199,13 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     const double t0 = l1*m2;
     const double t1 = lc2*t0;
     const double t2 = cos_q2*t1;
-    const double t3 = I2 + (lc2*lc2)*m2;
-    const double t4 = sin_q2*t1;
-    const double t5 = q1_dot*t4;
-    const double t6 = t2 + t3;
-    const double t7 = cos_q1*g;
+    const double t3 = I2 + m2*(lc2*lc2);
+    const double t4 = t2 + t3;
+    const double t5 = cos_q1*g;
+    const double t6 = sin_q2*t1;
+    const double t7 = q1_dot*t6;
     const double t8 = lc2*m2;
-    const double t9 = cos_q2*t7*t8 - g*sin_q1*sin_q2*t8;
-    tau[0] = lc1*m1*t7 + q1_ddot*(I1 + (l1*l1)*m2 + (lc1*lc1)*m1 + 2.0*t2 + t3) + q2_ddot*t6 - q2_dot*t5 + q2_dot*(-q2_dot*t4 - t5) + t0*t7 + t9;
-    tau[1] = q1_ddot*t6 + (q1_dot*q1_dot)*t4 + q2_ddot*t3 + t9;
+    const double t9 = cos_q2*t5*t8 - g*sin_q1*sin_q2*t8;
+    tau[0] = t9 + q1_ddot*(I1 + t3 + 2.0*t2 + m1*(lc1*lc1) + m2*(l1*l1)) + q2_ddot*t4 + q2_dot*(-t7 - q2_dot*t6) + t0*t5 - q2_dot*t7 + lc1*m1*t5;
+    tau[1] = t9 + q1_ddot*t4 + q2_ddot*t3 + t6*(q1_dot*q1_dot);
 }

@@ -71,10 +71,10 @@ def D(q, params=None):
     I2 = p['I2']
     cos_q2 = np.cos(q2)
     t0 = cos_q2*l1*lc2*m2
-    t1 = I2 + lc2**2*m2
+    t1 = I2 + m2*lc2**2
     t2 = t0 + t1
     D = np.zeros(shape + (2, 2))
-    D[..., 0, 0] = I1 + l1**2*m2 + lc1**2*m1 + 2*t0 + t1
+    D[..., 0, 0] = I1 + t1 + 2*t0 + m1*lc1**2 + m2*l1**2
     D[..., 0, 1] = t2
     D[..., 1, 0] = t2
     D[..., 1, 1] = t1
@@ -95,11 +95,11 @@ def C(q, qd, params=None):
     lc2 = p['lc2']
     sin_q2 = np.sin(q2)
     t0 = l1*lc2*m2*sin_q2
-    t1 = q2_dot*t0
+    t1 = -q2_dot*t0
     t2 = q1_dot*t0
     C = np.zeros(shape + (2, 2))
-    C[..., 0, 0] = -t1
-    C[..., 0, 1] = -t1 - t2
+    C[..., 0, 0] = t1
+    C[..., 0, 1] = t1 - t2
     C[..., 1, 0] = t2
     return C
 
@@ -125,7 +125,7 @@ def G(q, params=None):
     t1 = m2*t0
     t2 = cos_q2*lc2*t1 - g*lc2*m2*sin_q1*sin_q2
     G = np.zeros(shape + (2,))
-    G[..., 0] = l1*t1 + lc1*m1*t0 + t2
+    G[..., 0] = t2 + l1*t1 + lc1*m1*t0
     G[..., 1] = t2
     return G
 
@@ -179,19 +179,21 @@ def forward_dynamics(q, qd, u, params=None):
     cos_q1 = np.cos(q1)
     cos_q2 = np.cos(q2)
     t0 = l1*m2
-    t1 = lc2*t0
-    t2 = cos_q2*t1
-    t3 = I2 + lc2**2*m2
-    t4 = sin_q2*t1
-    t5 = cos_q1*g
-    t6 = cos_q2*lc2*m2*t5 - g*lc2*m2*sin_q1*sin_q2
+    t1 = cos_q2*lc2
+    t2 = t0*t1
+    t3 = I2 + m2*lc2**2
+    t4 = cos_q1*g
+    t5 = lc2*sin_q2
+    t6 = t0*t5
+    t7 = q1_dot*t6
+    t8 = -m2*t1*t4 + g*m2*sin_q1*t5
     D = np.zeros(shape + (2, 2))
-    D[..., 0, 0] = I1 + l1**2*m2 + lc1**2*m1 + 2*t2 + t3
+    D[..., 0, 0] = I1 + t3 + 2*t2 + m1*lc1**2 + m2*l1**2
     D[..., 0, 1] = D[..., 1, 0] = t2 + t3
     D[..., 1, 1] = t3
     rhs = np.zeros(shape + (2,))
-    rhs[..., 0] = l1*lc2*m2*q1_dot*q2_dot*sin_q2 - lc1*m1*t5 - q2_dot*(-q1_dot*t4 - q2_dot*t4) - t0*t5 - t6 + tau1
-    rhs[..., 1] = -q1_dot**2*t4 - t6 + tau2
+    rhs[..., 0] = t8 + tau1 + q2_dot*t7 - q2_dot*(-t7 - q2_dot*t6) - t0*t4 - lc1*m1*t4
+    rhs[..., 1] = t8 + tau2 - t6*q1_dot**2
     try:
         np.linalg.cholesky(D)
     except np.linalg.LinAlgError:
@@ -228,14 +230,14 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t0 = l1*m2
     t1 = lc2*t0
     t2 = cos_q2*t1
-    t3 = I2 + lc2**2*m2
-    t4 = sin_q2*t1
-    t5 = q1_dot*t4
-    t6 = t2 + t3
-    t7 = cos_q1*g
+    t3 = I2 + m2*lc2**2
+    t4 = t2 + t3
+    t5 = cos_q1*g
+    t6 = sin_q2*t1
+    t7 = q1_dot*t6
     t8 = lc2*m2
-    t9 = cos_q2*t7*t8 - g*sin_q1*sin_q2*t8
+    t9 = cos_q2*t5*t8 - g*sin_q1*sin_q2*t8
     tau = np.zeros(shape + (2,))
-    tau[..., 0] = lc1*m1*t7 + q1_ddot*(I1 + l1**2*m2 + lc1**2*m1 + 2*t2 + t3) + q2_ddot*t6 - q2_dot*t5 + q2_dot*(-q2_dot*t4 - t5) + t0*t7 + t9
-    tau[..., 1] = q1_ddot*t6 + q1_dot**2*t4 + q2_ddot*t3 + t9
+    tau[..., 0] = t9 + q1_ddot*(I1 + t3 + 2*t2 + m1*lc1**2 + m2*l1**2) + q2_ddot*t4 + q2_dot*(-t7 - q2_dot*t6) + t0*t5 - q2_dot*t7 + lc1*m1*t5
+    tau[..., 1] = t9 + q1_ddot*t4 + q2_ddot*t3 + t6*q1_dot**2
     return tau

@@ -1,0 +1,221 @@
+"""Serial chains by DH parameters: against Pinocchio (an independent rigid-body library, given
+the same robot built here from the DH table), against the lecture's 2R arm, and standard DH
+against modified DH for the same arm."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from conftest import SPECS, equations_of
+from generated import close, import_python
+from lagrangegen.spec import load_spec
+from lagrangegen.spec.expressions import parse_expression
+from test_lecture_examples import assert_equal, symbols, velocity
+
+pin = pytest.importorskip("pinocchio")
+
+
+class _Constants:
+    """Reads the numbers of a DH table (expressions of numbers and pi only)."""
+
+    def value(self, name, where):
+        raise AssertionError(f"a robot for Pinocchio has numbers only, not {name}")
+
+    time_derivative = value
+
+
+def number(expr, default=0.0) -> float:
+    return default if expr is None else float(parse_expression(expr, _Constants()))
+
+
+def rot(axis: str, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+
+
+def se3(rotation=np.eye(3), translation=(0, 0, 0)):
+    return pin.SE3(np.asarray(rotation, dtype=float), np.asarray(translation, dtype=float))
+
+
+def inertia_tensor(values) -> np.ndarray:
+    v = [number(e) for e in values]
+    if len(v) == 3:
+        return np.diag(v)
+    if len(v) == 6:
+        xx, yy, zz, xy, xz, yz = v
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    return np.array(v).reshape(3, 3)
+
+
+def pinocchio_model(path):
+    """Pinocchio's model of the chain in `path`, built from its DH table."""
+    chain = load_spec(path).chain
+    model = pin.Model()
+    parent, placement = 0, se3()
+    for i, link in enumerate(chain.links):
+        a, alpha, offset = number(link.a), number(link.alpha), number(link.offset)
+        revolute = link.joint == "revolute"
+        fixed = number(link.d) if revolute else number(link.theta)  # d of a revolute, theta of a prismatic
+        rz = offset if revolute else fixed
+        tz = fixed if revolute else offset
+        # The motion of joint i (about or along z) and X, the constant rest of its DH row.
+        if chain.convention == "dh":
+            X = se3(rot("z", rz)) * se3(translation=(0, 0, tz)) * se3(translation=(a, 0, 0)) * se3(rot("x", alpha))
+            joint_placement = placement
+        else:
+            joint_placement = (se3(rot("x", alpha)) * se3(translation=(a, 0, 0)) * se3(rot("z", rz))
+                               * se3(translation=(0, 0, tz)))
+            X = se3()
+        joint = pin.JointModelRZ() if revolute else pin.JointModelPZ()
+        parent = model.addJoint(parent, joint, joint_placement, f"joint{i + 1}")
+        com = np.array([number(e) for e in link.com]) if link.com else np.zeros(3)
+        tensor = inertia_tensor(link.inertia) if link.inertia else np.zeros((3, 3))
+        body = pin.Inertia(number(link.mass), X.rotation @ com + X.translation, X.rotation @ tensor @ X.rotation.T)
+        model.appendBodyToJoint(parent, body, se3())
+        if link.motor is not None:
+            model.armature[i] = number(link.motor.ratio, 1.0) ** 2 * number(link.motor.inertia)
+        placement = X if chain.convention == "dh" else se3()
+    model.gravity.linear = np.array([0.0, 0.0, -9.81])
+    return model
+
+
+def compare_with_pinocchio(path, tmp_path, states=20):
+    eq = equations_of(path)
+    ours = import_python(eq, tmp_path)
+    model = pinocchio_model(path)
+    data = model.createData()
+    rng = np.random.default_rng(11)
+    n = model.nq
+    for _ in range(states):
+        q, v = rng.uniform(-np.pi, np.pi, n), rng.uniform(-2, 2, n)
+        D = pin.crba(model, data, q)
+        D = np.triu(D) + np.triu(D, 1).T
+        C = pin.computeCoriolisMatrix(model, data, q, v)
+        G = pin.computeGeneralizedGravity(model, data, q)
+        assert close(ours.D(q), D), np.abs(ours.D(q) - D).max()
+        assert close(ours.C(q, v), C), np.abs(ours.C(q, v) - C).max()
+        assert close(ours.G(q), G)
+        assert close(ours.C(q, v) @ v + ours.G(q), pin.rnea(model, data, q, v, np.zeros(n)))
+
+
+@pytest.mark.parametrize("name", ["puma560", "scara"])
+def test_robot_agrees_with_pinocchio(name, tmp_path):
+    compare_with_pinocchio(SPECS / f"{name}.yaml", tmp_path)
+
+
+@pytest.mark.slow
+def test_panda_agrees_with_pinocchio(tmp_path):
+    compare_with_pinocchio(SPECS / "panda.yaml", tmp_path, states=5)
+
+
+def random_chain_description(seed: int, convention: str) -> str:
+    """Five links, revolute or prismatic at random, with random lengths, twists of 0 or +-90
+    degrees, random masses, centres of mass and full (positive definite) inertia tensors. The
+    numbers have few digits: the derivation is exact, and long decimals only make it slower."""
+    rng = np.random.default_rng(seed)
+    short = lambda x, digits=2: float(round(float(x), digits))
+    rows = []
+    for i in range(5):
+        joint = "prismatic" if rng.random() < 0.4 else "revolute"
+        moving = "theta" if joint == "prismatic" else "d"
+        alpha = ["0", "pi/2", "-pi/2"][rng.integers(3)]
+        off = np.round(rng.uniform(-0.05, 0.05, 3), 3)
+        diagonal = np.round(rng.uniform(0.05, 0.2, 3), 2)
+        six = [*diagonal, *off]
+        com = [short(c) for c in rng.uniform(-0.2, 0.2, 3)]
+        row = (f"    - {{joint: {joint}, coordinate: q{i + 1}, a: {short(rng.uniform(-0.5, 0.5))}, alpha: {alpha}, "
+               f"{moving}: {short(rng.uniform(-0.4, 0.4))}, mass: {short(rng.uniform(0.5, 3))}, "
+               f"com: [{', '.join(map(str, com))}], inertia: [{', '.join(str(float(x)) for x in six)}]")
+        if rng.random() < 0.5:
+            row += f", motor: {{inertia: {short(rng.uniform(1e-4, 1e-3), 5)}, ratio: {short(rng.uniform(10, 100), 1)}}}"
+        rows.append(row + "}")
+    return (f"name: random_chain\nparameters: {{g: 9.81}}\nchain:\n  convention: {convention}\n  links:\n"
+            + "\n".join(rows) + "\n")
+
+
+@pytest.mark.parametrize("convention", ["dh", "modified_dh"])
+def test_random_five_link_chain_agrees_with_pinocchio(convention, write_spec, tmp_path):
+    path = write_spec(random_chain_description(5, convention), f"random_{convention}.yaml")
+    compare_with_pinocchio(path, tmp_path)
+
+
+PLANAR_2R = {
+    "dh": ("    - {joint: revolute, coordinate: q1, a: l1, mass: m1, com: [lc1 - l1, 0, 0], inertia: [0, 0, I1]}\n"
+           "    - {joint: revolute, coordinate: q2, a: l2, mass: m2, com: [lc2 - l2, 0, 0], inertia: [0, 0, I2]}\n"),
+    "modified_dh": ("    - {joint: revolute, coordinate: q1, mass: m1, com: [lc1, 0, 0], inertia: [0, 0, I1]}\n"
+                    "    - {joint: revolute, coordinate: q2, a: l1, mass: m2, com: [lc2, 0, 0], inertia: [0, 0, I2]}\n"),
+}
+
+
+@pytest.mark.parametrize("convention", ["dh", "modified_dh"])
+def test_planar_2r_chain_gives_the_lecture_equations(convention, write_spec):
+    """The lecture's 2R arm as a chain, gravity along -y: the textbook D, C and G."""
+    path = write_spec("name: arm\n"
+                      "parameters: {m1: null, m2: null, l1: null, l2: null, lc1: null, lc2: null, I1: null,"
+                      " I2: null, g: null}\n"
+                      "gravity: [0, -g, 0]\n"
+                      f"chain:\n  convention: {convention}\n  links:\n" + PLANAR_2R[convention])
+    lecture = equations_of(SPECS / "two_link_planar.yaml")
+    eq = equations_of(path)
+    for name in "DCG":
+        assert_equal(getattr(eq, name), getattr(lecture, name), name)
+
+
+ARM3_MODIFIED = """
+name: arm3_modified
+parameters: {d1: null, a2: null, a3: null, m1: null, m2: null, m3: null, c2: null, c3: null,
+             Ix1: null, Iy1: null, Iz1: null, Ix2: null, Iy2: null, Iz2: null, Ix3: null, Iy3: null,
+             Iz3: null, g: 9.81}
+chain:
+  convention: modified_dh
+  links:
+    - {joint: revolute, coordinate: q1, d: d1, mass: m1, com: [0, 0, 0], inertia: [Ix1, Iz1, Iy1]}
+    - {joint: revolute, coordinate: q2, alpha: pi/2, mass: m2, com: [a2 - c2, 0, 0], inertia: [Ix2, Iy2, Iz2]}
+    - {joint: revolute, coordinate: q3, a: a2, mass: m3, com: [a3 - c3, 0, 0], inertia: [Ix3, Iy3, Iz3]}
+"""
+
+
+def test_standard_and_modified_dh_give_the_same_equations(write_spec):
+    """The symbolic 3R arm of specs/, and the same arm in Craig's convention (link frames at the
+    joints: link 1's axes turned by Rx(pi/2), centres of mass measured from the other end)."""
+    standard = equations_of(SPECS / "arm3_symbolic.yaml")
+    modified = equations_of(write_spec(ARM3_MODIFIED))
+    for name in "DCGB":
+        a, b = getattr(standard, name), getattr(modified, name)
+        assert a.shape == b.shape
+        assert all(sp.expand(x - y) == 0 for x, y in zip(a, b)), name
+
+
+def test_motor_inertia_is_reflected_through_the_ratio(write_spec):
+    eq = equations_of(write_spec("""
+        name: geared
+        parameters: {J: 0.001, n: 50, m: 1, g: 9.81, b: 0.1, fc: 0.5}
+        chain:
+          convention: dh
+          links:
+            - {joint: revolute, coordinate: q, mass: m, com: [0, 0, 0], inertia: [0, 0, 0],
+               motor: {inertia: J, ratio: n}, damping: b, coulomb: fc}
+    """))
+    J, n, b, fc = symbols("J n b fc")
+    assert_equal(eq.D, [[n**2 * J]], "D")
+    assert_equal(eq.F, [b * velocity("q") + fc * sp.sign(velocity("q"))], "F")
+    assert eq.B == sp.Matrix([[1]]) and [u.symbol.name for u in eq.model.inputs] == ["tau_q"]
+
+
+def test_a_payload_on_the_last_link_and_a_chain_on_a_cart(write_spec):
+    """A point payload given on link 1's frame equals the same mass added to the link at that
+    point; a chain whose base rides on a cart adds the cart's motion."""
+    base = ("name: {name}\ncoordinates: [x, q]\nparameters: {{m: 2, M: 5, l: 0.7, g: 9.81}}\n"
+            "chain:\n  convention: dh\n  base: {{position: [x, 0, 0], rotation: [[x, pi/2]]}}\n  links:\n"
+            "    - {{joint: revolute, coordinate: q, a: l, mass: {mass}, com: [0, 0, 0], inertia: [0, 0, 0]}}\n"
+            "bodies:\n  cart: {{mass: M, com: [x, 0, 0]}}\n")
+    with_payload = equations_of(write_spec(base.format(name="a", mass=0) + "  tip: {frame: link1, mass: m, com: [0, 0, 0]}\n", "a.yaml"))
+    in_link = equations_of(write_spec(base.format(name="b", mass="m"), "b.yaml"))
+    for name in "DCG":
+        assert_equal(getattr(with_payload, name), getattr(in_link, name), name)
+    # the cart-pendulum by hand: x along world x, the link swings in the x-z plane
+    m, M, l, g, q = symbols("m M l g q")
+    assert_equal(in_link.D, [[M + m, -m * l * sp.sin(q)], [-m * l * sp.sin(q), m * l**2]], "D")
+    assert_equal(in_link.G, [0, m * g * l * sp.cos(q)], "G")
