@@ -57,6 +57,3 @@ def powers(term) -> list[tuple]:
     factors = term.args if isinstance(term, E.Mul) else (term,)
     return [tuple(f.args) if isinstance(f, E.Pow) else (f, 1) for f in factors]
 
-
-def is_zero(expr) -> bool:
-    return expr == 0

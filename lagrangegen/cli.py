@@ -70,8 +70,7 @@ def _equations(spec_path: Path, step):
     spec = load_spec(spec_path)
     step("building the model")
     model = build_model(spec)
-    step("deriving D, C, G, F, B")
-    return derive_equations(model)
+    return derive_equations(model, step)
 
 
 @app.command()

@@ -219,3 +219,24 @@ def test_a_payload_on_the_last_link_and_a_chain_on_a_cart(write_spec):
     m, M, l, g, q = symbols("m M l g q")
     assert_equal(in_link.D, [[M + m, -m * l * sp.sin(q)], [-m * l * sp.sin(q), m * l**2]], "D")
     assert_equal(in_link.G, [0, m * g * l * sp.cos(q)], "G")
+
+
+@pytest.mark.slow
+def test_panda_c_compiles_and_agrees_with_python(tmp_path):
+    from generated import CModel
+    from conftest import require_tool
+    require_tool("gcc")
+    eq = equations_of(SPECS / "panda.yaml")
+    c = CModel(eq, tmp_path, extra_flags=("-O1",))
+    py = import_python(eq, tmp_path)
+    p = c.params()
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, 7))
+        u = rng.uniform(-1, 1, 7)
+        assert close(c.call("D", [q], 49, p)[1].reshape(7, 7), py.D(q))
+        assert close(c.call("C", [q, qd], 49, p)[1].reshape(7, 7), py.C(q, qd))
+        assert close(c.call("G", [q], 7, p)[1], py.G(q))
+        status, qdd_c = c.call("forward_dynamics", [q, qd, u], 7, p)
+        assert status == 0 and close(qdd_c, py.forward_dynamics(q, qd, u), 1e-9)
+        assert close(c.call("inverse_dynamics", [q, qd, qdd], 7, p)[1], py.inverse_dynamics(q, qd, qdd))

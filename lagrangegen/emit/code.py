@@ -40,9 +40,6 @@ class Routine:
     temporaries: tuple[Assignment, ...]
     outputs: dict[str, tuple[tuple[int, sp.Expr], ...]]
 
-    def uses(self, argument: str) -> bool:
-        return any(a == argument for _, a, _ in self.inputs)
-
 
 class CodeNames:
     """The code name of every symbol, unique and clear of the templates' own names."""

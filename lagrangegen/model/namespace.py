@@ -11,7 +11,7 @@ from typing import Callable
 
 import sympy as sp
 
-from lagrangegen.algebra import to_engine
+from lagrangegen.algebra import Symbols, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.spec.schema import Expr, Spec
@@ -43,6 +43,10 @@ class SymbolTable:
             self._pending[gear.driven.text] = (lambda g=gear: self._geared(g.driver, g.ratio))
         self._values: dict[str, sp.Expr] = {}
         self._resolving: list[str] = []
+
+    @property
+    def symbols(self) -> Symbols:
+        return Symbols(self.coordinates + self.velocities + self.parameters)
 
     def parse(self, expr: Expr) -> sp.Expr:
         return parse_expression(expr, self)

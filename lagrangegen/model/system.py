@@ -43,11 +43,7 @@ class Model:
     potential: sp.Expr  # V: gravity, springs and the `potential` terms
     dissipation: sp.Expr  # R: Rayleigh's function of the dampers and joint damping
     friction: tuple[sp.Expr, ...]  # generalized Coulomb friction forces, added to F = dR/dq'
-
-    @property
-    def symbols(self) -> Symbols:
-        """Converts engine expressions back to sympy with this model's symbols."""
-        return Symbols(self.coordinates + self.velocities + tuple(p.symbol for p in self.parameters))
+    symbols: Symbols  # converts engine expressions back to sympy with this model's symbols
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
@@ -68,7 +64,7 @@ def build_model(spec: Spec) -> Model:
     chain = build_chain(spec.chain, table, gravity) if spec.chain else None
     frames = chain.frames if chain else {}
     bodies = (chain.bodies if chain else ()) + tuple(build_body(b, table, gravity, frames) for b in spec.bodies)
-    symbols = Symbols(table.coordinates + table.velocities + table.parameters)
+    symbols = table.symbols
 
     potential = sp.Add(*(symbols.to_sympy(body.potential) for body in bodies))
     for spring in spec.springs:
@@ -106,6 +102,7 @@ def build_model(spec: Spec) -> Model:
         potential=potential,
         dissipation=dissipation,
         friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
+        symbols=symbols,
     )
 
 
