@@ -107,7 +107,7 @@ def test_robot_agrees_with_pinocchio(name, tmp_path):
 
 @pytest.mark.slow
 def test_panda_agrees_with_pinocchio(tmp_path):
-    compare_with_pinocchio(SPECS / "panda.yaml", tmp_path, states=5)
+    compare_with_pinocchio(SPECS / "panda.yaml", tmp_path)
 
 
 def random_chain_description(seed: int, convention: str) -> str:

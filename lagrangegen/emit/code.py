@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.algebra import E, USE_SYMENGINE, to_engine
+from lagrangegen.algebra import E, to_engine, to_sympy_plain
 from lagrangegen.derive import Equations
 
 # Names the templates use themselves, in Python or C: a declared name equal to one of them is
@@ -84,27 +84,22 @@ class CodeNames:
         return prefix
 
 
-def common_subexpressions(expressions: list[sp.Expr], prefix: str):
-    """One CSE pass over all the expressions, in the algebra engine: ([(temporary, value)], reduced),
-    the temporaries named prefix0, prefix1, ... in order of computation."""
-    if not USE_SYMENGINE:
-        return sp.cse(expressions, symbols=sp.numbered_symbols(prefix, real=True), order="canonical")
-    # SymEngine names its temporaries x0, x1, ...: hide our own symbols behind names no
-    # identifier can have while it works, so that a parameter called x0 stays apart.
-    ours = sorted(set().union(*(e.free_symbols for e in expressions)), key=lambda s: s.name)
-    hidden = {E.Symbol(s.name): E.Symbol("@" + s.name) for s in ours}
-    shown = {E.Symbol("@" + s.name): s for s in ours}
-    pairs, reduced = E.cse([to_engine(e).xreplace(hidden) for e in expressions])
-    renamed = {}
-    for index, (temporary, _) in enumerate(pairs):
-        renamed[temporary] = sp.Symbol(f"{prefix}{index}", real=True)
+def common_subexpressions(expressions, renames: dict, prefix: str):
+    """One CSE pass over all the expressions, in the algebra engine, with every symbol renamed to
+    its code name on the way: ([(temporary, value)], reduced), as sympy expressions of plain
+    symbols, the temporaries named prefix0, prefix1, ... in order of computation.
 
-    def back(e):
-        value = sp.sympify(e._sympy_())
-        return value.xreplace({s: shown.get(E.Symbol(s.name)) or renamed.get(E.Symbol(s.name), s)
-                               for s in value.free_symbols})
-
-    return [(renamed[t], back(v)) for t, v in pairs], [back(e) for e in reduced]
+    `renames` maps engine symbols and sin/cos calls to code names. The CSE names its own
+    temporaries x0, x1, ...: our names hide behind a prefix no identifier has until it is done."""
+    hidden = {old: E.Symbol("@" + new) for old, new in renames.items()}
+    calls = {k: v for k, v in hidden.items() if not k.is_Symbol}
+    plain = {k: v for k, v in hidden.items() if k.is_Symbol}
+    pairs, reduced = E.cse([to_engine(e).xreplace(calls).xreplace(plain) for e in expressions])
+    shown = {v: E.Symbol(renames[k]) for k, v in hidden.items()}
+    shown.update({t: E.Symbol(f"{prefix}{index}") for index, (t, _) in enumerate(pairs)})
+    # (one small dict per expression: the engine converts the whole dict on every call)
+    back = lambda e: to_sympy_plain(e.xreplace({x: shown[x] for x in e.free_symbols if x in shown}))
+    return [(back(t), back(v)) for t, v in pairs], [back(e) for e in reduced]
 
 
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
@@ -120,7 +115,7 @@ def _split_long_sums(replacements, reduced, prefix: str):
         while expr.is_Add and len(expr.args) > MAX_TERMS:
             parts = []
             for start in range(0, len(expr.args), MAX_TERMS):
-                symbol = sp.Symbol(f"{prefix}{count}", real=True)
+                symbol = sp.Symbol(f"{prefix}{count}")
                 count += 1
                 out.append((symbol, sp.Add(*expr.args[start:start + MAX_TERMS])))
                 parts.append(symbol)
@@ -162,23 +157,22 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
 
-    # sin and cos of every angle once
+    # sin and cos of every angle once, then one CSE over all outputs, all in code names
     trig = sorted(set().union(*(e.atoms(sp.sin, sp.cos) for e in expressions)) if expressions else set(),
                   key=sp.default_sort_key)
-    trig_symbols = {call: sp.Symbol(names.trig(call), real=True) for call in trig}
-    replaced = [e.xreplace(trig_symbols) for e in expressions]
     local = names.of
-
-    replacements, reduced = common_subexpressions(replaced, names.temporary_prefix)
+    renames = {to_engine(s): code for s, code in local.items()}
+    symbols_only = dict(renames)
+    renames.update({to_engine(call): names.trig(call) for call in trig})
+    replacements, reduced = common_subexpressions(expressions, renames, names.temporary_prefix)
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
 
-    code_symbols = {s: sp.Symbol(local[s], real=True) for s in local}
-    to_code = lambda e: e.xreplace(code_symbols)
-    temporaries = [Assignment(names.trig(c), to_code(c)) for c in trig]
-    temporaries += [Assignment(str(s), to_code(v)) for s, v in replacements]
+    in_code = lambda e: to_sympy_plain(to_engine(e).xreplace({k: E.Symbol(v) for k, v in symbols_only.items()}))
+    temporaries = [Assignment(names.trig(c), in_code(c)) for c in trig]
+    temporaries += [Assignment(str(s), v) for s, v in replacements]
     out, position = {}, 0
     for key, entries in flat.items():
-        out[key] = tuple((k, to_code(reduced[position + m])) for m, (k, _) in enumerate(entries))
+        out[key] = tuple((k, reduced[position + m]) for m, (k, _) in enumerate(entries))
         position += len(entries)
 
     used = set()

@@ -160,19 +160,19 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double cos_q1 = cos(q1);
     const double cos_q2 = cos(q2);
     const double t0 = l1*m2;
-    const double t1 = cos_q2*lc2;
-    const double t2 = t0*t1;
+    const double t1 = lc2*t0;
+    const double t2 = cos_q2*t1;
     const double t3 = I2 + m2*(lc2*lc2);
-    const double t4 = cos_q1*g;
-    const double t5 = lc2*sin_q2;
-    const double t6 = t0*t5;
-    const double t7 = q1_dot*t6;
-    const double t8 = -m2*t1*t4 + g*m2*sin_q1*t5;
+    const double t4 = sin_q2*t1;
+    const double t5 = q1_dot*t4;
+    const double t6 = cos_q1*g;
+    const double t7 = lc2*m2;
+    const double t8 = -cos_q2*t6*t7 + g*sin_q1*sin_q2*t7;
     L[0] = I1 + t3 + 2.0*t2 + m1*(lc1*lc1) + m2*(l1*l1);
     L[1] = t2 + t3;
     L[3] = t3;
-    qdd[0] = t8 + tau1 + q2_dot*t7 - q2_dot*(-t7 - q2_dot*t6) - t0*t4 - lc1*m1*t4;
-    qdd[1] = t8 + tau2 - t6*(q1_dot*q1_dot);
+    qdd[0] = t8 + tau1 + q2_dot*t5 - q2_dot*(-t5 - q2_dot*t4) - t0*t6 - lc1*m1*t6;
+    qdd[1] = t8 + tau2 - t4*(q1_dot*q1_dot);
     return two_link_planar_cholesky_solve(L, qdd);
 }
 
@@ -196,16 +196,16 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     const double sin_q2 = sin(q2);
     const double cos_q1 = cos(q1);
     const double cos_q2 = cos(q2);
-    const double t0 = l1*m2;
-    const double t1 = lc2*t0;
-    const double t2 = cos_q2*t1;
-    const double t3 = I2 + m2*(lc2*lc2);
-    const double t4 = t2 + t3;
-    const double t5 = cos_q1*g;
-    const double t6 = sin_q2*t1;
-    const double t7 = q1_dot*t6;
+    const double t0 = cos_q1*g;
+    const double t1 = l1*m2;
+    const double t2 = lc2*t1;
+    const double t3 = sin_q2*t2;
+    const double t4 = q1_dot*t3;
+    const double t5 = cos_q2*t2;
+    const double t6 = I2 + m2*(lc2*lc2);
+    const double t7 = t5 + t6;
     const double t8 = lc2*m2;
-    const double t9 = cos_q2*t5*t8 - g*sin_q1*sin_q2*t8;
-    tau[0] = t9 + q1_ddot*(I1 + t3 + 2.0*t2 + m1*(lc1*lc1) + m2*(l1*l1)) + q2_ddot*t4 + q2_dot*(-t7 - q2_dot*t6) + t0*t5 - q2_dot*t7 + lc1*m1*t5;
-    tau[1] = t9 + q1_ddot*t4 + q2_ddot*t3 + t6*(q1_dot*q1_dot);
+    const double t9 = cos_q2*t0*t8 - g*sin_q1*sin_q2*t8;
+    tau[0] = t9 + q1_ddot*(I1 + t6 + 2.0*t5 + m1*(lc1*lc1) + m2*(l1*l1)) + q2_ddot*t7 + q2_dot*(-t4 - q2_dot*t3) + t0*t1 - q2_dot*t4 + lc1*m1*t0;
+    tau[1] = t9 + q1_ddot*t7 + q2_ddot*t6 + t3*(q1_dot*q1_dot);
 }
