@@ -8,6 +8,8 @@ import sys
 
 import pytest
 
+from conftest import SPECS
+
 GOOD_HEAD = """\
 name: broken
 coordinates: [x]
@@ -75,6 +77,8 @@ CASES = {
     "inertia without orientation": (GOOD_HEAD + "bodies:\n  b: {mass: m, inertia: m}\n", 5, 25, "needs an 'angle'"),
     "wrong com length": (GOOD_HEAD + "bodies:\n  b: {mass: m, com: [x]}\n", 5, 21, "must have 2 or 3 entries"),
     "expression where a mapping belongs": (GOOD_HEAD + "bodies: x\n", 4, 9, "bodies must be a mapping"),
+    "too many coordinates": ("name: broken\ncoordinates: [" + ", ".join(f"q{i}" for i in range(70)) + "]\n",
+                             2, 325, "70 coordinates; the limit is 64"),
     "boolean as an expression": (GOOD_HEAD + "potential: [yes]\n", 4, 13, "must be an expression"),
 }
 
@@ -114,3 +118,17 @@ def test_in_a_fresh_process_no_traceback_and_no_code_runs(write_spec, tmp_path):
     assert result.stderr.startswith(f"{path}:1:7: ")
     assert "Traceback" not in result.stderr
     assert not (tmp_path / "INJECTED").exists()
+
+
+def test_an_internal_error_exits_3_with_a_short_message(run_cli, monkeypatch):
+    import lagrangegen.derive as derive_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(derive_module, "derive", broken)
+    status, _, err = run_cli("derive", SPECS / "spring_mass.yaml")
+    assert status == 3
+    assert "internal error" in err and "Traceback" not in err and "a bug" not in err
+    with pytest.raises(RuntimeError, match="a bug"):  # --debug lets the traceback through
+        run_cli("--debug", "derive", SPECS / "spring_mass.yaml")

@@ -227,7 +227,7 @@ def test_panda_c_compiles_and_agrees_with_python(tmp_path):
     from conftest import require_tool
     require_tool("gcc")
     eq = equations_of(SPECS / "panda.yaml")
-    c = CModel(eq, tmp_path, extra_flags=("-O1",))
+    c = CModel(eq, tmp_path, extra_flags=("-O0",))  # gcc -O1 takes minutes on this much code
     py = import_python(eq, tmp_path)
     p = c.params()
     rng = np.random.default_rng(4)

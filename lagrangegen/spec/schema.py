@@ -170,6 +170,8 @@ class Spec:
         return names
 
 
+MAX_COORDINATES = 64  # a derivation grows fast with them; far beyond any arm, short of hostile
+
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
     "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain",
@@ -282,6 +284,9 @@ class _Reader:
             coordinates = tuple(link.coordinate for link in chain.links)
         else:
             self.fail(root, "the description needs the key 'coordinates' (or a 'chain')")
+        if len(coordinates) > MAX_COORDINATES:
+            raise SpecError(coordinates[MAX_COORDINATES].where,
+                            f"{len(coordinates)} coordinates; the limit is {MAX_COORDINATES}")
         if chain:
             seen = set()
             for link in chain.links:

@@ -1,0 +1,81 @@
+"""Mutations of valid descriptions (keys dropped or misspelt, values replaced by garbage or
+hostile text, files truncated) never crash the tool: each run ends with exit 0 (the mutation was
+still a valid description) or exit 2 with a located message, never a traceback or exit 3.
+
+More cases: HYPOTHESIS_PROFILE=long python -m pytest tests/test_fuzz_descriptions.py
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import re
+import sys
+from unittest import mock
+
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from conftest import SPECS
+
+settings.register_profile("ci", max_examples=150, deadline=None,
+                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+settings.register_profile("long", max_examples=3000, deadline=None,
+                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+SOURCES = [(SPECS / f"{name}.yaml").read_text() for name in
+           ("spring_mass", "two_link_planar", "single_link_gearbox", "cart_pole", "spherical_pendulum", "scara")]
+GARBAGE = ["", "0", "-1", "1e999", "null", "[]", "{}", "[1, 2", "x**99999", "__import__('os')", "q1.real",
+           "lambda: 0", "'text'", "!!python/object:os.system", "*alias", "&anchor x", "sin(", "dot(dot(q1))",
+           "1/0", "yes", "\"\\u0000\"", "q1 if q2 else q3", "m1 @ m2", "é", "{{q1: q2}}", "- - -", ": :"]
+
+
+def run(path: str) -> tuple[int, str]:
+    from lagrangegen import cli
+    err = io.StringIO()
+    with mock.patch.object(sys, "argv", ["lagrangegen", "derive", path]), contextlib.redirect_stderr(err), \
+            contextlib.redirect_stdout(io.StringIO()):
+        try:
+            cli.main()
+            status = 0
+        except SystemExit as exit_:
+            status = exit_.code if isinstance(exit_.code, int) else 1
+    return status, err.getvalue()
+
+
+@st.composite
+def mutated(draw):
+    lines = draw(st.sampled_from(SOURCES)).splitlines()
+    for _ in range(draw(st.integers(1, 3))):
+        index = draw(st.integers(0, len(lines) - 1))
+        kind = draw(st.sampled_from(["drop", "misspell", "value", "truncate", "duplicate", "indent"]))
+        line = lines[index]
+        if kind == "drop":
+            del lines[index]
+        elif kind == "misspell" and ":" in line:
+            key, rest = line.split(":", 1)
+            lines[index] = key + draw(st.sampled_from(["x", "_", "s"])) + ":" + rest
+        elif kind == "value" and ":" in line:
+            key = line.split(":", 1)[0]
+            lines[index] = f"{key}: {draw(st.sampled_from(GARBAGE))}"
+        elif kind == "truncate":
+            lines = lines[:index] + [line[: draw(st.integers(0, len(line)))]]
+        elif kind == "duplicate":
+            lines.insert(index, line)
+        elif kind == "indent":
+            lines[index] = " " * draw(st.integers(1, 3)) + line
+        if not lines:
+            lines = [""]
+    return "\n".join(lines) + "\n"
+
+
+@given(text=mutated())
+def test_mutated_descriptions_fail_cleanly(text, tmp_path):
+    path = tmp_path / "mutated.yaml"
+    path.write_text(text, encoding="utf-8")
+    status, err = run(str(path))
+    assert status in (0, 2), (status, err, text)
+    assert "Traceback" not in err
+    if status == 2:
+        assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), err
