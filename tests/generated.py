@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import importlib.util
 import subprocess
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -17,9 +18,19 @@ C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
 CXX_FLAGS = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
 
 
+@lru_cache(maxsize=None)
+def python_text(equations) -> str:
+    return render_python(equations)  # Equations are immutable: one rendering per session
+
+
+@lru_cache(maxsize=None)
+def c_files(equations) -> dict[str, str]:
+    return render_c(equations)
+
+
 def import_python(equations, folder: Path):
     path = folder / f"{equations.model.name}.py"
-    path.write_text(render_python(equations))
+    path.write_text(python_text(equations))
     spec = importlib.util.spec_from_file_location(f"generated_{equations.model.name}", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -27,7 +38,7 @@ def import_python(equations, folder: Path):
 
 
 def write_c(equations, folder: Path) -> tuple[Path, Path]:
-    files = render_c(equations)
+    files = c_files(equations)
     for name, text in files.items():
         (folder / name).write_text(text)
     name = equations.model.name
