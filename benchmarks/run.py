@@ -137,12 +137,16 @@ int main(void) {{
 """
 
 
-def c_call_times(name: str, folder: Path, repeat: int) -> tuple[float, float]:
+def c_call_times(name: str, folder: Path, repeat: int, timeout: float) -> tuple[float, float] | None:
+    """Seconds per call of D + C + G and of forward dynamics; None if gcc takes over `timeout`."""
     source = folder / "bench.c"
     source.write_text(HARNESS.format(name=name, NAME=name.upper(), repeat=repeat))
     binary = folder / "bench"
-    subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
-                    str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True)
+    try:
+        subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
+                        str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None
     out = subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout.split()
     return float(out[0]), float(out[1])
 
@@ -221,7 +225,11 @@ def main() -> None:
             continue
         name = path.stem if label in ("puma560", "panda") else label
         repeat = 200 if options.quick else 2000
-        dcg, fd = c_call_times(name, folder, repeat)
+        times = c_call_times(name, folder, repeat, timeout)
+        if times is None:
+            print(f"{label:12} gcc -O2 took more than {timeout} s")
+            continue
+        dcg, fd = times
         ops, trig = operation_counts(path)
         pin_dcg = pin_aba = None
         if pin is not None and label in ("puma560", "panda"):

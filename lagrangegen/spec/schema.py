@@ -6,7 +6,6 @@ the model stage parses them once all names are known.
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -181,8 +180,8 @@ TOP_LEVEL_KEYS = (
 def load_spec(path: str | Path) -> Spec:
     """Read and validate a description file."""
     path = Path(path)
-    root = compose_file(path)
-    return _Reader(str(path)).spec(root, hashlib.sha256(path.read_bytes()).hexdigest())
+    root, digest = compose_file(path)
+    return _Reader(str(path)).spec(root, digest)
 
 
 class _Reader:

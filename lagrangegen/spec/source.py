@@ -7,6 +7,7 @@ scalar keeps its source text, which the expression parser reads itself.
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import yaml
@@ -27,21 +28,23 @@ def location(path: str, node: yaml.Node) -> Location:
     return Location(path, mark.line + 1, mark.column + 1)
 
 
-def compose_file(path: Path) -> yaml.Node:
-    """The root node of the one YAML document in `path`, checked for size, tags and aliases."""
+def compose_file(path: Path) -> tuple[yaml.Node, str]:
+    """The root node of the one YAML document in `path`, checked for size, tags and aliases, and
+    the sha256 of the file's bytes (which names the description in generated files)."""
     shown = str(path)
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:
             raise SpecError(Location(shown, 1, 1), f"file is {size} bytes; the limit is {MAX_FILE_BYTES}")
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
+        text = data.decode("utf-8")
     except SpecError:
         raise
     except UnicodeDecodeError as exc:
         raise SpecError(Location(shown, 1, 1), f"file is not UTF-8 text ({exc.reason})") from None
     except OSError as exc:
         raise SpecError(None, f"{shown}: cannot read the description: {exc.strerror}") from None
-    return compose_text(text, shown)
+    return compose_text(text, shown), hashlib.sha256(data).hexdigest()
 
 
 def compose_text(text: str, shown: str) -> yaml.Node:
