@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import itertools
 import importlib.util
 import subprocess
 from functools import lru_cache
@@ -14,6 +15,7 @@ import sympy as sp
 from lagrangegen.emit.c import render_c
 from lagrangegen.emit.python import render_python
 
+_LIBRARIES = itertools.count()
 C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
 CXX_FLAGS = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
 
@@ -50,7 +52,9 @@ class CModel:
 
     def __init__(self, equations, folder: Path, extra_flags=()):
         _, source = write_c(equations, folder)
-        library = folder / f"lib{equations.model.name}.so"
+        # A new file name each time: the loader keeps a loaded library by path, and rewriting a
+        # loaded library in place corrupts the process.
+        library = folder / f"lib{equations.model.name}_{next(_LIBRARIES)}.so"
         subprocess.run(["gcc", *C_FLAGS, "-O2", "-shared", "-fPIC", *extra_flags, str(source), "-o", str(library)],
                        check=True, capture_output=True, text=True)
         self.lib = ctypes.CDLL(str(library))

@@ -1,0 +1,90 @@
+"""Random valid systems (planar bodies on random kinematic trees, random springs, dampers and
+inputs; random chains with mixed joints) are derived, and must satisfy every property `check`
+verifies, with the generated Python and C agreeing.
+
+More cases: HYPOTHESIS_PROFILE=long python -m pytest tests/test_fuzz_systems.py
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+import test_fuzz_descriptions  # noqa: F401  (registers and loads the hypothesis profiles)
+from conftest import require_tool
+from generated import CModel, close, import_python
+from lagrangegen.check import check
+from lagrangegen.derive import derive
+from lagrangegen.model import build_model
+from lagrangegen.spec import load_spec
+
+
+@st.composite
+def planar_system(draw):
+    n = draw(st.integers(1, 3))
+    q = [f"q{i + 1}" for i in range(n)]
+    lines = ["name: random_planar", f"coordinates: [{', '.join(q)}]", "parameters: {g: 9.81, k: 3.0, b: 0.2}",
+             "gravity: [0, -g]"]
+    inputs = [f"  u{i + 1}: {draw(st.sampled_from([q[i], f'{q[i]} - {q[0]}', f'2*{q[i]}']))}"
+              for i in range(draw(st.integers(0, n)))]
+    lines += ["inputs:", *inputs] if inputs else []
+    lines += ["bodies:"]
+    points = [("0", "0", "0")]  # (x, y, angle) of attachment points
+    for i in range(n):
+        x, y, angle = draw(st.sampled_from(points))
+        joint = draw(st.sampled_from(["revolute", "prismatic"]))
+        length = draw(st.sampled_from(["0.5", "1", "1.5"]))
+        if joint == "revolute":
+            angle = f"{angle} + {q[i]}"
+            x2, y2 = f"{x} + {length}*cos({angle})", f"{y} + {length}*sin({angle})"
+        else:
+            x2, y2 = f"{x} + ({length} + {q[i]})*cos({angle})", f"{y} + ({length} + {q[i]})*sin({angle})"
+        mass = draw(st.sampled_from(["0.5", "1", "2"]))
+        inertia = draw(st.sampled_from(["0.01", "0.1"]))
+        lines += [f"  body{i + 1}: {{mass: {mass}, com: [{x2}, {y2}], angle: {angle}, inertia: {inertia}}}"]
+        points.append((x2, y2, angle))
+    if draw(st.booleans()):
+        lines += ["springs:", f"  - {{stiffness: k, on: {draw(st.sampled_from(q))}, rest: 0.1}}"]
+    if draw(st.booleans()):
+        lines += ["dampers:", f"  - {{coefficient: b, on: {draw(st.sampled_from(q))}}}"]
+    return "\n".join(lines) + "\n"
+
+
+@st.composite
+def chain_system(draw):
+    n = draw(st.integers(1, 3))
+    rows = []
+    for i in range(n):
+        joint = draw(st.sampled_from(["revolute", "prismatic"]))
+        moving = "theta" if joint == "prismatic" else "d"
+        rows.append(f"    - {{joint: {joint}, coordinate: q{i + 1}, a: {draw(st.sampled_from(['0', '0.3']))}, "
+                    f"alpha: {draw(st.sampled_from(['0', 'pi/2', '-pi/2']))}, {moving}: {draw(st.sampled_from(['0', '0.2']))}, "
+                    f"mass: {draw(st.sampled_from(['1', '2']))}, com: [0.1, {draw(st.sampled_from(['0', '0.05']))}, 0], "
+                    f"inertia: [0.02, 0.03, 0.04, {draw(st.sampled_from(['0', '0.001']))}, 0, 0]}}")
+    convention = draw(st.sampled_from(["dh", "modified_dh"]))
+    return (f"name: random_chain\nparameters: {{g: 9.81}}\nchain:\n  convention: {convention}\n  links:\n"
+            + "\n".join(rows) + "\n")
+
+
+@settings(max_examples=1000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 30)
+@given(text=st.one_of(planar_system(), chain_system()))
+def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_path):
+    require_tool("gcc")
+    path = tmp_path / "system.yaml"
+    path.write_text(text)
+    equations = derive(build_model(load_spec(path)))
+    report = check(equations)
+    assert report.ok, ([f for f in report.findings if not f.ok], text)
+    py = import_python(equations, tmp_path)
+    c = CModel(equations, tmp_path)
+    n, m = c.n, c.m
+    rng = np.random.default_rng(0)
+    q, qd = rng.uniform(-1, 1, (2, n))
+    u = rng.uniform(-1, 1, m)
+    p = c.params()
+    assert close(c.call("D", [q], n * n, p)[1].reshape(n, n), py.D(q))
+    assert close(c.call("C", [q, qd], n * n, p)[1].reshape(n, n), py.C(q, qd))
+    status, qdd = c.call("forward_dynamics", [q, qd, u], n, p)
+    assert status == 0 and close(qdd, py.forward_dynamics(q, qd, u), 1e-9)
