@@ -12,12 +12,14 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from lagrangegen.algebra import E, matrix_to_engine, terms, to_engine
+from lagrangegen.algebra import E, matrix_to_engine, to_engine
 from lagrangegen.derive import Equations
-from lagrangegen.derive.equations import EXPAND_C_UP_TO_TERMS_OF_D
+from lagrangegen.derive.equations import coriolis_is_expanded
+from lagrangegen.model.namespace import acceleration_symbol
 from lagrangegen.trig import canonical
 
 SAMPLES = 20
+STEP = 1e-5  # of the central differences
 
 
 @dataclass(frozen=True)
@@ -79,38 +81,36 @@ class _Numeric:
         model = equations.model
         self.values = values
         q, qd = model.coordinates, model.velocities
+        qdd = tuple(acceleration_symbol(s) for s in q)
         fixed = lambda m: sp.Matrix(m).xreplace(values)
         self.D = sp.lambdify([q], fixed(equations.D), "numpy", cse=True)
         self.B = sp.lambdify([q], fixed(equations.B), "numpy", cse=True)
-        self.lhs = sp.lambdify([q, qd, _accelerations(q)], fixed(
-            equations.D * sp.Matrix(_accelerations(q)) + equations.C * sp.Matrix(qd) + equations.G + equations.F),
+        self.lhs = sp.lambdify([q, qd, qdd], fixed(
+            equations.D * sp.Matrix(qdd) + equations.C * sp.Matrix(qd) + equations.G + equations.F),
             "numpy", cse=True)
         self.V = sp.lambdify([q], fixed(sp.Matrix([model.potential])), "numpy", cse=True)
         self.R = sp.lambdify([q, qd], fixed(sp.Matrix([model.dissipation])), "numpy", cse=True)
         self.friction = sp.lambdify([q, qd], fixed(sp.Matrix(model.friction)), "numpy", cse=True)
 
-    def euler_lagrange(self, q, qd, qdd, step=1e-5):
+    def inertia(self, q) -> np.ndarray:
+        return np.asarray(self.D(q), dtype=float)
+
+    def inertia_derivatives(self, q) -> list[np.ndarray]:
+        """[dD/dq_i] by central differences."""
+        steps = STEP * np.eye(len(q))
+        return [(self.inertia(q + e) - self.inertia(q - e)) / (2 * STEP) for e in steps]
+
+    def euler_lagrange(self, q, qd, qdd):
         """d/dt(dT/dq') - dT/dq + dV/dq + dR/dq' + friction, with T = q'^T D q' / 2, by central
         differences of D, V and R only: independent of the derived C and G."""
-        D = lambda x: np.asarray(self.D(x), dtype=float)
-        n = len(q)
-        dD = []  # dD[i] = dD/dq_i
-        grad_V = np.zeros(n)
-        grad_R = np.zeros(n)
-        for i in range(n):
-            e = np.zeros(n)
-            e[i] = step
-            dD.append((D(q + e) - D(q - e)) / (2 * step))
-            grad_V[i] = (float(self.V(q + e)[0][0]) - float(self.V(q - e)[0][0])) / (2 * step)
-            grad_R[i] = (float(self.R(q, qd + e)[0][0]) - float(self.R(q, qd - e)[0][0])) / (2 * step)
-        D_dot = sum(dD[i] * qd[i] for i in range(n))
-        dT_dq = np.array([qd @ dD[k] @ qd / 2 for k in range(n)])
+        dD = self.inertia_derivatives(q)
+        steps = STEP * np.eye(len(q))
+        grad_V = np.array([float(self.V(q + e)[0][0]) - float(self.V(q - e)[0][0]) for e in steps]) / (2 * STEP)
+        grad_R = np.array([float(self.R(q, qd + e)[0][0]) - float(self.R(q, qd - e)[0][0]) for e in steps]) / (2 * STEP)
+        D_dot = sum(d * v for d, v in zip(dD, qd))
+        dT_dq = np.array([qd @ d @ qd / 2 for d in dD])
         friction = np.asarray(self.friction(q, qd), dtype=float).ravel()
-        return D(q) @ qdd + D_dot @ qd - dT_dq + grad_V + grad_R + friction
-
-
-def _accelerations(q) -> tuple[sp.Symbol, ...]:
-    return tuple(sp.Symbol(s.name + "''", real=True) for s in q)
+        return self.inertia(q) @ qdd + D_dot @ qd - dT_dq + grad_V + grad_R + friction
 
 
 def _symmetric(D: sp.Matrix) -> Finding:
@@ -121,7 +121,7 @@ def _symmetric(D: sp.Matrix) -> Finding:
 
 def _positive_definite(numeric: _Numeric, states) -> Finding:
     for state in states:
-        eigenvalues = np.linalg.eigvalsh(np.asarray(numeric.D(state[0]), dtype=float))
+        eigenvalues = np.linalg.eigvalsh(numeric.inertia(state[0]))
         if eigenvalues.min() <= 1e-12 * max(1.0, abs(eigenvalues).max()):
             return Finding(f"D positive definite at {len(states)} sampled states", False,
                            f"at q = {np.round(state[0], 4).tolist()} the smallest eigenvalue is {eigenvalues.min():.6g}")
@@ -135,7 +135,7 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
     name = "dD/dt - 2C skew-symmetric"
     q, qd = [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities]
     D, C = matrix_to_engine(equations.D), matrix_to_engine(equations.C)
-    if sum(len(terms(D[i, j])) for i in range(n) for j in range(n)) <= EXPAND_C_UP_TO_TERMS_OF_D:
+    if coriolis_is_expanded(D):
         D_dot = E.zeros(n, n)
         for x, v in zip(q, qd):
             D_dot += D.diff(x) * v
@@ -144,11 +144,8 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
         return Finding(name, not bad, f"N + N^T is not zero at {bad}" if bad else "")
     C_numeric = sp.lambdify([model.coordinates, model.velocities], equations.C.xreplace(numeric.values),
                             "numpy", cse=True)
-    step = 1e-5
     for q_value, qd_value, _ in states:
-        D_dot = sum((np.asarray(numeric.D(q_value + step * e), dtype=float)
-                     - np.asarray(numeric.D(q_value - step * e), dtype=float)) / (2 * step) * v
-                    for e, v in zip(np.eye(n), qd_value))
+        D_dot = sum(d * v for d, v in zip(numeric.inertia_derivatives(q_value), qd_value))
         N = D_dot - 2 * np.asarray(C_numeric(q_value, qd_value), dtype=float)
         if np.abs(N + N.T).max() > 1e-6 * max(1.0, np.abs(D_dot).max()):
             return Finding(name + f" at {len(states)} sampled states", False,

@@ -37,3 +37,23 @@ def test_sympy_and_symengine_give_the_same_equations():
     specs = [SPECS / f"{name}.yaml" for name in ("two_link_planar", "spherical_pendulum", "single_link_gearbox",
                                                   "scara", "flexible_joint")]
     assert equations_with("sympy", specs) == equations_with("symengine", specs)
+
+
+def test_code_generated_with_pure_sympy_agrees(tmp_path):
+    """The CSE and naming of emit/code.py run in either engine; the code computes the same."""
+    import numpy as np
+
+    from generated import close, import_python
+    from conftest import equations_of
+    spec = SPECS / "spherical_pendulum.yaml"
+    folder = tmp_path / "sympy"
+    subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(spec), "--format", "python",
+                    "--output", f"{folder}/"], env=dict(os.environ, LAGRANGEGEN_ENGINE="sympy"), check=True)
+    import importlib.util
+    loader = importlib.util.spec_from_file_location("pure_sympy_module", folder / "spherical_pendulum.py")
+    pure = importlib.util.module_from_spec(loader)
+    loader.loader.exec_module(pure)
+    ours = import_python(equations_of(spec), tmp_path)
+    q, qd, qdd = np.random.default_rng(2).uniform(-2, 2, (3, 2))
+    assert close(pure.inverse_dynamics(q, qd, qdd), ours.inverse_dynamics(q, qd, qdd))
+    assert close(pure.forward_dynamics(q, qd, np.zeros(0)), ours.forward_dynamics(q, qd, np.zeros(0)))

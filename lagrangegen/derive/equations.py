@@ -87,10 +87,16 @@ def _add_upper(terms, matrix) -> None:
 EXPAND_C_UP_TO_TERMS_OF_D = 2000
 
 
+def coriolis_is_expanded(D) -> bool:
+    """Whether the entries of C are brought to the normal form (else left as sums of dD/dq)."""
+    n = D.shape[0]
+    return sum(len(terms(D[i, j])) for i in range(n) for j in range(i, n)) <= EXPAND_C_UP_TO_TERMS_OF_D
+
+
 def coriolis_matrix(D, q, qd):
     """C[k][j] = sum_i 1/2 (dD[k][j]/dq_i + dD[k][i]/dq_j - dD[i][j]/dq_k) q'_i, an engine matrix."""
     n = len(q)
-    expand = sum(len(terms(D[i, j])) for i in range(n) for j in range(i, n)) <= EXPAND_C_UP_TO_TERMS_OF_D
+    expand = coriolis_is_expanded(D)
     dD = [D.diff(x) for x in q]  # dD[i][k, j] = dD[k][j]/dq_i; symmetric in k, j
     C = E.zeros(n, n)
     for k in range(n):

@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import CodeNames, Routine, routines
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
 
-# (argument name in C, what it points to) per routine, in the contract's order.
-_SIGNATURES = {
-    "D": ["q"], "C": ["q", "qd"], "G": ["q"], "F": ["q", "qd"], "B": ["q"],
-    "forward_dynamics": ["q", "qd", "u"], "inverse_dynamics": ["q", "qd", "qdd"],
-}
+# The output argument of each function, in C.
 _RESULT = {"D": "D", "C": "C", "G": "G", "F": "F", "B": "B", "forward_dynamics": "qdd",
            "inverse_dynamics": "tau"}
 _DOCS = {
@@ -33,7 +31,6 @@ def render_c(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.coordinates), len(model.inputs)
-    sizes = {"D": n * n, "C": n * n, "B": n * m, "G": n, "F": n, "rhs": n, "tau": n}
     context = dict(
         header_facts(equations),
         prefix=model.name,
@@ -44,15 +41,15 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
-        functions=[_function(r, sizes) for r in routines(equations, names)],
+        functions=[_function(r) for r in routines(equations, names)],
         field_of={names.of[p.symbol]: p.symbol.name for p in model.parameters},
     )
     return {f"{model.name}.h": render("c/header.h.j2", **context),
             f"{model.name}.c": render("c/source.c.j2", **context)}
 
 
-def _function(routine: Routine, sizes: dict[str, int]) -> dict:
-    arguments = _SIGNATURES[routine.name]
+def _function(routine: Routine) -> dict:
+    arguments = list(routine.arguments)
     result = _RESULT[routine.name]
     outputs = []
     for key, entries in routine.outputs.items():
@@ -61,7 +58,7 @@ def _function(routine: Routine, sizes: dict[str, int]) -> dict:
         if routine.name == "forward_dynamics" and key == "D":
             indices = sorted(written)  # only the upper triangle is read by the factorisation
         else:
-            indices = range(sizes[key])
+            indices = range(math.prod(routine.shapes[key]))
         outputs.append([{"target": f"{target}[{k}]", "value": c_code(written[k]) if k in written else "0.0"}
                         for k in indices])
     used = {argument for _, argument, _ in routine.inputs}

@@ -14,6 +14,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine, to_sympy_plain
 from lagrangegen.derive import Equations
+from lagrangegen.model.namespace import acceleration_symbol
 
 # Names the templates use themselves, in Python or C: a declared name equal to one of them is
 # renamed in the code (m -> m_ stays readable and cannot collide, see CodeNames).
@@ -39,6 +40,7 @@ class Routine:
     parameters: tuple[str, ...]  # code names of the parameters used
     temporaries: tuple[Assignment, ...]
     outputs: dict[str, tuple[tuple[int, sp.Expr], ...]]
+    shapes: dict[str, tuple[int, ...]]  # per output: (n,) for vectors, (rows, columns) for matrices
 
 
 class CodeNames:
@@ -53,7 +55,7 @@ class CodeNames:
             self.of[symbol] = self.fresh(symbol.name)
         for q, v in zip(model.coordinates, model.velocities):
             self.of[v] = self.fresh(q.name + "_dot")
-        self.accelerations = tuple(sp.Symbol(q.name + "''", real=True) for q in model.coordinates)
+        self.accelerations = tuple(acceleration_symbol(q) for q in model.coordinates)
         for q, a in zip(model.coordinates, self.accelerations):
             self.of[a] = self.fresh(q.name + "_ddot")
         self.temporary_prefix = self.fresh_prefix("t")
@@ -152,8 +154,12 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     return tuple(_routine(name, arguments, outputs, equations, names) for name, arguments, outputs in plan)
 
 
+VECTORS = ("G", "F", "rhs", "tau")
+
+
 def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -> Routine:
     model = equations.model
+    shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
 
@@ -183,5 +189,5 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
-    return Routine(name, tuple(arguments), inputs, parameters, tuple(temporaries), out)
+    return Routine(name, tuple(arguments), inputs, parameters, tuple(temporaries), out, shapes)
 

@@ -55,11 +55,10 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
     jacobian = None
     if spec.angle is not None:
         jacobian = E.Matrix([table.engine_position(spec.angle, f"{what}: angle")]).jacobian(q)
-    elif spec.rotation_sequence is not None:
-        jacobian = _sequence_jacobian(spec.rotation_sequence, spec.name.text, table)
-    elif spec.rotation_matrix is not None:
-        rotation = rotation_matrix(RotationSpec(None, spec.rotation_matrix, spec.name.where), table, what)
-        jacobian = angular_jacobian(rotation, table.q)
+    elif spec.rotation is not None and spec.rotation.sequence is not None:
+        jacobian = _sequence_jacobian(spec.rotation.sequence, spec.name.text, table)
+    elif spec.rotation is not None:
+        jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q)
     return Body(spec.name.text, mass, linear, jacobian, inertia, potential)
 
 
@@ -69,10 +68,7 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
     point = com if com is not None else E.zeros(3, 1)
     angular = None
     if inertia is not None:
-        rotation = E.eye(3)
-        if spec.rotation_sequence is not None or spec.rotation_matrix is not None:
-            rotation = rotation_matrix(RotationSpec(spec.rotation_sequence, spec.rotation_matrix, spec.name.where),
-                                       table, what)
+        rotation = rotation_matrix(spec.rotation, table, what) if spec.rotation is not None else E.eye(3)
         angular = child_frame(frame, rotation, point, table.q).angular
     return Body(spec.name.text, mass, point_jacobian(frame, point), angular, inertia,
                 -mass * point_height(frame, point))

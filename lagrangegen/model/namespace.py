@@ -23,6 +23,10 @@ def velocity_symbol(coordinate: sp.Symbol) -> sp.Symbol:
     return sp.Symbol(coordinate.name + "'", real=True)
 
 
+def acceleration_symbol(coordinate: sp.Symbol) -> sp.Symbol:
+    return sp.Symbol(coordinate.name + "''", real=True)
+
+
 class SymbolTable:
     def __init__(self, spec: Spec):
         self.coordinates = tuple(sp.Symbol(n.text, real=True) for n in spec.coordinates)

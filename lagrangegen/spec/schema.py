@@ -72,8 +72,7 @@ class BodySpec:
     mass: Expr | None
     com: tuple[Expr, ...] | None
     angle: Expr | None  # planar orientation
-    rotation_sequence: tuple[ElementaryRotation, ...] | None  # spatial, elementary rotations
-    rotation_matrix: tuple[tuple[Expr, ...], ...] | None  # spatial, world-from-body 3x3
+    rotation: RotationSpec | None  # spatial orientation, world-from-body (or link-from-body)
     inertia: tuple[Expr, ...] | None  # 1 (planar), 3, 6 or 9 (3x3 row-major) entries
     inertia_where: Location | None
 
@@ -366,9 +365,6 @@ class _Reader:
             self.fail(keys["angle"], f"{what}: a body on a chain link's frame is spatial: give 'rotation', not 'angle'")
         if "angle" in keys and "rotation" in keys:
             self.fail(keys["rotation"], f"{what}: give 'angle' (planar) or 'rotation' (spatial), not both")
-        sequence = matrix = None
-        if "rotation" in keys:
-            sequence, matrix = self.rotation(keys["rotation"], f"{what}: rotation")
         inertia = None
         if "inertia" in keys:
             inertia = self.inertia(keys["inertia"], f"{what}: inertia", spatial="rotation" in keys)
@@ -380,8 +376,7 @@ class _Reader:
             mass=self.expr(keys["mass"], f"{what}: mass") if "mass" in keys else None,
             com=self.exprs(keys["com"], f"{what}: com", (2, 3)) if "com" in keys else None,
             angle=self.expr(keys["angle"], f"{what}: angle") if "angle" in keys else None,
-            rotation_sequence=sequence,
-            rotation_matrix=matrix,
+            rotation=self.rotation_spec(keys["rotation"], f"{what}: rotation") if "rotation" in keys else None,
             inertia=inertia,
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
         )
