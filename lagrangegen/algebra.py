@@ -27,11 +27,6 @@ def to_engine(expr):
     return symengine.sympify(expr) if USE_SYMENGINE else sympy.sympify(expr)
 
 
-def to_sympy_plain(expr) -> sympy.Expr:
-    """An engine expression as sympy, its symbols plain (for printing code, where only names count)."""
-    return sympy.sympify(expr._sympy_()) if USE_SYMENGINE else expr
-
-
 def matrix_to_engine(matrix) -> "E.Matrix":
     return E.Matrix([[to_engine(e) for e in row] for row in sympy.Matrix(matrix).tolist()])
 

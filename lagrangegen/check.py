@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from lagrangegen.algebra import E, matrix_to_engine, to_engine
+from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.equations import coriolis_is_expanded
 from lagrangegen.model.namespace import acceleration_symbol
@@ -134,8 +134,8 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
     n = equations.D.shape[0]
     name = "dD/dt - 2C skew-symmetric"
     q, qd = [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities]
-    D, C = matrix_to_engine(equations.D), matrix_to_engine(equations.C)
-    if coriolis_is_expanded(D):
+    D, C = equations.engine.D, equations.engine.C
+    if model.expanded and coriolis_is_expanded(D):
         D_dot = E.zeros(n, n)
         for x, v in zip(q, qd):
             D_dot += D.diff(x) * v
@@ -157,7 +157,7 @@ def _gravity_gradient(equations: Equations) -> Finding:
     model = equations.model
     potential = to_engine(model.potential)
     bad = [k + 1 for k, q in enumerate(model.coordinates)
-           if canonical(to_engine(equations.G[k]) - potential.diff(to_engine(q))) != 0]
+           if canonical(equations.engine.G[k] - potential.diff(to_engine(q))) != 0]
     return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")
 
 

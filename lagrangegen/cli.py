@@ -61,16 +61,18 @@ def options(
     _debug = debug
 
 
-def _equations(spec_path: Path, step):
-    from lagrangegen.derive import derive as derive_equations
+def _equations(spec_path: Path, step, for_code: bool = False):
+    """The equations; for generated code in the formulation `derive_for_code` chooses."""
+    from lagrangegen.derive import derive as derive_equations, derive_for_code
     from lagrangegen.model import build_model
     from lagrangegen.spec import load_spec
 
     step("reading the description")
     spec = load_spec(spec_path)
+    if for_code:
+        return derive_for_code(spec, step)
     step("building the model")
-    model = build_model(spec)
-    return derive_equations(model, step)
+    return derive_equations(build_model(spec), step)
 
 
 @app.command()
@@ -88,7 +90,7 @@ def derive(
     if standalone and format is not Format.latex:
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
     with progress() as step:
-        equations = _equations(spec, step)
+        equations = _equations(spec, step, for_code=format in (Format.python, Format.c))
         step(f"generating {format.value}")
         files = _render(equations, format, standalone)
     if output is None:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from lagrangegen.derive import derive
+from lagrangegen.derive import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 
@@ -24,8 +24,15 @@ EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
 
 @lru_cache(maxsize=None)
 def equations_of(path: Path):
-    """Derived once per test session: Equations are immutable."""
+    """The expanded equations (text, LaTeX, check), derived once per session: Equations are immutable."""
     return derive(build_model(load_spec(path)))
+
+
+@lru_cache(maxsize=None)
+def code_equations_of(path: Path):
+    """The equations generated code is made from (`derive --format python/c`): for the Panda
+    the recursive formulation, so comparing them with `equations_of` tests one against the other."""
+    return derive_for_code(load_spec(path))
 
 
 def require_tool(name: str) -> str:

@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import SPECS, equations_of
+from conftest import SPECS, code_equations_of, equations_of
 from generated import close, import_python
+from lagrangegen.derive import derive
+from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 from lagrangegen.spec.expressions import parse_expression
 from test_lecture_examples import assert_equal, symbols, velocity
@@ -81,9 +83,8 @@ def pinocchio_model(path):
     return model
 
 
-def compare_with_pinocchio(path, tmp_path, states=20):
-    eq = equations_of(path)
-    ours = import_python(eq, tmp_path)
+def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
+    ours = import_python(equations or code_equations_of(path), tmp_path)
     model = pinocchio_model(path)
     data = model.createData()
     rng = np.random.default_rng(11)
@@ -103,6 +104,13 @@ def compare_with_pinocchio(path, tmp_path, states=20):
 @pytest.mark.parametrize("name", ["puma560", "scara"])
 def test_robot_agrees_with_pinocchio(name, tmp_path):
     compare_with_pinocchio(SPECS / f"{name}.yaml", tmp_path)
+
+
+@pytest.mark.parametrize("name", ["puma560", "scara"])
+def test_recursive_formulation_of_a_robot_agrees_with_pinocchio(name, tmp_path):
+    """The code of the PUMA comes from the expanded formulation: here the recursive one."""
+    path = SPECS / f"{name}.yaml"
+    compare_with_pinocchio(path, tmp_path, equations=derive(build_model(load_spec(path), expanded=False)))
 
 
 @pytest.mark.slow
@@ -139,6 +147,7 @@ def random_chain_description(seed: int, convention: str) -> str:
 def test_random_five_link_chain_agrees_with_pinocchio(convention, write_spec, tmp_path):
     path = write_spec(random_chain_description(5, convention), f"random_{convention}.yaml")
     compare_with_pinocchio(path, tmp_path)
+    compare_with_pinocchio(path, tmp_path, equations=derive(build_model(load_spec(path), expanded=False)))
 
 
 PLANAR_2R = {
@@ -226,8 +235,8 @@ def test_panda_c_compiles_and_agrees_with_python(tmp_path):
     from generated import CModel
     from conftest import require_tool
     require_tool("gcc")
-    eq = equations_of(SPECS / "panda.yaml")
-    c = CModel(eq, tmp_path, extra_flags=("-O0",))  # gcc -O1 takes minutes on this much code
+    eq = code_equations_of(SPECS / "panda.yaml")
+    c = CModel(eq, tmp_path)
     py = import_python(eq, tmp_path)
     p = c.params()
     rng = np.random.default_rng(4)

@@ -1,6 +1,7 @@
 """Random valid systems (planar bodies on random kinematic trees, random springs, dampers and
 inputs; random chains with mixed joints) are derived, and must satisfy every property `check`
-verifies, with the generated Python and C agreeing.
+verifies in both formulations (expanded and recursive), with the generated Python and C of the
+recursive one agreeing with each other and with the expanded equations.
 
 More cases: HYPOTHESIS_PROFILE=long python -m pytest tests/test_fuzz_systems.py
 """
@@ -74,11 +75,13 @@ def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_
     require_tool("gcc")
     path = tmp_path / "system.yaml"
     path.write_text(text)
-    equations = derive(build_model(load_spec(path)))
-    report = check(equations)
-    assert report.ok, ([f for f in report.findings if not f.ok], text)
-    py = import_python(equations, tmp_path)
-    c = CModel(equations, tmp_path)
+    spec = load_spec(path)
+    expanded, recursive = derive(build_model(spec)), derive(build_model(spec, expanded=False))
+    for derived in (expanded, recursive):
+        report = check(derived)
+        assert report.ok, ([f for f in report.findings if not f.ok], text)
+    py = import_python(recursive, tmp_path)
+    c = CModel(recursive, tmp_path)
     n, m = c.n, c.m
     rng = np.random.default_rng(0)
     q, qd = rng.uniform(-1, 1, (2, n))
@@ -86,5 +89,10 @@ def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_
     p = c.params()
     assert close(c.call("D", [q], n * n, p)[1].reshape(n, n), py.D(q))
     assert close(c.call("C", [q, qd], n * n, p)[1].reshape(n, n), py.C(q, qd))
+    state = dict(zip(expanded.model.coordinates + expanded.model.velocities, np.concatenate([q, qd])))
+    defaults = {p.symbol: p.default for p in expanded.model.parameters}
+    for name in ("D", "C"):
+        reference = np.array(getattr(expanded, name).xreplace(defaults).xreplace(state).evalf(), dtype=float)
+        assert close(getattr(py, name)(q) if name == "D" else py.C(q, qd), reference), name
     status, qdd = c.call("forward_dynamics", [q, qd, u], n, p)
     assert status == 0 and close(qdd, py.forward_dynamics(q, qd, u), 1e-9)

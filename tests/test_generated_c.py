@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import SPECS_BUT_PANDA, SPECS, equations_of, require_tool
+from conftest import SPECS_BUT_PANDA, SPECS, code_equations_of, equations_of, require_tool
 from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
 
 
@@ -31,7 +31,7 @@ def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
 @pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_c_agrees_with_python(path, tmp_path):
     require_tool("gcc")
-    eq = equations_of(path)
+    eq = code_equations_of(path)
     c = CModel(eq, tmp_path)
     py = import_python(eq, tmp_path)
     n, m = c.n, c.m

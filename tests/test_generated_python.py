@@ -10,14 +10,14 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import SPECS_BUT_PANDA, SPECS, equations_of
+from conftest import SPECS_BUT_PANDA, SPECS, code_equations_of, equations_of
 from generated import close, import_python, random_parameters, reference_functions
 
 
 @pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_generated_python_matches_symbolic_result(path, tmp_path):
-    eq = equations_of(path)
-    module = import_python(eq, tmp_path)
+    eq = equations_of(path)  # the reference: expanded, lambdified by sympy
+    module = import_python(code_equations_of(path), tmp_path)
     rng = np.random.default_rng(42)
     n, m = len(eq.model.coordinates), len(eq.model.inputs)
     for trial in range(10):
@@ -43,7 +43,7 @@ def test_generated_python_matches_symbolic_result(path, tmp_path):
 
 @pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
 def test_generated_python_takes_batches(path, tmp_path):
-    eq = equations_of(path)
+    eq = code_equations_of(path)
     module = import_python(eq, tmp_path)
     n, m = len(eq.model.coordinates), len(eq.model.inputs)
     rng = np.random.default_rng(1)

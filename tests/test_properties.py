@@ -54,19 +54,24 @@ def test_check_passes_for_every_example(path):
     assert len(report.findings) == 5
 
 
+def _altered(equations, **matrices):
+    """The equations with some engine matrices replaced (the sympy views follow)."""
+    return dataclasses.replace(equations, engine=dataclasses.replace(equations.engine, **matrices))
+
+
 def test_check_detects_a_wrong_coriolis_matrix():
     eq = equations_of(SPECS / "two_link_planar.yaml")
-    doubled = {f.name.split(" at ")[0]: f.ok for f in check(dataclasses.replace(eq, C=eq.C * 2)).findings}
+    doubled = {f.name.split(" at ")[0]: f.ok for f in check(_altered(eq, C=eq.engine.C * 2)).findings}
     assert doubled["dD/dt - 2C skew-symmetric"] is False
     # C^T keeps C + C^T, hence the skew property, but it gives other forces C q':
-    transposed = {f.name.split(" at ")[0]: f.ok for f in check(dataclasses.replace(eq, C=eq.C.T)).findings}
+    transposed = {f.name.split(" at ")[0]: f.ok for f in check(_altered(eq, C=eq.engine.C.T)).findings}
     assert transposed["dD/dt - 2C skew-symmetric"] is True
     assert transposed["D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq'"] is False
 
 
 def test_check_detects_a_wrong_gravity_vector():
     eq = equations_of(SPECS / "two_link_planar.yaml")
-    broken = dataclasses.replace(eq, G=eq.G * 2)
+    broken = _altered(eq, G=eq.engine.G * 2)
     assert not {f.name: f.ok for f in check(broken).findings}["G = dV/dq"]
 
 

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from conftest import SPECS, equations_of, require_tool
+from conftest import SPECS, code_equations_of, require_tool
 from generated import C_FLAGS, write_c
 
 HARNESS = r"""
@@ -45,10 +45,10 @@ SINGULAR = """
 """
 
 
-@pytest.mark.parametrize("name", ["two_link_planar", "spherical_pendulum", "scara", "belt_drive_flexible"])
+@pytest.mark.parametrize("name", ["two_link_planar", "spherical_pendulum", "scara", "puma560", "belt_drive_flexible"])
 def test_generated_c_is_clean_under_sanitizers(name, tmp_path):
     require_tool("gcc")
-    eq = equations_of(SPECS / f"{name}.yaml")
+    eq = code_equations_of(SPECS / f"{name}.yaml")
     write_c(eq, tmp_path)
     masses = [p.symbol.name for p in eq.model.parameters if p.symbol.name[0] in "mIJ"]
     extra = SINGULAR.format(name=name, N=name.upper(),

@@ -1,3 +1,3 @@
-from lagrangegen.derive.equations import Equations, derive
+from lagrangegen.derive.equations import Equations, derive, derive_for_code
 
-__all__ = ["Equations", "derive"]
+__all__ = ["Equations", "derive", "derive_for_code"]

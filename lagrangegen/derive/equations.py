@@ -1,59 +1,116 @@
 """D, C, G, F, B of D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u, entry by entry.
 
 D is assembled from the bodies' Jacobians (m Jv^T Jv + Jw^T I Jw) instead of differentiating
-an expanded T twice; C comes from the Christoffel symbols of the first kind, which makes
-dD/dt - 2C skew-symmetric. Every entry is brought to the trigonometric normal form of
-`lagrangegen.trig.canonical`: exact, compact for code, and cheap (never `simplify`). The algebra
-runs in the engine of `lagrangegen.algebra` (SymEngine when installed); the results are sympy.
+an expanded T twice. All the algebra runs in the engine of `lagrangegen.algebra` (SymEngine
+when installed); sympy views of the results are made on demand, for text, LaTeX and `check`.
+
+Two formulations give the same equations:
+- expanded (model.expanded): every entry in the trigonometric normal form of
+  `lagrangegen.trig.canonical` (exact, never `simplify`), with C from the Christoffel symbols
+  of the expanded D. This is the form people read, and the most compact one for small systems.
+- recursive: entries left as the nested products the body-frame kinematics builds, and C from
+  the momentum form C = 1/2 (dD/dt + dp/dq - (dp/dq)^T), p = D q', which is the Christoffel
+  matrix rewritten (see `momentum_coriolis_matrix`); the code generator's CSE then shares the
+  products. Nothing is ever expanded, so dense 3-D arms derive in a fraction of a second.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
-from lagrangegen.model.system import Model
+from lagrangegen.model.kinematics import as_built
+from lagrangegen.model.system import Model, build_model
+from lagrangegen.spec.schema import Spec
 from lagrangegen.trig import canonical
+
+
+@dataclass(frozen=True)
+class EngineMatrices:
+    """The equations as engine matrices: D, C (n x n), G, F (n x 1), B (n x m)."""
+
+    D: object
+    C: object
+    G: object
+    F: object
+    B: object
+    coriolis_forces: object  # C q' (n x 1), computed directly where that is cheaper than C times q'
 
 
 @dataclass(frozen=True)
 class Equations:
     model: Model
-    D: sp.ImmutableMatrix  # n x n
-    C: sp.ImmutableMatrix  # n x n
-    G: sp.ImmutableMatrix  # n x 1
-    F: sp.ImmutableMatrix  # n x 1
-    B: sp.ImmutableMatrix  # n x m
+    engine: EngineMatrices
+
+    # sympy views with the model's own symbols, converted when first asked for
+    @cached_property
+    def D(self) -> sp.ImmutableMatrix:
+        return self._sympy(self.engine.D)
+
+    @cached_property
+    def C(self) -> sp.ImmutableMatrix:
+        return self._sympy(self.engine.C)
+
+    @cached_property
+    def G(self) -> sp.ImmutableMatrix:
+        return self._sympy(self.engine.G)
+
+    @cached_property
+    def F(self) -> sp.ImmutableMatrix:
+        return self._sympy(self.engine.F)
+
+    @cached_property
+    def B(self) -> sp.ImmutableMatrix:
+        return self._sympy(self.engine.B)
+
+    def _sympy(self, matrix) -> sp.ImmutableMatrix:
+        return self.model.symbols.matrix_to_sympy(matrix, *matrix.shape)
 
 
-def derive(model: Model, step=lambda description: None) -> Equations:
+def derive(model: Model, step=lambda description: None, D=None) -> Equations:
+    """The equations of the model (D, if given, is its inertia matrix, already derived)."""
     q = [to_engine(s) for s in model.coordinates]
     qd = [to_engine(s) for s in model.velocities]
     n, m = len(q), len(model.inputs)
-    back = model.symbols
+    form = canonical if model.expanded else as_built
     step("deriving the inertia matrix D")
-    D = inertia_matrix(model, q, qd)
+    D = inertia_matrix(model, q, qd, form) if D is None else D
     step("deriving the Coriolis matrix C")
-    C = coriolis_matrix(D, q, qd)
+    if model.expanded:
+        C = coriolis_matrix(D, q, qd)
+        coriolis_forces = C * E.Matrix(qd)
+    else:
+        C, coriolis_forces = momentum_coriolis_matrix(model, q, qd)
     step("deriving G, F and B")
     potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
-    G = [canonical(potential.diff(x)) for x in q]
-    F = [back.to_sympy(canonical(dissipation.diff(v))) + f for v, f in zip(qd, model.friction)]
+    G = E.Matrix([form(potential.diff(x)) for x in q])
+    F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
     ons = [to_engine(i.on) for i in model.inputs]
-    B = [[canonical(ons[j].diff(q[k])) for j in range(m)] for k in range(n)]
-    return Equations(
-        model=model,
-        D=back.matrix_to_sympy(D, n, n),
-        C=back.matrix_to_sympy(C, n, n),
-        G=sp.ImmutableMatrix([back.to_sympy(g) for g in G]),
-        F=sp.ImmutableMatrix(F),
-        B=sp.ImmutableMatrix(n, m, lambda k, j: back.to_sympy(B[int(k)][int(j)])),
-    )
+    B = E.zeros(n, m)
+    for k in range(n):
+        for j in range(m):
+            B[k, j] = form(ons[j].diff(q[k]))
+    return Equations(model, EngineMatrices(D, C, G, F, B, coriolis_forces))
 
 
-def inertia_matrix(model: Model, q, qd):
+def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
+    """The equations generated code is made from: the expanded ones while their C is expanded
+    (the most compact form of small systems and of arms like the PUMA 560), else the recursive
+    formulation (dense 3-D arms like the Panda, where expanding swells the entries)."""
+    step("building the model")
+    model = build_model(spec)
+    step("deriving the inertia matrix D")
+    D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities])
+    if coriolis_is_expanded(D):
+        return derive(model, step, D)
+    step("building the model for the recursive formulation")
+    return derive(build_model(spec, expanded=False), step)
+
+
+def inertia_matrix(model: Model, q, qd, form=canonical):
     """D as an engine matrix, from the bodies' Jacobians and the extra kinetic terms."""
     n = len(q)
     terms = [[[] for _ in range(n)] for _ in range(n)]
@@ -65,13 +122,18 @@ def inertia_matrix(model: Model, q, qd):
             jw = body.angular_jacobian
             _add_upper(terms, jw.T * body.inertia * jw)
     if model.extra_kinetic != 0:
-        kinetic = to_engine(model.extra_kinetic)
-        _add_upper(terms, E.Matrix(n, n, [kinetic.diff(a).diff(b) for a in qd for b in qd]))
+        _add_upper(terms, _extra_inertia(model, qd))
     D = E.zeros(n, n)
     for i in range(n):
         for j in range(i, n):
-            D[i, j] = D[j, i] = canonical(E.Add(*terms[i][j]))
+            D[i, j] = D[j, i] = form(E.Add(*terms[i][j]))
     return D
+
+
+def _extra_inertia(model: Model, qd):
+    """The Hessian in q' of the description's own kinetic terms."""
+    kinetic = to_engine(model.extra_kinetic)
+    return E.Matrix(len(qd), len(qd), [kinetic.diff(a).diff(b) for a in qd for b in qd])
 
 
 def _add_upper(terms, matrix) -> None:
@@ -94,14 +156,67 @@ def coriolis_is_expanded(D) -> bool:
 
 
 def coriolis_matrix(D, q, qd):
-    """C[k][j] = sum_i 1/2 (dD[k][j]/dq_i + dD[k][i]/dq_j - dD[i][j]/dq_k) q'_i, an engine matrix."""
+    """C[k][j] = sum_i Gamma[k][j][i] q'_i with the Christoffel symbols of the first kind
+    Gamma[k][j][i] = 1/2 (dD[k][j]/dq_i + dD[k][i]/dq_j - dD[i][j]/dq_k), an engine matrix.
+
+    Each symbol is put in the normal form and multiplied by its velocity, not expanded with it:
+    Gamma[k][j][i] = Gamma[k][i][j], so C[k][j] and C[k][i] share it in the generated code."""
     n = len(q)
     expand = coriolis_is_expanded(D)
     dD = [D.diff(x) for x in q]  # dD[i][k, j] = dD[k][j]/dq_i; symmetric in k, j
     C = E.zeros(n, n)
     for k in range(n):
+        symbols = {}
         for j in range(n):
-            total = E.Add(*[(dD[i][k, j] + dD[j][k, i] - dD[k][i, j]) * qd[i] for i in range(n)])
-            if total != 0:
-                C[k, j] = canonical(total / 2) if expand else total / 2
+            for i in range(j, n):
+                value = (dD[i][k, j] + dD[j][k, i] - dD[k][i, j]) / 2
+                symbols[i, j] = symbols[j, i] = canonical(value) if expand else value
+        for j in range(n):
+            C[k, j] = E.Add(*[symbols[j, i] * qd[i] for i in range(n) if symbols[j, i] != 0])
     return C
+
+
+def momentum_coriolis_matrix(model: Model, q, qd):
+    """The Christoffel C, and C q', from the bodies' Jacobians, without differentiating D.
+
+    Summing the Christoffel formula over i gives C = 1/2 (dD/dt + P - P^T) with
+    P[k][j] = d(p_k)/dq_j and p = D q'. For a body with momentum m J^T J q' (or J^T I J q'),
+    dD/dt = m (J'^T J + J^T J') and P = m (J_q^T v + J^T J_q q') per column, where J' is the
+    time derivative of J and J_q its derivative in one coordinate: all products of the body's
+    small Jacobians, which the CSE shares. C q' = dD/dt q' - dT/dq needs no matrix at all.
+    The description's own kinetic terms (rare, small) go through the Christoffel symbols of
+    their Hessian."""
+    n = len(q)
+    qd_column = E.Matrix(qd)
+    total = E.zeros(n, n)
+    forces = E.zeros(n, 1)
+    for body in model.bodies:
+        for jacobian, weight in ((body.linear_jacobian, body.mass), (body.angular_jacobian, body.inertia)):
+            if jacobian is None or weight is None or weight == 0:
+                continue
+            if jacobian is body.linear_jacobian:  # the mass, as a matrix
+                weight = E.eye(jacobian.shape[0]) * weight
+            velocity = jacobian * qd_column
+            momentum = weight * velocity
+            by_coordinate = [jacobian.diff(x) for x in q]  # dJ/dq_j
+            rate = E.zeros(*jacobian.shape)  # dJ/dt
+            for derivative, v in zip(by_coordinate, qd):
+                rate += derivative * v
+            weighted = weight * jacobian
+            P = E.zeros(n, n)
+            kinetic_gradient = E.zeros(n, 1)  # dT/dq
+            for j, derivative in enumerate(by_coordinate):
+                velocity_change = derivative * qd_column
+                column = derivative.T * momentum + weighted.T * velocity_change
+                for k in range(n):
+                    P[k, j] = column[k]
+                kinetic_gradient[j] = (momentum.T * velocity_change)[0, 0]
+            D_dot = rate.T * weighted
+            total += D_dot + D_dot.T + P - P.T
+            forces += rate.T * momentum + weighted.T * (rate * qd_column) - kinetic_gradient
+    C = total / 2
+    if model.extra_kinetic != 0:
+        extra = coriolis_matrix(_extra_inertia(model, qd), q, qd)
+        C += extra
+        forces += extra * qd_column
+    return C, forces

@@ -8,39 +8,48 @@ the backends only *print* and render templates.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.algebra import E, to_engine, to_sympy_plain
+from lagrangegen.algebra import E, powers, to_engine
 from lagrangegen.derive import Equations
+from lagrangegen.emit.printers import operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
 
 # Names the templates use themselves, in Python or C: a declared name equal to one of them is
 # renamed in the code (m -> m_ stays readable and cannot collide, see CodeNames).
 TEMPLATE_NAMES = frozenset("""
-q qd u qdd p params D C G F B tau out shape np math i j k n L x y s d
+q qd u qdd p params D C G F B tau out shape np math fn i j k n L x y s d
 """.split())
 
 
 @dataclass(frozen=True)
 class Assignment:
     name: str
-    value: sp.Expr  # in code symbols
+    value: object  # an engine expression of code symbols
 
 
 @dataclass(frozen=True)
 class Routine:
     """One generated function: its arguments, the locals it reads from them, its temporaries
-    and its outputs, each output a list of (flat row-major index, expression)."""
+    and its outputs, each output a list of (flat row-major index, expression), all expressions
+    in the algebra engine with symbols named as in the code."""
 
     name: str
     arguments: tuple[str, ...]  # from q, qd, u, qdd (the parameters are always passed)
     inputs: tuple[tuple[str, str, int], ...]  # (local name, argument, index) for the used entries
     parameters: tuple[str, ...]  # code names of the parameters used
     temporaries: tuple[Assignment, ...]
-    outputs: dict[str, tuple[tuple[int, sp.Expr], ...]]
+    outputs: dict[str, tuple[tuple[int, object], ...]]
     shapes: dict[str, tuple[int, ...]]  # per output: (n,) for vectors, (rows, columns) for matrices
+
+    def operation_counts(self) -> tuple[int, int]:
+        """(arithmetic operations, function calls) of the code, after CSE."""
+        values = [t.value for t in self.temporaries] + [e for entries in self.outputs.values() for _, e in entries]
+        counts = [operation_counts(v) for v in values]
+        return sum(a for a, _ in counts), sum(c for _, c in counts)
 
 
 class CodeNames:
@@ -58,17 +67,21 @@ class CodeNames:
         self.accelerations = tuple(acceleration_symbol(q) for q in model.coordinates)
         for q, a in zip(model.coordinates, self.accelerations):
             self.of[a] = self.fresh(q.name + "_ddot")
+        self.engine_of = {to_engine(s): name for s, name in self.of.items()}  # the same, by engine symbol
+        self.code_names = {name for s, name in self.of.items() if s in model.coordinates}
         self.temporary_prefix = self.fresh_prefix("t")
-        self._trig: dict[sp.Expr, str] = {}
+        self._trig: dict[object, str] = {}
 
-    def trig(self, call: sp.Expr) -> str:
-        """The local holding sin(x) or cos(x): sin_q1 for a coordinate q1, else sin1, sin2, ..."""
+    def trig(self, call) -> str:
+        """The local holding sin(x) or cos(x), an engine call in code names: sin_q1 for a
+        coordinate q1, else sin1, sin2, ..."""
         if call not in self._trig:
-            function, argument = call.func.__name__, call.args[0]
-            if argument in self.of:
-                self._trig[call] = self.fresh(f"{function}_{self.of[argument]}")
+            function, argument = type(call).__name__, call.args[0]
+            if argument.is_Symbol and argument.name in self.code_names:
+                self._trig[call] = self.fresh(f"{function}_{argument.name}")
             else:
-                self._trig[call] = self.fresh(f"{function}{sum(1 for c in self._trig if c.func == call.func) + 1}")
+                number = sum(1 for c in self._trig if type(c).__name__ == function) + 1
+                self._trig[call] = self.fresh(f"{function}{number}")
         return self._trig[call]
 
     def fresh(self, base: str) -> str:
@@ -86,22 +99,34 @@ class CodeNames:
         return prefix
 
 
-def common_subexpressions(expressions, renames: dict, prefix: str):
-    """One CSE pass over all the expressions, in the algebra engine, with every symbol renamed to
-    its code name on the way: ([(temporary, value)], reduced), as sympy expressions of plain
-    symbols, the temporaries named prefix0, prefix1, ... in order of computation.
+_CSE_NAME = re.compile(r"x[0-9]+")  # the engine's CSE names its temporaries x0, x1, ...
 
-    `renames` maps engine symbols and sin/cos calls to code names. The CSE names its own
-    temporaries x0, x1, ...: our names hide behind a prefix no identifier has until it is done."""
-    hidden = {old: E.Symbol("@" + new) for old, new in renames.items()}
-    calls = {k: v for k, v in hidden.items() if not k.is_Symbol}
-    plain = {k: v for k, v in hidden.items() if k.is_Symbol}
-    pairs, reduced = E.cse([to_engine(e).xreplace(calls).xreplace(plain) for e in expressions])
-    shown = {v: E.Symbol(renames[k]) for k, v in hidden.items()}
-    shown.update({t: E.Symbol(f"{prefix}{index}") for index, (t, _) in enumerate(pairs)})
-    # (one small dict per expression: the engine converts the whole dict on every call)
-    back = lambda e: to_sympy_plain(e.xreplace({x: shown[x] for x in e.free_symbols if x in shown}))
-    return [(back(t), back(v)) for t, v in pairs], [back(e) for e in reduced]
+
+def common_subexpressions(expressions, names: CodeNames, prefix: str):
+    """One CSE pass over all the (engine) expressions: ([(temporary, value)], reduced), with the
+    temporaries named prefix0, prefix1, ... in order of computation, sin(x) and cos(x) computed
+    by temporaries named as `CodeNames.trig` says, and every symbol renamed to its code name.
+
+    The CSE runs on the expressions as derived: nested products share subtrees, which the CSE
+    sees at once while any walk of them as trees (atoms, substitutions) would visit each shared
+    subtree again. Renaming and the search for sin and cos happen on its small results."""
+    symbols = names.engine_of
+    hidden = {}
+    if any(_CSE_NAME.fullmatch(s.name) for s in symbols):  # a declared x0 would meet the CSE's own
+        hidden = {s: E.Symbol("@" + name) for s, name in symbols.items()}
+        expressions = [e.xreplace(hidden) for e in expressions]
+    pairs, reduced = E.cse(expressions)
+    shown = {v: E.Symbol(symbols[k]) for k, v in hidden.items()} or {s: E.Symbol(n) for s, n in symbols.items()}
+    in_code = lambda e: e.xreplace({x: shown[x] for x in e.free_symbols if x in shown})
+    count = 0
+    for temporary, value in pairs:
+        function = type(value).__name__
+        if function in ("sin", "cos"):
+            shown[temporary] = E.Symbol(names.trig(getattr(E, function)(in_code(value.args[0]))))
+        else:
+            shown[temporary] = E.Symbol(f"{prefix}{count}")
+            count += 1
+    return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced]
 
 
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
@@ -117,11 +142,11 @@ def _split_long_sums(replacements, reduced, prefix: str):
         while expr.is_Add and len(expr.args) > MAX_TERMS:
             parts = []
             for start in range(0, len(expr.args), MAX_TERMS):
-                symbol = sp.Symbol(f"{prefix}{count}")
+                symbol = E.Symbol(f"{prefix}{count}")
                 count += 1
-                out.append((symbol, sp.Add(*expr.args[start:start + MAX_TERMS])))
+                out.append((symbol, E.Add(*expr.args[start:start + MAX_TERMS])))
                 parts.append(symbol)
-            expr = sp.Add(*parts)
+            expr = E.Add(*parts)
         return expr
 
     for symbol, value in replacements:
@@ -134,14 +159,18 @@ def _split_long_sums(replacements, reduced, prefix: str):
 def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     """The functions of the contract, each with its outputs."""
     model = equations.model
-    D, C, G, F, B = equations.D, equations.C, equations.G, equations.F, equations.B
-    qd = sp.Matrix(model.velocities)
-    u = sp.Matrix([i.symbol for i in model.inputs])
-    qdd = sp.Matrix(names.accelerations)
-    n = D.shape[0]
-    upper = sp.Matrix(n, n, lambda i, j: D[i, j] if j >= i else 0)  # forward dynamics factors D in place
-    rhs = (B * u if u.shape[0] else sp.zeros(n, 1)) - C * qd - G - F
-    tau = D * qdd + C * qd + G + F
+    D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
+                     equations.engine.B)
+    n, m = D.shape[0], B.shape[1]
+    qdd = E.Matrix([to_engine(a) for a in names.accelerations])
+    upper = E.zeros(n, n)  # forward dynamics factors D in place: its upper triangle is enough
+    for i in range(n):
+        for j in range(i, n):
+            upper[i, j] = D[i, j]
+    forces = B * E.Matrix([to_engine(i.symbol) for i in model.inputs]) if m else E.zeros(n, 1)
+    coriolis = equations.engine.coriolis_forces
+    rhs = forces - coriolis - G - F
+    tau = D * qdd + coriolis + G + F
     plan = [
         ("D", ("q",), {"D": D}),
         ("C", ("q", "qd"), {"C": C}),
@@ -157,25 +186,61 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
 VECTORS = ("G", "F", "rhs", "tau")
 
 
+def factored(expr):
+    """A sum with its common factors drawn out, greedily (a multivariate Horner form):
+    a*b*x + a*c*x + d -> x*a*(b + c) + d. The factor in most terms goes first."""
+    if not expr.is_Add:
+        return expr
+    return _horner([dict(powers(t)) for t in expr.args])
+
+
+def _horner(terms: list[dict]):
+    counts: dict = {}
+    for term in terms:
+        for base in term:
+            if not base.is_Number:
+                counts[base] = counts.get(base, 0) + 1
+    common = [b for b, c in counts.items() if c >= 2]
+    if not common:
+        return E.Add(*[E.Mul(*[b**e for b, e in t.items()]) for t in terms])
+    best = max(common, key=lambda b: (counts[b], str(b)))
+    inner, outer = [], []
+    for term in terms:
+        if best in term:
+            rest = dict(term)
+            rest[best] -= 1
+            if rest[best] == 0:
+                del rest[best]
+            inner.append(rest)
+        else:
+            outer.append(term)
+    return best * _horner(inner) + (_horner(outer) if outer else 0)
+
+
+def _used_only(replacements, reduced) -> list[Assignment]:
+    """The temporaries the outputs need, in order. (The CSE may leave some unused: a repeated
+    subexpression all of whose occurrences end up inside other temporaries that cancel.)"""
+    needed = set().union(*(e.free_symbols for e in reduced)) if reduced else set()
+    kept = []
+    for symbol, value in reversed(replacements):
+        if symbol in needed:
+            kept.append(Assignment(str(symbol), value))
+            needed |= value.free_symbols
+    return kept[::-1]
+
+
 def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -> Routine:
     model = equations.model
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
 
-    # sin and cos of every angle once, then one CSE over all outputs, all in code names
-    trig = sorted(set().union(*(e.atoms(sp.sin, sp.cos) for e in expressions)) if expressions else set(),
-                  key=sp.default_sort_key)
-    local = names.of
-    renames = {to_engine(s): code for s, code in local.items()}
-    symbols_only = dict(renames)
-    renames.update({to_engine(call): names.trig(call) for call in trig})
-    replacements, reduced = common_subexpressions(expressions, renames, names.temporary_prefix)
+    # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
+    # then common factors drawn out of each piece (before the CSE, that would hide shared products)
+    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix)
+    replacements, reduced = [(t, factored(v)) for t, v in replacements], [factored(e) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
-
-    in_code = lambda e: to_sympy_plain(to_engine(e).xreplace({k: E.Symbol(v) for k, v in symbols_only.items()}))
-    temporaries = [Assignment(names.trig(c), in_code(c)) for c in trig]
-    temporaries += [Assignment(str(s), v) for s, v in replacements]
+    temporaries = _used_only(replacements, reduced)
     out, position = {}, 0
     for key, entries in flat.items():
         out[key] = tuple((k, reduced[position + m]) for m, (k, _) in enumerate(entries))
@@ -184,10 +249,10 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     used = set()
     for e in [t.value for t in temporaries] + [e for entries in out.values() for _, e in entries]:
         used |= {s.name for s in e.free_symbols}
+    local = names.of
     sources = [("q", model.coordinates), ("qd", model.velocities), ("u", [i.symbol for i in model.inputs]),
                ("qdd", names.accelerations)]
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
     return Routine(name, tuple(arguments), inputs, parameters, tuple(temporaries), out, shapes)
-

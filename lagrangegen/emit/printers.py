@@ -1,58 +1,207 @@
-"""sympy code printers for the generated Python and C: they own the maths of one expression
-(numbers, powers, functions); the templates own everything around it."""
+"""Code printers for the generated Python and C: they own the maths of one expression (numbers,
+powers, functions); the templates own everything around it.
+
+They print the algebra engine's expressions directly (SymEngine or sympy: both have the same
+node kinds), so the code path never converts large expressions to sympy. Terms and factors are
+printed in the order the engine stores them, which is deterministic.
+"""
 
 from __future__ import annotations
 
-import sympy as sp
-from sympy.printing.c import C99CodePrinter
-from sympy.printing.numpy import NumPyPrinter
+import math
 
 _SMALL_POWER = 4  # x**k up to this is written as products in C
 
+# precedence of what an expression prints as; a leading minus is parenthesized inside products
+_ADD, _UNARY, _MUL, _POW, _ATOM = 1, 2, 3, 4, 5
 
-class PythonPrinter(NumPyPrinter):
-    """numpy code with `np.` as the module name; 1/x rather than x**(-1.0)."""
-
-    def _module_format(self, fqn, register=True):
-        if fqn.startswith("numpy."):
-            return "np." + fqn[len("numpy."):]
-        return super()._module_format(fqn, register)
-
-    def _print_Pow(self, expr, rational=False):
-        base, exponent = expr.as_base_exp()
-        if exponent.is_Integer and exponent < 0:
-            return f"1/{self.parenthesize(base ** -exponent, 49)}"
-        return super()._print_Pow(expr, rational)
+FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp", "log", "sqrt",
+             "Abs", "sign")
 
 
-class CPrinter(C99CodePrinter):
-    """C99 with <math.h> only: small powers as products, pi as a literal (M_PI is not C99)."""
+def _kind(expr) -> str:
+    return type(expr).__name__
 
-    def _print_Pow(self, expr):
-        base, exponent = expr.as_base_exp()
-        if exponent.is_Integer and 2 <= abs(exponent) <= _SMALL_POWER:
-            # parenthesized: the Mul printer puts a power after '/' as it stands
-            product = "(" + "*".join([self.parenthesize(base, 50)] * abs(int(exponent))) + ")"
-            return product if exponent > 0 else f"1.0/{product}"
-        if exponent == -1:
-            return f"1.0/{self.parenthesize(base, 50)}"
-        return super()._print_Pow(expr)
 
-    def _print_Pi(self, expr):
+def _is_number(expr) -> bool:
+    return bool(expr.is_Number)
+
+
+def _negative(expr) -> bool:
+    """Whether the expression prints with a leading minus (a negative number or coefficient)."""
+    if _is_number(expr):
+        return float(expr) < 0
+    return bool(expr.is_Mul) and _is_number(expr.args[0]) and float(expr.args[0]) < 0
+
+
+class _Printer:
+    def __init__(self):
+        self.used: set[str] = set()  # the FUNCTIONS called, for the Python module's namespace
+
+    def doprint(self, expr) -> str:
+        return self._print(expr)[0]
+
+    def _wrap(self, expr, precedence: int) -> str:
+        text, own = self._print(expr)
+        return f"({text})" if own < precedence else text
+
+    def _print(self, expr) -> tuple[str, int]:
+        if expr.is_Symbol:
+            return expr.name, _ATOM
+        if _is_number(expr):
+            return self.number(expr)
+        if expr.is_Add:
+            return self.add(expr)
+        if expr.is_Mul:
+            return self.mul(expr)
+        if expr.is_Pow:
+            return self.power(*expr.args)
+        kind = _kind(expr)
+        if kind == "Pi":
+            return self.pi(), _ATOM
+        if kind == "Exp1":
+            return self.call("exp", ["1.0"]), _ATOM
+        if kind == "exp":  # sympy's; SymEngine writes exp(x) as E**x
+            return self.call("exp", [self.doprint(expr.args[0])]), _ATOM
+        if kind in FUNCTIONS:
+            return self.call(kind, [self.doprint(a) for a in expr.args]), _ATOM
+        raise ValueError(f"cannot print {expr!r} ({kind}) as code")
+
+    def add(self, expr) -> tuple[str, int]:
+        parts = []
+        ordered = [t for t in expr.args if not _negative(t)] + [t for t in expr.args if _negative(t)]
+        for index, term in enumerate(ordered):
+            if _negative(term):
+                text = self._wrap(-term, _ADD + 1)
+                parts.append(f"- {text}" if index else f"-{text}")
+            else:
+                parts.append(f"+ {self._wrap(term, _ADD)}" if index else self._wrap(term, _ADD))
+        return " ".join(parts), _ADD
+
+    def mul(self, expr) -> tuple[str, int]:
+        factors = list(expr.args)
+        sign = ""
+        if _is_number(factors[0]):
+            coefficient = factors.pop(0)
+            if float(coefficient) < 0:
+                sign, coefficient = "-", -coefficient
+            if coefficient != 1:
+                factors.insert(0, coefficient)
+        numerator, denominator = [], []
+        for factor in factors:
+            if factor.is_Pow and _is_number(factor.args[1]) and float(factor.args[1]) < 0:
+                denominator.append(factor.args[0] ** -factor.args[1])
+            else:
+                numerator.append(factor)
+        text = "*".join(self._wrap(f, _MUL) for f in numerator) if numerator else self.one()
+        if denominator:
+            below = "*".join(self._wrap(f, _MUL) for f in denominator)
+            text += "/" + (below if len(denominator) == 1 and self._print(denominator[0])[1] > _MUL else f"({below})")
+        return (sign + text, _UNARY) if sign else (text, _MUL)
+
+    def power(self, base, exponent) -> tuple[str, int]:
+        if _kind(base) == "Exp1":
+            return self.call("exp", [self.doprint(exponent)]), _ATOM
+        if _is_number(exponent):
+            value = float(exponent)
+            if value == 0.5:
+                return self.call("sqrt", [self.doprint(base)]), _ATOM
+            if value == -0.5:
+                return f"{self.one()}/{self.call('sqrt', [self.doprint(base)])}", _MUL
+            if value < 0:
+                return f"{self.one()}/{self._wrap(base ** -exponent, _POW)}", _MUL
+        return self.positive_power(base, exponent)
+
+    def call(self, function: str, arguments: list[str]) -> str:
+        self.used.add(function)
+        return f"{self.function_name(function)}({', '.join(arguments)})"
+
+
+class PythonPrinter(_Printer):
+    """Python arithmetic; functions from the namespace `fn` that the module chooses per call
+    (the math module for one state, numpy for a batch)."""
+
+    def number(self, expr) -> tuple[str, int]:
+        text = str(int(expr)) if expr.is_Integer else repr(float(expr))
+        return text, _ATOM if not text.startswith("-") else _UNARY
+
+    def one(self) -> str:
+        return "1"
+
+    def pi(self) -> str:
+        return repr(math.pi)
+
+    def function_name(self, function: str) -> str:
+        return f"fn.{function}"
+
+    def positive_power(self, base, exponent) -> tuple[str, int]:
+        return f"{self._wrap(base, _POW + 1)}**{self._wrap(exponent, _POW + 1)}", _POW
+
+
+class CPrinter(_Printer):
+    """C99 with <math.h> only: doubles everywhere, small powers as products."""
+
+    _NAMES = {"Abs": "fabs"}
+
+    def number(self, expr) -> tuple[str, int]:
+        value = float(expr)
+        text = f"{int(expr)}.0" if expr.is_Integer and abs(value) < 2**53 else repr(value)
+        return text, _ATOM if value >= 0 else _UNARY
+
+    def one(self) -> str:
+        return "1.0"
+
+    def pi(self) -> str:
         return "3.14159265358979323846"
 
-    def _print_Integer(self, expr):
-        return f"{int(expr)}.0" if abs(int(expr)) < 2**53 else super()._print_Integer(expr)
+    def function_name(self, function: str) -> str:
+        return self._NAMES.get(function, function)
+
+    def call(self, function: str, arguments: list[str]) -> str:
+        if function == "sign":  # not in <math.h>; sign(0) = 0
+            x = arguments[0]
+            return f"(double)(({x}) > 0.0) - (double)(({x}) < 0.0)"
+        return super().call(function, arguments)
+
+    def _print(self, expr) -> tuple[str, int]:
+        text, precedence = super()._print(expr)
+        if _kind(expr) == "sign":
+            return f"({text})", _ATOM
+        return text, precedence
+
+    def positive_power(self, base, exponent) -> tuple[str, int]:
+        if exponent.is_Integer and 2 <= int(exponent) <= _SMALL_POWER:
+            return "*".join([self._wrap(base, _POW)] * int(exponent)), _MUL
+        return self.call("pow", [self.doprint(base), self.doprint(exponent)]), _ATOM
 
 
-# order="none": terms as sympy stores them (a deterministic order), without sorting each sum again.
-_PYTHON = PythonPrinter({"fully_qualified_modules": True, "order": "none"})
-_C = CPrinter({"order": "none"})
+def python_code(expr, printer: PythonPrinter | None = None) -> str:
+    return (printer or PythonPrinter()).doprint(expr)
 
 
-def python_code(expr: sp.Expr) -> str:
-    return _PYTHON.doprint(expr)
+def c_code(expr) -> str:
+    return CPrinter().doprint(expr)
 
 
-def c_code(expr: sp.Expr) -> str:
-    return _C.doprint(expr)
+def operation_counts(expr) -> tuple[int, int]:
+    """(arithmetic operations, function calls) the printed code performs: a + b + c is 2
+    operations, x**3 is 2 (x*x*x), a/b is 1, -x folds into the enclosing sum, sin(x) is 1 call."""
+    operations = calls = 0
+    pending = [expr]
+    while pending:
+        e = pending.pop()
+        if e.is_Symbol or _is_number(e) or not e.args:
+            continue
+        if e.is_Pow and e.args[1].is_Integer:
+            exponent = int(e.args[1])
+            operations += max(abs(exponent) - 1, 0) + (exponent < 0)
+            pending.append(e.args[0])
+            continue
+        if e.is_Add or e.is_Mul:
+            operations += len(e.args) - 1
+            if e.is_Mul and _is_number(e.args[0]) and abs(float(e.args[0])) == 1:
+                operations -= 1
+        else:  # a function, or a power with a fractional exponent
+            calls += 1
+        pending.extend(e.args)
+    return operations, calls

@@ -1,11 +1,16 @@
-"""`--format python`: one module, numpy only (section 4 of the contract)."""
+"""`--format python`: one module, numpy only (section 4 of the contract).
+
+Each function computes one state with Python floats and the `math` module (numpy scalars are
+several times slower), and a batch with numpy arrays; the printed expressions are the same for
+both and call their functions through the namespace `fn` chosen on entry.
+"""
 
 from __future__ import annotations
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import CodeNames, Routine, routines
 from lagrangegen.emit.header import header_facts
-from lagrangegen.emit.printers import python_code
+from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
 
 _DOCS = {
@@ -19,11 +24,18 @@ _DOCS = {
     "inverse_dynamics": "Forces D q'' + C q' + G + F, shape (..., {n}).",
 }
 
+# Our function names (lagrangegen.emit.printers.FUNCTIONS) in `math` (one state) and numpy.
+_ONE_STATE = {"asin": "math.asin", "acos": "math.acos", "atan": "math.atan", "atan2": "math.atan2",
+              "Abs": "abs", "sign": "np.sign"}
+_BATCH = {"asin": "np.arcsin", "acos": "np.arccos", "atan": "np.arctan", "atan2": "np.arctan2", "Abs": "np.abs"}
+
 
 def render_python(equations: Equations) -> str:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.coordinates), len(model.inputs)
+    functions = [_function(r, n, m) for r in routines(equations, names)]
+    called = sorted(set().union(*(f["called"] for f in functions)))
     return render(
         "python/module.py.j2",
         **header_facts(equations),
@@ -32,11 +44,16 @@ def render_python(equations: Equations) -> str:
                     for p in model.parameters],
         parameter_keys={names.of[p.symbol]: p.symbol.name for p in model.parameters},
         m=m,
-        functions=[_function(r, n, m) for r in routines(equations, names)],
+        functions=functions,
+        one_state={f: _ONE_STATE.get(f, f"math.{f}") for f in called},
+        batch={f: _BATCH.get(f, f"np.{f}") for f in called},
+        uses_math=any(_ONE_STATE.get(f, "math.").startswith("math.") for f in called),
     )
 
 
 def _function(routine: Routine, n: int, m: int) -> dict:
+    printer = PythonPrinter()
+    temporaries = [{"name": t.name, "value": printer.doprint(t.value)} for t in routine.temporaries]
     outputs = []
     for key, entries in routine.outputs.items():
         shape = routine.shapes[key]
@@ -49,7 +66,7 @@ def _function(routine: Routine, n: int, m: int) -> dict:
                 targets = [f"{key}[..., {i}, {j}]"]
                 if routine.name == "forward_dynamics" and i != j:  # only the upper triangle is derived there
                     targets.append(f"{key}[..., {j}, {i}]")
-            assignments.append({"targets": " = ".join(targets), "value": python_code(value)})
+            assignments.append({"targets": " = ".join(targets), "value": printer.doprint(value)})
         outputs.append({"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else ""),
                         "assignments": assignments})
     return {
@@ -59,6 +76,7 @@ def _function(routine: Routine, n: int, m: int) -> dict:
         "arguments": list(routine.arguments),
         "inputs": routine.inputs,
         "parameters": routine.parameters,
-        "temporaries": [{"name": t.name, "value": python_code(t.value)} for t in routine.temporaries],
+        "temporaries": temporaries,
         "outputs": outputs,
+        "called": printer.used,
     }

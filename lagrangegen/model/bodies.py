@@ -58,7 +58,7 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
     elif spec.rotation is not None and spec.rotation.sequence is not None:
         jacobian = _sequence_jacobian(spec.rotation.sequence, spec.name.text, table)
     elif spec.rotation is not None:
-        jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q)
+        jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q, table.form)
     return Body(spec.name.text, mass, linear, jacobian, inertia, potential)
 
 
@@ -69,9 +69,9 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
     angular = None
     if inertia is not None:
         rotation = rotation_matrix(spec.rotation, table, what) if spec.rotation is not None else E.eye(3)
-        angular = child_frame(frame, rotation, point, table.q).angular
-    return Body(spec.name.text, mass, point_jacobian(frame, point), angular, inertia,
-                -mass * point_height(frame, point))
+        angular = child_frame(frame, rotation, point, table.q, table.form).angular
+    return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia,
+                -mass * point_height(frame, point, table.form))
 
 
 def rotation_matrix(spec: RotationSpec, table: SymbolTable, what: str):
@@ -96,7 +96,7 @@ def _sequence_jacobian(sequence, name: str, table: SymbolTable):
         axis = outer.T * E.Matrix([1 if _AXES[step.axis] == k else 0 for k in range(3)])
         jacobian += axis * E.Matrix([angle]).jacobian(q)
         outer = elementary_rotation(step.axis, angle) * outer
-    return tidy(jacobian)
+    return tidy(jacobian, table.form)
 
 
 def _require_orthonormal(rotation: sp.Matrix, where, what: str) -> None:

@@ -14,8 +14,9 @@ import sympy as sp
 from lagrangegen.algebra import Symbols, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.expressions import parse_expression
+from lagrangegen.model.kinematics import Form
 from lagrangegen.spec.schema import Expr, Spec
-from lagrangegen.trig import expanded_trig
+from lagrangegen.trig import canonical, expanded_trig
 
 
 def velocity_symbol(coordinate: sp.Symbol) -> sp.Symbol:
@@ -28,7 +29,8 @@ def acceleration_symbol(coordinate: sp.Symbol) -> sp.Symbol:
 
 
 class SymbolTable:
-    def __init__(self, spec: Spec):
+    def __init__(self, spec: Spec, form: Form = canonical):
+        self.form = form  # applied to the kinematics computed (see model.kinematics)
         self.coordinates = tuple(sp.Symbol(n.text, real=True) for n in spec.coordinates)
         self.velocities = tuple(velocity_symbol(q) for q in self.coordinates)
         self.parameters = tuple(sp.Symbol(p.name.text, real=True) for p in spec.parameters)

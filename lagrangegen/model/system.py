@@ -10,8 +10,10 @@ from lagrangegen.algebra import Symbols, matrix_to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_body
 from lagrangegen.model.chain import build_chain
+from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import Spec
+from lagrangegen.trig import canonical
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,7 @@ class Model:
     dissipation: sp.Expr  # R: Rayleigh's function of the dampers and joint damping
     friction: tuple[sp.Expr, ...]  # generalized Coulomb friction forces, added to F = dR/dq'
     symbols: Symbols  # converts engine expressions back to sympy with this model's symbols
+    expanded: bool  # kinematics in the trigonometric normal form (else as built, for code)
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
@@ -56,8 +59,10 @@ class Model:
         return tuple(seen)
 
 
-def build_model(spec: Spec) -> Model:
-    table = SymbolTable(spec)
+def build_model(spec: Spec, expanded: bool = True) -> Model:
+    """The model of a description; `expanded=False` leaves the kinematics as nested products
+    (see model.kinematics), the start of the recursive formulation for generated code."""
+    table = SymbolTable(spec, canonical if expanded else as_built)
     table.resolve_all()
     gravity = _gravity(spec, table)
     gravity = matrix_to_engine(gravity) if gravity is not None else None
@@ -103,6 +108,7 @@ def build_model(spec: Spec) -> Model:
         dissipation=dissipation,
         friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
         symbols=symbols,
+        expanded=expanded,
     )
 
 

@@ -19,6 +19,9 @@ Every function takes a batch: q, qd, u, qdd of shape (..., 2) give one result pe
 of shape (..., 2, 2) or (..., 2).
 """
 
+import math
+from types import SimpleNamespace
+
 import numpy as np
 
 NAME = 'two_link_planar'
@@ -34,6 +37,11 @@ PARAMETERS = {
     'I2': 0.083,
     'g': 9.81,
 }
+
+
+# The functions the expressions call: from math for one state (Python floats), numpy for a batch.
+_ONE_STATE = SimpleNamespace(cos=math.cos, sin=math.sin)
+_BATCH = SimpleNamespace(cos=np.cos, sin=np.sin)
 
 
 def _parameters(params):
@@ -61,7 +69,13 @@ def D(q, params=None):
     q = _states('q', q, 2)
     shape = q.shape[:-1]
     p = _parameters(params)
-    q2 = q[..., 1]
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+    q2 = q[1]
     m1 = p['m1']
     m2 = p['m2']
     l1 = p['l1']
@@ -69,12 +83,11 @@ def D(q, params=None):
     lc2 = p['lc2']
     I1 = p['I1']
     I2 = p['I2']
-    cos_q2 = np.cos(q2)
-    t0 = cos_q2*l1*lc2*m2
+    t0 = l1*m2*fn.cos(q2)*lc2
     t1 = I2 + m2*lc2**2
-    t2 = t0 + t1
+    t2 = t1 + t0
     D = np.zeros(shape + (2, 2))
-    D[..., 0, 0] = I1 + t1 + 2*t0 + m1*lc1**2 + m2*l1**2
+    D[..., 0, 0] = t1 + m1*lc1**2 + I1 + l1**2*m2 + 2*t0
     D[..., 0, 1] = t2
     D[..., 1, 0] = t2
     D[..., 1, 1] = t1
@@ -87,16 +100,23 @@ def C(q, qd, params=None):
     qd = _states('qd', qd, 2)
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     p = _parameters(params)
-    q2 = q[..., 1]
-    q1_dot = qd[..., 0]
-    q2_dot = qd[..., 1]
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
     m2 = p['m2']
     l1 = p['l1']
     lc2 = p['lc2']
-    sin_q2 = np.sin(q2)
-    t0 = l1*lc2*m2*sin_q2
-    t1 = -q2_dot*t0
-    t2 = q1_dot*t0
+    t0 = l1*m2*fn.sin(q2)*lc2
+    t1 = -t0*q2_dot
+    t2 = t0*q1_dot
     C = np.zeros(shape + (2, 2))
     C[..., 0, 0] = t1
     C[..., 0, 1] = t1 - t2
@@ -109,23 +129,25 @@ def G(q, params=None):
     q = _states('q', q, 2)
     shape = q.shape[:-1]
     p = _parameters(params)
-    q1 = q[..., 0]
-    q2 = q[..., 1]
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
     m1 = p['m1']
     m2 = p['m2']
     l1 = p['l1']
     lc1 = p['lc1']
     lc2 = p['lc2']
     g = p['g']
-    sin_q1 = np.sin(q1)
-    sin_q2 = np.sin(q2)
-    cos_q1 = np.cos(q1)
-    cos_q2 = np.cos(q2)
-    t0 = cos_q1*g
-    t1 = m2*t0
-    t2 = cos_q2*lc2*t1 - g*lc2*m2*sin_q1*sin_q2
+    t0 = g*fn.cos(q1)
+    t1 = t0*m2
+    t2 = lc2*(t1*fn.cos(q2) - g*m2*fn.sin(q2)*fn.sin(q1))
     G = np.zeros(shape + (2,))
-    G[..., 0] = t2 + l1*t1 + lc1*m1*t0
+    G[..., 0] = t2 + t1*l1 + t0*m1*lc1
     G[..., 1] = t2
     return G
 
@@ -136,6 +158,12 @@ def F(q, qd, params=None):
     qd = _states('qd', qd, 2)
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     _parameters(params)
+    if shape == ():  # one state: Python floats
+        q = q.tolist()
+        qd = qd.tolist()
+    else:  # a batch: arrays of the states' entries
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
     F = np.zeros(shape + (2,))
     return F
 
@@ -145,6 +173,10 @@ def B(q, params=None):
     q = _states('q', q, 2)
     shape = q.shape[:-1]
     _parameters(params)
+    if shape == ():  # one state: Python floats
+        q = q.tolist()
+    else:  # a batch: arrays of the states' entries
+        q = np.moveaxis(q, -1, 0)
     B = np.zeros(shape + (2, 2))
     B[..., 0, 0] = 1
     B[..., 1, 1] = 1
@@ -160,12 +192,22 @@ def forward_dynamics(q, qd, u, params=None):
     u = _states('u', u, 2)
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], u.shape[:-1])
     p = _parameters(params)
-    q1 = q[..., 0]
-    q2 = q[..., 1]
-    q1_dot = qd[..., 0]
-    q2_dot = qd[..., 1]
-    tau1 = u[..., 0]
-    tau2 = u[..., 1]
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        u = u.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        u = np.moveaxis(u, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    tau1 = u[0]
+    tau2 = u[1]
     m1 = p['m1']
     m2 = p['m2']
     l1 = p['l1']
@@ -174,26 +216,22 @@ def forward_dynamics(q, qd, u, params=None):
     I1 = p['I1']
     I2 = p['I2']
     g = p['g']
-    sin_q1 = np.sin(q1)
-    sin_q2 = np.sin(q2)
-    cos_q1 = np.cos(q1)
-    cos_q2 = np.cos(q2)
     t0 = l1*m2
-    t1 = lc2*t0
-    t2 = cos_q2*t1
+    t1 = fn.cos(q2)*lc2
+    t2 = t1*t0
     t3 = I2 + m2*lc2**2
-    t4 = sin_q2*t1
-    t5 = q1_dot*t4
-    t6 = cos_q1*g
-    t7 = lc2*m2
-    t8 = -cos_q2*t6*t7 + g*sin_q1*sin_q2*t7
+    t4 = g*fn.cos(q1)
+    t5 = fn.sin(q2)*lc2
+    t6 = m2*(t4*t1 - g*t5*fn.sin(q1))
+    t7 = t5*t0
+    t8 = t7*q1_dot
     D = np.zeros(shape + (2, 2))
-    D[..., 0, 0] = I1 + t3 + 2*t2 + m1*lc1**2 + m2*l1**2
-    D[..., 0, 1] = D[..., 1, 0] = t2 + t3
+    D[..., 0, 0] = t3 + m1*lc1**2 + I1 + l1**2*m2 + 2*t2
+    D[..., 0, 1] = D[..., 1, 0] = t3 + t2
     D[..., 1, 1] = t3
     rhs = np.zeros(shape + (2,))
-    rhs[..., 0] = t8 + tau1 + q2_dot*t5 - q2_dot*(-t5 - q2_dot*t4) - t0*t6 - lc1*m1*t6
-    rhs[..., 1] = t8 + tau2 - t4*q1_dot**2
+    rhs[..., 0] = tau1 - (q2_dot*(-t7*q2_dot - t8) - t8*q2_dot) - (t4*m1*lc1 + t4*t0 + t6)
+    rhs[..., 1] = tau2 - t7*q1_dot**2 - t6
     try:
         np.linalg.cholesky(D)
     except np.linalg.LinAlgError:
@@ -209,12 +247,22 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd = _states('qdd', qdd, 2)
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     p = _parameters(params)
-    q1 = q[..., 0]
-    q2 = q[..., 1]
-    q1_dot = qd[..., 0]
-    q2_dot = qd[..., 1]
-    q1_ddot = qdd[..., 0]
-    q2_ddot = qdd[..., 1]
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        qdd = qdd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        qdd = np.moveaxis(qdd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    q1_ddot = qdd[0]
+    q2_ddot = qdd[1]
     m1 = p['m1']
     m2 = p['m2']
     l1 = p['l1']
@@ -223,21 +271,19 @@ def inverse_dynamics(q, qd, qdd, params=None):
     I1 = p['I1']
     I2 = p['I2']
     g = p['g']
-    sin_q1 = np.sin(q1)
-    sin_q2 = np.sin(q2)
-    cos_q1 = np.cos(q1)
-    cos_q2 = np.cos(q2)
-    t0 = cos_q1*g
+    t0 = g*fn.cos(q1)
+    sin_q2 = fn.sin(q2)
     t1 = l1*m2
-    t2 = lc2*t1
-    t3 = sin_q2*t2
-    t4 = q1_dot*t3
-    t5 = cos_q2*t2
+    t2 = t1*lc2
+    t3 = t2*sin_q2
+    t4 = t3*q1_dot
+    cos_q2 = fn.cos(q2)
+    t5 = t2*cos_q2
     t6 = I2 + m2*lc2**2
-    t7 = t5 + t6
-    t8 = lc2*m2
-    t9 = cos_q2*t0*t8 - g*sin_q1*sin_q2*t8
+    t7 = t6 + t5
+    t8 = m2*lc2
+    t9 = t8*(t0*cos_q2 - g*fn.sin(q1)*sin_q2)
     tau = np.zeros(shape + (2,))
-    tau[..., 0] = t9 + q1_ddot*(I1 + t6 + 2*t5 + m1*lc1**2 + m2*l1**2) + q2_ddot*t7 + q2_dot*(-t4 - q2_dot*t3) + t0*t1 - q2_dot*t4 + lc1*m1*t0
-    tau[..., 1] = t9 + q1_ddot*t7 + q2_ddot*t6 + t3*q1_dot**2
+    tau[..., 0] = t0*(t1 + m1*lc1) + (2*t5 + l1**2*m2 + I1 + m1*lc1**2 + t6)*q1_ddot + t7*q2_ddot + q2_dot*(-t3*q2_dot - 2*t4) + t9
+    tau[..., 1] = t7*q1_ddot + t9 + t3*q1_dot**2 + t6*q2_ddot
     return tau

@@ -1,0 +1,47 @@
+"""The two formulations give the same equations: the expanded one (what people read, and the code
+of small systems) and the recursive one (nested body-frame products and C in momentum form, the
+code of dense arms). Symbolically here, entry by entry; numerically against Pinocchio for the
+arms in test_chains, and in the random systems of test_fuzz_systems."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import SPECS, SPECS_BUT_PANDA, equations_of
+from lagrangegen.derive import derive, derive_for_code
+from lagrangegen.model import build_model
+from lagrangegen.spec import load_spec
+from lagrangegen.trig import canonical
+
+# The PUMA's recursive C expands to thousands of terms: it is compared numerically (test_chains).
+SMALL = [p for p in SPECS_BUT_PANDA if p.stem != "puma560"]
+
+
+@pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
+def test_recursive_formulation_gives_the_expanded_equations(path):
+    expanded = equations_of(path)
+    recursive = derive(build_model(load_spec(path), expanded=False))
+    assert not recursive.model.expanded
+    for name in "DCGFB":
+        ours, reference = getattr(recursive.engine, name), getattr(expanded.engine, name)
+        assert ours.shape == reference.shape
+        for index, (a, b) in enumerate(zip(ours, reference)):
+            assert canonical(a - b) == 0, (name, index, a, b)
+
+
+def test_recursive_formulation_differs_in_form():
+    """Not a copy of the expanded one: its entries are nested products, left unexpanded."""
+    path = SPECS / "arm3_symbolic.yaml"
+    recursive = derive(build_model(load_spec(path), expanded=False))
+    expanded = equations_of(path)
+    assert any(a != b for a, b in zip(recursive.engine.C, expanded.engine.C))
+
+
+def test_code_takes_the_recursive_formulation_only_where_the_expanded_one_swells():
+    assert derive_for_code(load_spec(SPECS / "puma560.yaml")).model.expanded
+    assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).model.expanded
+
+
+@pytest.mark.slow
+def test_the_panda_code_takes_the_recursive_formulation():
+    assert not derive_for_code(load_spec(SPECS / "panda.yaml")).model.expanded
