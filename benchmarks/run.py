@@ -1,25 +1,31 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
-    python benchmarks/run.py [--quick]
+    python benchmarks/run.py [--quick] [--no-pinocchio-cpp]
 
-prints, for each system:
-  - `lagrangegen derive --format c` end to end (a fresh process: start-up included) and its peak
-    memory, next to sympy.physics.mechanics' LagrangesMethod deriving the same planar arms;
-  - evaluation per call of the generated C (D + C + G, and forward dynamics; gcc -O2), next to
-    Pinocchio's Python bindings (crba + computeCoriolisMatrix + computeGeneralizedGravity, aba);
-  - the generated Python per call (one state, and per state in a batch of 10,000);
-  - operation and sin/cos counts of the generated D, C, G after CSE.
-Ratios are ours / reference: below 1 is faster than the reference.
+prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
+parameters of every link symbolic) and the Panda:
+  1. `lagrangegen derive --format c` end to end (a new process: start-up included) and its peak
+     memory, next to sympy.physics.mechanics' LagrangesMethod and KanesMethod deriving the same
+     system (mass matrix and forcing), each in a new process with a time limit;
+  2. operation counts (arithmetic, and function calls) of the generated D, C, G after CSE;
+  3. the generated C per call (D + C + G; forward dynamics), gcc -O2, next to Pinocchio's C++
+     (crba + computeCoriolisMatrix + computeGeneralizedGravity; aba), g++ -O2 from the headers of
+     the `pin` wheel (Eigen from `pip install cmeel-eigen`), on the same models and states;
+  4. the generated Python per call, one state and per state in a batch of 10,000, next to
+     Pinocchio's Python bindings.
+Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
+fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
-import multiprocessing
 import re
+import resource
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 from pathlib import Path
@@ -28,7 +34,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
+sys.path.insert(0, str(ROOT / "tests"))  # test_chains builds Pinocchio models from DH tables
 
+
+# -- the systems -----------------------------------------------------------------------------
 
 def planar_arm(n: int) -> str:
     """A planar nR arm with symbolic parameters, as explicit bodies (relative joint angles)."""
@@ -47,33 +56,30 @@ def planar_arm(n: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def timed_derivation(spec: Path, folder: Path, timeout: float) -> tuple[float | None, float | None]:
-    """Wall time and peak memory (MiB) of `lagrangegen derive SPEC --format c` in a new process."""
-    command = [sys.executable, "-c", "import sys, resource, time; t = time.perf_counter();"
-               "from lagrangegen.cli import main; sys.argv = ['lagrangegen'] + sys.argv[1:];"
-               "\ntry:\n main()\nexcept SystemExit: pass\n"
-               "print('PEAK', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)",
-               "derive", str(spec), "--format", "c", "--output", str(folder) + "/"]
-    start = time.perf_counter()
-    try:
-        result = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, None
-    wall = time.perf_counter() - start
-    peak = re.search(r"PEAK ([0-9.]+)", result.stdout)
-    return (wall, float(peak.group(1))) if result.returncode == 0 and peak else (None, None)
+def symbolic_puma() -> str:
+    """The PUMA 560 with mass, centre of mass and the six inertia entries of every link symbolic
+    (parameters whose defaults are the numeric description's values)."""
+    import yaml
+    spec = yaml.safe_load((SPECS / "puma560.yaml").read_text())
+    spec["name"] = "puma560_symbolic"
+    for i, link in enumerate(spec["chain"]["links"], start=1):
+        xx, yy, zz = link["inertia"]
+        values = {f"m{i}": link["mass"], f"cx{i}": link["com"][0], f"cy{i}": link["com"][1], f"cz{i}": link["com"][2],
+                  f"Ixx{i}": xx, f"Iyy{i}": yy, f"Izz{i}": zz, f"Ixy{i}": 0, f"Ixz{i}": 0, f"Iyz{i}": 0}
+        spec["parameters"].update({k: float(v) for k, v in values.items()})
+        link["mass"] = f"m{i}"
+        link["com"] = [f"cx{i}", f"cy{i}", f"cz{i}"]
+        link["inertia"] = [f"Ixx{i}", f"Iyy{i}", f"Izz{i}", f"Ixy{i}", f"Ixz{i}", f"Iyz{i}"]
+    return yaml.safe_dump(spec, sort_keys=False)
 
 
-def _mechanics_worker(n: int, queue) -> None:
+# -- references: sympy.physics.mechanics -------------------------------------------------------
+
+def _mechanics_planar(n: int):
     import sympy as sp
     from sympy.physics import mechanics as me
-    start = time.perf_counter()
     q = me.dynamicsymbols(f"q1:{n + 1}")
-    u = me.dynamicsymbols(f"q1:{n + 1}", 1)
-    m = sp.symbols(f"m1:{n + 1}")
-    l = sp.symbols(f"l1:{n + 1}")
-    lc = sp.symbols(f"lc1:{n + 1}")
-    inertia = sp.symbols(f"I1:{n + 1}")
+    m, l, lc, inertia = (sp.symbols(f"{s}1:{n + 1}") for s in ("m", "l", "lc", "I"))
     g = sp.Symbol("g")
     N = me.ReferenceFrame("N")
     origin = me.Point("O")
@@ -81,74 +87,205 @@ def _mechanics_worker(n: int, queue) -> None:
     frame, joint, bodies = N, origin, []
     for i in range(n):
         link = frame.orientnew(f"L{i}", "Axis", [q[i], frame.z])
-        link.set_ang_vel(N, sum(u[: i + 1]) * N.z)
         centre = joint.locatenew(f"C{i}", lc[i] * link.x)
         centre.v2pt_theory(joint, N, link)
         body = me.RigidBody(f"B{i}", centre, link, m[i], (me.inertia(link, 0, 0, inertia[i]), centre))
-        body.potential_energy = m[i] * g * centre.pos_from(origin).dot(N.y)
-        bodies.append(body)
+        bodies.append((body, centre, m[i] * g, N.y))
         nxt = joint.locatenew(f"P{i}", l[i] * link.x)
         nxt.v2pt_theory(joint, N, link)
         frame, joint = link, nxt
-    L = me.Lagrangian(N, *bodies)
-    method = me.LagrangesMethod(L, q)
-    method.form_lagranges_equations()
-    method.mass_matrix, method.forcing
-    queue.put(time.perf_counter() - start)
+    return N, origin, q, bodies
 
 
-def mechanics_time(n: int, timeout: float) -> float | None:
-    """sympy.physics.mechanics LagrangesMethod: equations, mass matrix and forcing of the nR arm."""
-    queue = multiprocessing.Queue()
-    worker = multiprocessing.Process(target=_mechanics_worker, args=(n, queue))
-    worker.start()
-    worker.join(timeout)
-    if worker.is_alive():
-        worker.terminate()
-        return None
-    return queue.get() if not queue.empty() else None
+class _Values:
+    """Reads a DH table's expressions into sympy: parameters as symbols (the parser is ours)."""
 
+    def __init__(self, spec):
+        import sympy as sp
+        self.symbols = {p.name.text: sp.Symbol(p.name.text) for p in spec.parameters}
+
+    def value(self, name, where):
+        return self.symbols[name]
+
+    def time_derivative(self, name, where):
+        raise ValueError(name)
+
+    def __call__(self, expr, default=0):
+        from lagrangegen.spec.expressions import parse_expression
+        return parse_expression(expr, self) if expr is not None else default
+
+
+def _mechanics_chain(path: Path):
+    """The DH chain of a description (revolute joints, motors as rotors), as sympy.physics.mechanics
+    bodies with velocities by v2pt_theory."""
+    import sympy as sp
+    from sympy.physics import mechanics as me
+    from lagrangegen.spec import load_spec
+    spec = load_spec(path)
+    value = _Values(spec)
+    links = spec.chain.links
+    q = me.dynamicsymbols(f"q1:{len(links) + 1}")
+    g = value.symbols.get("g", sp.Symbol("g"))
+    N = me.ReferenceFrame("N")
+    origin = me.Point("O")
+    origin.set_vel(N, 0)
+    frame, point, bodies = N, origin, []
+    for i, link in enumerate(links):
+        theta, a, d, alpha = q[i] + value(link.offset), value(link.a), value(link.d), value(link.alpha)
+        if spec.chain.convention == "dh":
+            turned = frame.orientnew(f"A{i}", "Axis", [theta, frame.z])
+            child = turned.orientnew(f"F{i}", "Axis", [alpha, turned.x])
+            nxt = point.locatenew(f"P{i}", d * frame.z + a * turned.x)
+            nxt.v2pt_theory(point, N, turned)
+        else:
+            tilted = frame.orientnew(f"A{i}", "Axis", [alpha, frame.x])
+            child = tilted.orientnew(f"F{i}", "Axis", [theta, tilted.z])
+            nxt = point.locatenew(f"P{i}", a * frame.x + d * tilted.z)
+            nxt.v2pt_theory(point, N, frame)
+        com = [value(e) for e in link.com] if link.com else [0, 0, 0]
+        centre = nxt.locatenew(f"C{i}", com[0] * child.x + com[1] * child.y + com[2] * child.z)
+        centre.v2pt_theory(nxt, N, child)
+        entries = [value(e) for e in link.inertia] if link.inertia else [0, 0, 0]
+        xx, yy, zz, xy, xz, yz = entries if len(entries) == 6 else entries + [0, 0, 0]
+        mass = value(link.mass)
+        body = me.RigidBody(f"B{i}", centre, child, mass, (me.inertia(child, xx, yy, zz, xy, yz, xz), centre))
+        bodies.append((body, centre, mass * g, N.z))
+        if link.motor is not None:  # as in lagrangegen (and Pinocchio's armature): T = Jm (G q')^2 / 2
+            rotor = N.orientnew(f"R{i}", "Axis", [value(link.motor.ratio) * q[i], N.z])
+            body = me.RigidBody(f"M{i}", origin, rotor, 0, (me.inertia(rotor, 0, 0, value(link.motor.inertia)), origin))
+            bodies.append((body, None, 0, N.z))
+        frame, point = child, nxt
+    return N, origin, q, bodies
+
+
+def reference_derivation(method: str, system: str) -> None:
+    """Run in a new process: derive with sympy.physics.mechanics, print seconds and peak MiB."""
+    from sympy.physics import mechanics as me
+    start = time.perf_counter()
+    N, origin, q, bodies = _mechanics_planar(int(system[6:-1])) if system.startswith("planar") else \
+        _mechanics_chain(Path(system))
+    rigid = [b for b, *_ in bodies]
+    if method == "lagrange":
+        for body, centre, weight, up in bodies:
+            body.potential_energy = weight * centre.pos_from(origin).dot(up) if centre is not None else 0
+        lagrange = me.LagrangesMethod(me.Lagrangian(N, *rigid), q)
+        lagrange.form_lagranges_equations()
+        lagrange.mass_matrix, lagrange.forcing
+    else:
+        u = me.dynamicsymbols(f"u1:{len(q) + 1}")
+        kane = me.KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=[a.diff() - b for a, b in zip(q, u)])
+        loads = [(centre, -weight * up) for _, centre, weight, up in bodies if centre is not None and weight != 0]
+        kane.kanes_equations(rigid, loads)
+        kane.mass_matrix, kane.forcing
+    print("RESULT", time.perf_counter() - start, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+
+
+def _measured(command: list[str], timeout: float) -> tuple[float | None, float | None]:
+    """(wall seconds of the whole process, start-up included, and the peak MiB it prints as
+    'RESULT seconds MiB'); None past the time limit."""
+    start = time.perf_counter()
+    try:
+        result = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, None
+    wall = time.perf_counter() - start
+    found = re.search(r"RESULT ([0-9.e+-]+) ([0-9.e+-]+)", result.stdout)
+    return (wall, float(found.group(2))) if result.returncode == 0 and found else (None, None)
+
+
+def our_derivation(spec: Path, folder: Path, timeout: float) -> tuple[float | None, float | None]:
+    """`lagrangegen derive SPEC --format c` in a new process, start-up included: wall s, peak MiB."""
+    script = ("import sys, time, resource; start = time.perf_counter(); from lagrangegen.cli import main\n"
+              "sys.argv = ['lagrangegen'] + sys.argv[1:]\ntry:\n    main()\nexcept SystemExit as e:\n"
+              "    assert not e.code, e.code\n"
+              "print('RESULT', time.perf_counter() - start, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
+    return _measured([sys.executable, "-c", script, "derive", str(spec), "--format", "c", "--output",
+                      str(folder) + "/"], timeout)
+
+
+# -- generated and Pinocchio code per call -----------------------------------------------------
 
 HARNESS = """
 #include <stdio.h>
 #include <time.h>
 #include "{name}.h"
 static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
-int main(void) {{
-    enum {{ N = 64, REPEAT = {repeat} }};
-    static double q[N][{NAME}_NQ], qd[N][{NAME}_NQ], u[N][{NAME}_NU + 1];
+int main(int argc, char **argv) {{
+    enum {{ MAX = 1024 }};
+    static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NQ], u[{NAME}_NU + 1];
     double D[{NAME}_NQ * {NAME}_NQ], C[{NAME}_NQ * {NAME}_NQ], G[{NAME}_NQ], qdd[{NAME}_NQ], sink = 0.0;
+    int count, nq, repeat = atoi(argv[2]);
+    FILE *f = fopen(argv[1], "r");
+    if (!f || fscanf(f, "%d %d", &count, &nq) != 2 || nq != {NAME}_NQ || count > MAX) return 2;
+    for (int s = 0; s < count; ++s) {{
+        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &q[s][i]) != 1) return 2;
+        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
+    fclose(f);
+    for (int i = 0; i <= {NAME}_NU; ++i) u[i] = 0.0;
     {name}_params p;
     {name}_default_params(&p);
-    for (int s = 0; s < N; ++s) for (int i = 0; i < {NAME}_NQ; ++i) {{
-        q[s][i] = 0.3 * ((s * 7 + i * 13) % 17) - 2.0; qd[s][i] = 0.1 * ((s * 5 + i * 3) % 11) - 0.5; }}
-    for (int s = 0; s < N; ++s) for (int i = 0; i <= {NAME}_NU; ++i) u[s][i] = 0.01 * i;
     double t0 = now();
-    for (int r = 0; r < REPEAT; ++r) for (int s = 0; s < N; ++s) {{
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
         {name}_D(q[s], &p, D); {name}_C(q[s], qd[s], &p, C); {name}_G(q[s], &p, G);
         sink += D[0] + C[1] + G[0]; }}
     double t1 = now();
-    for (int r = 0; r < REPEAT; ++r) for (int s = 0; s < N; ++s) {{
-        {name}_forward_dynamics(q[s], qd[s], u[s], &p, qdd); sink += qdd[0]; }}
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_forward_dynamics(q[s], qd[s], u, &p, qdd); sink += qdd[0]; }}
     double t2 = now();
-    printf("%.6e %.6e %g\\n", (t1 - t0) / (REPEAT * N), (t2 - t1) / (REPEAT * N), sink);
+    printf("%.6e %.6e %g\\n", (t1 - t0) / ((double)repeat * count), (t2 - t1) / ((double)repeat * count), sink);
     return 0;
 }}
 """
 
 
-def c_call_times(name: str, folder: Path, repeat: int, timeout: float) -> tuple[float, float] | None:
+def write_states(path: Path, nq: int, count: int = 64) -> None:
+    rng = np.random.default_rng(0)
+    lines = [f"{count} {nq}"]
+    for _ in range(count):
+        lines.append(" ".join(f"{x:.17g}" for x in np.concatenate([rng.uniform(-np.pi, np.pi, nq),
+                                                                   rng.uniform(-2, 2, nq)])))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def c_call_times(name: str, folder: Path, states: Path, repeat: int, timeout: float):
     """Seconds per call of D + C + G and of forward dynamics; None if gcc takes over `timeout`."""
     source = folder / "bench.c"
-    source.write_text(HARNESS.format(name=name, NAME=name.upper(), repeat=repeat))
+    source.write_text("#include <stdlib.h>\n" + HARNESS.format(name=name, NAME=name.upper()))
     binary = folder / "bench"
     try:
         subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
                         str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return None
-    out = subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout.split()
-    return float(out[0]), float(out[1])
+    out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
+    return tuple(float(x) for x in out.stdout.split()[:2])
+
+
+PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+                     "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DNDEBUG"]
+
+
+def build_pinocchio_timing(folder: Path) -> tuple[subprocess.Popen, Path] | None:
+    """Start g++ -O2 on benchmarks/pinocchio_timing.cpp (header-only Pinocchio takes minutes)."""
+    prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include"
+    if not (prefix / "pinocchio").is_dir() or not (prefix / "eigen3").is_dir():
+        return None
+    binary = folder / "pinocchio_timing"
+    command = ["g++", "-O2", "-std=c++17", *PINOCCHIO_DEFINES, "-I", str(prefix), "-I", str(prefix / "eigen3"),
+               str(ROOT / "benchmarks" / "pinocchio_timing.cpp"), "-o", str(binary)]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True), binary
+
+
+def write_pinocchio_model(model, path: Path) -> None:
+    """The Pinocchio model (from test_chains, built from the DH table) in pinocchio_timing's format."""
+    lines = []
+    for i in range(1, model.njoints):
+        placement, inertia = model.jointPlacements[i], model.inertias[i]
+        kind = "RZ" if model.joints[i].shortname().endswith("RZ") else "PZ"
+        numbers = [*placement.rotation.ravel(), *placement.translation, inertia.mass, *inertia.lever,
+                   *inertia.inertia.ravel(), model.armature[model.joints[i].idx_v]]
+        lines.append(f"{kind} {model.parents[i]} " + " ".join(f"{x:.17g}" for x in numbers))
+    path.write_text("\n".join(lines) + "\n")
 
 
 def per_call(function, repeat: int) -> float:
@@ -158,118 +295,133 @@ def per_call(function, repeat: int) -> float:
     return (time.perf_counter() - start) / repeat
 
 
-def operation_counts(spec: Path) -> tuple[int, int]:
-    """Operations (sympy's count_ops) and sin/cos calls of the generated D, C and G after CSE."""
-    import sympy as sp
-    from lagrangegen.derive import derive
+def operation_counts(spec: Path) -> dict[str, tuple[int, int]]:
+    """(arithmetic operations, function calls) of each generated function, as `derive` makes it."""
+    from lagrangegen.derive import derive_for_code
     from lagrangegen.emit.code import CodeNames, routines
-    from lagrangegen.model import build_model
     from lagrangegen.spec import load_spec
-    equations = derive(build_model(load_spec(spec)))
-    ops = trig = 0
-    for routine in routines(equations, CodeNames(equations)):
-        if routine.name not in ("D", "C", "G"):
-            continue
-        values = [t.value for t in routine.temporaries] + [e for entries in routine.outputs.values() for _, e in entries]
-        ops += sum(sp.count_ops(v) for v in values)
-        trig += sum(1 for v in values if isinstance(v, (sp.sin, sp.cos)))
-    return ops, trig
+    equations = derive_for_code(load_spec(spec))
+    return {r.name: r.operation_counts() for r in routines(equations, CodeNames(equations))}
 
 
-def pinocchio_model(spec: Path):
-    sys.path.insert(0, str(ROOT / "tests"))
-    from test_chains import pinocchio_model as build
-    return build(spec)
-
+# -- the report --------------------------------------------------------------------------------
 
 def ratio(ours, reference) -> str:
     return f"{ours / reference:6.2f}" if ours and reference else "   n/a"
 
 
+def seconds(value, limit) -> str:
+    return f"{value:8.2f}" if value is not None else f"  >{limit:5.0f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--quick", action="store_true", help="smaller arms and fewer repetitions")
+    parser.add_argument("--quick", action="store_true", help="smaller arms, fewer repetitions, no Pinocchio C++")
+    parser.add_argument("--no-pinocchio-cpp", action="store_true", help="skip Pinocchio's C++ (minutes to build)")
+    parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
-    timeout = 120 if options.quick else 600
+    if options.reference:
+        return reference_derivation(*options.reference)
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
-    arms = range(2, 5 if options.quick else 9)
-    systems = []
-    for n in arms:
+    limit = 30 if options.quick else 120  # seconds for each reference derivation
+    cpp = None if options.quick or options.no_pinocchio_cpp else build_pinocchio_timing(work)
+
+    systems = []  # (label, description)
+    for n in range(2, 5 if options.quick else 9):
         path = work / f"planar{n}r.yaml"
         path.write_text(planar_arm(n))
-        systems.append((f"planar{n}r", path, n))
-    systems += [("puma560", SPECS / "puma560.yaml", None)]
-    if not options.quick:
-        systems += [("panda", SPECS / "panda.yaml", None)]
+        systems.append((f"planar{n}r", path))
+    symbolic = work / "puma560_symbolic.yaml"
+    symbolic.write_text(symbolic_puma())
+    systems += [("puma560", SPECS / "puma560.yaml"), ("puma560_symbolic", symbolic), ("panda", SPECS / "panda.yaml")]
 
-    print("== Derivation + C code, end to end (a new process) ==")
-    print(f"{'system':12} {'ours [s]':>9} {'peak [MiB]':>10} {'LagrangesMethod [s]':>20} {'ratio':>6}")
-    for label, path, n in systems:
+    print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
+    print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
+          f" {'Kane [s]':>9} {'[MiB]':>6} {'ratio':>6}")
+    for label, path in systems:
         folder = work / label
         folder.mkdir(exist_ok=True)
-        wall, peak = timed_derivation(path, folder, timeout)
-        reference = mechanics_time(n, timeout) if n is not None and n <= (4 if options.quick else 6) else None
-        print(f"{label:12} {wall or float('nan'):9.2f} {peak or float('nan'):10.0f} "
-              f"{reference if reference is not None else float('nan'):20.2f} {ratio(wall, reference)}")
+        ours, peak = our_derivation(path, folder, 600)
+        reference = path.stem if label.startswith("planar") else str(path)
+        row = f"{label:17} {seconds(ours, 600)} {peak or float('nan'):6.0f}"
+        for method in ("lagrange", "kane"):
+            wall, memory = _measured([sys.executable, __file__, "--reference", method, reference], limit)
+            shown = ratio(ours, wall) if wall or not ours else f"<{ours / limit:5.2f}"
+            row += f" {seconds(wall, limit):>12} {memory or float('nan'):6.0f} {shown:>6}"
+        print(row, flush=True)
+    print(f"(all wall times of a new process, Python start-up and imports included; references past {limit} s"
+          " are stopped: the ratio is then below ours / limit)")
 
-    print("\n== Generated C per call (gcc -O2) vs Pinocchio's Python bindings ==")
-    try:
-        import pinocchio as pin
-    except ImportError:
-        pin = None
-    print(f"{'system':12} {'D+C+G [us]':>11} {'fwd [us]':>9} {'pin D+C+G [us]':>15} {'pin aba [us]':>13}"
-          f" {'ratio':>6} {'ratio':>6} {'ops':>7} {'sin/cos':>8}")
-    for label, path, n in systems:
+    print("\n== 2. Generated code after CSE: arithmetic operations + function calls ==")
+    print(f"{'system':17} {'D':>12} {'C':>12} {'G':>12} {'D+C+G':>12} {'forward':>12}")
+    for label, path in systems:
+        counts = operation_counts(path)
+        total = tuple(sum(counts[k][i] for k in "DCG") for i in (0, 1))
+        cells = [counts["D"], counts["C"], counts["G"], total, counts["forward_dynamics"]]
+        print(f"{label:17} " + " ".join(f"{f'{a} + {c}':>12}" for a, c in cells))
+
+    print("\n== 3. Generated C per call (gcc -O2) vs Pinocchio C++ (g++ -O2), same models and states ==")
+    import pinocchio as pin
+    from lagrangegen.spec import load_spec
+    from test_chains import pinocchio_model
+    print(f"{'system':17} {'D+C+G [us]':>10} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8}"
+          f" {'ratio':>6} {'ratio':>6}")
+    built = None
+    if cpp is not None:
+        process, binary = cpp
+        _, error = process.communicate()
+        built = binary if process.returncode == 0 else None
+        if built is None:
+            print("(Pinocchio C++ did not build: " + error.strip().splitlines()[-1] + ")" if error else "")
+    repeat = 200 if options.quick else 2000
+    for label, path in systems:
         folder = work / label
-        if not (folder / f"{path.stem if label in ('puma560', 'panda') else label}.c").exists():
-            continue
-        name = path.stem if label in ("puma560", "panda") else label
-        repeat = 200 if options.quick else 2000
-        times = c_call_times(name, folder, repeat, timeout)
+        name = path.stem
+        states = folder / "states.txt"
+        nq = len(load_spec(path).coordinates)
+        write_states(states, nq)
+        times = c_call_times(name, folder, states, repeat, 600)
         if times is None:
-            print(f"{label:12} gcc -O2 took more than {timeout} s")
+            print(f"{label:17} gcc -O2 took more than 600 s")
             continue
-        dcg, fd = times
-        ops, trig = operation_counts(path)
-        pin_dcg = pin_aba = None
-        if pin is not None and label in ("puma560", "panda"):
-            model = pinocchio_model(path)
-            data = model.createData()
-            q, v = np.random.default_rng(0).uniform(-1, 1, (2, model.nq))
-            tau = np.zeros(model.nq)
-            pin_dcg = per_call(lambda: (pin.crba(model, data, q), pin.computeCoriolisMatrix(model, data, q, v),
-                                        pin.computeGeneralizedGravity(model, data, q)), 20000)
-            pin_aba = per_call(lambda: pin.aba(model, data, q, v, tau), 20000)
-        print(f"{label:12} {dcg * 1e6:11.3f} {fd * 1e6:9.3f} {(pin_dcg or float('nan')) * 1e6:15.3f} "
-              f"{(pin_aba or float('nan')) * 1e6:13.3f} {ratio(dcg, pin_dcg)} {ratio(fd, pin_aba)} {ops:7d} {trig:8d}")
-    print("(Pinocchio is timed through its Python bindings here, so its per-call figures include the binding"
-          " overhead; its C++ is not timed by this script.)")
+        pin_times = (None, None)
+        if built is not None and not label.startswith("planar"):
+            write_pinocchio_model(pinocchio_model(path if label != "puma560_symbolic" else SPECS / "puma560.yaml"),
+                                  folder / "model.txt")
+            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
+                                 capture_output=True, text=True, check=True).stdout.split()
+            pin_times = (float(out[0]), float(out[1]))
+        print(f"{label:17} {times[0] * 1e6:10.3f} {times[1] * 1e6:9.3f} "
+              f"{(pin_times[0] or float('nan')) * 1e6:10.3f} {(pin_times[1] or float('nan')) * 1e6:8.3f} "
+              f"{ratio(times[0], pin_times[0])} {ratio(times[1], pin_times[1])}")
+    if built is None:
+        print("(Pinocchio C++ not timed: --quick, --no-pinocchio-cpp, or no headers; `pip install pin cmeel-eigen`)")
 
-    print("\n== Generated Python: one state, and per state in a batch of 10,000 ==")
-    for label, path, n in systems:
-        if label not in ("puma560", "planar2r"):
+    print("\n== 4. Generated Python per call vs Pinocchio's Python bindings (crba + Coriolis + gravity) ==")
+    print(f"{'system':17} {'one state [us]':>14} {'batch [us/state]':>16} {'pin [us]':>9} {'one/pin':>8}"
+          f" {'batch/pin':>9}")
+    for label, path in systems:
+        if label not in ("planar2r", "puma560", "panda"):
             continue
-        name = path.stem if label == "puma560" else label
-        module_path = work / label / f"{name}.py"
+        module_path = work / label / f"{path.stem}.py"
         subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(path), "--format", "python",
                         "--output", str(module_path)], check=True)
-        spec = importlib.util.spec_from_file_location(name, module_path)
+        spec = importlib.util.spec_from_file_location(path.stem, module_path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         nq = len(module.COORDINATES)
         q, v = np.random.default_rng(0).uniform(-1, 1, (2, nq))
-        single = per_call(lambda: (module.D(q), module.C(q, v), module.G(q)), 2000)
+        one = per_call(lambda: (module.D(q), module.C(q, v), module.G(q)), 200 if options.quick else 2000)
         Q, V = np.random.default_rng(1).uniform(-1, 1, (2, 10000, nq))
-        batch = per_call(lambda: (module.D(Q), module.C(Q, V), module.G(Q)), 5) / 10000
-        line = f"{label:12} single {single * 1e6:9.1f} us   batched {batch * 1e6:7.2f} us/state"
-        if pin is not None and label == "puma560":
+        batch = per_call(lambda: (module.D(Q), module.C(Q, V), module.G(Q)), 2 if options.quick else 5) / 10000
+        pin_call = None
+        if not label.startswith("planar"):
             model = pinocchio_model(path)
             data = model.createData()
             pin_call = per_call(lambda: (pin.crba(model, data, q), pin.computeCoriolisMatrix(model, data, q, v),
                                          pin.computeGeneralizedGravity(model, data, q)), 20000)
-            line += (f"   pin {pin_call * 1e6:.1f} us   single/pin {single / pin_call:.1f}   "
-                     f"batched/pin {batch / pin_call:.2f}")
-        print(line)
+        print(f"{label:17} {one * 1e6:14.1f} {batch * 1e6:16.2f} {(pin_call or float('nan')) * 1e6:9.1f}"
+              f" {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
 
 
 if __name__ == "__main__":

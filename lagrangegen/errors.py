@@ -30,3 +30,10 @@ class SpecError(Exception):
 
     def __str__(self) -> str:
         return f"{self.where}: {self.message}" if self.where else self.message
+
+
+class TooLarge(SpecError):
+    """A derivation would exceed a size limit: said before the memory is spent (exit status 2)."""
+
+    def __init__(self, message: str):
+        super().__init__(None, message)

@@ -11,11 +11,18 @@ and so on, term by term.
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 
 import sympy as sp
 
 from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, powers, terms, to_engine
+from lagrangegen.errors import TooLarge
+
+# The most terms one expansion may produce (before cancellation). The largest example, the
+# Panda's D, has entries of about 10,000; a hostile description (a long sum to the 64th power)
+# would have billions, and would swap for hours instead of failing.
+MAX_EXPANDED_TERMS = 2_000_000
 
 _TRIG = (sp.sin, sp.cos)
 
@@ -44,6 +51,7 @@ def _canonical(expr):
     Works in either engine; the arguments' own sums must be expanded already (expanded_trig)."""
     atoms = expr.atoms(E.sin, E.cos)
     if not atoms:
+        require_expandable(expr)
         return E.expand(expr)
     arguments = sorted({a.args[0] for a in atoms}, key=str)
     # Placeholder symbols for sin(x) and cos(x); '#' keeps them apart from any declared name.
@@ -51,10 +59,41 @@ def _canonical(expr):
     cosines = {x: E.Symbol(f"cos#{i}") for i, x in enumerate(arguments)}
     forward = {E.sin(x): sines[x] for x in arguments}
     forward.update({E.cos(x): cosines[x] for x in arguments})
+    require_expandable(expr)
     polynomial = E.expand(expr.xreplace(forward))
     pythagoras = {sines[x]: cosines[x] for x in arguments}
     reduced = E.expand(E.Add(*[_reduce_term(t, pythagoras) for t in terms(polynomial)]))
     return reduced.xreplace({v: k for k, v in forward.items()})
+
+
+def expanded_size(expr, sizes: dict | None = None) -> int:
+    """An upper bound on the number of terms of E.expand(expr), without expanding: products
+    multiply, sums add, (k terms)**e has at most C(e + k - 1, k - 1). Each shared subexpression
+    is looked at once."""
+    sizes = {} if sizes is None else sizes
+    if expr in sizes:
+        return sizes[expr]
+    if isinstance(expr, E.Add):
+        size = sum(expanded_size(a, sizes) for a in expr.args)
+    elif isinstance(expr, E.Mul):
+        size = 1
+        for factor in expr.args:
+            size *= expanded_size(factor, sizes)
+    elif isinstance(expr, E.Pow) and expr.args[1].is_Integer and int(expr.args[1]) > 1:
+        base = expanded_size(expr.args[0], sizes)
+        size = math.comb(int(expr.args[1]) + base - 1, base - 1)
+    else:
+        size = 1
+    sizes[expr] = size = min(size, 10 * MAX_EXPANDED_TERMS)  # (no need to count further)
+    return size
+
+
+def require_expandable(expr) -> None:
+    size = expanded_size(expr)
+    if size > MAX_EXPANDED_TERMS:
+        raise TooLarge(f"the expanded equations would have more than {MAX_EXPANDED_TERMS:,} terms in one entry: "
+                       "the system is too large for the expanded form that text, LaTeX "
+                       "and check use; --format c and --format python derive it without expanding")
 
 
 def _reduce_term(term, pythagoras):

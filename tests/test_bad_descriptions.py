@@ -132,3 +132,29 @@ def test_an_internal_error_exits_3_with_a_short_message(run_cli, monkeypatch):
     assert "internal error" in err and "Traceback" not in err and "a bug" not in err
     with pytest.raises(RuntimeError, match="a bug"):  # --debug lets the traceback through
         run_cli("--debug", "derive", SPECS / "spring_mass.yaml")
+
+
+HUGE = """
+    name: huge
+    coordinates: [a, b, c, d, e, f]
+    parameters: {k: 1}
+    bodies:
+      m: {mass: 1, com: [a, b, c]}
+      n: {mass: 1, com: [d, e, f]}
+    potential: [k*(a + b + c + d + e + f + 1)**64]
+"""
+
+
+def test_a_derivation_too_large_to_expand_says_so_at_once(write_spec, run_cli, tmp_path):
+    """(a + ... + f + 1)**64 expands to C(70, 6) = 131 million terms: refused in a moment, exit 2,
+    instead of filling the memory; the generated code, which expands nothing, is still made."""
+    import time
+    path = write_spec(HUGE)
+    start = time.perf_counter()
+    for command in (["derive", path], ["derive", path, "--format", "latex"], ["check", path]):
+        status, out, err = run_cli(*command)
+        assert status == 2 and "too large for the expanded form" in err and "Traceback" not in err, command
+    assert time.perf_counter() - start < 30
+    status, _, err = run_cli("derive", path, "--format", "c", "--output", str(tmp_path / "out") + "/")
+    assert status == 0, err
+    assert "pow(" in (tmp_path / "out" / "huge.c").read_text()

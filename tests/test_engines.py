@@ -57,3 +57,42 @@ def test_code_generated_with_pure_sympy_agrees(tmp_path):
     q, qd, qdd = np.random.default_rng(2).uniform(-2, 2, (3, 2))
     assert close(pure.inverse_dynamics(q, qd, qdd), ours.inverse_dynamics(q, qd, qdd))
     assert close(pure.forward_dynamics(q, qd, np.zeros(0)), ours.forward_dynamics(q, qd, np.zeros(0)))
+
+
+RECURSIVE = """
+import sys
+from lagrangegen.derive import derive
+from lagrangegen.emit.python import render_python
+from lagrangegen.model import build_model
+from lagrangegen.spec import load_spec
+equations = derive(build_model(load_spec(sys.argv[1]), expanded=False))
+open(sys.argv[2], "w").write(render_python(equations))
+"""
+
+
+@pytest.mark.parametrize("name", ["arm3_symbolic", "spherical_pendulum"])
+def test_recursive_formulation_in_pure_sympy_agrees(name, tmp_path):
+    """The recursive formulation (derive, CSE, printing) in pure sympy computes what it computes
+    with SymEngine."""
+    import importlib.util
+
+    import numpy as np
+
+    from generated import close
+    modules = []
+    for engine in ("sympy", "symengine"):
+        target = tmp_path / f"{name}_{engine}.py"
+        subprocess.run([sys.executable, "-c", RECURSIVE, str(SPECS / f"{name}.yaml"), str(target)],
+                       env=dict(os.environ, LAGRANGEGEN_ENGINE=engine), check=True)
+        loader = importlib.util.spec_from_file_location(f"recursive_{engine}_{name}", target)
+        module = importlib.util.module_from_spec(loader)
+        loader.loader.exec_module(module)
+        modules.append(module)
+    pure, fast = modules
+    params = {key: 1.0 + 0.1 * i for i, key in enumerate(pure.PARAMETERS)}
+    n = len(pure.COORDINATES)
+    q, qd, qdd = np.random.default_rng(5).uniform(-2, 2, (3, n))
+    for function in ("D", "G"):
+        assert close(getattr(pure, function)(q, params), getattr(fast, function)(q, params)), function
+    assert close(pure.C(q, qd, params), fast.C(q, qd, params))
+    assert close(pure.inverse_dynamics(q, qd, qdd, params), fast.inverse_dynamics(q, qd, qdd, params))

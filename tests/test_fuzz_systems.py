@@ -1,5 +1,6 @@
 """Random valid systems (planar bodies on random kinematic trees, random springs, dampers and
-inputs; random chains with mixed joints) are derived, and must satisfy every property `check`
+inputs; spatial bodies turned by random rotation sequences, on a cart or not; random chains with
+mixed joints) are derived, and must satisfy every property `check`
 verifies in both formulations (expanded and recursive), with the generated Python and C of the
 recursive one agreeing with each other and with the expanded equations.
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 import os
 
 import numpy as np
+import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 import test_fuzz_descriptions  # noqa: F401  (registers and loads the hypothesis profiles)
@@ -54,6 +56,48 @@ def planar_system(draw):
 
 
 @st.composite
+def spatial_system(draw):
+    """One or two rigid bodies, each turned by a sequence of rotations about random axes through
+    all coordinates (no axis twice in a row, else two angles would act as one), with an offset
+    centre of mass and a full inertia tensor; the first may ride on a cart."""
+    n = draw(st.integers(1, 3))
+    q = [sp.Symbol(f"q{i + 1}") for i in range(n)]
+    cart = draw(st.booleans())
+    coordinates = [str(s) for s in q] + (["x"] if cart else [])
+    lines = ["name: random_spatial", f"coordinates: [{', '.join(coordinates)}]",
+             "parameters: {g: 9.81, k: 2.0, b: 0.3}", "gravity: [0, 0, -g]", "bodies:"]
+    rotation = {"x": lambda a: sp.rot_axis1(-a), "y": lambda a: sp.rot_axis2(-a), "z": lambda a: sp.rot_axis3(-a)}
+    for number in range(draw(st.integers(1, 2))):
+        axes = [draw(st.sampled_from("xyz"))]
+        for _ in range(n - 1):
+            axes.append(draw(st.sampled_from([a for a in "xyz" if a != axes[-1]])))
+        R = sp.eye(3)
+        for axis, angle in zip(axes, q):
+            R = R * rotation[axis](angle)  # world-from-body, as the description's sequence means it
+        offset = sp.Matrix([draw(st.sampled_from([sp.Rational(1, 2), 0, -sp.Rational(3, 10)])) for _ in range(3)])
+        if offset == sp.zeros(3, 1):
+            offset[2] = 1
+        com = list(R * offset)
+        if cart and number == 0:
+            com[0] += sp.Symbol("x")
+        diagonal = [draw(st.sampled_from(["0.02", "0.03", "0.05"])) for _ in range(3)]
+        products = [draw(st.sampled_from(["0", "0.001", "-0.002"])) for _ in range(3)]
+        sequence = ", ".join(f"[{a}, {angle}]" for a, angle in zip(axes, q))
+        lines += [f"  body{number + 1}:", f"    mass: {draw(st.sampled_from(['0.5', '1', '2']))}",
+                  f"    com: [{', '.join(str(c) for c in com)}]", f"    rotation: [{sequence}]",
+                  f"    inertia: [{', '.join(diagonal + products)}]"]
+    if cart:
+        lines += ["  cart: {mass: 1, com: [x, 0, 0]}"]
+    if draw(st.booleans()):
+        lines += ["springs:", f"  - {{stiffness: k, on: {draw(st.sampled_from(coordinates))}}}"]
+    if draw(st.booleans()):
+        lines += ["dampers:", f"  - {{coefficient: b, on: {draw(st.sampled_from(coordinates))}}}"]
+    if draw(st.booleans()):
+        lines += ["inputs:", f"  u: {draw(st.sampled_from(coordinates))}"]
+    return "\n".join(lines) + "\n"
+
+
+@st.composite
 def chain_system(draw):
     n = draw(st.integers(1, 3))
     rows = []
@@ -70,7 +114,7 @@ def chain_system(draw):
 
 
 @settings(max_examples=1000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 30)
-@given(text=st.one_of(planar_system(), chain_system()))
+@given(text=st.one_of(planar_system(), spatial_system(), chain_system()))
 def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_path):
     require_tool("gcc")
     path = tmp_path / "system.yaml"
@@ -96,3 +140,14 @@ def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_
         assert close(getattr(py, name)(q) if name == "D" else py.C(q, qd), reference), name
     status, qdd = c.call("forward_dynamics", [q, qd, u], n, p)
     assert status == 0 and close(qdd, py.forward_dynamics(q, qd, u), 1e-9)
+
+
+@settings(max_examples=50 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 4, deadline=None)
+@given(text=st.one_of(planar_system(), spatial_system(), chain_system()))
+def test_latex_of_random_systems_compiles(text, tmp_path):
+    from lagrangegen.emit.latex import render_latex
+    from test_latex import pdflatex
+    path = tmp_path / "system.yaml"
+    path.write_text(text)
+    (tmp_path / "system.tex").write_text(render_latex(derive(build_model(load_spec(path))), True))
+    pdflatex(tmp_path, "system.tex")

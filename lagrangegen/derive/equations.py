@@ -22,6 +22,7 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
+from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.system import Model, build_model
 from lagrangegen.spec.schema import Spec
@@ -40,31 +41,22 @@ class EngineMatrices:
     coriolis_forces: object  # C q' (n x 1), computed directly where that is cheaper than C times q'
 
 
+def _sympy_view(name: str) -> cached_property:
+    """The engine matrix `name` as a sympy ImmutableMatrix, converted once."""
+    return cached_property(lambda self: self._sympy(getattr(self.engine, name)))
+
+
 @dataclass(frozen=True)
 class Equations:
     model: Model
     engine: EngineMatrices
 
     # sympy views with the model's own symbols, converted when first asked for
-    @cached_property
-    def D(self) -> sp.ImmutableMatrix:
-        return self._sympy(self.engine.D)
-
-    @cached_property
-    def C(self) -> sp.ImmutableMatrix:
-        return self._sympy(self.engine.C)
-
-    @cached_property
-    def G(self) -> sp.ImmutableMatrix:
-        return self._sympy(self.engine.G)
-
-    @cached_property
-    def F(self) -> sp.ImmutableMatrix:
-        return self._sympy(self.engine.F)
-
-    @cached_property
-    def B(self) -> sp.ImmutableMatrix:
-        return self._sympy(self.engine.B)
+    D = _sympy_view("D")
+    C = _sympy_view("C")
+    G = _sympy_view("G")
+    F = _sympy_view("F")
+    B = _sympy_view("B")
 
     def _sympy(self, matrix) -> sp.ImmutableMatrix:
         return self.model.symbols.matrix_to_sympy(matrix, *matrix.shape)
@@ -100,12 +92,15 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     """The equations generated code is made from: the expanded ones while their C is expanded
     (the most compact form of small systems and of arms like the PUMA 560), else the recursive
     formulation (dense 3-D arms like the Panda, where expanding swells the entries)."""
-    step("building the model")
-    model = build_model(spec)
-    step("deriving the inertia matrix D")
-    D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities])
-    if coriolis_is_expanded(D):
-        return derive(model, step, D)
+    try:
+        step("building the model")
+        model = build_model(spec)
+        step("deriving the inertia matrix D")
+        D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities])
+        if coriolis_is_expanded(D):
+            return derive(model, step, D)
+    except TooLarge:
+        pass  # too large to expand: the recursive formulation expands nothing
     step("building the model for the recursive formulation")
     return derive(build_model(spec, expanded=False), step)
 

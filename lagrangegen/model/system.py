@@ -6,14 +6,14 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.algebra import Symbols, matrix_to_engine
+from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_body
 from lagrangegen.model.chain import build_chain
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import Spec
-from lagrangegen.trig import canonical
+from lagrangegen.trig import canonical, require_expandable
 
 
 @dataclass(frozen=True)
@@ -133,6 +133,7 @@ def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
 def _require_quadratic(term: sp.Expr, velocities: tuple[sp.Symbol, ...], where: Location) -> None:
     """T must be a quadratic form in q' whose matrix depends on q only (so D = Hessian of T)."""
     velocity_set = set(velocities)
+    require_expandable(to_engine(term))
     for product in sp.Add.make_args(sp.expand(term)):
         degree = 0
         for base, exponent in product.as_powers_dict().items():
