@@ -1,6 +1,6 @@
 """The two formulations give the same equations: the expanded one (what people read, and the code
-of small systems) and the recursive one (nested body-frame products and C in momentum form, the
-code of dense arms). Symbolically here, entry by entry; numerically against Pinocchio for the
+of small systems) and the recursive one (nested body-frame products, C q' by Newton-Euler and C
+as half its Jacobian in q', the code of dense arms). Symbolically here, entry by entry; numerically against Pinocchio for the
 arms in test_chains, and in the random systems of test_fuzz_systems."""
 
 from __future__ import annotations
@@ -8,6 +8,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import SPECS, SPECS_BUT_PANDA, equations_of
+from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
@@ -27,6 +28,9 @@ def test_recursive_formulation_gives_the_expanded_equations(path):
         assert ours.shape == reference.shape
         for index, (a, b) in enumerate(zip(ours, reference)):
             assert canonical(a - b) == 0, (name, index, a, b)
+    for index, (a, b) in enumerate(zip(recursive.engine.coriolis_forces, expanded.engine.C * E.Matrix(
+            [to_engine(v) for v in expanded.model.velocities]))):
+        assert canonical(a - b) == 0, ("C q'", index)
 
 
 def test_recursive_formulation_differs_in_form():
@@ -37,9 +41,13 @@ def test_recursive_formulation_differs_in_form():
     assert any(a != b for a, b in zip(recursive.engine.C, expanded.engine.C))
 
 
-def test_code_takes_the_recursive_formulation_only_where_the_expanded_one_swells():
+def test_code_takes_the_recursive_formulation_only_where_the_expanded_one_swells(write_spec):
     assert derive_for_code(load_spec(SPECS / "puma560.yaml")).model.expanded
     assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).model.expanded
+    import sys
+    sys.path.insert(0, str(SPECS.parent / "benchmarks"))
+    from run import planar_arm  # absolute angles: the expansion of a 6R arm's D is 120,000 terms
+    assert not derive_for_code(load_spec(write_spec(planar_arm(6)))).model.expanded
 
 
 @pytest.mark.slow

@@ -8,10 +8,10 @@ Two formulations give the same equations:
 - expanded (model.expanded): every entry in the trigonometric normal form of
   `lagrangegen.trig.canonical` (exact, never `simplify`), with C from the Christoffel symbols
   of the expanded D. This is the form people read, and the most compact one for small systems.
-- recursive: entries left as the nested products the body-frame kinematics builds, and C from
-  the momentum form C = 1/2 (dD/dt + dp/dq - (dp/dq)^T), p = D q', which is the Christoffel
-  matrix rewritten (see `momentum_coriolis_matrix`); the code generator's CSE then shares the
-  products. Nothing is ever expanded, so dense 3-D arms derive in a fraction of a second.
+- recursive: entries left as the nested products the body-frame kinematics builds; C q' from
+  the Newton-Euler forces at q'' = 0, and the Christoffel C as half its Jacobian in q' (see
+  `newton_euler_coriolis_forces`); the code generator's CSE then shares the products. Nothing
+  is ever expanded, so dense 3-D arms derive in a fraction of a second.
 """
 
 from __future__ import annotations
@@ -23,10 +23,10 @@ import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
 from lagrangegen.errors import TooLarge
-from lagrangegen.model.kinematics import as_built
+from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model, build_model
 from lagrangegen.spec.schema import Spec
-from lagrangegen.trig import canonical
+from lagrangegen.trig import canonical, expanded_size
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,8 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
         C = coriolis_matrix(D, q, qd)
         coriolis_forces = C * E.Matrix(qd)
     else:
-        C, coriolis_forces = momentum_coriolis_matrix(model, q, qd)
+        coriolis_forces = newton_euler_coriolis_forces(model, q, qd)
+        C = coriolis_forces.jacobian(E.Matrix(qd)) / 2  # see newton_euler_coriolis_forces
     step("deriving G, F and B")
     potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
     G = E.Matrix([form(potential.diff(x)) for x in q])
@@ -88,17 +89,28 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     return Equations(model, EngineMatrices(D, C, G, F, B, coriolis_forces))
 
 
+# The expanded formulation is tried for code while the expansion of D is bounded by this many
+# terms (trig.expanded_size, before cancellation): the PUMA's is 2,240, a planar 5R arm's (absolute
+# angles) 19,593, the Panda's 17,895; a planar 6R arm's 122,976, whose expansion takes seconds.
+EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
+
+
 def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
-    """The equations generated code is made from: the expanded ones while their C is expanded
-    (the most compact form of small systems and of arms like the PUMA 560), else the recursive
-    formulation (dense 3-D arms like the Panda, where expanding swells the entries)."""
+    """The equations generated code is made from: the expanded ones while they stay small (the
+    most compact code for small systems and arms like the PUMA 560), else the recursive
+    formulation (dense 3-D arms like the Panda, long planar arms), which expands nothing."""
     try:
         step("building the model")
         model = build_model(spec)
-        step("deriving the inertia matrix D")
-        D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities])
-        if coriolis_is_expanded(D):
-            return derive(model, step, D)
+        qd = [to_engine(s) for s in model.velocities]
+        terms = _inertia_terms(model, qd)
+        n = len(qd)
+        bound = sum(expanded_size(E.Add(*terms[i][j])) for i in range(n) for j in range(i, n))
+        if bound <= EXPAND_FOR_CODE_UP_TO_TERMS:
+            step("deriving the inertia matrix D")
+            D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], qd)
+            if coriolis_is_expanded(D):
+                return derive(model, step, D)
     except TooLarge:
         pass  # too large to expand: the recursive formulation expands nothing
     step("building the model for the recursive formulation")
@@ -108,6 +120,17 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
 def inertia_matrix(model: Model, q, qd, form=canonical):
     """D as an engine matrix, from the bodies' Jacobians and the extra kinetic terms."""
     n = len(q)
+    terms = _inertia_terms(model, qd)
+    D = E.zeros(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            D[i, j] = D[j, i] = form(E.Add(*terms[i][j]))
+    return D
+
+
+def _inertia_terms(model: Model, qd) -> list[list[list]]:
+    """The terms of D's upper triangle, body by body: terms[i][j] for j >= i."""
+    n = len(qd)
     terms = [[[] for _ in range(n)] for _ in range(n)]
     for body in model.bodies:
         if body.linear_jacobian is not None and body.mass != 0:
@@ -118,11 +141,7 @@ def inertia_matrix(model: Model, q, qd, form=canonical):
             _add_upper(terms, jw.T * body.inertia * jw)
     if model.extra_kinetic != 0:
         _add_upper(terms, _extra_inertia(model, qd))
-    D = E.zeros(n, n)
-    for i in range(n):
-        for j in range(i, n):
-            D[i, j] = D[j, i] = form(E.Add(*terms[i][j]))
-    return D
+    return terms
 
 
 def _extra_inertia(model: Model, qd):
@@ -171,47 +190,32 @@ def coriolis_matrix(D, q, qd):
     return C
 
 
-def momentum_coriolis_matrix(model: Model, q, qd):
-    """The Christoffel C, and C q', from the bodies' Jacobians, without differentiating D.
+def newton_euler_coriolis_forces(model: Model, q, qd):
+    """C q', the Coriolis and centrifugal forces, without the matrix: body by body, the
+    Newton-Euler forces at q'' = 0 projected by the Jacobians,
+        Jv^T m (a + w_axes x v) + Jw^T (I alpha + w x I w),
+    with v = Jv q' in axes that turn with w_axes (a chain link's frame) or stay (the world), w =
+    Jw q' in body axes, and a, alpha the rates of their components where q'' = 0 (propagated
+    link to link by the kinematics, else differentiated here). That is d/dt(dT/dq') - dT/dq at
+    q'' = 0, as C q' is for the Christoffel C.
 
-    Summing the Christoffel formula over i gives C = 1/2 (dD/dt + P - P^T) with
-    P[k][j] = d(p_k)/dq_j and p = D q'. For a body with momentum m J^T J q' (or J^T I J q'),
-    dD/dt = m (J'^T J + J^T J') and P = m (J_q^T v + J^T J_q q') per column, where J' is the
-    time derivative of J and J_q its derivative in one coordinate: all products of the body's
-    small Jacobians, which the CSE shares. C q' = dD/dt q' - dT/dq needs no matrix at all.
-    The description's own kinetic terms (rare, small) go through the Christoffel symbols of
-    their Hessian."""
-    n = len(q)
+    It gives the Christoffel C too: C(q, x) y = C(q, y) x (the symbols are symmetric in their
+    last two indices), so d(C(q, q') q')/dq'_j = 2 C(q, q') e_j, column j of C."""
     qd_column = E.Matrix(qd)
-    total = E.zeros(n, n)
-    forces = E.zeros(n, 1)
+    forces = E.zeros(len(q), 1)
     for body in model.bodies:
-        for jacobian, weight in ((body.linear_jacobian, body.mass), (body.angular_jacobian, body.inertia)):
-            if jacobian is None or weight is None or weight == 0:
-                continue
-            if jacobian is body.linear_jacobian:  # the mass, as a matrix
-                weight = E.eye(jacobian.shape[0]) * weight
-            velocity = jacobian * qd_column
-            momentum = weight * velocity
-            by_coordinate = [jacobian.diff(x) for x in q]  # dJ/dq_j
-            rate = E.zeros(*jacobian.shape)  # dJ/dt
-            for derivative, v in zip(by_coordinate, qd):
-                rate += derivative * v
-            weighted = weight * jacobian
-            P = E.zeros(n, n)
-            kinetic_gradient = E.zeros(n, 1)  # dT/dq
-            for j, derivative in enumerate(by_coordinate):
-                velocity_change = derivative * qd_column
-                column = derivative.T * momentum + weighted.T * velocity_change
-                for k in range(n):
-                    P[k, j] = column[k]
-                kinetic_gradient[j] = (momentum.T * velocity_change)[0, 0]
-            D_dot = rate.T * weighted
-            total += D_dot + D_dot.T + P - P.T
-            forces += rate.T * momentum + weighted.T * (rate * qd_column) - kinetic_gradient
-    C = total / 2
+        if body.linear_jacobian is not None and body.mass != 0:
+            velocity = body.linear_jacobian * qd_column
+            acceleration = body.linear_rate if body.linear_rate is not None else rate(velocity, q, qd)
+            if body.linear_axes is not None:
+                acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
+            forces += body.linear_jacobian.T * (acceleration * body.mass)
+        if body.inertia is not None:
+            angular = body.angular_jacobian * qd_column
+            torque = body.inertia * (body.angular_rate if body.angular_rate is not None else rate(angular, q, qd))
+            if angular.shape[0] == 3:
+                torque += cross(angular, body.inertia * angular)
+            forces += body.angular_jacobian.T * torque
     if model.extra_kinetic != 0:
-        extra = coriolis_matrix(_extra_inertia(model, qd), q, qd)
-        C += extra
-        forces += extra * qd_column
-    return C, forces
+        forces += coriolis_matrix(_extra_inertia(model, qd), q, qd) * qd_column
+    return forces

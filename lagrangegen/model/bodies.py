@@ -14,7 +14,8 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
-from lagrangegen.model.kinematics import Frame, angular_jacobian, child_frame, point_height, point_jacobian, tidy
+from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
+                                          point_rate, tidy)
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import BodySpec, RotationSpec
 
@@ -31,6 +32,13 @@ class Body:
     angular_jacobian: object | None  # 1 x n (planar) or 3 x n (body axes)
     inertia: object | None  # 1 x 1 or 3 x 3, about the centre of mass, body axes
     potential: object  # its gravitational potential energy
+    # The angular velocity Jacobian (3 x n) of the axes linear_jacobian is expressed in, where
+    # they turn (a chain link's frame); None for fixed world axes.
+    linear_axes: object | None = None
+    # The rates of the components of Jv q' and Jw q' where q'' = 0 (see model.kinematics.Frame),
+    # where the kinematics computed them; else None (derive differentiates).
+    linear_rate: object | None = None
+    angular_rate: object | None = None
 
 
 def elementary_rotation(axis: str, angle):
@@ -66,12 +74,13 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
     """A body fixed to (or moving in) a chain link's frame: com and rotation in that frame."""
     what = f"body {spec.name.text!r}"
     point = com if com is not None else E.zeros(3, 1)
-    angular = None
+    angular = angular_rate = None
     if inertia is not None:
         rotation = rotation_matrix(spec.rotation, table, what) if spec.rotation is not None else E.eye(3)
-        angular = child_frame(frame, rotation, point, table.q, table.form).angular
+        body_frame = child_frame(frame, rotation, point, table.q, table.qd, table.form)
+        angular, angular_rate = body_frame.angular, body_frame.angular_rate
     return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia,
-                -mass * point_height(frame, point, table.form))
+                -mass * point_height(frame, point, table.form), frame.angular, point_rate(frame, point), angular_rate)
 
 
 def rotation_matrix(spec: RotationSpec, table: SymbolTable, what: str):

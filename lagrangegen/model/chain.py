@@ -14,7 +14,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
-from lagrangegen.model.kinematics import Frame, child_frame, point_height, point_jacobian, world_frame
+from lagrangegen.model.kinematics import Frame, child_frame, point_height, point_jacobian, point_rate, world_frame
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import ChainSpec, LinkSpec
 
@@ -38,7 +38,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
                             or [0, 0, 0])
         rotation = (rotation_matrix(spec.base_rotation, table, "chain base") if spec.base_rotation is not None
                     else E.eye(3))
-        frame = child_frame(frame, rotation, position, q, table.form)
+        frame = child_frame(frame, rotation, position, q, table.qd, table.form)
     links, motors, frames = [], [], {}
     dissipation = E.Integer(0)
     friction = [sp.Integer(0)] * n
@@ -48,7 +48,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
         index = table.coordinates.index(coordinate)
         velocity = table.velocities[index]
         rotation, offset = _dh_transform(spec.convention, link, to_engine(coordinate), table, what)
-        frame = child_frame(frame, rotation, offset, q, table.form)
+        frame = child_frame(frame, rotation, offset, q, table.qd, table.form)
         frames[f"link{number}"] = frame
         links.append(_link_body(f"link{number}", link, frame, table, what))
         if link.motor is not None:
@@ -94,4 +94,5 @@ def _link_body(name: str, link: LinkSpec, frame: Frame, table: SymbolTable, what
         inertia = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
                                  link.inertia_where, f"{what}: inertia")
     return Body(name, mass, point_jacobian(frame, com, table.form), frame.angular if inertia is not None else None,
-                inertia, -mass * point_height(frame, com, table.form))
+                inertia, -mass * point_height(frame, com, table.form), frame.angular, point_rate(frame, com),
+                frame.angular_rate)
