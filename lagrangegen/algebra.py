@@ -57,3 +57,26 @@ def powers(term) -> list[tuple]:
     factors = term.args if isinstance(term, E.Mul) else (term,)
     return [tuple(f.args) if isinstance(f, E.Pow) else (f, 1) for f in factors]
 
+
+
+def rebuilt(expressions) -> list:
+    """The expressions rebuilt node by node, each shared subexpression once, so that every sum
+    and product is flattened. SymEngine's differentiation can leave a sum as a term of another
+    sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py)."""
+    if not USE_SYMENGINE:
+        return list(expressions)
+    done: dict = {}
+    for root in expressions:
+        stack = [root]
+        while stack:
+            node = stack[-1]
+            if node in done:
+                stack.pop()
+                continue
+            pending = [a for a in node.args if a not in done]
+            if pending:
+                stack.extend(pending)
+                continue
+            stack.pop()
+            done[node] = node.func(*[done[a] for a in node.args]) if node.args else node
+    return [done[e] for e in expressions]

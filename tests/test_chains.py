@@ -99,6 +99,10 @@ def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
         assert close(ours.C(q, v), C), np.abs(ours.C(q, v) - C).max()
         assert close(ours.G(q), G)
         assert close(ours.C(q, v) @ v + ours.G(q), pin.rnea(model, data, q, v, np.zeros(n)))
+        a = rng.uniform(-1, 1, n)  # the dynamics' own recursion (C q' + G at once) against D, C, G, F
+        tau = ours.D(q) @ a + ours.C(q, v) @ v + ours.G(q) + ours.F(q, v)
+        assert close(ours.inverse_dynamics(q, v, a), tau)
+        assert close(ours.forward_dynamics(q, v, tau[:len(ours.INPUTS)] if len(ours.INPUTS) == n else tau), a, 1e-8)
 
 
 @pytest.mark.parametrize("name", ["puma560", "scara"])

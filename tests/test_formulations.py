@@ -28,9 +28,9 @@ def test_recursive_formulation_gives_the_expanded_equations(path):
         assert ours.shape == reference.shape
         for index, (a, b) in enumerate(zip(ours, reference)):
             assert canonical(a - b) == 0, (name, index, a, b)
-    for index, (a, b) in enumerate(zip(recursive.engine.coriolis_forces, expanded.engine.C * E.Matrix(
-            [to_engine(v) for v in expanded.model.velocities]))):
-        assert canonical(a - b) == 0, ("C q'", index)
+    velocities = E.Matrix([to_engine(v) for v in expanded.model.velocities])
+    for index, (a, b) in enumerate(zip(recursive.engine.bias_forces, expanded.engine.C * velocities + expanded.engine.G)):
+        assert canonical(a - b) == 0, ("C q' + G", index)
 
 
 def test_recursive_formulation_differs_in_form():
@@ -53,3 +53,30 @@ def test_code_takes_the_recursive_formulation_only_where_the_expanded_one_swells
 @pytest.mark.slow
 def test_the_panda_code_takes_the_recursive_formulation():
     assert not derive_for_code(load_spec(SPECS / "panda.yaml")).model.expanded
+
+
+# Found by test_fuzz_systems: SymEngine's derivative left a sum nested inside a sum here, and its
+# CSE then dropped terms of C (fixed by algebra.rebuilt before every CSE).
+NESTED_SUM = """
+name: random_chain
+parameters: {g: 9.81}
+chain:
+  convention: dh
+  links:
+    - {joint: revolute, coordinate: q1, alpha: pi/2, mass: 1, com: [0.1, 0, 0], inertia: [0.02, 0.03, 0.04]}
+    - {joint: revolute, coordinate: q2, alpha: pi/2, mass: 1, com: [0.1, 0, 0], inertia: [0.02, 0.03, 0.04]}
+    - {joint: prismatic, coordinate: q3, alpha: -pi/2, theta: 0.2, mass: 1, com: [0.1, 0, 0], inertia: [0.02, 0.03, 0.04]}
+"""
+
+
+def test_generated_code_of_the_recursive_formulation_keeps_every_term(write_spec, tmp_path):
+    import numpy as np
+
+    from generated import close, import_python
+    path = write_spec(NESTED_SUM)
+    recursive = derive(build_model(load_spec(path), expanded=False))
+    module = import_python(recursive, tmp_path)
+    q, qd = np.array([0.27392337, -0.46042657, -0.91805295]), np.array([-0.96694473, 0.62654048, 0.82551115])
+    state = dict(zip(recursive.model.coordinates + recursive.model.velocities, np.concatenate([q, qd])))
+    reference = np.array(equations_of(path).C.xreplace(state).evalf(), dtype=float)
+    assert close(module.C(q, qd), reference)

@@ -135,9 +135,12 @@ def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_
     assert close(c.call("C", [q, qd], n * n, p)[1].reshape(n, n), py.C(q, qd))
     state = dict(zip(expanded.model.coordinates + expanded.model.velocities, np.concatenate([q, qd])))
     defaults = {p.symbol: p.default for p in expanded.model.parameters}
-    for name in ("D", "C"):
-        reference = np.array(getattr(expanded, name).xreplace(defaults).xreplace(state).evalf(), dtype=float)
-        assert close(getattr(py, name)(q) if name == "D" else py.C(q, qd), reference), name
+    reference = {name: np.array(getattr(expanded, name).xreplace(defaults).xreplace(state).evalf(), dtype=float)
+                 for name in "DCGF"}
+    assert close(py.D(q), reference["D"]) and close(py.C(q, qd), reference["C"])
+    qdd = rng.uniform(-1, 1, n)
+    tau = reference["D"] @ qdd + reference["C"] @ qd + reference["G"].ravel() + reference["F"].ravel()
+    assert close(py.inverse_dynamics(q, qd, qdd), tau)
     status, qdd = c.call("forward_dynamics", [q, qd, u], n, p)
     assert status == 0 and close(qdd, py.forward_dynamics(q, qd, u), 1e-9)
 

@@ -22,6 +22,7 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
+from lagrangegen.derive.spatial import composite_inertia_matrix, newton_euler_forces
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model, build_model
@@ -38,7 +39,7 @@ class EngineMatrices:
     G: object
     F: object
     B: object
-    coriolis_forces: object  # C q' (n x 1), computed directly where that is cheaper than C times q'
+    bias_forces: object  # C q' + G (n x 1), computed directly where that is cheaper than from C and G
 
 
 def _sympy_view(name: str) -> cached_property:
@@ -68,8 +69,12 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     qd = [to_engine(s) for s in model.velocities]
     n, m = len(q), len(model.inputs)
     form = canonical if model.expanded else as_built
+    chain = model.joints if not model.expanded else None  # the recursions of derive.spatial apply
     step("deriving the inertia matrix D")
-    D = inertia_matrix(model, q, qd, form) if D is None else D
+    if D is None and chain is not None:
+        D = composite_inertia_matrix(chain, n) + _extra_inertia(model, qd)
+    elif D is None:
+        D = inertia_matrix(model, q, qd, form)
     step("deriving the Coriolis matrix C")
     if model.expanded:
         C = coriolis_matrix(D, q, qd)
@@ -80,13 +85,18 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     step("deriving G, F and B")
     potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
     G = E.Matrix([form(potential.diff(x)) for x in q])
+    bias = coriolis_forces + G
+    if chain is not None:  # the same forces by the chain's recursion, in fewer operations
+        extra = _extra_coriolis_forces(model, q, qd)
+        bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
+                else newton_euler_forces(chain, qd, n) + extra + G)
     F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
     ons = [to_engine(i.on) for i in model.inputs]
     B = E.zeros(n, m)
     for k in range(n):
         for j in range(m):
             B[k, j] = form(ons[j].diff(q[k]))
-    return Equations(model, EngineMatrices(D, C, G, F, B, coriolis_forces))
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias))
 
 
 # The expanded formulation is tried for code while the expansion of D is bounded by this many
@@ -146,6 +156,8 @@ def _inertia_terms(model: Model, qd) -> list[list[list]]:
 
 def _extra_inertia(model: Model, qd):
     """The Hessian in q' of the description's own kinetic terms."""
+    if model.extra_kinetic == 0:
+        return E.zeros(len(qd), len(qd))
     kinetic = to_engine(model.extra_kinetic)
     return E.Matrix(len(qd), len(qd), [kinetic.diff(a).diff(b) for a in qd for b in qd])
 
@@ -216,6 +228,11 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
             if angular.shape[0] == 3:
                 torque += cross(angular, body.inertia * angular)
             forces += body.angular_jacobian.T * torque
-    if model.extra_kinetic != 0:
-        forces += coriolis_matrix(_extra_inertia(model, qd), q, qd) * qd_column
-    return forces
+    return forces + _extra_coriolis_forces(model, q, qd)
+
+
+def _extra_coriolis_forces(model: Model, q, qd):
+    """C q' of the description's own kinetic terms (rare, small): by their Christoffel symbols."""
+    if model.extra_kinetic == 0:
+        return E.zeros(len(q), 1)
+    return coriolis_matrix(_extra_inertia(model, qd), q, qd) * E.Matrix(qd)

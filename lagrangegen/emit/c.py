@@ -19,7 +19,7 @@ _DOCS = {
     "G": "Gravity and spring forces G(q) = dV/dq: G[NQ].",
     "F": "Dissipative forces F(q, qd) = dR/dqd: F[NQ].",
     "B": "Input matrix B(q): B[NQ*NU], row-major.",
-    "forward_dynamics": "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by a Cholesky\n"
+    "forward_dynamics": "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T\n"
                         " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
                         " * (qdd is then left unspecified).",
     "inverse_dynamics": "Forces tau[NQ] = D qdd + C qd + G + F.",

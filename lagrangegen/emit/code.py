@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.algebra import E, powers, to_engine
+from lagrangegen.algebra import E, powers, rebuilt, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.emit.printers import operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
@@ -115,7 +115,7 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str):
     if any(_CSE_NAME.fullmatch(s.name) for s in symbols):  # a declared x0 would meet the CSE's own
         hidden = {s: E.Symbol("@" + name) for s, name in symbols.items()}
         expressions = [e.xreplace(hidden) for e in expressions]
-    pairs, reduced = E.cse(expressions)
+    pairs, reduced = E.cse(rebuilt(expressions))
     shown = {v: E.Symbol(symbols[k]) for k, v in hidden.items()} or {s: E.Symbol(n) for s, n in symbols.items()}
     in_code = lambda e: e.xreplace({x: shown[x] for x in e.free_symbols if x in shown})
     count = 0
@@ -168,9 +168,9 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         for j in range(i, n):
             upper[i, j] = D[i, j]
     forces = B * E.Matrix([to_engine(i.symbol) for i in model.inputs]) if m else E.zeros(n, 1)
-    coriolis = equations.engine.coriolis_forces
-    rhs = forces - coriolis - G - F
-    tau = D * qdd + coriolis + G + F
+    bias = equations.engine.bias_forces  # C q' + G
+    rhs = forces - bias - F
+    tau = D * qdd + bias + F
     plan = [
         ("D", ("q",), {"D": D}),
         ("C", ("q", "qd"), {"C": C}),

@@ -14,9 +14,23 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
-from lagrangegen.model.kinematics import Frame, child_frame, point_height, point_jacobian, point_rate, world_frame
+from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
+                                          point_rate, skew, world_frame)
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import ChainSpec, LinkSpec
+from lagrangegen.trig import canonical
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One link of a serial chain in spatial form (6-vectors (angular, linear), in link axes),
+    for the recursions of lagrangegen.derive.spatial."""
+
+    index: int  # of its coordinate
+    transform: object  # 6 x 6: a twist in the parent's frame, seen in this link's frame
+    subspace: object  # 6 x 1: the link's twist relative to its parent, per unit q'
+    inertia: object  # 6 x 6: the link's spatial inertia about its frame's origin
+    armature: object  # the motor's ratio^2 * inertia (0 without a motor)
 
 
 @dataclass(frozen=True)
@@ -27,6 +41,10 @@ class Chain:
     frames: dict[str, Frame]  # "link1", ... for bodies given on a link's frame
     dissipation: object  # viscous joint damping, Rayleigh's function
     friction: tuple  # Coulomb friction forces, one per coordinate (sympy: sign and tanh)
+    # The links in spatial form, where each link moves by its own coordinate on a fixed base
+    # (a fixed base changes neither D nor C); else None.
+    joints: tuple[Joint, ...] | None
+    base_gravity: object | None  # 3 x 1: the gravitational acceleration in the base's axes
 
 
 def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
@@ -39,7 +57,9 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
         rotation = (rotation_matrix(spec.base_rotation, table, "chain base") if spec.base_rotation is not None
                     else E.eye(3))
         frame = child_frame(frame, rotation, position, q, table.qd, table.form)
-    links, motors, frames = [], [], {}
+    base_gravity = frame.gravity
+    links, motors, frames, joints = [], [], {}, []
+    serial = all(e == 0 for e in list(frame.angular) + list(frame.linear))  # the base stays
     dissipation = E.Integer(0)
     friction = [sp.Integer(0)] * n
     for number, link in enumerate(spec.links, start=1):
@@ -50,13 +70,17 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
         rotation, offset = _dh_transform(spec.convention, link, to_engine(coordinate), table, what)
         frame = child_frame(frame, rotation, offset, q, table.qd, table.form)
         frames[f"link{number}"] = frame
-        links.append(_link_body(f"link{number}", link, frame, table, what))
+        body = _link_body(f"link{number}", link, frame, table, what)
+        links.append(body)
+        armature = E.Integer(0)
         if link.motor is not None:
             ratio = table.engine_position(link.motor.ratio, f"{what}: motor ratio")
             rotor = E.zeros(1, n)
             rotor[0, index] = ratio
             inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
             motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
+            armature = ratio**2 * inertia[0, 0]
+        joints.append(_joint(index, to_engine(coordinate), rotation, offset, link, body, armature, table, what))
         if link.damping is not None:
             dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
         if link.coulomb is not None:
@@ -66,7 +90,33 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
                 friction[index] += level * sp.tanh(velocity / width)
             else:
                 friction[index] += level * sp.sign(velocity)
-    return Chain(tuple(links + motors), frames, dissipation, tuple(friction))
+    serial = serial and len({j.index for j in joints}) == len(joints)
+    return Chain(tuple(links + motors), frames, dissipation, tuple(friction), tuple(joints) if serial else None,
+                 base_gravity)
+
+
+def _joint(index: int, coordinate, rotation, offset, link: LinkSpec, body: Body, armature, table, what) -> Joint:
+    transpose = rotation.T
+    transform = E.zeros(6, 6)  # (w, v) -> (R^T w, R^T (v - p x w))
+    shifted = -transpose * skew(offset)
+    for i in range(3):
+        for j in range(3):
+            transform[i, j] = transform[i + 3, j + 3] = transpose[i, j]
+            transform[i + 3, j] = shifted[i, j]
+    angular = angular_jacobian(rotation, [coordinate], canonical)
+    linear = (transpose * offset.diff(coordinate)).applyfunc(canonical)  # constant for a DH row
+    subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
+    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
+    moment = skew(com) * body.mass
+    about_origin = (body.inertia if body.inertia is not None else E.zeros(3, 3)) + moment * skew(com).T
+    inertia = E.zeros(6, 6)
+    for i in range(3):
+        for j in range(3):
+            inertia[i, j] = about_origin[i, j]
+            inertia[i, j + 3] = moment[i, j]
+            inertia[i + 3, j] = moment[j, i]
+        inertia[i + 3, i + 3] = body.mass
+    return Joint(index, transform, subspace, inertia, armature)
 
 
 def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):

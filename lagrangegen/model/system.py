@@ -9,7 +9,7 @@ import sympy as sp
 from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_body
-from lagrangegen.model.chain import build_chain
+from lagrangegen.model.chain import Joint, build_chain
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import Spec
@@ -47,6 +47,12 @@ class Model:
     friction: tuple[sp.Expr, ...]  # generalized Coulomb friction forces, added to F = dR/dq'
     symbols: Symbols  # converts engine expressions back to sympy with this model's symbols
     expanded: bool  # kinematics in the trigonometric normal form (else as built, for code)
+    # For a serial chain with no other bodies: its links in spatial form, for the recursions of
+    # derive.spatial; else None.
+    joints: tuple[Joint, ...] | None = None
+    # With joints and no potential but gravity: gravity in the chain base's axes (3 x 1), so that
+    # the Newton-Euler recursion gives C q' + G at once; else None.
+    chain_gravity: object | None = None
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
@@ -109,6 +115,9 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
         symbols=symbols,
         expanded=expanded,
+        joints=chain.joints if chain and not spec.bodies else None,
+        chain_gravity=(chain.base_gravity if chain and chain.joints and not spec.bodies and not spec.springs
+                       and not spec.potential else None),
     )
 
 

@@ -91,28 +91,30 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
 }
 
 /* Solves A x = b in place for symmetric positive definite A, of which only the upper triangle
- * is read: A = U^T U with U overwriting it, then U^T y = b and U x = y. Returns -1 if A is not
- * positive definite (a NaN counts as not). */
-static int two_link_planar_cholesky_solve(double *A, double *x)
+ * is read: A = U^T diag(d) U with U unit upper triangular overwriting it (no square roots), then
+ * U^T y = b, y /= d and U x = y. Returns -1 if A is not positive definite (a NaN counts as not). */
+static int two_link_planar_ldlt_solve(double *A, double *x)
 {
     const int n = TWO_LINK_PLANAR_NQ;
+    double d[TWO_LINK_PLANAR_NQ], inverse[TWO_LINK_PLANAR_NQ], w[TWO_LINK_PLANAR_NQ];
     int i, j, k;
     for (j = 0; j < n; ++j) {
-        double d = A[j * n + j];
+        double djj = A[j * n + j];
         for (k = 0; k < j; ++k) {
-            d -= A[k * n + j] * A[k * n + j];
+            w[k] = A[k * n + j] * d[k];  /* U[k][j] d[k] */
+            djj -= w[k] * A[k * n + j];
         }
-        if (!(d > 0.0)) {
+        if (!(djj > 0.0)) {
             return -1;
         }
-        d = sqrt(d);
-        A[j * n + j] = d;
+        d[j] = djj;
+        inverse[j] = 1.0 / djj;
         for (i = j + 1; i < n; ++i) {
             double s = A[j * n + i];
             for (k = 0; k < j; ++k) {
-                s -= A[k * n + j] * A[k * n + i];
+                s -= w[k] * A[k * n + i];
             }
-            A[j * n + i] = s / d;
+            A[j * n + i] = s * inverse[j];
         }
     }
     for (i = 0; i < n; ++i) {
@@ -120,14 +122,14 @@ static int two_link_planar_cholesky_solve(double *A, double *x)
         for (k = 0; k < i; ++k) {
             s -= A[k * n + i] * x[k];
         }
-        x[i] = s / A[i * n + i];
+        x[i] = s;
     }
     for (i = n - 1; i >= 0; --i) {
-        double s = x[i];
+        double s = x[i] * inverse[i];
         for (k = i + 1; k < n; ++k) {
             s -= A[i * n + k] * x[k];
         }
-        x[i] = s / A[i * n + i];
+        x[i] = s;
     }
     return 0;
 }
@@ -155,15 +157,15 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double t3 = I2 + m2*lc2*lc2;
     const double t4 = g*cos(q1);
     const double t5 = sin(q2)*lc2;
-    const double t6 = m2*(t4*t1 - g*t5*sin(q1));
-    const double t7 = t5*t0;
-    const double t8 = t7*q1_dot;
+    const double t6 = t5*t0;
+    const double t7 = t6*q1_dot;
+    const double t8 = m2*(t4*t1 - g*t5*sin(q1));
     L[0] = t3 + m1*lc1*lc1 + I1 + l1*l1*m2 + 2.0*t2;
     L[1] = t3 + t2;
     L[3] = t3;
-    qdd[0] = tau1 - (q2_dot*(-t7*q2_dot - t8) - t8*q2_dot) - (t4*m1*lc1 + t4*t0 + t6);
-    qdd[1] = tau2 - t7*q1_dot*q1_dot - t6;
-    return two_link_planar_cholesky_solve(L, qdd);
+    qdd[0] = tau1 - (t4*t0 + t4*m1*lc1 + q2_dot*(-t6*q2_dot - t7) + t8 - t7*q2_dot);
+    qdd[1] = tau2 - (t6*q1_dot*q1_dot + t8);
+    return two_link_planar_ldlt_solve(L, qdd);
 }
 
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau)
@@ -182,18 +184,18 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     const double I1 = p->I1;
     const double I2 = p->I2;
     const double g = p->g;
-    const double t0 = g*cos(q1);
     const double sin_q2 = sin(q2);
-    const double t1 = l1*m2;
-    const double t2 = t1*lc2;
-    const double t3 = t2*sin_q2;
-    const double t4 = t3*q1_dot;
+    const double t0 = l1*m2;
+    const double t1 = t0*lc2;
+    const double t2 = t1*sin_q2;
+    const double t3 = t2*q1_dot;
+    const double t4 = g*cos(q1);
     const double cos_q2 = cos(q2);
-    const double t5 = t2*cos_q2;
+    const double t5 = t1*cos_q2;
     const double t6 = I2 + m2*lc2*lc2;
     const double t7 = t6 + t5;
     const double t8 = m2*lc2;
-    const double t9 = t8*(t0*cos_q2 - g*sin(q1)*sin_q2);
-    tau[0] = t0*(t1 + m1*lc1) + (2.0*t5 + l1*l1*m2 + I1 + m1*lc1*lc1 + t6)*q1_ddot + t7*q2_ddot + q2_dot*(-t3*q2_dot - 2.0*t4) + t9;
-    tau[1] = t7*q1_ddot + t9 + t3*q1_dot*q1_dot + t6*q2_ddot;
+    const double t9 = t8*(t4*cos_q2 - g*sin(q1)*sin_q2);
+    tau[0] = t4*(t0 + m1*lc1) + q2_dot*(-2.0*t3 - t2*q2_dot) + (2.0*t5 + l1*l1*m2 + I1 + m1*lc1*lc1 + t6)*q1_ddot + t9 + t7*q2_ddot;
+    tau[1] = t9 + t7*q1_ddot + t6*q2_ddot + t2*q1_dot*q1_dot;
 }

@@ -57,7 +57,7 @@ void two_link_planar_F(const double *q, const double *qd, const two_link_planar_
 /* Input matrix B(q): B[NQ*NU], row-major. */
 void two_link_planar_B(const double *q, const two_link_planar_params *p, double *B);
 
-/* Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by a Cholesky
+/* Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T
  * factorisation on the stack. Returns 0, or -1 where D is not positive definite
  * (qdd is then left unspecified). */
 int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd);

@@ -222,16 +222,16 @@ def forward_dynamics(q, qd, u, params=None):
     t3 = I2 + m2*lc2**2
     t4 = g*fn.cos(q1)
     t5 = fn.sin(q2)*lc2
-    t6 = m2*(t4*t1 - g*t5*fn.sin(q1))
-    t7 = t5*t0
-    t8 = t7*q1_dot
+    t6 = t5*t0
+    t7 = t6*q1_dot
+    t8 = m2*(t4*t1 - g*t5*fn.sin(q1))
     D = np.zeros(shape + (2, 2))
     D[..., 0, 0] = t3 + m1*lc1**2 + I1 + l1**2*m2 + 2*t2
     D[..., 0, 1] = D[..., 1, 0] = t3 + t2
     D[..., 1, 1] = t3
     rhs = np.zeros(shape + (2,))
-    rhs[..., 0] = tau1 - (q2_dot*(-t7*q2_dot - t8) - t8*q2_dot) - (t4*m1*lc1 + t4*t0 + t6)
-    rhs[..., 1] = tau2 - t7*q1_dot**2 - t6
+    rhs[..., 0] = tau1 - (t4*t0 + t4*m1*lc1 + q2_dot*(-t6*q2_dot - t7) + t8 - t7*q2_dot)
+    rhs[..., 1] = tau2 - (t6*q1_dot**2 + t8)
     try:
         np.linalg.cholesky(D)
     except np.linalg.LinAlgError:
@@ -271,19 +271,19 @@ def inverse_dynamics(q, qd, qdd, params=None):
     I1 = p['I1']
     I2 = p['I2']
     g = p['g']
-    t0 = g*fn.cos(q1)
     sin_q2 = fn.sin(q2)
-    t1 = l1*m2
-    t2 = t1*lc2
-    t3 = t2*sin_q2
-    t4 = t3*q1_dot
+    t0 = l1*m2
+    t1 = t0*lc2
+    t2 = t1*sin_q2
+    t3 = t2*q1_dot
+    t4 = g*fn.cos(q1)
     cos_q2 = fn.cos(q2)
-    t5 = t2*cos_q2
+    t5 = t1*cos_q2
     t6 = I2 + m2*lc2**2
     t7 = t6 + t5
     t8 = m2*lc2
-    t9 = t8*(t0*cos_q2 - g*fn.sin(q1)*sin_q2)
+    t9 = t8*(t4*cos_q2 - g*fn.sin(q1)*sin_q2)
     tau = np.zeros(shape + (2,))
-    tau[..., 0] = t0*(t1 + m1*lc1) + (2*t5 + l1**2*m2 + I1 + m1*lc1**2 + t6)*q1_ddot + t7*q2_ddot + q2_dot*(-t3*q2_dot - 2*t4) + t9
-    tau[..., 1] = t7*q1_ddot + t9 + t3*q1_dot**2 + t6*q2_ddot
+    tau[..., 0] = t4*(t0 + m1*lc1) + q2_dot*(-2*t3 - t2*q2_dot) + (2*t5 + l1**2*m2 + I1 + m1*lc1**2 + t6)*q1_ddot + t9 + t7*q2_ddot
+    tau[..., 1] = t9 + t7*q1_ddot + t6*q2_ddot + t2*q1_dot**2
     return tau
