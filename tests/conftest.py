@@ -16,7 +16,8 @@ from lagrangegen.spec import load_spec
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 ALL_SPECS = sorted(SPECS.glob("*.yaml"))
-# The Panda takes about a minute to derive and emit: it has its own tests (test_chains, test_panda).
+# The Panda's expanded equations take minutes to print and lambdify: it is left out of the per-spec
+# loops; its generated code (seconds to derive) has its own tests in test_chains and test_formulations.
 SPECS_BUT_PANDA = [p for p in ALL_SPECS if p.stem != "panda"]
 # Described by explicit bodies, small enough for sympy's simplify in an independent check.
 EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
