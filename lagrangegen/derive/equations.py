@@ -10,8 +10,10 @@ Two formulations give the same equations:
   of the expanded D. This is the form people read, and the most compact one for small systems.
 - recursive: entries left as the nested products the body-frame kinematics builds; C q' from
   the Newton-Euler forces at q'' = 0, and the Christoffel C as half its Jacobian in q' (see
-  `newton_euler_coriolis_forces`); the code generator's CSE then shares the products. Nothing
-  is ever expanded, so dense 3-D arms derive in a fraction of a second.
+  `newton_euler_coriolis_forces`); for a serial chain with no other bodies, the recursions of
+  `derive.spatial` instead (composite inertias for D and C, Newton-Euler for C q' + G). The
+  code generator's CSE then shares the products. Nothing is ever expanded, so dense 3-D arms
+  derive in a fraction of a second.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
-from lagrangegen.derive.spatial import composite_inertia_matrix, newton_euler_forces
+from lagrangegen.derive.spatial import christoffel_matrix, composite_inertia_matrix, newton_euler_forces
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model, build_model
@@ -75,21 +77,22 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
         D = composite_inertia_matrix(chain, n) + _extra_inertia(model, qd)
     elif D is None:
         D = inertia_matrix(model, q, qd, form)
-    step("deriving the Coriolis matrix C")
-    if model.expanded:
+    step("deriving the Coriolis matrix C and G")
+    potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
+    G = E.Matrix([form(potential.diff(x)) for x in q])
+    if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
+        extra = _extra_coriolis_forces(model, q, qd)
+        C = christoffel_matrix(chain, qd, n) + coriolis_matrix(_extra_inertia(model, qd), q, qd)
+        bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
+                else newton_euler_forces(chain, qd, n) + extra + G)
+    elif model.expanded:
         C = coriolis_matrix(D, q, qd)
-        coriolis_forces = C * E.Matrix(qd)
+        bias = C * E.Matrix(qd) + G
     else:
         coriolis_forces = newton_euler_coriolis_forces(model, q, qd)
         C = coriolis_forces.jacobian(E.Matrix(qd)) / 2  # see newton_euler_coriolis_forces
-    step("deriving G, F and B")
-    potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
-    G = E.Matrix([form(potential.diff(x)) for x in q])
-    bias = coriolis_forces + G
-    if chain is not None:  # the same forces by the chain's recursion, in fewer operations
-        extra = _extra_coriolis_forces(model, q, qd)
-        bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
-                else newton_euler_forces(chain, qd, n) + extra + G)
+        bias = coriolis_forces + G
+    step("deriving F and B")
     F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
     ons = [to_engine(i.on) for i in model.inputs]
     B = E.zeros(n, m)

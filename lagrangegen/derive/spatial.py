@@ -1,5 +1,6 @@
-"""Featherstone's recursions on a serial chain, in link frames, for the recursive formulation:
-D by the composite-rigid-body algorithm and C q' by Newton-Euler (at q'' = 0, without gravity).
+"""Recursions on a serial chain for the recursive formulation: D by the composite-rigid-body
+algorithm and C q' (+ G) by Newton-Euler, in link frames (Featherstone), and the Christoffel C
+by the composite algorithm of Echeandia and Wensing, in world axes.
 
 Each link's inertia is carried to its parent once (composite inertias), and each force once per
 ancestor, instead of summing m Jv^T Jv over every body: with the CSE, about 40 % fewer operations
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 from lagrangegen.algebra import E
 from lagrangegen.model.chain import Joint
-from lagrangegen.model.kinematics import cross
+from lagrangegen.model.kinematics import cross, skew
 
 
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
@@ -65,3 +66,98 @@ def _force_cross(V, f):
     """V x* f for a twist and a force (moment, force): (w x n + v x f, w x f)."""
     top, bottom = cross(V[:3, 0], f[:3, 0]) + cross(V[3:, 0], f[3:, 0]), cross(V[:3, 0], f[3:, 0])
     return E.Matrix([*top, *bottom])
+
+
+def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
+    """The Christoffel C (n x n) of the chain's links, by the composite algorithm of Echeandia and
+    Wensing (2021, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for
+    rigid-body systems"), in world axes about the world origin, where twists of joints add up
+    and composite inertias are plain sums. Each body contributes its inertia I and the
+    Christoffel-consistent B(v) = 1/2 ((v x*) I + (I v) xbar* - I (v x)); then, for joint j with
+    the composites of links j.. and every ancestor i,
+        C[i][j] = s_i . (Ic s_j' + Bc s_j),   C[j][i] = s_i' . (Ic s_j) + s_i . (Bc^T s_j),
+    with s the joints' twists and s' = v x s their rates. (Rotors add nothing to C.)"""
+    rotation, origin, velocity = E.eye(3), E.zeros(3, 1), E.zeros(6, 1)
+    twists, inertias, factors = [], [], []
+    for joint in joints:
+        rotation_in_parent, offset = _rotation_and_offset(joint.transform)
+        origin = origin + rotation * offset
+        rotation = rotation * rotation_in_parent
+        twist = _to_world(rotation, origin, joint.subspace)
+        velocity = velocity + twist * qd[joint.index]
+        inertia = _inertia_to_world(rotation, origin, joint.inertia)
+        momentum = inertia * velocity
+        twists.append((twist, _motion_cross_matrix(velocity) * twist))
+        inertias.append(inertia)
+        factors.append((_force_cross_matrix(velocity) * inertia + _momentum_matrix(momentum)
+                        - inertia * _motion_cross_matrix(velocity)) / 2)
+    for k in range(len(joints) - 1, 0, -1):  # composites of links k..
+        inertias[k - 1] = inertias[k - 1] + inertias[k]
+        factors[k - 1] = factors[k - 1] + factors[k]
+    C = E.zeros(n, n)
+    for j in range(len(joints) - 1, -1, -1):
+        twist, rate = twists[j]
+        pushed = inertias[j] * rate + factors[j] * twist
+        carried = inertias[j] * twist
+        reflected = factors[j].T * twist
+        index = joints[j].index
+        C[index, index] += (twist.T * pushed)[0, 0]
+        for i in range(j - 1, -1, -1):
+            ancestor, ancestor_rate = twists[i]
+            C[joints[i].index, index] += (ancestor.T * pushed)[0, 0]
+            C[index, joints[i].index] += (ancestor_rate.T * carried + ancestor.T * reflected)[0, 0]
+    return C
+
+
+def _rotation_and_offset(transform):
+    """(R, p) of a link's transform [[R^T, 0], [-R^T [p]x, R^T]]: R child-to-parent, p in parent axes."""
+    transpose = E.Matrix(3, 3, [transform[i, j] for i in range(3) for j in range(3)])
+    rotation = transpose.T
+    p_cross = -(rotation * E.Matrix(3, 3, [transform[i + 3, j] for i in range(3) for j in range(3)]))
+    return rotation, E.Matrix([p_cross[2, 1], p_cross[0, 2], p_cross[1, 0]])
+
+
+def _to_world(rotation, origin, twist):
+    """A twist (link axes, about the link's origin) in world axes about the world origin."""
+    angular = rotation * E.Matrix([twist[0], twist[1], twist[2]])
+    linear = rotation * E.Matrix([twist[3], twist[4], twist[5]]) + cross(origin, angular)
+    return E.Matrix([*angular, *linear])
+
+
+def _inertia_to_world(rotation, origin, inertia):
+    """A spatial inertia (link axes, about the link's origin) in world axes about the world origin."""
+    mass = inertia[3, 3]
+    about_link = E.Matrix(3, 3, [inertia[i, j] for i in range(3) for j in range(3)])
+    moment_cross = E.Matrix(3, 3, [inertia[i, j + 3] for i in range(3) for j in range(3)])  # m [c]x
+    first_moment = rotation * E.Matrix([moment_cross[2, 1], moment_cross[0, 2], moment_cross[1, 0]])
+    shift, moment = skew(origin), skew(first_moment)
+    rotational = (rotation * about_link * rotation.T + mass * shift * shift.T + shift * moment.T
+                  + moment * shift.T)
+    total_moment = skew(first_moment + origin * mass)
+    return _blocks(rotational, total_moment, total_moment.T, E.eye(3) * mass)
+
+
+def _blocks(a, b, c, d):
+    out = E.zeros(6, 6)
+    for i in range(3):
+        for j in range(3):
+            out[i, j], out[i, j + 3], out[i + 3, j], out[i + 3, j + 3] = a[i, j], b[i, j], c[i, j], d[i, j]
+    return out
+
+
+def _motion_cross_matrix(twist):
+    """(v x): [[w x, 0], [v x, w x]]."""
+    angular, linear = skew(twist[:3, 0]), skew(twist[3:, 0])
+    return _blocks(angular, E.zeros(3, 3), linear, angular)
+
+
+def _force_cross_matrix(twist):
+    """(v x*) = -(v x)^T: [[w x, v x], [0, w x]]."""
+    angular, linear = skew(twist[:3, 0]), skew(twist[3:, 0])
+    return _blocks(angular, linear, E.zeros(3, 3), angular)
+
+
+def _momentum_matrix(force):
+    """(f xbar*), defined by (f xbar*) v = v x* f: [[-[n]x, -[f]x], [-[f]x, 0]]."""
+    moment, linear = skew(force[:3, 0]), skew(force[3:, 0])
+    return _blocks(-moment, -linear, -linear, E.zeros(3, 3))
