@@ -5,7 +5,7 @@ by the composite algorithm of Echeandia and Wensing, in world axes.
 Each link's inertia is carried to its parent once (composite inertias), and each force once per
 ancestor, instead of summing m Jv^T Jv over every body: with the CSE, about 40 % fewer operations
 in the Panda's D and C q'. Spatial vectors are (angular, linear); `model.chain.Joint` holds a
-link's transform, motion subspace and spatial inertia.
+link's placement in its parent, motion subspace and inertial parameters.
 """
 
 from __future__ import annotations
@@ -17,16 +17,16 @@ from lagrangegen.model.kinematics import cross, skew
 
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
     """D (n x n) of the chain's links and motors."""
-    composite = [joint.inertia for joint in joints]
+    transforms = [link_transform(joint) for joint in joints]
+    composite = [spatial_inertia(joint.mass, joint.com, joint.inertia) for joint in joints]
     for k in range(len(joints) - 1, 0, -1):
-        transform = joints[k].transform
-        composite[k - 1] = composite[k - 1] + transform.T * composite[k] * transform
+        composite[k - 1] = composite[k - 1] + transforms[k].T * composite[k] * transforms[k]
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
         force = composite[k] * joint.subspace  # the force that moves links k.. by a unit q'_k
         D[joint.index, joint.index] += (joint.subspace.T * force)[0, 0] + joint.armature
         for ancestor in range(k - 1, -1, -1):
-            force = joints[ancestor + 1].transform.T * force
+            force = transforms[ancestor + 1].T * force
             entry = (joints[ancestor].subspace.T * force)[0, 0]
             D[joint.index, joints[ancestor].index] += entry
             D[joints[ancestor].index, joint.index] += entry
@@ -40,32 +40,21 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     velocity, acceleration = E.zeros(6, 1), E.zeros(6, 1)
     if gravity is not None:
         acceleration[3, 0], acceleration[4, 0], acceleration[5, 0] = -gravity[0], -gravity[1], -gravity[2]
+    transforms = [link_transform(joint) for joint in joints]
     forces = []
-    for joint in joints:
+    for joint, transform in zip(joints, transforms):
+        inertia = spatial_inertia(joint.mass, joint.com, joint.inertia)
         relative = joint.subspace * qd[joint.index]
-        velocity = joint.transform * velocity + relative
-        acceleration = joint.transform * acceleration + _motion_cross(velocity, relative)
-        momentum = joint.inertia * velocity
-        forces.append(joint.inertia * acceleration + _force_cross(velocity, momentum))
+        velocity = transform * velocity + relative
+        acceleration = transform * acceleration + _motion_cross_matrix(velocity) * relative
+        forces.append(inertia * acceleration + _force_cross_matrix(velocity) * (inertia * velocity))
     out = E.zeros(n, 1)
     total = E.zeros(6, 1)
     for k in range(len(joints) - 1, -1, -1):
         total = forces[k] + total
         out[joints[k].index] = (joints[k].subspace.T * total)[0, 0]
-        total = joints[k].transform.T * total
+        total = transforms[k].T * total
     return out
-
-
-def _motion_cross(V, W):
-    """V x W for twists: (w x a, w x b + v x a)."""
-    top, bottom = cross(V[:3, 0], W[:3, 0]), cross(V[:3, 0], W[3:, 0]) + cross(V[3:, 0], W[:3, 0])
-    return E.Matrix([*top, *bottom])
-
-
-def _force_cross(V, f):
-    """V x* f for a twist and a force (moment, force): (w x n + v x f, w x f)."""
-    top, bottom = cross(V[:3, 0], f[:3, 0]) + cross(V[3:, 0], f[3:, 0]), cross(V[:3, 0], f[3:, 0])
-    return E.Matrix([*top, *bottom])
 
 
 def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
@@ -80,12 +69,13 @@ def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
     rotation, origin, velocity = E.eye(3), E.zeros(3, 1), E.zeros(6, 1)
     twists, inertias, factors = [], [], []
     for joint in joints:
-        rotation_in_parent, offset = _rotation_and_offset(joint.transform)
-        origin = origin + rotation * offset
-        rotation = rotation * rotation_in_parent
-        twist = _to_world(rotation, origin, joint.subspace)
+        origin = origin + rotation * joint.offset
+        rotation = rotation * joint.rotation
+        angular = rotation * joint.subspace[:3, 0]
+        linear = rotation * joint.subspace[3:, 0] + cross(origin, angular)  # about the world origin
+        twist = E.Matrix([*angular, *linear])
         velocity = velocity + twist * qd[joint.index]
-        inertia = _inertia_to_world(rotation, origin, joint.inertia)
+        inertia = spatial_inertia(joint.mass, origin + rotation * joint.com, rotation * joint.inertia * rotation.T)
         momentum = inertia * velocity
         twists.append((twist, _motion_cross_matrix(velocity) * twist))
         inertias.append(inertia)
@@ -109,32 +99,17 @@ def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
     return C
 
 
-def _rotation_and_offset(transform):
-    """(R, p) of a link's transform [[R^T, 0], [-R^T [p]x, R^T]]: R child-to-parent, p in parent axes."""
-    transpose = E.Matrix(3, 3, [transform[i, j] for i in range(3) for j in range(3)])
-    rotation = transpose.T
-    p_cross = -(rotation * E.Matrix(3, 3, [transform[i + 3, j] for i in range(3) for j in range(3)]))
-    return rotation, E.Matrix([p_cross[2, 1], p_cross[0, 2], p_cross[1, 0]])
+def link_transform(joint: Joint):
+    """6 x 6: a twist in the parent's frame, seen in the link's: (w, v) -> (R^T w, R^T (v - p x w))."""
+    transpose = joint.rotation.T
+    return _blocks(transpose, E.zeros(3, 3), -transpose * skew(joint.offset), transpose)
 
 
-def _to_world(rotation, origin, twist):
-    """A twist (link axes, about the link's origin) in world axes about the world origin."""
-    angular = rotation * E.Matrix([twist[0], twist[1], twist[2]])
-    linear = rotation * E.Matrix([twist[3], twist[4], twist[5]]) + cross(origin, angular)
-    return E.Matrix([*angular, *linear])
-
-
-def _inertia_to_world(rotation, origin, inertia):
-    """A spatial inertia (link axes, about the link's origin) in world axes about the world origin."""
-    mass = inertia[3, 3]
-    about_link = E.Matrix(3, 3, [inertia[i, j] for i in range(3) for j in range(3)])
-    moment_cross = E.Matrix(3, 3, [inertia[i, j + 3] for i in range(3) for j in range(3)])  # m [c]x
-    first_moment = rotation * E.Matrix([moment_cross[2, 1], moment_cross[0, 2], moment_cross[1, 0]])
-    shift, moment = skew(origin), skew(first_moment)
-    rotational = (rotation * about_link * rotation.T + mass * shift * shift.T + shift * moment.T
-                  + moment * shift.T)
-    total_moment = skew(first_moment + origin * mass)
-    return _blocks(rotational, total_moment, total_moment.T, E.eye(3) * mass)
+def spatial_inertia(mass, point, rotational):
+    """6 x 6 about the axes' origin, of a body with its centre of mass at `point` and the
+    rotational inertia `rotational` about it: [[I + m [c] [c]^T, m [c]], [m [c]^T, m 1]]."""
+    moment = skew(point) * mass
+    return _blocks(rotational + moment * skew(point).T, moment, moment.T, E.eye(3) * mass)
 
 
 def _blocks(a, b, c, d):

@@ -15,7 +15,7 @@ import sympy as sp
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
-                                          point_rate, skew, world_frame)
+                                          point_rate, world_frame)
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import ChainSpec, LinkSpec
 from lagrangegen.trig import canonical
@@ -23,13 +23,15 @@ from lagrangegen.trig import canonical
 
 @dataclass(frozen=True)
 class Joint:
-    """One link of a serial chain in spatial form (6-vectors (angular, linear), in link axes),
-    for the recursions of lagrangegen.derive.spatial."""
+    """One link of a serial chain, as the recursions of lagrangegen.derive.spatial take it."""
 
     index: int  # of its coordinate
-    transform: object  # 6 x 6: a twist in the parent's frame, seen in this link's frame
-    subspace: object  # 6 x 1: the link's twist relative to its parent, per unit q'
-    inertia: object  # 6 x 6: the link's spatial inertia about its frame's origin
+    rotation: object  # 3 x 3: link-to-parent
+    offset: object  # 3 x 1: the link's origin in parent axes
+    subspace: object  # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes
+    mass: object
+    com: object  # 3 x 1, link axes
+    inertia: object  # 3 x 3 about the centre of mass, link axes
     armature: object  # the motor's ratio^2 * inertia (0 without a motor)
 
 
@@ -70,7 +72,8 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
         rotation, offset = _dh_transform(spec.convention, link, to_engine(coordinate), table, what)
         frame = child_frame(frame, rotation, offset, q, table.qd, table.form)
         frames[f"link{number}"] = frame
-        body = _link_body(f"link{number}", link, frame, table, what)
+        com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
+        body = _link_body(f"link{number}", link, com, frame, table, what)
         links.append(body)
         armature = E.Integer(0)
         if link.motor is not None:
@@ -80,7 +83,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
             inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
             motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
             armature = ratio**2 * inertia[0, 0]
-        joints.append(_joint(index, to_engine(coordinate), rotation, offset, link, body, armature, table, what))
+        joints.append(_joint(index, to_engine(coordinate), rotation, offset, com, body, armature))
         if link.damping is not None:
             dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
         if link.coulomb is not None:
@@ -95,28 +98,12 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
                  base_gravity)
 
 
-def _joint(index: int, coordinate, rotation, offset, link: LinkSpec, body: Body, armature, table, what) -> Joint:
-    transpose = rotation.T
-    transform = E.zeros(6, 6)  # (w, v) -> (R^T w, R^T (v - p x w))
-    shifted = -transpose * skew(offset)
-    for i in range(3):
-        for j in range(3):
-            transform[i, j] = transform[i + 3, j + 3] = transpose[i, j]
-            transform[i + 3, j] = shifted[i, j]
+def _joint(index: int, coordinate, rotation, offset, com, body: Body, armature) -> Joint:
     angular = angular_jacobian(rotation, [coordinate], canonical)
-    linear = (transpose * offset.diff(coordinate)).applyfunc(canonical)  # constant for a DH row
+    linear = (rotation.T * offset.diff(coordinate)).applyfunc(canonical)  # constant for a DH row
     subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
-    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
-    moment = skew(com) * body.mass
-    about_origin = (body.inertia if body.inertia is not None else E.zeros(3, 3)) + moment * skew(com).T
-    inertia = E.zeros(6, 6)
-    for i in range(3):
-        for j in range(3):
-            inertia[i, j] = about_origin[i, j]
-            inertia[i, j + 3] = moment[i, j]
-            inertia[i + 3, j] = moment[j, i]
-        inertia[i + 3, i + 3] = body.mass
-    return Joint(index, transform, subspace, inertia, armature)
+    inertia = body.inertia if body.inertia is not None else E.zeros(3, 3)
+    return Joint(index, rotation, offset, subspace, body.mass, com, inertia, armature)
 
 
 def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):
@@ -136,9 +123,8 @@ def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTabl
     return rotation, origin
 
 
-def _link_body(name: str, link: LinkSpec, frame: Frame, table: SymbolTable, what: str) -> Body:
+def _link_body(name: str, link: LinkSpec, com, frame: Frame, table: SymbolTable, what: str) -> Body:
     mass = table.engine_position(link.mass, f"{what}: mass") if link.mass is not None else E.Integer(0)
-    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
     inertia = None
     if link.inertia is not None:
         inertia = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
