@@ -76,7 +76,7 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     if D is None and chain is not None:
         D = composite_inertia_matrix(chain, n) + _extra_inertia(model, qd)
     elif D is None:
-        D = inertia_matrix(model, q, qd, form)
+        D = inertia_matrix(model, qd, form)
     step("deriving the Coriolis matrix C and G")
     potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
     G = E.Matrix([form(potential.diff(x)) for x in q])
@@ -115,13 +115,10 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     try:
         step("building the model")
         model = build_model(spec)
-        qd = [to_engine(s) for s in model.velocities]
-        terms = _inertia_terms(model, qd)
-        n = len(qd)
-        bound = sum(expanded_size(E.Add(*terms[i][j])) for i in range(n) for j in range(i, n))
-        if bound <= EXPAND_FOR_CODE_UP_TO_TERMS:
+        sums = _inertia_sums(model, [to_engine(s) for s in model.velocities])
+        if sum(expanded_size(entry) for entry in sums.values()) <= EXPAND_FOR_CODE_UP_TO_TERMS:
             step("deriving the inertia matrix D")
-            D = inertia_matrix(model, [to_engine(s) for s in model.coordinates], qd)
+            D = _symmetric(sums, len(model.velocities), canonical)
             if coriolis_is_expanded(D):
                 return derive(model, step, D)
     except TooLarge:
@@ -130,19 +127,13 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     return derive(build_model(spec, expanded=False), step)
 
 
-def inertia_matrix(model: Model, q, qd, form=canonical):
+def inertia_matrix(model: Model, qd, form=canonical):
     """D as an engine matrix, from the bodies' Jacobians and the extra kinetic terms."""
-    n = len(q)
-    terms = _inertia_terms(model, qd)
-    D = E.zeros(n, n)
-    for i in range(n):
-        for j in range(i, n):
-            D[i, j] = D[j, i] = form(E.Add(*terms[i][j]))
-    return D
+    return _symmetric(_inertia_sums(model, qd), len(qd), form)
 
 
-def _inertia_terms(model: Model, qd) -> list[list[list]]:
-    """The terms of D's upper triangle, body by body: terms[i][j] for j >= i."""
+def _inertia_sums(model: Model, qd) -> dict[tuple[int, int], object]:
+    """D's upper triangle as sums of the bodies' terms, not yet in any form: (i, j) for j >= i."""
     n = len(qd)
     terms = [[[] for _ in range(n)] for _ in range(n)]
     for body in model.bodies:
@@ -154,7 +145,14 @@ def _inertia_terms(model: Model, qd) -> list[list[list]]:
             _add_upper(terms, jw.T * body.inertia * jw)
     if model.extra_kinetic != 0:
         _add_upper(terms, _extra_inertia(model, qd))
-    return terms
+    return {(i, j): E.Add(*terms[i][j]) for i in range(n) for j in range(i, n)}
+
+
+def _symmetric(upper: dict, n: int, form):
+    D = E.zeros(n, n)
+    for (i, j), entry in upper.items():
+        D[i, j] = D[j, i] = form(entry)
+    return D
 
 
 def _extra_inertia(model: Model, qd):
