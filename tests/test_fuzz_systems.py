@@ -48,11 +48,18 @@ def planar_system(draw):
         inertia = draw(st.sampled_from(["0.01", "0.1"]))
         lines += [f"  body{i + 1}: {{mass: {mass}, com: [{x2}, {y2}], angle: {angle}, inertia: {inertia}}}"]
         points.append((x2, y2, angle))
-    if draw(st.booleans()):
-        lines += ["springs:", f"  - {{stiffness: k, on: {draw(st.sampled_from(q))}, rest: 0.1}}"]
-    if draw(st.booleans()):
-        lines += ["dampers:", f"  - {{coefficient: b, on: {draw(st.sampled_from(q))}}}"]
+    lines += springs_and_dampers(draw, q, ", rest: 0.1")
     return "\n".join(lines) + "\n"
+
+
+def springs_and_dampers(draw, coordinates, spring_extra=""):
+    """Perhaps a spring (stiffness k) and perhaps a damper (coefficient b) on random coordinates."""
+    lines = []
+    if draw(st.booleans()):
+        lines += ["springs:", f"  - {{stiffness: k, on: {draw(st.sampled_from(coordinates))}{spring_extra}}}"]
+    if draw(st.booleans()):
+        lines += ["dampers:", f"  - {{coefficient: b, on: {draw(st.sampled_from(coordinates))}}}"]
+    return lines
 
 
 @st.composite
@@ -88,10 +95,7 @@ def spatial_system(draw):
                   f"    inertia: [{', '.join(diagonal + products)}]"]
     if cart:
         lines += ["  cart: {mass: 1, com: [x, 0, 0]}"]
-    if draw(st.booleans()):
-        lines += ["springs:", f"  - {{stiffness: k, on: {draw(st.sampled_from(coordinates))}}}"]
-    if draw(st.booleans()):
-        lines += ["dampers:", f"  - {{coefficient: b, on: {draw(st.sampled_from(coordinates))}}}"]
+    lines += springs_and_dampers(draw, coordinates)
     if draw(st.booleans()):
         lines += ["inputs:", f"  u: {draw(st.sampled_from(coordinates))}"]
     return "\n".join(lines) + "\n"
