@@ -55,7 +55,7 @@ def terms(expr):
 def powers(term) -> list[tuple]:
     """A product as [(base, exponent)]."""
     factors = term.args if isinstance(term, E.Mul) else (term,)
-    return [tuple(f.args) if isinstance(f, E.Pow) else (f, 1) for f in factors]
+    return [tuple(f.args) if isinstance(f, E.Pow) else (f, E.Integer(1)) for f in factors]
 
 
 

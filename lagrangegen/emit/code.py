@@ -197,8 +197,8 @@ def factored(expr):
 def _horner(terms: list[dict]):
     counts: dict = {}
     for term in terms:
-        for base in term:
-            if not base.is_Number:
+        for base, exponent in term.items():
+            if not base.is_Number and exponent.is_Integer and exponent > 0:  # factors, not divisors or roots
                 counts[base] = counts.get(base, 0) + 1
     common = [b for b, c in counts.items() if c >= 2]
     if not common:
@@ -206,7 +206,7 @@ def _horner(terms: list[dict]):
     best = max(common, key=lambda b: (counts[b], str(b)))
     inner, outer = [], []
     for term in terms:
-        if best in term:
+        if best in term and term[best].is_Integer and term[best] > 0:
             rest = dict(term)
             rest[best] -= 1
             if rest[best] == 0:
