@@ -29,8 +29,8 @@ _TRIG = (sp.sin, sp.cos)
 
 def expanded_trig(expr: sp.Expr) -> sp.Expr:
     """sympy: tan as sin/cos, and sin/cos of sums and multiples expanded (the input of the normal form)."""
-    if expr.has(sp.tan):
-        expr = expr.rewrite(sp.tan, sp.sin)
+    if expr.has(sp.tan):  # sin/cos (sympy's rewrite gives 2 sin^2(x)/sin(2x): 0/0 at x = 0)
+        expr = expr.replace(sp.tan, lambda angle: sp.sin(angle) / sp.cos(angle))
     if any(not a.args[0].is_Atom for a in expr.atoms(*_TRIG)):
         expr = sp.expand_trig(expr)
     return expr
