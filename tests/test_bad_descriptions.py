@@ -158,3 +158,12 @@ def test_a_derivation_too_large_to_expand_says_so_at_once(write_spec, run_cli, t
     status, _, err = run_cli("derive", path, "--format", "c", "--output", str(tmp_path / "out") + "/")
     assert status == 0, err
     assert "pow(" in (tmp_path / "out" / "huge.c").read_text()
+
+
+@pytest.mark.parametrize("term", ["k*abs(x)", "k*sign(x)*x**2"])
+def test_abs_and_sign_of_coordinates_are_refused_where_they_would_be_differentiated(term, write_spec, run_cli):
+    path = write_spec(f"name: s\ncoordinates: [x]\nparameters: {{k: 1}}\nbodies:\n  b: {{mass: 1, com: [x, 0]}}\n"
+                      f"potential: [\"{term}\"]\n")
+    status, _, err = run_cli("derive", path, "--format", "c", "--output", str(path.parent / "out") + "/")
+    assert status == 2 and f"{path}:6:14:" in err and "cannot be differentiated" in err and "Traceback" not in err
+    assert not (path.parent / "out").exists()

@@ -63,7 +63,19 @@ class SymbolTable:
         value = self.parse(expr)
         if value.free_symbols & set(self.velocities):
             raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
+        self.require_differentiable(value, expr, what)
         return expanded_trig(value)
+
+    def require_differentiable(self, value: sp.Expr, expr: Expr, what: str) -> None:
+        """Positions and kinetic terms are differentiated by the coordinates: abs and sign of an
+        expression that moves with them have no derivative there (the engine would leave it
+        unevaluated, and no code could be printed)."""
+        for call in value.atoms(sp.Abs, sp.sign):
+            if call.free_symbols & set(self.coordinates):
+                name = "abs" if isinstance(call, sp.Abs) else "sign"
+                raise SpecError(expr.where, f"{what}: {name}(...) of the coordinates cannot be differentiated; "
+                                            "use it for parameters only (a smooth form such as sqrt(x**2 + eps**2) "
+                                            "or tanh(x/eps) can stand in)")
 
     def engine_position(self, expr: Expr, what: str):
         return to_engine(self.parse_position(expr, what))

@@ -94,6 +94,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     extra_kinetic = sp.Integer(0)
     for term in spec.kinetic:
         value = table.parse(term)
+        table.require_differentiable(value, term, "a kinetic energy term")
         _require_quadratic(value, table.velocities, term.where)
         extra_kinetic += value
 
