@@ -74,3 +74,33 @@ def test_c_has_no_allocation_and_includes_only_math(tmp_path):
     assert includes == ['#include "two_link_planar.h"', "#include <math.h>"]
     for word in ("malloc", "calloc", "realloc", "free", "alloca", "static double"):
         assert not re.search(rf"\b{word}\b", text), word
+
+
+EVERY_FUNCTION = """
+name: every_function
+coordinates: [x]
+parameters: {k: 1.5, c: -0.5}
+bodies:
+  m: {mass: 1, com: [x, 0]}
+potential:
+  - k*(sqrt(2 + x**2) + exp(x/3) + log(2 + x**2) + atan2(x, 2) + asin(x/4) + acos(x/4) + atan(x))
+  - k*(sinh(x/2) + cosh(x/2) + tanh(x) + tan(x/5) + x**7/7 + 1/(1 + x**2) + pi*x)
+  - abs(c)*sign(c)*x**3
+"""
+
+
+def test_every_function_prints_to_the_same_value_in_python_and_c(write_spec, tmp_path):
+    """The code printers write each function of the expression language correctly, in C, and in
+    Python for one state (math) and for a batch (numpy): G against sympy's own derivative."""
+    import sympy as sp
+    require_tool("gcc")
+    eq = code_equations_of(write_spec(EVERY_FUNCTION))
+    c, py = CModel(eq, tmp_path), import_python(eq, tmp_path)
+    x = eq.model.coordinates[0]
+    values = {p.symbol: p.default for p in eq.model.parameters}
+    expected = sp.lambdify(x, eq.model.potential.diff(x).xreplace(values))
+    states = np.linspace(-1.9, 1.9, 7)
+    batch = py.G(states[:, None])
+    for state, batched in zip(states, batch):
+        assert close(c.call("G", [[state]], 1, c.params())[1], [expected(state)])
+        assert close(py.G([state]), [expected(state)]) and close(batched, [expected(state)])
