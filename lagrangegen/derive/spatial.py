@@ -1,6 +1,6 @@
 """Recursions on a serial chain for the recursive formulation: D by the composite-rigid-body
 algorithm and C q' (+ G) by Newton-Euler, in link frames (Featherstone), and the Christoffel C
-by the composite algorithm of Echeandia and Wensing, in world axes.
+by the composite algorithm of Echeandia and Wensing, in the axes of one link.
 
 Each link's inertia is carried to its parent once (composite inertias), and each force once per
 ancestor, instead of summing m Jv^T Jv over every body: with the CSE, about 40 % fewer operations
@@ -60,43 +60,98 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
 def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
     """The Christoffel C (n x n) of the chain's links, by the composite algorithm of Echeandia and
     Wensing (2021, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for
-    rigid-body systems"), in world axes about the world origin, where twists of joints add up
-    and composite inertias are plain sums. Each body contributes its inertia I and the
-    Christoffel-consistent B(v) = 1/2 ((v x*) I + (I v) xbar* - I (v x)); then, for joint j with
-    the composites of links j.. and every ancestor i,
+    rigid-body systems"): for joint j with the composites of links j.. and every ancestor i,
         C[i][j] = s_i . (Ic s_j' + Bc s_j),   C[j][i] = s_i' . (Ic s_j) + s_i . (Bc^T s_j),
-    with s the joints' twists and s' = v x s their rates. (Rotors add nothing to C.)"""
-    rotation, origin, velocity = E.eye(3), E.zeros(3, 1), E.zeros(6, 1)
-    twists, inertias, factors = [], [], []
-    for joint in joints:
-        origin = origin + rotation * joint.offset
-        rotation = rotation * joint.rotation
-        angular = rotation * joint.subspace[:3, 0]
-        linear = rotation * joint.subspace[3:, 0] + cross(origin, angular)  # about the world origin
-        twist = E.Matrix([*angular, *linear])
-        velocity = velocity + twist * qd[joint.index]
-        inertia = spatial_inertia(joint.mass, origin + rotation * joint.com, rotation * joint.inertia * rotation.T)
-        momentum = inertia * velocity
-        twists.append((twist, _motion_cross_matrix(velocity) * twist))
-        inertias.append(inertia)
-        factors.append((_force_cross_matrix(velocity) * inertia + _momentum_matrix(momentum)
-                        - inertia * _motion_cross_matrix(velocity)) / 2)
+    with s the joints' twists, s' = v x s their rates, Ic the composite inertia and
+    Bc = 1/2 (Ic' + (hc xbar*)), Ic' = sum (v x*) I - I (v x) its rate and hc its momentum. All of
+    it lies in one frame's axes, where composites are plain sums: those of the second link (any
+    frame serves, the formulas being invariant; this one leaves out the first joint's rotation).
+    Inertias are kept as (mass, first moment m c, rotational about the origin), and their rates
+    (the first moment's, the rotational's) alike: 10 and 9 numbers, not 6 x 6 matrices.
+    (Rotors add nothing to C.)"""
+    twists, rates, inertias, inertia_rates, momenta = [], [], [], [], []
+    angular, linear = E.zeros(3, 1), E.zeros(3, 1)  # the velocity of the link
+    for joint, (rotation, origin) in zip(joints, _poses(joints, reference=min(1, len(joints) - 1))):
+        axis = rotation * joint.subspace[:3, 0]
+        twist = (axis, rotation * joint.subspace[3:, 0] + cross(origin, axis))
+        angular, linear = angular + twist[0] * qd[joint.index], linear + twist[1] * qd[joint.index]
+        twists.append(twist)
+        rates.append((cross(angular, twist[0]), cross(linear, twist[0]) + cross(angular, twist[1])))
+        com = origin + rotation * joint.com
+        com_rate = linear + cross(angular, com)
+        about_com = rotation * joint.inertia * rotation.T
+        rotational = about_com + (E.eye(3) * _dot(com, com) - com * com.T) * joint.mass
+        turning = skew(angular) * about_com
+        rotational_rate = turning + turning.T + (E.eye(3) * (2 * _dot(com, com_rate)) - com * com_rate.T
+                                                 - com_rate * com.T) * joint.mass
+        inertias.append((joint.mass, com * joint.mass, rotational))
+        inertia_rates.append((com_rate * joint.mass, rotational_rate))
+        momenta.append((rotational * angular + cross(com, linear) * joint.mass, com_rate * joint.mass))
     for k in range(len(joints) - 1, 0, -1):  # composites of links k..
-        inertias[k - 1] = inertias[k - 1] + inertias[k]
-        factors[k - 1] = factors[k - 1] + factors[k]
+        for quantities in (inertias, inertia_rates, momenta):
+            quantities[k - 1] = tuple(a + b for a, b in zip(quantities[k - 1], quantities[k]))
     C = E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
-        twist, rate = twists[j]
-        pushed = inertias[j] * rate + factors[j] * twist
-        carried = inertias[j] * twist
-        reflected = factors[j].T * twist
+        twist = twists[j]
+        driven = _inertia_rate_times(inertia_rates[j], *twist)  # Ic' s_j
+        turned = _force_cross(twist, momenta[j])  # s_j x* hc = (hc xbar*) s_j
+        pushed = _sum(_inertia_times(inertias[j], *rates[j]), _scaled(_sum(driven, turned), E.Rational(1, 2)))
+        carried = _inertia_times(inertias[j], *twist)
+        reflected = _scaled(_sum(driven, _scaled(turned, -1)), E.Rational(1, 2))  # Bc^T s_j
         index = joints[j].index
-        C[index, index] += (twist.T * pushed)[0, 0]
+        C[index, index] += _pair(twist, pushed)
         for i in range(j - 1, -1, -1):
-            ancestor, ancestor_rate = twists[i]
-            C[joints[i].index, index] += (ancestor.T * pushed)[0, 0]
-            C[index, joints[i].index] += (ancestor_rate.T * carried + ancestor.T * reflected)[0, 0]
+            C[joints[i].index, index] += _pair(twists[i], pushed)
+            C[index, joints[i].index] += _pair(rates[i], carried) + _pair(twists[i], reflected)
     return C
+
+
+def _poses(joints: tuple[Joint, ...], reference: int):
+    """(rotation, origin) of every link in the axes of link `reference`."""
+    poses = [None] * len(joints)
+    poses[reference] = (E.eye(3), E.zeros(3, 1))
+    for k in range(reference + 1, len(joints)):
+        rotation, origin = poses[k - 1]
+        poses[k] = (rotation * joints[k].rotation, origin + rotation * joints[k].offset)
+    for k in range(reference, 0, -1):
+        rotation, origin = poses[k]
+        parent = rotation * joints[k].rotation.T
+        poses[k - 1] = (parent, origin - parent * joints[k].offset)
+    return poses
+
+
+def _inertia_times(inertia, angular, linear):
+    """I s for I = (m, h = m c, rotational about the origin): (rot w + h x v, m v - h x w)."""
+    mass, moment, rotational = inertia
+    return rotational * angular + cross(moment, linear), linear * mass - cross(moment, angular)
+
+
+def _inertia_rate_times(rate, angular, linear):
+    """I' s, I' = (v x*) I - I (v x) = [[rot', [h']x], [[h']x^T, 0]] for rate = (h', rot')."""
+    moment_rate, rotational_rate = rate
+    return rotational_rate * angular + cross(moment_rate, linear), cross(angular, moment_rate)
+
+
+def _force_cross(twist, force):
+    """s x* f for s = (w, v), f = (n, f): (w x n + v x f, w x f)."""
+    return cross(twist[0], force[0]) + cross(twist[1], force[1]), cross(twist[0], force[1])
+
+
+def _pair(twist, force) -> object:
+    """The power s . f of a twist (w, v) and a force (n, f): w . n + v . f."""
+    return _dot(twist[0], force[0]) + _dot(twist[1], force[1])
+
+
+def _sum(a, b):
+    return a[0] + b[0], a[1] + b[1]
+
+
+def _scaled(a, factor):
+    return a[0] * factor, a[1] * factor
+
+
+def _dot(a, b):
+    return E.Add(*[x * y for x, y in zip(a, b)])
 
 
 def link_transform(joint: Joint):
@@ -130,9 +185,3 @@ def _force_cross_matrix(twist):
     """(v x*) = -(v x)^T: [[w x, v x], [0, w x]]."""
     angular, linear = skew(twist[:3, 0]), skew(twist[3:, 0])
     return _blocks(angular, linear, E.zeros(3, 3), angular)
-
-
-def _momentum_matrix(force):
-    """(f xbar*), defined by (f xbar*) v = v x* f: [[-[n]x, -[f]x], [-[f]x, 0]]."""
-    moment, linear = skew(force[:3, 0]), skew(force[3:, 0])
-    return _blocks(-moment, -linear, -linear, E.zeros(3, 3))
