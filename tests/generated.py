@@ -80,6 +80,17 @@ class CModel:
         return status, out
 
 
+    def DCG(self, q, qd, params):
+        """D (n x n), C (n x n), G (n) from the one call NAME_DCG."""
+        n = len(q)
+        D, C, G = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+        pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+        q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
+        getattr(self.lib, f"{self.prefix}_DCG")(pointer(q), pointer(qd), ctypes.byref(params), pointer(D), pointer(C),
+                                                pointer(G))
+        return D, C, G
+
+
 def reference_functions(equations, values: dict):
     """The symbolic result, lambdified here independently of the generated code."""
     model = equations.model

@@ -99,6 +99,8 @@ def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
         assert close(ours.C(q, v), C), np.abs(ours.C(q, v) - C).max()
         assert close(ours.G(q), G)
         assert close(ours.C(q, v) @ v + ours.G(q), pin.rnea(model, data, q, v, np.zeros(n)))
+        together = ours.DCG(q, v)  # D by its own recursion there (beside C)
+        assert all(close(x, y) for x, y in zip(together, (D, C, G)))
         a = rng.uniform(-1, 1, n)  # the dynamics' own recursion (C q' + G at once) against D, C, G, F
         tau = ours.D(q) @ a + ours.C(q, v) @ v + ours.G(q) + ours.F(q, v)
         assert close(ours.inverse_dynamics(q, v, a), tau)
@@ -250,6 +252,7 @@ def test_panda_c_compiles_and_agrees_with_python(tmp_path):
         assert close(c.call("D", [q], 49, p)[1].reshape(7, 7), py.D(q))
         assert close(c.call("C", [q, qd], 49, p)[1].reshape(7, 7), py.C(q, qd))
         assert close(c.call("G", [q], 7, p)[1], py.G(q))
+        assert all(close(x, y) for x, y in zip(c.DCG(q, qd, p), py.DCG(q, qd)))
         status, qdd_c = c.call("forward_dynamics", [q, qd, u], 7, p)
         assert status == 0 and close(qdd_c, py.forward_dynamics(q, qd, u), 1e-9)
         assert close(c.call("inverse_dynamics", [q, qd, qdd], 7, p)[1], py.inverse_dynamics(q, qd, qdd))

@@ -23,8 +23,8 @@ def test_recursive_formulation_gives_the_expanded_equations(path):
     expanded = equations_of(path)
     recursive = derive(build_model(load_spec(path), expanded=False))
     assert not recursive.model.expanded
-    for name in "DCGFB":
-        ours, reference = getattr(recursive.engine, name), getattr(expanded.engine, name)
+    for name, reference_name in [*zip("DCGFB", "DCGFB"), ("D_with_C", "D")]:
+        ours, reference = getattr(recursive.engine, name), getattr(expanded.engine, reference_name)
         assert ours.shape == reference.shape
         for index, (a, b) in enumerate(zip(ours, reference)):
             assert canonical(a - b) == 0, (name, index, a, b)

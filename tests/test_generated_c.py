@@ -44,6 +44,7 @@ def test_c_agrees_with_python(path, tmp_path):
         assert close(c.call("D", [q], n * n, p)[1].reshape(n, n), py.D(q, values))
         assert close(c.call("C", [q, qd], n * n, p)[1].reshape(n, n), py.C(q, qd, values))
         assert close(c.call("G", [q], n, p)[1], py.G(q, values))
+        assert all(close(x, y) for x, y in zip(c.DCG(q, qd, p), py.DCG(q, qd, values)))
         assert close(c.call("F", [q, qd], n, p)[1], py.F(q, qd, values))
         assert close(c.call("B", [q], n * m, p)[1].reshape(n, m), py.B(q, values))
         status, qdd_c = c.call("forward_dynamics", [q, qd, u], n, p)

@@ -34,6 +34,8 @@ def test_generated_python_matches_symbolic_result(path, tmp_path):
         assert close(module.D(q, params), D)
         assert close(module.C(q, qd, params), C)
         assert close(module.G(q, params), G)
+        together = module.DCG(q, qd, params)
+        assert len(together) == 3 and all(close(x, y) for x, y in zip(together, (D, C, G)))
         assert close(module.F(q, qd, params), F)
         assert close(module.B(q, params), B)
         tau = D @ qdd + C @ qd + G + F
@@ -54,6 +56,7 @@ def test_generated_python_takes_batches(path, tmp_path):
     assert D.shape == (4, 3, n, n) and module.C(q, qd, p).shape == (4, 3, n, n)
     assert module.G(q, p).shape == (4, 3, n) and module.F(q, qd, p).shape == (4, 3, n)
     assert module.B(q, p).shape == (4, 3, n, m)
+    assert [a.shape for a in module.DCG(q, qd, p)] == [(4, 3, n, n), (4, 3, n, n), (4, 3, n)]
     batched = module.forward_dynamics(q, qd, u, p)
     assert batched.shape == (4, 3, n)
     inverse = module.inverse_dynamics(q, qd, qdd, p)

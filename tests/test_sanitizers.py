@@ -26,7 +26,7 @@ int main(void) {{
         for (int i = 0; i < {N}_NQ; ++i) {{ q[i] = uniform(); qd[i] = uniform(); qdd[i] = uniform(); }}
         for (int i = 0; i <= {N}_NU; ++i) u[i] = uniform();
         {name}_D(q, &p, D); {name}_C(q, qd, &p, C); {name}_G(q, &p, G); {name}_F(q, qd, &p, F);
-        {name}_B(q, &p, B); {name}_inverse_dynamics(q, qd, qdd, &p, tau);
+        {name}_B(q, &p, B); {name}_inverse_dynamics(q, qd, qdd, &p, tau); {name}_DCG(q, qd, &p, D, C, G);
         if ({name}_forward_dynamics(q, qd, u, &p, qdd) != 0) {{ printf("not positive definite\n"); return 1; }}
         for (int i = 0; i < {N}_NQ; ++i)
             if (!isfinite(qdd[i]) || !isfinite(tau[i]) || !isfinite(G[i]) || !isfinite(F[i])) {{ printf("NaN\n"); return 1; }}

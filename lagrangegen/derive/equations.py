@@ -24,7 +24,7 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, terms, to_engine
-from lagrangegen.derive.spatial import christoffel_matrix, composite_inertia_matrix, newton_euler_forces
+from lagrangegen.derive.spatial import composite_inertia_matrix, inertia_and_christoffel_matrices, newton_euler_forces
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model, build_model
@@ -42,6 +42,8 @@ class EngineMatrices:
     F: object
     B: object
     bias_forces: object  # C q' + G (n x 1), computed directly where that is cheaper than from C and G
+    D_with_C: object  # D as derived beside C, from C's own intermediate quantities where it has them
+    # (for code computing both at once; the same values as D)
 
 
 def _sympy_view(name: str) -> cached_property:
@@ -73,16 +75,20 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     form = canonical if model.expanded else as_built
     chain = model.joints if not model.expanded else None  # the recursions of derive.spatial apply
     step("deriving the inertia matrix D")
+    extra_inertia = _extra_inertia(model, qd)
     if D is None and chain is not None:
-        D = composite_inertia_matrix(chain, n) + _extra_inertia(model, qd)
+        D = composite_inertia_matrix(chain, n) + extra_inertia
     elif D is None:
         D = inertia_matrix(model, qd, form)
     step("deriving the Coriolis matrix C and G")
     potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
     G = E.Matrix([form(potential.diff(x)) for x in q])
+    D_with_C = D
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
         extra = _extra_coriolis_forces(model, q, qd)
-        C = christoffel_matrix(chain, qd, n) + coriolis_matrix(_extra_inertia(model, qd), q, qd)
+        links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n)
+        C = links_C + coriolis_matrix(extra_inertia, q, qd)
+        D_with_C = links_D + extra_inertia
         bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
                 else newton_euler_forces(chain, qd, n) + extra + G)
     elif model.expanded:
@@ -99,13 +105,17 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     for k in range(n):
         for j in range(m):
             B[k, j] = form(ons[j].diff(q[k]))
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias))
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C))
 
 
 # The expanded formulation is tried for code while the expansion of D is bounded by this many
 # terms (trig.expanded_size, before cancellation): the PUMA's is 2,240, a planar 5R arm's (absolute
 # angles) 19,593, the Panda's 17,895; a planar 6R arm's 122,976, whose expansion takes seconds.
 EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
+# A serial chain has the spatial recursions instead, which beat expansion beyond about this size:
+# the PUMA's 2,240 terms expand to fewer operations, the Panda's 17,895 and the symbolic PUMA's
+# 5,459 do not (and their C would not be expanded: the expansion of D is wasted time).
+EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS = 4_000
 
 
 def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
@@ -116,7 +126,8 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
         step("building the model")
         model = build_model(spec)
         sums = _inertia_sums(model, [to_engine(s) for s in model.velocities])
-        if sum(expanded_size(entry) for entry in sums.values()) <= EXPAND_FOR_CODE_UP_TO_TERMS:
+        limit = EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS if model.joints is not None else EXPAND_FOR_CODE_UP_TO_TERMS
+        if sum(expanded_size(entry) for entry in sums.values()) <= limit:
             step("deriving the inertia matrix D")
             D = _symmetric(sums, len(model.velocities), canonical)
             if coriolis_is_expanded(D):

@@ -57,8 +57,10 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     return out
 
 
-def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
-    """The Christoffel C (n x n) of the chain's links, by the composite algorithm of Echeandia and
+def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
+    """(D, C), n x n each: D of the chain's links and motors, and their Christoffel C, from the
+    same composites (for code computing both at once; D alone is cheaper by the link-frame
+    recursion of `composite_inertia_matrix`). C by the composite algorithm of Echeandia and
     Wensing (2021, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for
     rigid-body systems"): for joint j with the composites of links j.. and every ancestor i,
         C[i][j] = s_i . (Ic s_j' + Bc s_j),   C[j][i] = s_i' . (Ic s_j) + s_i . (Bc^T s_j),
@@ -68,7 +70,7 @@ def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
     frame serves, the formulas being invariant; this one leaves out the first joint's rotation).
     Inertias are kept as (mass, first moment m c, rotational about the origin), and their rates
     (the first moment's, the rotational's) alike: 10 and 9 numbers, not 6 x 6 matrices.
-    (Rotors add nothing to C.)"""
+    D[i][j] = s_i . (Ic s_j) comes with them. (Rotors add nothing to C.)"""
     twists, rates, inertias, inertia_rates, momenta = [], [], [], [], []
     angular, linear = E.zeros(3, 1), E.zeros(3, 1)  # the velocity of the link
     for joint, (rotation, origin) in zip(joints, _poses(joints, reference=min(1, len(joints) - 1))):
@@ -90,7 +92,7 @@ def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
     for k in range(len(joints) - 1, 0, -1):  # composites of links k..
         for quantities in (inertias, inertia_rates, momenta):
             quantities[k - 1] = tuple(a + b for a, b in zip(quantities[k - 1], quantities[k]))
-    C = E.zeros(n, n)
+    D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
         twist = twists[j]
         driven = _inertia_rate_times(inertia_rates[j], *twist)  # Ic' s_j
@@ -99,11 +101,16 @@ def christoffel_matrix(joints: tuple[Joint, ...], qd, n: int):
         carried = _inertia_times(inertias[j], *twist)
         reflected = _scaled(_sum(driven, _scaled(turned, -1)), E.Rational(1, 2))  # Bc^T s_j
         index = joints[j].index
+        D[index, index] += _pair(twist, carried) + joints[j].armature
         C[index, index] += _pair(twist, pushed)
         for i in range(j - 1, -1, -1):
-            C[joints[i].index, index] += _pair(twists[i], pushed)
-            C[index, joints[i].index] += _pair(rates[i], carried) + _pair(twists[i], reflected)
-    return C
+            ancestor = joints[i].index
+            entry = _pair(twists[i], carried)
+            D[ancestor, index] += entry
+            D[index, ancestor] += entry
+            C[ancestor, index] += _pair(twists[i], pushed)
+            C[index, ancestor] += _pair(rates[i], carried) + _pair(twists[i], reflected)
+    return D, C
 
 
 def _poses(joints: tuple[Joint, ...], reference: int):

@@ -10,13 +10,15 @@ from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
 
-# The output argument of each function, in C.
-_RESULT = {"D": "D", "C": "C", "G": "G", "F": "F", "B": "B", "forward_dynamics": "qdd",
-           "inverse_dynamics": "tau"}
+# The output arguments of each function, in C.
+_RESULTS = {"D": ("D",), "C": ("C",), "G": ("G",), "DCG": ("D", "C", "G"), "F": ("F",), "B": ("B",),
+            "forward_dynamics": ("qdd",), "inverse_dynamics": ("tau",)}
 _DOCS = {
     "D": "Inertia matrix D(q): D[NQ*NQ], row-major.",
     "C": "Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major.",
     "G": "Gravity and spring forces G(q) = dV/dq: G[NQ].",
+    "DCG": "D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in\n"
+           " * less time than the three calls (sin, cos and the kinematics they share are computed once).",
     "F": "Dissipative forces F(q, qd) = dR/dqd: F[NQ].",
     "B": "Input matrix B(q): B[NQ*NU], row-major.",
     "forward_dynamics": "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T\n"
@@ -50,10 +52,9 @@ def render_c(equations: Equations) -> dict[str, str]:
 
 def _function(routine: Routine) -> dict:
     arguments = list(routine.arguments)
-    result = _RESULT[routine.name]
     outputs = []
     for key, entries in routine.outputs.items():
-        target = {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else result
+        target = {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else key
         written = dict(entries)
         if routine.name == "forward_dynamics" and key == "D":
             indices = sorted(written)  # only the upper triangle is read by the factorisation
@@ -65,12 +66,12 @@ def _function(routine: Routine) -> dict:
     return {
         "name": routine.name,
         "arguments": arguments,
-        "result": result,
+        "results": _RESULTS[routine.name],
         "doc": _DOCS[routine.name],
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
         "inputs": routine.inputs,
         "parameters": routine.parameters,
         "temporaries": [{"name": t.name, "value": c_code(t.value)} for t in routine.temporaries],
         "outputs": outputs,
-        "result_unused": sum(len(o) for o in outputs) == 0,
+        "unused_results": [key for key, out in zip(routine.outputs, outputs) if not out],
     }

@@ -21,7 +21,7 @@ from lagrangegen.model.namespace import acceleration_symbol
 # Names the templates use themselves, in Python or C: a declared name equal to one of them is
 # renamed in the code (m -> m_ stays readable and cannot collide, see CodeNames).
 TEMPLATE_NAMES = frozenset("""
-q qd u qdd p params D C G F B tau out shape np math fn i j k n L x y s d
+q qd u qdd p params D C G DCG F B tau out shape np math fn i j k n L x y s d
 """.split())
 
 
@@ -175,6 +175,7 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         ("D", ("q",), {"D": D}),
         ("C", ("q", "qd"), {"C": C}),
         ("G", ("q",), {"G": G}),
+        ("DCG", ("q", "qd"), {"D": equations.engine.D_with_C, "C": C, "G": G}),  # one CSE: shared kinematics
         ("F", ("q", "qd"), {"F": F}),
         ("B", ("q",), {"B": B}),
         ("forward_dynamics", ("q", "qd", "u"), {"D": upper, "rhs": rhs}),

@@ -17,6 +17,8 @@ _DOCS = {
     "D": "Inertia matrix D(q), shape (..., {n}, {n}).",
     "C": "Coriolis and centrifugal matrix C(q, q'), shape (..., {n}, {n}).",
     "G": "Gravity and spring forces G(q) = dV/dq, shape (..., {n}).",
+    "DCG": "(D, C, G) in one call: the values of D(q), C(q, q'), G(q), in less time than the three\n"
+           "    calls (sin, cos and the kinematics they share are computed once).",
     "F": "Dissipative forces F(q, q') = dR/dq', shape (..., {n}).",
     "B": "Input matrix B(q), shape (..., {n}, {m}).",
     "forward_dynamics": "Accelerations q'' solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"

@@ -71,6 +71,43 @@ void two_link_planar_G(const double *q, const two_link_planar_params *p, double 
     G[1] = t2;
 }
 
+void two_link_planar_DCG(const double *q, const double *qd, const two_link_planar_params *p, double *D, double *C, double *G)
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_dot = qd[0];
+    const double q2_dot = qd[1];
+    const double m1 = p->m1;
+    const double m2 = p->m2;
+    const double l1 = p->l1;
+    const double lc1 = p->lc1;
+    const double lc2 = p->lc2;
+    const double I1 = p->I1;
+    const double I2 = p->I2;
+    const double g = p->g;
+    const double t0 = l1*m2;
+    const double t1 = cos(q2)*lc2;
+    const double t2 = t1*t0;
+    const double t3 = m2*lc2*lc2 + I2;
+    const double t4 = t3 + t2;
+    const double t5 = sin(q2)*lc2;
+    const double t6 = t5*t0;
+    const double t7 = -t6*q2_dot;
+    const double t8 = t6*q1_dot;
+    const double t9 = g*cos(q1);
+    const double t10 = m2*(t9*t1 - g*t5*sin(q1));
+    D[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
+    D[1] = t4;
+    D[2] = t4;
+    D[3] = t3;
+    C[0] = t7;
+    C[1] = t7 - t8;
+    C[2] = t8;
+    C[3] = 0.0;
+    G[0] = t10 + t9*(m1*lc1 + t0);
+    G[1] = t10;
+}
+
 void two_link_planar_F(const double *q, const double *qd, const two_link_planar_params *p, double *F)
 {
     (void)q;

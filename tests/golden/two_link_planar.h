@@ -51,6 +51,10 @@ void two_link_planar_C(const double *q, const double *qd, const two_link_planar_
 /* Gravity and spring forces G(q) = dV/dq: G[NQ]. */
 void two_link_planar_G(const double *q, const two_link_planar_params *p, double *G);
 
+/* D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in
+ * less time than the three calls (sin, cos and the kinematics they share are computed once). */
+void two_link_planar_DCG(const double *q, const double *qd, const two_link_planar_params *p, double *D, double *C, double *G);
+
 /* Dissipative forces F(q, qd) = dR/dqd: F[NQ]. */
 void two_link_planar_F(const double *q, const double *qd, const two_link_planar_params *p, double *F);
 

@@ -152,6 +152,59 @@ def G(q, params=None):
     return G
 
 
+def DCG(q, qd, params=None):
+    """(D, C, G) in one call: the values of D(q), C(q, q'), G(q), in less time than the three
+    calls (sin, cos and the kinematics they share are computed once)."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    m1 = p['m1']
+    m2 = p['m2']
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    I1 = p['I1']
+    I2 = p['I2']
+    g = p['g']
+    t0 = l1*m2
+    t1 = fn.cos(q2)*lc2
+    t2 = t1*t0
+    t3 = m2*lc2**2 + I2
+    t4 = t3 + t2
+    t5 = fn.sin(q2)*lc2
+    t6 = t5*t0
+    t7 = -t6*q2_dot
+    t8 = t6*q1_dot
+    t9 = g*fn.cos(q1)
+    t10 = m2*(t9*t1 - g*t5*fn.sin(q1))
+    D = np.zeros(shape + (2, 2))
+    D[..., 0, 0] = t3 + 2*t2 + l1**2*m2 + I1 + m1*lc1**2
+    D[..., 0, 1] = t4
+    D[..., 1, 0] = t4
+    D[..., 1, 1] = t3
+    C = np.zeros(shape + (2, 2))
+    C[..., 0, 0] = t7
+    C[..., 0, 1] = t7 - t8
+    C[..., 1, 0] = t8
+    G = np.zeros(shape + (2,))
+    G[..., 0] = t10 + t9*(m1*lc1 + t0)
+    G[..., 1] = t10
+    return D, C, G
+
+
 def F(q, qd, params=None):
     """Dissipative forces F(q, q') = dR/dq', shape (..., 2)."""
     q = _states('q', q, 2)
