@@ -8,7 +8,8 @@ parameters of every link symbolic) and the Panda:
      memory, next to sympy.physics.mechanics' LagrangesMethod and KanesMethod deriving the same
      system (mass matrix and forcing), each in a new process with a time limit;
   2. operation counts (arithmetic, and function calls) of the generated D, C, G after CSE;
-  3. the generated C per call (D + C + G; forward dynamics), gcc -O2, next to Pinocchio's C++
+  3. the generated C per call (D + C + G as three calls and as the one call DCG; forward
+     dynamics), gcc -O2, next to Pinocchio's C++
      (crba + computeCoriolisMatrix + computeGeneralizedGravity; aba), g++ -O2 from the headers of
      the `pin` wheel (Eigen from `pip install cmeel-eigen`), on the same models and states;
   4. the generated Python per call, one state and per state in a batch of 10,000, next to
@@ -232,7 +233,10 @@ int main(int argc, char **argv) {{
     for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
         {name}_forward_dynamics(q[s], qd[s], u, &p, qdd); sink += qdd[0]; }}
     double t2 = now();
-    printf("%.6e %.6e %g\\n", (t1 - t0) / ((double)repeat * count), (t2 - t1) / ((double)repeat * count), sink);
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_DCG(q[s], qd[s], &p, D, C, G); sink += D[0] + C[1] + G[0]; }}
+    double t3 = now(), calls = (double)repeat * count;
+    printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
     return 0;
 }}
 """
@@ -248,7 +252,8 @@ def write_states(path: Path, nq: int, count: int = 64) -> None:
 
 
 def c_call_times(name: str, folder: Path, states: Path, repeat: int, timeout: float):
-    """Seconds per call of D + C + G and of forward dynamics; None if gcc takes over `timeout`."""
+    """Seconds per call of D + C + G (three calls), of forward dynamics and of DCG (D, C, G in one
+    call); None if gcc takes over `timeout`."""
     source = folder / "bench.c"
     source.write_text("#include <stdlib.h>\n" + HARNESS.format(name=name, NAME=name.upper()))
     binary = folder / "bench"
@@ -258,7 +263,7 @@ def c_call_times(name: str, folder: Path, states: Path, repeat: int, timeout: fl
     except subprocess.TimeoutExpired:
         return None
     out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
-    return tuple(float(x) for x in out.stdout.split()[:2])
+    return tuple(float(x) for x in out.stdout.split()[:3])
 
 
 PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
@@ -353,19 +358,19 @@ def main() -> None:
           " are stopped: the ratio is then below ours / limit)")
 
     print("\n== 2. Generated code after CSE: arithmetic operations + function calls ==")
-    print(f"{'system':17} {'D':>12} {'C':>12} {'G':>12} {'D+C+G':>12} {'forward':>12}")
+    print(f"{'system':17} {'D':>12} {'C':>12} {'G':>12} {'D+C+G':>12} {'DCG':>12} {'forward':>12}")
     for label, path in systems:
         counts = operation_counts(path)
         total = tuple(sum(counts[k][i] for k in "DCG") for i in (0, 1))
-        cells = [counts["D"], counts["C"], counts["G"], total, counts["forward_dynamics"]]
+        cells = [counts["D"], counts["C"], counts["G"], total, counts["DCG"], counts["forward_dynamics"]]
         print(f"{label:17} " + " ".join(f"{f'{a} + {c}':>12}" for a, c in cells))
 
     print("\n== 3. Generated C per call (gcc -O2) vs Pinocchio C++ (g++ -O2), same models and states ==")
     import pinocchio as pin
     from lagrangegen.spec import load_spec
     from test_chains import pinocchio_model
-    print(f"{'system':17} {'D+C+G [us]':>10} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8}"
-          f" {'ratio':>6} {'ratio':>6}")
+    print(f"{'system':17} {'D+C+G [us]':>10} {'DCG [us]':>9} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8}"
+          f" {'D+C+G/pin':>9} {'DCG/pin':>8} {'fwd/aba':>8}")
     built = None
     if cpp is not None:
         process, binary = cpp
@@ -391,15 +396,15 @@ def main() -> None:
             out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
                                  capture_output=True, text=True, check=True).stdout.split()
             pin_times = (float(out[0]), float(out[1]))
-        print(f"{label:17} {times[0] * 1e6:10.3f} {times[1] * 1e6:9.3f} "
+        print(f"{label:17} {times[0] * 1e6:10.3f} {times[2] * 1e6:9.3f} {times[1] * 1e6:9.3f} "
               f"{(pin_times[0] or float('nan')) * 1e6:10.3f} {(pin_times[1] or float('nan')) * 1e6:8.3f} "
-              f"{ratio(times[0], pin_times[0])} {ratio(times[1], pin_times[1])}")
+              f"{ratio(times[0], pin_times[0]):>9} {ratio(times[2], pin_times[0]):>8} {ratio(times[1], pin_times[1]):>8}")
     if built is None:
         print("(Pinocchio C++ not timed: --quick, --no-pinocchio-cpp, or no headers; `pip install pin cmeel-eigen`)")
 
     print("\n== 4. Generated Python per call vs Pinocchio's Python bindings (crba + Coriolis + gravity) ==")
-    print(f"{'system':17} {'one state [us]':>14} {'batch [us/state]':>16} {'pin [us]':>9} {'one/pin':>8}"
-          f" {'batch/pin':>9}")
+    print(f"{'system':17} {'one state [us]':>14} {'DCG one':>8} {'batch [us/state]':>16} {'DCG batch':>9}"
+          f" {'pin [us]':>9} {'one/pin':>8} {'batch/pin':>9}")
     for label, path in systems:
         if label not in ("planar2r", "puma560", "panda"):
             continue
@@ -412,16 +417,19 @@ def main() -> None:
         nq = len(module.COORDINATES)
         q, v = np.random.default_rng(0).uniform(-1, 1, (2, nq))
         one = per_call(lambda: (module.D(q), module.C(q, v), module.G(q)), 200 if options.quick else 2000)
+        one_dcg = per_call(lambda: module.DCG(q, v), 200 if options.quick else 2000)
         Q, V = np.random.default_rng(1).uniform(-1, 1, (2, 10000, nq))
         batch = per_call(lambda: (module.D(Q), module.C(Q, V), module.G(Q)), 2 if options.quick else 5) / 10000
+        batch_dcg = per_call(lambda: module.DCG(Q, V), 2 if options.quick else 5) / 10000
         pin_call = None
         if not label.startswith("planar"):
             model = pinocchio_model(path)
             data = model.createData()
             pin_call = per_call(lambda: (pin.crba(model, data, q), pin.computeCoriolisMatrix(model, data, q, v),
                                          pin.computeGeneralizedGravity(model, data, q)), 20000)
-        print(f"{label:17} {one * 1e6:14.1f} {batch * 1e6:16.2f} {(pin_call or float('nan')) * 1e6:9.1f}"
-              f" {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
+        print(f"{label:17} {one * 1e6:14.1f} {one_dcg * 1e6:8.1f} {batch * 1e6:16.2f} {batch_dcg * 1e6:9.2f}"
+              f" {(pin_call or float('nan')) * 1e6:9.1f} {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
+    print("(one/pin and batch/pin: the three calls D, C, G; DCG computes the three in one call)")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import CodeNames, Routine, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
@@ -52,16 +52,15 @@ def render_c(equations: Equations) -> dict[str, str]:
 
 def _function(routine: Routine) -> dict:
     arguments = list(routine.arguments)
-    outputs = []
+    target = lambda key: {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else key
+    zeros = []  # the entries no expression sets (forward dynamics' L starts zeroed, and only its upper triangle is read)
     for key, entries in routine.outputs.items():
-        target = {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else key
-        written = dict(entries)
-        if routine.name == "forward_dynamics" and key == "D":
-            indices = sorted(written)  # only the upper triangle is read by the factorisation
-        else:
-            indices = range(math.prod(routine.shapes[key]))
-        outputs.append([{"target": f"{target}[{k}]", "value": c_code(written[k]) if k in written else "0.0"}
-                        for k in indices])
+        if not (routine.name == "forward_dynamics" and key == "D"):
+            written = {k for k, _ in entries}
+            zeros += [f"{target(key)}[{k}]" for k in range(math.prod(routine.shapes[key])) if k not in written]
+    statements = [{"declared": isinstance(s, Assignment), "value": c_code(s.value),
+                   "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
+                  for s in routine.steps]
     used = {argument for _, argument, _ in routine.inputs}
     return {
         "name": routine.name,
@@ -71,7 +70,7 @@ def _function(routine: Routine) -> dict:
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
         "inputs": routine.inputs,
         "parameters": routine.parameters,
-        "temporaries": [{"name": t.name, "value": c_code(t.value)} for t in routine.temporaries],
-        "outputs": outputs,
-        "unused_results": [key for key, out in zip(routine.outputs, outputs) if not out],
+        "zeros": zeros,
+        "statements": statements,
+        "unused_results": [key for key in routine.shapes if math.prod(routine.shapes[key]) == 0],
     }

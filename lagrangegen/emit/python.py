@@ -8,7 +8,7 @@ both and call their functions through the namespace `fn` chosen on entry.
 from __future__ import annotations
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import CodeNames, Routine, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
@@ -55,22 +55,22 @@ def render_python(equations: Equations) -> str:
 
 def _function(routine: Routine, n: int, m: int) -> dict:
     printer = PythonPrinter()
-    temporaries = [{"name": t.name, "value": printer.doprint(t.value)} for t in routine.temporaries]
-    outputs = []
-    for key, entries in routine.outputs.items():
-        shape = routine.shapes[key]
-        assignments = []
-        for flat, value in entries:
-            if len(shape) == 1:
-                targets = [f"{key}[..., {flat}]"]
-            else:
-                i, j = divmod(flat, shape[1])
-                targets = [f"{key}[..., {i}, {j}]"]
-                if routine.name == "forward_dynamics" and i != j:  # only the upper triangle is derived there
-                    targets.append(f"{key}[..., {j}, {i}]")
-            assignments.append({"targets": " = ".join(targets), "value": printer.doprint(value)})
-        outputs.append({"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else ""),
-                        "assignments": assignments})
+    statements = []
+    for step in routine.steps:
+        if isinstance(step, Assignment):
+            statements.append({"targets": step.name, "value": printer.doprint(step.value)})
+            continue
+        shape = routine.shapes[step.key]
+        if len(shape) == 1:
+            targets = [f"{step.key}[..., {step.index}]"]
+        else:
+            i, j = divmod(step.index, shape[1])
+            targets = [f"{step.key}[..., {i}, {j}]"]
+            if routine.name == "forward_dynamics" and i != j:  # only the upper triangle is derived there
+                targets.append(f"{step.key}[..., {j}, {i}]")
+        statements.append({"targets": " = ".join(targets), "value": printer.doprint(step.value)})
+    outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
+               for key, shape in routine.shapes.items()]
     return {
         "name": routine.name,
         "signature": ", ".join(routine.arguments) + ", params=None",
@@ -78,7 +78,7 @@ def _function(routine: Routine, n: int, m: int) -> dict:
         "arguments": list(routine.arguments),
         "inputs": routine.inputs,
         "parameters": routine.parameters,
-        "temporaries": temporaries,
         "outputs": outputs,
+        "statements": statements,
         "called": printer.used,
     }

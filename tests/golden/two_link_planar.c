@@ -30,8 +30,8 @@ void two_link_planar_D(const double *q, const two_link_planar_params *p, double 
     const double I2 = p->I2;
     const double t0 = l1*m2*cos(q2)*lc2;
     const double t1 = m2*lc2*lc2 + I2;
-    const double t2 = t1 + t0;
     D[0] = t1 + m1*lc1*lc1 + 2.0*t0 + l1*l1*m2 + I1;
+    const double t2 = t1 + t0;
     D[1] = t2;
     D[2] = t2;
     D[3] = t1;
@@ -45,13 +45,13 @@ void two_link_planar_C(const double *q, const double *qd, const two_link_planar_
     const double m2 = p->m2;
     const double l1 = p->l1;
     const double lc2 = p->lc2;
+    C[3] = 0.0;
     const double t0 = l1*m2*sin(q2)*lc2;
     const double t1 = -t0*q2_dot;
-    const double t2 = t0*q1_dot;
     C[0] = t1;
+    const double t2 = t0*q1_dot;
     C[1] = t1 - t2;
     C[2] = t2;
-    C[3] = 0.0;
 }
 
 void two_link_planar_G(const double *q, const two_link_planar_params *p, double *G)
@@ -85,25 +85,25 @@ void two_link_planar_DCG(const double *q, const double *qd, const two_link_plana
     const double I1 = p->I1;
     const double I2 = p->I2;
     const double g = p->g;
+    C[3] = 0.0;
     const double t0 = l1*m2;
     const double t1 = cos(q2)*lc2;
     const double t2 = t1*t0;
     const double t3 = m2*lc2*lc2 + I2;
-    const double t4 = t3 + t2;
-    const double t5 = sin(q2)*lc2;
-    const double t6 = t5*t0;
-    const double t7 = -t6*q2_dot;
-    const double t8 = t6*q1_dot;
-    const double t9 = g*cos(q1);
-    const double t10 = m2*(t9*t1 - g*t5*sin(q1));
     D[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
+    const double t4 = t3 + t2;
     D[1] = t4;
     D[2] = t4;
     D[3] = t3;
+    const double t5 = sin(q2)*lc2;
+    const double t6 = t5*t0;
+    const double t7 = -t6*q2_dot;
     C[0] = t7;
+    const double t8 = t6*q1_dot;
     C[1] = t7 - t8;
     C[2] = t8;
-    C[3] = 0.0;
+    const double t9 = g*cos(q1);
+    const double t10 = m2*(t9*t1 - g*t5*sin(q1));
     G[0] = t10 + t9*(m1*lc1 + t0);
     G[1] = t10;
 }
@@ -121,9 +121,9 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
 {
     (void)q;
     (void)p;
-    B[0] = 1.0;
     B[1] = 0.0;
     B[2] = 0.0;
+    B[0] = 1.0;
     B[3] = 1.0;
 }
 
@@ -192,17 +192,17 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double t1 = cos(q2)*lc2;
     const double t2 = t1*t0;
     const double t3 = m2*lc2*lc2 + I2;
+    L[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
+    L[1] = t3 + t2;
+    L[3] = t3;
     const double t4 = sin(q2)*lc2;
     const double t5 = t4*t0;
     const double t6 = t5*q1_dot;
     const double t7 = g*cos(q1);
     const double t8 = m2*(t7*t1 - g*t4*sin(q1));
-    L[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
-    L[1] = t3 + t2;
-    L[3] = t3;
     qdd[0] = tau1 - (q2_dot*(-t6 - t5*q2_dot) + t7*m1*lc1 + t7*t0 + t8 - t6*q2_dot);
     qdd[1] = tau2 - (t5*q1_dot*q1_dot + t8);
-    return two_link_planar_ldlt_solve(L, qdd);
+return two_link_planar_ldlt_solve(L, qdd);
 }
 
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau)
@@ -221,8 +221,8 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     const double I1 = p->I1;
     const double I2 = p->I2;
     const double g = p->g;
-    const double cos_q2 = cos(q2);
     const double t0 = l1*m2;
+    const double cos_q2 = cos(q2);
     const double t1 = t0*lc2;
     const double t2 = t1*cos_q2;
     const double t3 = m2*lc2*lc2 + I2;
