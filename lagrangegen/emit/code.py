@@ -271,7 +271,10 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     replacements, reduced = [(t, factored(v)) for t, v in replacements], [factored(e) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
     places = [(key, k) for key, entries in flat.items() for k, _ in entries]
-    steps = _in_order_of_need(replacements, [Output(key, k, e) for (key, k), e in zip(places, reduced)])
+    outputs = [Output(key, k, e) for (key, k), e in zip(places, reduced)]
+    # The recursions build composites from the last link to the first: their last entries need the
+    # fewest values, and computing those first keeps fewer alive (the Panda's C: 15 % faster)
+    steps = _in_order_of_need(replacements, outputs if model.expanded else outputs[::-1])
 
     used = set()
     for step in steps:
