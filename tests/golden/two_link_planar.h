@@ -16,6 +16,7 @@
  *     two_link_planar_default_params(&p);      then change fields as needed
  *     double qdd[TWO_LINK_PLANAR_NQ];
  *     if (two_link_planar_forward_dynamics(q, qd, u, &p, qdd) != 0) { D(q) is not positive definite }
+ *     two_link_planar_DCG(q, qd, &p, D, C, G);  D, C and G at once, faster than three calls
  */
 #ifndef TWO_LINK_PLANAR_H
 #define TWO_LINK_PLANAR_H

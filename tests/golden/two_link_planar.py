@@ -14,6 +14,7 @@ Usage (numpy is the only dependency):
     import two_link_planar as model
     qdd = model.forward_dynamics(q, qd, u)          # default PARAMETERS
     D = model.D(q, params={"name": value})          # override parameters by name
+    D, C, G = model.DCG(q, qd)                      # the three at once, faster than three calls
 
 Every function takes a batch: q, qd, u, qdd of shape (..., 2) give one result per state,
 of shape (..., 2, 2) or (..., 2).
