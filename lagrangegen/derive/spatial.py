@@ -3,9 +3,12 @@ algorithm and C q' (+ G) by Newton-Euler, in link frames (Featherstone), and the
 by the composite algorithm of Echeandia and Wensing, in the axes of one link.
 
 Each link's inertia is carried to its parent once (composite inertias), and each force once per
-ancestor, instead of summing m Jv^T Jv over every body: with the CSE, about 40 % fewer operations
-in the Panda's D and C q'. Spatial vectors are (angular, linear); `model.chain.Joint` holds a
-link's placement in its parent, motion subspace and inertial parameters.
+ancestor, instead of summing m Jv^T Jv over every body. Spatial vectors are pairs of 3-vectors
+(angular, linear) and inertias triples (mass, first moment m c, rotational inertia about the
+origin), never 6 x 6 matrices: a rotated 6 x 6 inertia keeps its mass as m (cos^2 + sin^2),
+which no CSE removes (the Panda's D: 958 operations as 6 x 6 matrices, 479 as triples).
+`model.chain.Joint` holds a link's placement in its parent, motion subspace and inertial
+parameters.
 """
 
 from __future__ import annotations
@@ -17,17 +20,16 @@ from lagrangegen.model.kinematics import cross, skew
 
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
     """D (n x n) of the chain's links and motors."""
-    transforms = [link_transform(joint) for joint in joints]
-    composite = [spatial_inertia(joint.mass, joint.com, joint.inertia) for joint in joints]
+    composites = [_link_inertia(joint) for joint in joints]  # of links k.., in link k's axes
     for k in range(len(joints) - 1, 0, -1):
-        composite[k - 1] = composite[k - 1] + transforms[k].T * composite[k] * transforms[k]
+        composites[k - 1] = _added(composites[k - 1], _inertia_in_parent(composites[k], joints[k]))
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
-        force = composite[k] * joint.subspace  # the force that moves links k.. by a unit q'_k
-        D[joint.index, joint.index] += (joint.subspace.T * force)[0, 0] + joint.armature
+        force = _inertia_times(composites[k], *_subspace(joint))  # moves links k.. by a unit q'_k
+        D[joint.index, joint.index] += _pair(_subspace(joint), force) + joint.armature
         for ancestor in range(k - 1, -1, -1):
-            force = transforms[ancestor + 1].T * force
-            entry = (joints[ancestor].subspace.T * force)[0, 0]
+            force = _force_in_parent(force, joints[ancestor + 1])
+            entry = _pair(_subspace(joints[ancestor]), force)
             D[joint.index, joints[ancestor].index] += entry
             D[joints[ancestor].index, joint.index] += entry
     return D
@@ -37,23 +39,23 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down.
     (A motor's rotor, turning about a fixed axis at a rate set by one coordinate, adds none.)"""
-    velocity, acceleration = E.zeros(6, 1), E.zeros(6, 1)
+    velocity = acceleration = (E.zeros(3, 1), E.zeros(3, 1))
     if gravity is not None:
-        acceleration[3, 0], acceleration[4, 0], acceleration[5, 0] = -gravity[0], -gravity[1], -gravity[2]
-    transforms = [link_transform(joint) for joint in joints]
+        acceleration = (E.zeros(3, 1), -gravity)
     forces = []
-    for joint, transform in zip(joints, transforms):
-        inertia = spatial_inertia(joint.mass, joint.com, joint.inertia)
-        relative = joint.subspace * qd[joint.index]
-        velocity = transform * velocity + relative
-        acceleration = transform * acceleration + _motion_cross_matrix(velocity) * relative
-        forces.append(inertia * acceleration + _force_cross_matrix(velocity) * (inertia * velocity))
+    for joint in joints:
+        inertia = _link_inertia(joint)
+        relative = _scaled(_subspace(joint), qd[joint.index])
+        velocity = _added(_twist_in_link(velocity, joint), relative)
+        acceleration = _added(_twist_in_link(acceleration, joint), _motion_cross(velocity, relative))
+        forces.append(_added(_inertia_times(inertia, *acceleration),
+                             _force_cross(velocity, _inertia_times(inertia, *velocity))))
     out = E.zeros(n, 1)
-    total = E.zeros(6, 1)
+    total = (E.zeros(3, 1), E.zeros(3, 1))
     for k in range(len(joints) - 1, -1, -1):
-        total = forces[k] + total
-        out[joints[k].index] = (joints[k].subspace.T * total)[0, 0]
-        total = transforms[k].T * total
+        total = _added(forces[k], total)
+        out[joints[k].index] = _pair(_subspace(joints[k]), total)
+        total = _force_in_parent(total, joints[k])
     return out
 
 
@@ -72,34 +74,35 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
     (the first moment's, the rotational's) alike: 10 and 9 numbers, not 6 x 6 matrices.
     D[i][j] = s_i . (Ic s_j) comes with them. (Rotors add nothing to C.)"""
     twists, rates, inertias, inertia_rates, momenta = [], [], [], [], []
-    angular, linear = E.zeros(3, 1), E.zeros(3, 1)  # the velocity of the link
+    velocity = (E.zeros(3, 1), E.zeros(3, 1))  # the link's
     for joint, (rotation, origin) in zip(joints, _poses(joints, reference=min(1, len(joints) - 1))):
-        axis = rotation * joint.subspace[:3, 0]
-        twist = (axis, rotation * joint.subspace[3:, 0] + cross(origin, axis))
-        angular, linear = angular + twist[0] * qd[joint.index], linear + twist[1] * qd[joint.index]
+        angular, linear = _subspace(joint)
+        twist = (rotation * angular, rotation * linear + cross(origin, rotation * angular))
+        velocity = _added(velocity, _scaled(twist, qd[joint.index]))
         twists.append(twist)
-        rates.append((cross(angular, twist[0]), cross(linear, twist[0]) + cross(angular, twist[1])))
+        rates.append(_motion_cross(velocity, twist))
         com = origin + rotation * joint.com
-        com_rate = linear + cross(angular, com)
+        com_rate = velocity[1] + cross(velocity[0], com)
         about_com = rotation * joint.inertia * rotation.T
-        rotational = about_com + (E.eye(3) * _dot(com, com) - com * com.T) * joint.mass
-        turning = skew(angular) * about_com
+        inertia = _about_origin(joint.mass, com, about_com)
+        turning = skew(velocity[0]) * about_com
         rotational_rate = turning + turning.T + (E.eye(3) * (2 * _dot(com, com_rate)) - com * com_rate.T
                                                  - com_rate * com.T) * joint.mass
-        inertias.append((joint.mass, com * joint.mass, rotational))
+        inertias.append(inertia)
         inertia_rates.append((com_rate * joint.mass, rotational_rate))
-        momenta.append((rotational * angular + cross(com, linear) * joint.mass, com_rate * joint.mass))
+        # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
+        momenta.append((inertia[2] * velocity[0] + cross(com, velocity[1]) * joint.mass, com_rate * joint.mass))
     for k in range(len(joints) - 1, 0, -1):  # composites of links k..
         for quantities in (inertias, inertia_rates, momenta):
-            quantities[k - 1] = tuple(a + b for a, b in zip(quantities[k - 1], quantities[k]))
+            quantities[k - 1] = _added(quantities[k - 1], quantities[k])
     D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
         twist = twists[j]
         driven = _inertia_rate_times(inertia_rates[j], *twist)  # Ic' s_j
         turned = _force_cross(twist, momenta[j])  # s_j x* hc = (hc xbar*) s_j
-        pushed = _sum(_inertia_times(inertias[j], *rates[j]), _scaled(_sum(driven, turned), E.Rational(1, 2)))
+        pushed = _added(_inertia_times(inertias[j], *rates[j]), _scaled(_added(driven, turned), E.Rational(1, 2)))
         carried = _inertia_times(inertias[j], *twist)
-        reflected = _scaled(_sum(driven, _scaled(turned, -1)), E.Rational(1, 2))  # Bc^T s_j
+        reflected = _scaled(_added(driven, _scaled(turned, -1)), E.Rational(1, 2))  # Bc^T s_j
         index = joints[j].index
         D[index, index] += _pair(twist, carried) + joints[j].armature
         C[index, index] += _pair(twist, pushed)
@@ -127,6 +130,50 @@ def _poses(joints: tuple[Joint, ...], reference: int):
     return poses
 
 
+def _subspace(joint: Joint):
+    """The joint's twist per unit rate, in link axes, as (angular, linear)."""
+    return joint.subspace[:3, 0], joint.subspace[3:, 0]
+
+
+def _link_inertia(joint: Joint):
+    return _about_origin(joint.mass, joint.com, joint.inertia)
+
+
+def _about_origin(mass, com, about_com):
+    """(mass, first moment m c, rotational inertia about the origin) of a body with its centre of
+    mass at `com` and the rotational inertia `about_com` about it (the parallel-axis theorem)."""
+    return mass, com * mass, about_com + (E.eye(3) * _dot(com, com) - com * com.T) * mass
+
+
+def _inertia_in_parent(inertia, joint: Joint):
+    """A link-axes inertia in the parent's axes about the parent's origin: with R, p the link's
+    rotation and origin there and h' = R h, rotational R J R^T + m ((p.p) 1 - p p^T)
+    + 2 (p.h') 1 - p h'^T - h' p^T, first moment h' + m p."""
+    mass, moment, rotational = inertia
+    rotation, offset = joint.rotation, joint.offset
+    turned = rotation * moment
+    shifted = (E.eye(3) * _dot(offset, offset) - offset * offset.T) * mass + E.eye(3) * (2 * _dot(offset, turned))
+    return (mass, turned + offset * mass,
+            rotation * rotational * rotation.T + shifted - offset * turned.T - turned * offset.T)
+
+
+def _twist_in_link(twist, joint: Joint):
+    """A twist in the parent's axes, in the link's: (R^T w, R^T (v - p x w))."""
+    transpose = joint.rotation.T
+    return transpose * twist[0], transpose * (twist[1] - cross(joint.offset, twist[0]))
+
+
+def _force_in_parent(force, joint: Joint):
+    """A force in the link's axes, in the parent's: (R n + p x R f, R f)."""
+    linear = joint.rotation * force[1]
+    return joint.rotation * force[0] + cross(joint.offset, linear), linear
+
+
+def _motion_cross(twist, other):
+    """v x s for twists v = (w, v), s = (a, b): (w x a, w x b + v x a)."""
+    return cross(twist[0], other[0]), cross(twist[0], other[1]) + cross(twist[1], other[0])
+
+
 def _inertia_times(inertia, angular, linear):
     """I s for I = (m, h = m c, rotational about the origin): (rot w + h x v, m v - h x w)."""
     mass, moment, rotational = inertia
@@ -149,8 +196,8 @@ def _pair(twist, force) -> object:
     return _dot(twist[0], force[0]) + _dot(twist[1], force[1])
 
 
-def _sum(a, b):
-    return a[0] + b[0], a[1] + b[1]
+def _added(a, b):
+    return tuple(x + y for x, y in zip(a, b))
 
 
 def _scaled(a, factor):
@@ -159,36 +206,3 @@ def _scaled(a, factor):
 
 def _dot(a, b):
     return E.Add(*[x * y for x, y in zip(a, b)])
-
-
-def link_transform(joint: Joint):
-    """6 x 6: a twist in the parent's frame, seen in the link's: (w, v) -> (R^T w, R^T (v - p x w))."""
-    transpose = joint.rotation.T
-    return _blocks(transpose, E.zeros(3, 3), -transpose * skew(joint.offset), transpose)
-
-
-def spatial_inertia(mass, point, rotational):
-    """6 x 6 about the axes' origin, of a body with its centre of mass at `point` and the
-    rotational inertia `rotational` about it: [[I + m [c] [c]^T, m [c]], [m [c]^T, m 1]]."""
-    moment = skew(point) * mass
-    return _blocks(rotational + moment * skew(point).T, moment, moment.T, E.eye(3) * mass)
-
-
-def _blocks(a, b, c, d):
-    out = E.zeros(6, 6)
-    for i in range(3):
-        for j in range(3):
-            out[i, j], out[i, j + 3], out[i + 3, j], out[i + 3, j + 3] = a[i, j], b[i, j], c[i, j], d[i, j]
-    return out
-
-
-def _motion_cross_matrix(twist):
-    """(v x): [[w x, 0], [v x, w x]]."""
-    angular, linear = skew(twist[:3, 0]), skew(twist[3:, 0])
-    return _blocks(angular, E.zeros(3, 3), linear, angular)
-
-
-def _force_cross_matrix(twist):
-    """(v x*) = -(v x)^T: [[w x, v x], [0, w x]]."""
-    angular, linear = skew(twist[:3, 0]), skew(twist[3:, 0])
-    return _blocks(angular, linear, E.zeros(3, 3), angular)
