@@ -1,6 +1,6 @@
-"""Recursions on a serial chain for the recursive formulation: D by the composite-rigid-body
-algorithm and C q' (+ G) by Newton-Euler, in link frames (Featherstone), and the Christoffel C
-by the composite algorithm of Echeandia and Wensing, in the axes of one link.
+"""Recursions on a serial chain for the recursive formulation, all in link frames: D by the
+composite-rigid-body algorithm and C q' (+ G) by Newton-Euler (Featherstone), and the
+Christoffel C by the composite algorithm of Echeandia and Wensing.
 
 Each link's inertia is carried to its parent once (composite inertias), and each force once per
 ancestor, instead of summing m Jv^T Jv over every body. Spatial vectors are pairs of 3-vectors
@@ -61,73 +61,58 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
 
 def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
     """(D, C), n x n each: D of the chain's links and motors, and their Christoffel C, from the
-    same composites (for code computing both at once; D alone is cheaper by the link-frame
-    recursion of `composite_inertia_matrix`). C by the composite algorithm of Echeandia and
-    Wensing (2021, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for
-    rigid-body systems"): for joint j with the composites of links j.. and every ancestor i,
+    same composites (for code computing both at once; D alone is cheaper by
+    `composite_inertia_matrix`). C by the composite algorithm of Echeandia and Wensing (2021,
+    "Numerical methods to compute the Coriolis matrix and Christoffel symbols for rigid-body
+    systems"): for joint j with the composites of links j.. and every ancestor i,
         C[i][j] = s_i . (Ic s_j' + Bc s_j),   C[j][i] = s_i' . (Ic s_j) + s_i . (Bc^T s_j),
     with s the joints' twists, s' = v x s their rates, Ic the composite inertia and
-    Bc = 1/2 (Ic' + (hc xbar*)), Ic' = sum (v x*) I - I (v x) its rate and hc its momentum. All of
-    it lies in one frame's axes, where composites are plain sums: those of the second link (any
-    frame serves, the formulas being invariant; this one leaves out the first joint's rotation).
-    Inertias are kept as (mass, first moment m c, rotational about the origin), and their rates
-    (the first moment's, the rotational's) alike: 10 and 9 numbers, not 6 x 6 matrices.
-    D[i][j] = s_i . (Ic s_j) comes with them. (Rotors add nothing to C.)"""
-    twists, rates, inertias, inertia_rates, momenta = [], [], [], [], []
-    velocity = (E.zeros(3, 1), E.zeros(3, 1))  # the link's
-    for joint, (rotation, origin) in zip(joints, _poses(joints, reference=min(1, len(joints) - 1))):
-        angular, linear = _subspace(joint)
-        twist = (rotation * angular, rotation * linear + cross(origin, rotation * angular))
-        velocity = _added(velocity, _scaled(twist, qd[joint.index]))
-        twists.append(twist)
-        rates.append(_motion_cross(velocity, twist))
-        com = origin + rotation * joint.com
-        com_rate = velocity[1] + cross(velocity[0], com)
-        about_com = rotation * joint.inertia * rotation.T
-        inertia = _about_origin(joint.mass, com, about_com)
-        turning = skew(velocity[0]) * about_com
+    Bc = 1/2 (Ic' + (hc xbar*)), Ic' = sum (v x*) I - I (v x) its rate and hc its momentum;
+    D[i][j] = s_i . (Ic s_j) comes with them. Here in link frames, as the composite-rigid-body
+    algorithm works: composites are carried to the parent (an inertia's rate is carried as an
+    inertia of no mass), the three forces of joint j up to each ancestor, where s_i is the
+    joint's own constant twist (in one frame's axes instead, every body's inertia would have to
+    be rotated there: the Panda's C 12 % more operations). (Rotors add nothing to C.)"""
+    velocities, inertias, inertia_rates, momenta = [], [], [], []  # the last two halved, as Bc takes them
+    velocity = (E.zeros(3, 1), E.zeros(3, 1))  # the link's, in its axes
+    for joint in joints:
+        velocity = _added(_twist_in_link(velocity, joint), _scaled(_subspace(joint), qd[joint.index]))
+        velocities.append(velocity)
+        angular, linear = velocity
+        com, half_mass = joint.com, joint.mass / 2
+        com_rate = linear + cross(angular, com)
+        turning = skew(angular) * (joint.inertia / 2)
         rotational_rate = turning + turning.T + (E.eye(3) * (2 * _dot(com, com_rate)) - com * com_rate.T
-                                                 - com_rate * com.T) * joint.mass
+                                                 - com_rate * com.T) * half_mass
+        inertia = _link_inertia(joint)
         inertias.append(inertia)
-        inertia_rates.append((com_rate * joint.mass, rotational_rate))
+        inertia_rates.append((E.Integer(0), com_rate * half_mass, rotational_rate))
         # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
-        momenta.append((inertia[2] * velocity[0] + cross(com, velocity[1]) * joint.mass, com_rate * joint.mass))
-    for k in range(len(joints) - 1, 0, -1):  # composites of links k..
-        for quantities in (inertias, inertia_rates, momenta):
-            quantities[k - 1] = _added(quantities[k - 1], quantities[k])
+        momenta.append(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate * half_mass))
+    for k in range(len(joints) - 1, 0, -1):  # composites of links k.., in link k's axes
+        inertias[k - 1] = _added(inertias[k - 1], _inertia_in_parent(inertias[k], joints[k]))
+        inertia_rates[k - 1] = _added(inertia_rates[k - 1], _inertia_in_parent(inertia_rates[k], joints[k]))
+        momenta[k - 1] = _added(momenta[k - 1], _force_in_parent(momenta[k], joints[k]))
     D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
-        twist = twists[j]
-        driven = _inertia_rate_times(inertia_rates[j], *twist)  # Ic' s_j
-        turned = _force_cross(twist, momenta[j])  # s_j x* hc = (hc xbar*) s_j
-        pushed = _added(_inertia_times(inertias[j], *rates[j]), _scaled(_added(driven, turned), E.Rational(1, 2)))
+        twist = _subspace(joints[j])
+        driven = _inertia_times(inertia_rates[j], *twist)  # Ic' s_j / 2 (a rate has no mass)
+        turned = _force_cross(twist, momenta[j])  # s_j x* hc / 2 = (hc xbar*) s_j / 2
+        pushed = _added(_inertia_times(inertias[j], *_motion_cross(velocities[j], twist)), _added(driven, turned))
         carried = _inertia_times(inertias[j], *twist)
-        reflected = _scaled(_added(driven, _scaled(turned, -1)), E.Rational(1, 2))  # Bc^T s_j
+        reflected = _added(driven, _scaled(turned, -1))  # Bc^T s_j
         index = joints[j].index
         D[index, index] += _pair(twist, carried) + joints[j].armature
         C[index, index] += _pair(twist, pushed)
         for i in range(j - 1, -1, -1):
-            ancestor = joints[i].index
-            entry = _pair(twists[i], carried)
+            pushed, carried, reflected = (_force_in_parent(f, joints[i + 1]) for f in (pushed, carried, reflected))
+            ancestor, axis = joints[i].index, _subspace(joints[i])
+            entry = _pair(axis, carried)
             D[ancestor, index] += entry
             D[index, ancestor] += entry
-            C[ancestor, index] += _pair(twists[i], pushed)
-            C[index, ancestor] += _pair(rates[i], carried) + _pair(twists[i], reflected)
+            C[ancestor, index] += _pair(axis, pushed)
+            C[index, ancestor] += _pair(_motion_cross(velocities[i], axis), carried) + _pair(axis, reflected)
     return D, C
-
-
-def _poses(joints: tuple[Joint, ...], reference: int):
-    """(rotation, origin) of every link in the axes of link `reference`."""
-    poses = [None] * len(joints)
-    poses[reference] = (E.eye(3), E.zeros(3, 1))
-    for k in range(reference + 1, len(joints)):
-        rotation, origin = poses[k - 1]
-        poses[k] = (rotation * joints[k].rotation, origin + rotation * joints[k].offset)
-    for k in range(reference, 0, -1):
-        rotation, origin = poses[k]
-        parent = rotation * joints[k].rotation.T
-        poses[k - 1] = (parent, origin - parent * joints[k].offset)
-    return poses
 
 
 def _subspace(joint: Joint):
@@ -178,12 +163,6 @@ def _inertia_times(inertia, angular, linear):
     """I s for I = (m, h = m c, rotational about the origin): (rot w + h x v, m v - h x w)."""
     mass, moment, rotational = inertia
     return rotational * angular + cross(moment, linear), linear * mass - cross(moment, angular)
-
-
-def _inertia_rate_times(rate, angular, linear):
-    """I' s, I' = (v x*) I - I (v x) = [[rot', [h']x], [[h']x^T, 0]] for rate = (h', rot')."""
-    moment_rate, rotational_rate = rate
-    return rotational_rate * angular + cross(moment_rate, linear), cross(angular, moment_rate)
 
 
 def _force_cross(twist, force):

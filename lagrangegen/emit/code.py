@@ -145,6 +145,23 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str):
     return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced]
 
 
+def _propagated(replacements, reduced):
+    """Temporaries whose value is a number or a symbol replaced by it in what follows (SymEngine's
+    CSE makes some that are 0, and 0 * x is not folded by a C compiler: x might be infinite)."""
+    known: dict = {}
+    kept = []
+    for temporary, value in replacements:
+        if known and not value.free_symbols.isdisjoint(known):
+            value = value.xreplace(known)
+        if value.is_Number or value.is_Symbol:
+            known[temporary] = value
+        else:
+            kept.append((temporary, value))
+    if known:
+        reduced = [e.xreplace(known) if not e.free_symbols.isdisjoint(known) else e for e in reduced]
+    return kept, reduced
+
+
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
 
 
@@ -267,7 +284,7 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
 
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
     # then common factors drawn out of each piece (before the CSE, that would hide shared products)
-    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix)
+    replacements, reduced = _propagated(*common_subexpressions(expressions, names, names.temporary_prefix))
     replacements, reduced = [(t, factored(v)) for t, v in replacements], [factored(e) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
     places = [(key, k) for key, entries in flat.items() for k, _ in entries]
