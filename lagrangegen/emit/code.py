@@ -220,6 +220,24 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
 VECTORS = ("G", "F", "rhs", "tau")
 
 
+def numbers_distributed(expr):
+    """A number times a sum multiplied out, in the expression or its terms, where each term of
+    the sum has a number of its own to take it: 2 (3 a + 5 b) -> 6 a + 10 b (one operation
+    fewer; with numeric parameters, masses times moments come out so)."""
+    if expr.is_Add:
+        terms = [numbers_distributed(t) for t in expr.args]
+        return E.Add(*terms) if any(a != b for a, b in zip(terms, expr.args)) else expr
+    if expr.is_Mul and len(expr.args) == 2:
+        number, rest = expr.args
+        if number.is_Number and rest.is_Add and all(_has_coefficient(t) for t in rest.args):
+            return E.Add(*[number * t for t in rest.args])
+    return expr
+
+
+def _has_coefficient(term) -> bool:
+    return term.is_Number or (term.is_Mul and term.args[0].is_Number and abs(float(term.args[0])) != 1)
+
+
 def factored(expr):
     """A sum with its common factors drawn out, greedily (a multivariate Horner form):
     a*b*x + a*c*x + d -> x*a*(b + c) + d. The factor in most terms goes first."""
@@ -285,7 +303,8 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
     # then common factors drawn out of each piece (before the CSE, that would hide shared products)
     replacements, reduced = _propagated(*common_subexpressions(expressions, names, names.temporary_prefix))
-    replacements, reduced = [(t, factored(v)) for t, v in replacements], [factored(e) for e in reduced]
+    replacements = [(t, factored(numbers_distributed(v))) for t, v in replacements]
+    reduced = [factored(numbers_distributed(e)) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
     places = [(key, k) for key, entries in flat.items() for k, _ in entries]
     outputs = [Output(key, k, e) for (key, k), e in zip(places, reduced)]
