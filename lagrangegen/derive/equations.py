@@ -85,9 +85,10 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
-        extra = _extra_coriolis_forces(model, q, qd)
+        extra_C = coriolis_matrix(extra_inertia, q, qd)  # of the description's own kinetic terms
+        extra = extra_C * E.Matrix(qd)
         links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n)
-        C = links_C + coriolis_matrix(extra_inertia, q, qd)
+        C = links_C + extra_C
         D_with_C = links_D + extra_inertia
         bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
                 else newton_euler_forces(chain, qd, n) + extra + G)

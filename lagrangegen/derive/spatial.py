@@ -82,8 +82,7 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
         com, half_mass = joint.com, joint.mass / 2
         com_rate = linear + cross(angular, com)
         turning = skew(angular) * (joint.inertia / 2)
-        rotational_rate = turning + turning.T + (E.eye(3) * (2 * _dot(com, com_rate)) - com * com_rate.T
-                                                 - com_rate * com.T) * half_mass
+        rotational_rate = turning + turning.T + _moved_rotational(com, com_rate) * half_mass
         inertia = _link_inertia(joint)
         inertias.append(inertia)
         inertia_rates.append((E.Integer(0), com_rate * half_mass, rotational_rate))
@@ -137,9 +136,14 @@ def _inertia_in_parent(inertia, joint: Joint):
     mass, moment, rotational = inertia
     rotation, offset = joint.rotation, joint.offset
     turned = rotation * moment
-    shifted = (E.eye(3) * _dot(offset, offset) - offset * offset.T) * mass + E.eye(3) * (2 * _dot(offset, turned))
-    return (mass, turned + offset * mass,
-            rotation * rotational * rotation.T + shifted - offset * turned.T - turned * offset.T)
+    shifted = (E.eye(3) * _dot(offset, offset) - offset * offset.T) * mass + _moved_rotational(offset, turned)
+    return (mass, turned + offset * mass, rotation * rotational * rotation.T + shifted)
+
+
+def _moved_rotational(a, b):
+    """2 (a.b) 1 - a b^T - b a^T: the part of (c.c) 1 - c c^T bilinear in a and b where c = a + b
+    (the cross term of the parallel-axis theorem), and its rate at c = a moving with c' = b."""
+    return E.eye(3) * (2 * _dot(a, b)) - a * b.T - b * a.T
 
 
 def _twist_in_link(twist, joint: Joint):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, routines
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
@@ -53,11 +53,11 @@ def render_c(equations: Equations) -> dict[str, str]:
 def _function(routine: Routine) -> dict:
     arguments = list(routine.arguments)
     target = lambda key: {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else key
-    zeros = []  # the entries no expression sets (forward dynamics' L starts zeroed, and only its upper triangle is read)
-    for key, entries in routine.outputs.items():
-        if not (routine.name == "forward_dynamics" and key == "D"):
-            written = {k for k, _ in entries}
-            zeros += [f"{target(key)}[{k}]" for k in range(math.prod(routine.shapes[key])) if k not in written]
+    # the entries no expression sets (forward dynamics' L starts zeroed, and only its upper triangle is read)
+    written = {(s.key, s.index) for s in routine.steps if isinstance(s, Output)}
+    zeros = [f"{target(key)}[{k}]" for key, shape in routine.shapes.items()
+             if not (routine.name == "forward_dynamics" and key == "D")
+             for k in range(math.prod(shape)) if (key, k) not in written]
     statements = [{"declared": isinstance(s, Assignment), "value": c_code(s.value),
                    "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
                   for s in routine.steps]

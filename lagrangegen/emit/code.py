@@ -52,16 +52,6 @@ class Routine:
     steps: tuple[Assignment | Output, ...]
     shapes: dict[str, tuple[int, ...]]  # per output, in order: (n,) for vectors, (rows, columns) for matrices
 
-    @property
-    def temporaries(self) -> tuple[Assignment, ...]:
-        return tuple(s for s in self.steps if isinstance(s, Assignment))
-
-    @property
-    def outputs(self) -> dict[str, tuple[tuple[int, object], ...]]:
-        """Per output, its nonzero entries as (flat index, expression), in index order."""
-        return {key: tuple(sorted(((s.index, s.value) for s in self.steps if isinstance(s, Output) and s.key == key),
-                                  key=lambda entry: entry[0])) for key in self.shapes}
-
     def operation_counts(self) -> tuple[int, int]:
         """(arithmetic operations, function calls) of the code, after CSE."""
         counts = [operation_counts(s.value) for s in self.steps]

@@ -175,10 +175,6 @@ class CPrinter(_Printer):
         return self.call("pow", [self.doprint(base), self.doprint(exponent)]), _ATOM
 
 
-def python_code(expr, printer: PythonPrinter | None = None) -> str:
-    return (printer or PythonPrinter()).doprint(expr)
-
-
 def c_code(expr) -> str:
     return CPrinter().doprint(expr)
 
