@@ -80,3 +80,21 @@ def test_generated_code_of_the_recursive_formulation_keeps_every_term(write_spec
     state = dict(zip(recursive.model.coordinates + recursive.model.velocities, np.concatenate([q, qd])))
     reference = np.array(equations_of(path).C.xreplace(state).evalf(), dtype=float)
     assert close(module.C(q, qd), reference)
+
+
+def test_no_temporary_of_the_generated_code_is_a_number_or_a_name():
+    """SymEngine's CSE leaves some temporaries equal to 0 (the SCARA's recursive code had four):
+    they are substituted away, since a C compiler cannot fold 0 * x (x might be infinite)."""
+    from lagrangegen.emit.code import Assignment, CodeNames, routines
+    recursive = derive(build_model(load_spec(SPECS / "scara.yaml"), expanded=False))
+    for routine in routines(recursive, CodeNames(recursive)):
+        constant = [s.name for s in routine.steps if isinstance(s, Assignment) and (s.value.is_Number or s.value.is_Symbol)]
+        assert not constant, (routine.name, constant)
+
+
+def test_a_number_times_a_sum_is_multiplied_out_where_that_saves_an_operation():
+    from lagrangegen.emit.code import numbers_distributed
+    a, b = E.Symbol("a"), E.Symbol("b")
+    assert numbers_distributed(2 * (3 * a + 5 * b)) == 6 * a + 10 * b
+    assert numbers_distributed(a + 2 * (3 * a + 5 * b) * b) == a + 2 * (3 * a + 5 * b) * b  # not a plain product
+    assert numbers_distributed(2 * (a + b)) == 2 * (a + b)  # would cost one more
