@@ -21,6 +21,7 @@ except ImportError:  # an optional dependency
 USE_SYMENGINE = symengine is not None and os.environ.get("LAGRANGEGEN_ENGINE", "symengine") != "sympy"
 E = symengine if USE_SYMENGINE else sympy  # Symbol, Matrix, sin, cos, expand, zeros, eye, ...
 ENGINE_NAME = "symengine" if USE_SYMENGINE else "sympy"
+ENGINE_VERSION = (symengine if USE_SYMENGINE else sympy).__version__
 
 
 def to_engine(expr):

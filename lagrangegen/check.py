@@ -62,16 +62,24 @@ def check(equations: Equations) -> Report:
     values, sampled = sample_parameters(equations, rng)
     states = rng.uniform(-np.pi, np.pi, size=(SAMPLES, 3, n))  # q, q', q'' per sample
     numeric = _Numeric(equations, values)
-    findings = (
-        _symmetric(equations.D),
-        _positive_definite(numeric, states),
-        _skew(equations, numeric, states),
-        _gravity_gradient(equations),
-        _euler_lagrange(equations, numeric, states),
-    )
-    rank = max((np.linalg.matrix_rank(numeric.B(s[0])) for s in states), default=0) if model.inputs else 0
+    with np.errstate(all="ignore"):  # a value that is not real is a finding, not a warning
+        findings = (
+            _real_values(equations, values, states),
+            _symmetric(equations.D),
+            _positive_definite(numeric, states),
+            _skew(equations, numeric, states),
+            _gravity_gradient(equations),
+            _euler_lagrange(equations, numeric, states),
+        )
+        rank = _input_rank(numeric, states) if model.inputs else 0
     return Report(n, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
                   int(rank), tuple(sampled), findings)
+
+
+def _input_rank(numeric, states) -> int:
+    ranks = [np.linalg.matrix_rank(B) for B in (np.asarray(numeric.B(s[0]), dtype=float) for s in states)
+             if np.all(np.isfinite(B))]
+    return max(ranks, default=0)
 
 
 class _Numeric:
@@ -113,6 +121,24 @@ class _Numeric:
         return self.inertia(q) @ qdd + D_dot @ qd - dT_dq + grad_V + grad_R + friction
 
 
+def _real_values(equations: Equations, values: dict, states) -> Finding:
+    """The masses, inertias and positions that move with the state are real and finite at the
+    sampled states (the others were checked when the description was read)."""
+    model = equations.model
+    name = f"masses, inertias and positions real and finite at {len(states)} sampled states"
+    for located in model.moving_values:
+        function = sp.lambdify([model.coordinates, model.velocities], located.value.xreplace(values), "numpy")
+        for q, qd, _ in states:
+            try:
+                value = complex(function(q, qd))
+            except (ValueError, TypeError, ZeroDivisionError, OverflowError):
+                value = complex("nan")
+            if not (np.isfinite(value.real) and value.imag == 0):
+                return Finding(name, False, f"{located.what} ({located.where}) is {value.real if value.imag == 0 else value}"
+                                            f" at q = {np.round(q, 4).tolist()}")
+    return Finding(name, True)
+
+
 def _symmetric(D: sp.Matrix) -> Finding:
     n = D.shape[0]
     bad = [(i + 1, j + 1) for i in range(n) for j in range(i) if sp.expand(D[i, j] - D[j, i]) != 0]
@@ -121,7 +147,11 @@ def _symmetric(D: sp.Matrix) -> Finding:
 
 def _positive_definite(numeric: _Numeric, states) -> Finding:
     for state in states:
-        eigenvalues = np.linalg.eigvalsh(numeric.inertia(state[0]))
+        D = numeric.inertia(state[0])
+        if not np.all(np.isfinite(D)):
+            return Finding(f"D positive definite at {len(states)} sampled states", False,
+                           f"at q = {np.round(state[0], 4).tolist()} D is not finite")
+        eigenvalues = np.linalg.eigvalsh(D)
         if eigenvalues.min() <= 1e-12 * max(1.0, abs(eigenvalues).max()):
             return Finding(f"D positive definite at {len(states)} sampled states", False,
                            f"at q = {np.round(state[0], 4).tolist()} the smallest eigenvalue is {eigenvalues.min():.6g}")
@@ -147,7 +177,7 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
     for q_value, qd_value, _ in states:
         D_dot = sum(d * v for d, v in zip(numeric.inertia_derivatives(q_value), qd_value))
         N = D_dot - 2 * np.asarray(C_numeric(q_value, qd_value), dtype=float)
-        if np.abs(N + N.T).max() > 1e-6 * max(1.0, np.abs(D_dot).max()):
+        if not np.abs(N + N.T).max() <= 1e-6 * max(1.0, np.abs(D_dot).max()):  # a NaN fails too
             return Finding(name + f" at {len(states)} sampled states", False,
                            f"|N + N^T| = {np.abs(N + N.T).max():.3g} at q = {np.round(q_value, 4).tolist()}")
     return Finding(name + f" at {len(states)} sampled states", True)
@@ -167,6 +197,6 @@ def _euler_lagrange(equations: Equations, numeric: _Numeric, states) -> Finding:
         ours = np.asarray(numeric.lhs(q, qd, qdd), dtype=float).ravel()
         reference = numeric.euler_lagrange(q, qd, qdd)
         error = np.abs(ours - reference).max()
-        if error > 1e-6 * max(1.0, np.abs(reference).max()):
+        if not error <= 1e-6 * max(1.0, np.abs(reference).max()):  # a NaN fails too
             return Finding(name, False, f"differs by {error:.3g} at q = {np.round(q, 4).tolist()}")
     return Finding(name, True)

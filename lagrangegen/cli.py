@@ -6,7 +6,11 @@ Exit statuses: 0 success, 1 `check` found a property violated, 2 bad input or us
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
+import threading
+from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
 from typing import Optional
@@ -46,9 +50,41 @@ def _render(equations, format: Format, standalone: bool) -> dict[str, str]:
     return render_c(equations)
 
 
+def _say(text: str) -> None:
+    """Write to standard output; a failure (a full disk, a closed or broken pipe) is reported as
+    bad usage (exit 2), not as an internal error."""
+    stream = sys.stdout
+    if stream is None:
+        raise SpecError(None, "cannot write the output: standard output is closed")
+    try:
+        stream.write(text)
+        stream.flush()
+    except (OSError, ValueError) as exc:
+        try:  # Python's own flush at exit would fail again and print a traceback
+            os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
+        except (OSError, ValueError):
+            pass
+        raise SpecError(None, f"cannot write to standard output: {getattr(exc, 'strerror', None) or exc}") from None
+
+
+@contextmanager
+def _interruptible():
+    """Ctrl-C ends the process at once while it computes, even inside a long SymEngine call
+    (which does not return to Python to see the interrupt). Nothing is being written then: the
+    output is written after, under Python's handler, which rolls a half-done write back."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _version(value: bool) -> None:
     if value:
-        typer.echo(f"lagrangegen {__version__}")
+        _say(f"lagrangegen {__version__}\n")
         raise typer.Exit()
 
 
@@ -89,7 +125,7 @@ def derive(
 
     if standalone and format is not Format.latex:
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
-    with progress() as step:
+    with progress() as step, _interruptible():
         equations = _equations(spec, step, for_code=format in (Format.python, Format.c))
         step(f"generating {format.value}")
         files = _render(equations, format, standalone)
@@ -97,7 +133,7 @@ def derive(
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
                                      param_hint="--output")
-        sys.stdout.write("".join(files.values()))
+        _say("".join(files.values()))
     else:
         write_files(destinations(output, files), protected=spec)
 
@@ -108,7 +144,7 @@ def check(spec: Path = typer.Argument(..., help="The system description (YAML)."
     from lagrangegen.check import check as check_equations
     from lagrangegen.progress import progress
 
-    with progress() as step:
+    with progress() as step, _interruptible():
         equations = _equations(spec, step)
         step("checking properties")
         report = check_equations(equations)
@@ -119,12 +155,13 @@ def check(spec: Path = typer.Argument(..., help="The system description (YAML)."
         actuation = f"underactuated (rank B = {report.actuated_rank} < {n})"
     else:
         actuation = "fully actuated"
-    typer.echo(f"{equations.model.name}: {n} degree{'s' * (n != 1)} of freedom ({', '.join(report.coordinates)}), "
-               f"{m} input{'s' * (m != 1)}{' (' + ', '.join(report.inputs) + ')' if m else ''}: {actuation}")
+    lines = [f"{equations.model.name}: {n} degree{'s' * (n != 1)} of freedom ({', '.join(report.coordinates)}), "
+             f"{m} input{'s' * (m != 1)}{' (' + ', '.join(report.inputs) + ')' if m else ''}: {actuation}"]
     if report.sampled_parameters:
-        typer.echo(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
+        lines.append(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
     for finding in report.findings:
-        typer.echo(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
+        lines.append(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
+    _say("".join(line + "\n" for line in lines))
     if not report.ok:
         raise typer.Exit(1)
 
@@ -137,6 +174,12 @@ def main() -> None:
         sys.exit(2)
     except KeyboardInterrupt:
         sys.exit(130)
+    except OSError as error:  # writing --help or a message to a full disk or closed pipe: not our error
+        try:
+            typer.echo(f"error: cannot write to standard output: {error.strerror or error}", err=True)
+        except OSError:
+            pass
+        sys.exit(2)
     except Exception:  # an internal error: short, unless --debug
         if _debug or "--debug" in sys.argv:
             raise

@@ -20,5 +20,7 @@ def progress(enabled: bool | None = None) -> Iterator[Callable[[str], None]]:
 
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
                   console=Console(stderr=True), transient=True) as bar:
+        # The cursor stays visible: an interrupt may end the process without rich restoring it.
+        bar.console.show_cursor(True)
         task = bar.add_task("starting")
         yield lambda description: bar.update(task, description=description)

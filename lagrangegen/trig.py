@@ -22,18 +22,67 @@ from lagrangegen.errors import TooLarge
 # The most terms one expansion may produce (before cancellation). The largest example, the
 # Panda's D, has entries of about 10,000; a hostile description (a long sum to the 64th power)
 # would have billions, and would swap for hours instead of failing.
-MAX_EXPANDED_TERMS = 2_000_000
+MAX_EXPANDED_TERMS = 50_000
 
 _TRIG = (sp.sin, sp.cos)
 
 
-def expanded_trig(expr: sp.Expr) -> sp.Expr:
-    """sympy: tan as sin/cos, and sin/cos of sums and multiples expanded (the input of the normal form)."""
+# sin(k x) and cos(k x) are expanded into polynomials in sin x and cos x for |k| up to this. The
+# polynomial of a larger k cancels catastrophically (sin 50x: coefficients near 1e14, an error
+# of 13 against an amplitude of 0.1), so a larger multiple stays one angle of its own.
+MAX_EXPANDED_MULTIPLE = 4
+# The most terms the expansion of one sin or cos of a sum may have: sin of a sum of k terms has
+# 2^(k-1). Counted before anything is expanded.
+MAX_TRIG_EXPANSION = 4096
+
+
+def expanded_trig(expr: sp.Expr, required: bool = True) -> sp.Expr:
+    """sympy: tan as sin/cos, and sin and cos of sums and of small multiples expanded (the input
+    of the normal form). Where one expansion would exceed MAX_TRIG_EXPANSION terms, TooLarge if
+    the expansion is `required` (the normal form needs it), else that call is left as it is."""
     if expr.has(sp.tan):  # sin/cos (sympy's rewrite gives 2 sin^2(x)/sin(2x): 0/0 at x = 0)
         expr = expr.replace(sp.tan, lambda angle: sp.sin(angle) / sp.cos(angle))
     if any(not a.args[0].is_Atom for a in expr.atoms(*_TRIG)):
-        expr = sp.expand_trig(expr)
+        expr = expr.replace(lambda e: isinstance(e, _TRIG) and not e.args[0].is_Atom,
+                            lambda e: _expanded_call(e, required))
     return expr
+
+
+def _expanded_call(call: sp.Expr, required: bool) -> sp.Expr:
+    terms = sp.Add.make_args(call.args[0])
+    size = 2 ** (len(terms) - 1)
+    for term in terms:
+        size *= abs(_multiple(term)) + 1
+    if size > MAX_TRIG_EXPANSION:
+        if required:
+            raise TooLarge(f"{type(call).__name__} of a sum of {len(terms)} terms would expand to about {size:,} "
+                           f"terms (the limit is {MAX_TRIG_EXPANSION:,}): too large for the expanded form that text, "
+                           "LaTeX and check use; --format c and --format python derive it without expanding")
+        return call
+    sine, cosine = _sine_cosine(list(terms))
+    return sp.expand_mul(sine if isinstance(call, sp.sin) else cosine)
+
+
+def _multiple(term: sp.Expr) -> int:
+    """k where the term is k x with 2 <= |k| <= MAX_EXPANDED_MULTIPLE (expanded as a multiple
+    angle), else 0."""
+    coefficient, rest = term.as_coeff_Mul()
+    if coefficient.is_Integer and 2 <= abs(coefficient) <= MAX_EXPANDED_MULTIPLE and not rest.is_Number:
+        return int(coefficient)
+    return 0
+
+
+def _sine_cosine(terms: list) -> tuple[sp.Expr, sp.Expr]:
+    """(sin, cos) of the sum of the terms, as nested products (multiplied out by the caller)."""
+    first = terms[0]
+    if _multiple(first):
+        sine, cosine = sp.expand_trig(sp.sin(first)), sp.expand_trig(sp.cos(first))
+    else:
+        sine, cosine = sp.sin(first), sp.cos(first)
+    if len(terms) == 1:
+        return sine, cosine
+    other_sine, other_cosine = _sine_cosine(terms[1:])
+    return sine * other_cosine + cosine * other_sine, cosine * other_cosine - sine * other_sine
 
 
 def canonical(expr):
@@ -49,9 +98,9 @@ def _canonical(expr):
     """Expanded polynomial in sin/cos of the arguments present, sin**2 replaced by 1 - cos**2.
 
     Works in either engine; the arguments' own sums must be expanded already (expanded_trig)."""
+    require_expandable(expr)  # first: walks of a large nested expression (atoms, xreplace) are slow too
     atoms = expr.atoms(E.sin, E.cos)
     if not atoms:
-        require_expandable(expr)
         return E.expand(expr)
     arguments = sorted({a.args[0] for a in atoms}, key=str)
     # Placeholder symbols for sin(x) and cos(x); '#' keeps them apart from any declared name.
@@ -59,7 +108,6 @@ def _canonical(expr):
     cosines = {x: E.Symbol(f"cos#{i}") for i, x in enumerate(arguments)}
     forward = {E.sin(x): sines[x] for x in arguments}
     forward.update({E.cos(x): cosines[x] for x in arguments})
-    require_expandable(expr)
     polynomial = E.expand(expr.xreplace(forward))
     pythagoras = {sines[x]: cosines[x] for x in arguments}
     reduced = E.expand(E.Add(*[_reduce_term(t, pythagoras) for t in terms(polynomial)]))

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from conftest import SPECS, equations_of
+from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION, USE_SYMENGINE
 from lagrangegen.cli import _render, Format
 
 GOLDEN = Path(__file__).parent / "golden"
@@ -19,8 +20,12 @@ CASES = [(Format.text, False), (Format.latex, False), (Format.latex, True), (For
 
 @pytest.mark.parametrize("format, standalone", CASES, ids=lambda v: str(getattr(v, "value", v)))
 def test_two_link_planar_matches_golden_files(format, standalone, request):
+    if format in (Format.python, Format.c) and not USE_SYMENGINE:
+        pytest.skip("the code golden files are SymEngine's (sympy orders terms differently)")
     files = _render(equations_of(SPECS / "two_link_planar.yaml"), format, standalone)
     for name, text in files.items():
+        # the engine is named in every file; the rest of text and LaTeX is the same in either
+        text = text.replace(f"({ENGINE_NAME} {ENGINE_VERSION})", "(ENGINE VERSION)")
         golden = GOLDEN / (name.replace(".tex", "_standalone.tex") if standalone else name)
         if request.config.getoption("--update-golden"):
             GOLDEN.mkdir(exist_ok=True)

@@ -51,7 +51,7 @@ def test_skew_symmetry_of_chains_numerically(path, tmp_path):
 def test_check_passes_for_every_example(path):
     report = check(equations_of(path))
     assert report.ok, [f for f in report.findings if not f.ok]
-    assert len(report.findings) == 5
+    assert len(report.findings) == 6
 
 
 def _altered(equations, **matrices):
@@ -92,7 +92,7 @@ def test_check_command_reports_actuation(run_cli):
     assert status == 0
     assert "2 degrees of freedom (x, theta), 1 input (force): underactuated" in out
     status, out, _ = run_cli("check", SPECS / "two_link_planar.yaml")
-    assert "fully actuated" in out and out.count("  ok  ") == 5
+    assert "fully actuated" in out and out.count("  ok  ") == 6
 
 
 def test_parameters_without_default_are_sampled_and_said(write_spec, run_cli):

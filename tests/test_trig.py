@@ -70,11 +70,11 @@ def test_random_trig_polynomials_keep_their_values():
 
 def test_expanded_size_bounds_the_expansion():
     from lagrangegen.algebra import E, terms
-    from lagrangegen.trig import expanded_size
+    from lagrangegen.trig import MAX_EXPANDED_TERMS, expanded_size
     a, b, c, d = (E.Symbol(n) for n in "abcd")
     exact = [(a + b) * (c + d), (a + b + c) ** 3, (a + b) * (a + c) + d, (a + 1) ** 2 * (b + c)]
     for expr in exact:
         assert expanded_size(expr) >= len(terms(E.expand(expr)))
     assert expanded_size((a + b) * (c + d)) == 4
     assert expanded_size((a + b + c) ** 3) == 10  # C(5, 2): the monomials of degree 3 in 3 symbols
-    assert expanded_size((a + b + c + d + 1) ** 64) > 500_000  # C(68, 4), refused long before expanding
+    assert expanded_size((a + b + c + d + 1) ** 64) > MAX_EXPANDED_TERMS  # C(68, 4), refused long before expanding

@@ -39,12 +39,13 @@ def render_c(equations: Equations) -> dict[str, str]:
         macro=model.name.upper(),
         n=n,
         m=m,
-        parameters=[{"field": p.symbol.name, "local": names.of[p.symbol],
+        parameters=[{"field": names.field_of[p.symbol], "local": names.of[p.symbol],
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
         functions=[_function(r) for r in routines(equations, names)],
-        field_of={names.of[p.symbol]: p.symbol.name for p in model.parameters},
+        field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
+        shielded=names.shielded,
     )
     return {f"{model.name}.h": render("c/header.h.j2", **context),
             f"{model.name}.c": render("c/source.c.j2", **context)}

@@ -13,15 +13,18 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from lagrangegen import reserved
 from lagrangegen.algebra import E, powers, rebuilt, to_engine
 from lagrangegen.derive import Equations
-from lagrangegen.emit.printers import operation_counts
+from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
 
-# Names the templates use themselves, in Python or C: a declared name equal to one of them is
-# renamed in the code (m -> m_ stays readable and cannot collide, see CodeNames).
-TEMPLATE_NAMES = frozenset("""
-q qd u qdd p params D C G DCG F B tau out shape np math fn i j k n L x y s d
+# Names the code uses that the templates do not spell out (outputs, arguments, helpers): with
+# the templates' own identifiers, Python's builtins and C's macros and functions (see
+# lagrangegen.reserved) no local may take them; a declared name equal to one is renamed in the
+# code (m -> m_ stays readable and cannot collide, see CodeNames).
+CODE_NAMES = frozenset("""
+q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d
 """.split())
 
 
@@ -59,12 +62,27 @@ class Routine:
 
 
 class CodeNames:
-    """The code name of every symbol, unique and clear of the templates' own names."""
+    """The code name of every symbol, unique and clear of every name the generated code uses
+    itself; and the C struct field of every parameter: its declared name, unless the header
+    defines a macro of that name (then renamed), with `shielded` listing the fields that some
+    compiler or system header defines as a macro (the header guards them, see header.h.j2)."""
 
     def __init__(self, equations: Equations):
         model = equations.model
-        self.taken = set(TEMPLATE_NAMES)
+        header = reserved.header_macros(model.name)
+        self.taken = set(CODE_NAMES | reserved.template_identifiers() | reserved.PYTHON_BUILTINS
+                         | reserved.c_macros() | set(reserved.C_FUNCTIONS_CALLED) | set(header)
+                         | {f"{model.name}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE})
         self.of: dict[sp.Symbol, str] = {}
+        fields_taken = set(header)
+        self.field_of: dict[sp.Symbol, str] = {}
+        for parameter in model.parameters:
+            field = parameter.symbol.name
+            while field in fields_taken:
+                field += "_"
+            fields_taken.add(field)
+            self.field_of[parameter.symbol] = field
+        self.shielded = sorted(f for f in self.field_of.values() if f in reserved.c_object_macros())
         declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
         for symbol in declared:
             self.of[symbol] = self.fresh(symbol.name)
@@ -194,7 +212,7 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     bias = equations.engine.bias_forces  # C q' + G
     rhs = forces - bias - F
     tau = D * qdd + bias + F
-    plan = [
+    plan = [  # in the order of ROUTINE_NAMES
         ("D", ("q",), {"D": D}),
         ("C", ("q", "qd"), {"C": C}),
         ("G", ("q",), {"G": G}),
@@ -204,6 +222,7 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         ("forward_dynamics", ("q", "qd", "u"), {"D": upper, "rhs": rhs}),
         ("inverse_dynamics", ("q", "qd", "qdd"), {"tau": tau}),
     ]
+    assert tuple(name for name, _, _ in plan) == reserved.ROUTINE_NAMES
     return tuple(_routine(name, arguments, outputs, equations, names) for name, arguments, outputs in plan)
 
 
@@ -225,7 +244,7 @@ def numbers_distributed(expr):
 
 
 def _has_coefficient(term) -> bool:
-    return term.is_Number or (term.is_Mul and term.args[0].is_Number and abs(float(term.args[0])) != 1)
+    return term.is_Number or (term.is_Mul and term.args[0].is_Number and abs(double_of(term.args[0])) != 1)
 
 
 def factored(expr):

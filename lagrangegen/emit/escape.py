@@ -11,6 +11,11 @@ def _printable(text: str) -> str:
     return "".join(" " if unicodedata.category(c).startswith("C") else c for c in str(text)).strip()
 
 
+def terminal_text(text: str) -> str:
+    """For a terminal: no control character (an escape sequence could recolour or clear it)."""
+    return _printable(text)
+
+
 def comment_text(text: str) -> str:
     """For a LaTeX comment: one line, so nothing can continue past the %."""
     return _printable(text)

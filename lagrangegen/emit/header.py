@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lagrangegen import __version__
+from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION
 from lagrangegen.derive import Equations
 
 
@@ -14,6 +15,7 @@ def header_facts(equations: Equations) -> dict:
         "name": model.name,
         "description": model.description,
         "version": __version__,
+        "engine": f"{ENGINE_NAME} {ENGINE_VERSION}",  # the algebra engine: its term order shapes the output
         # The file name only: a generated file must not depend on where it was generated.
         "source": Path(model.source).name,
         "digest": model.digest,

@@ -34,11 +34,26 @@ class _Printer(LatexPrinter):
         return not expr.is_Symbol
 
 
+# Commands sympy's name modifiers (xscr, Mfrak) produce that amsmath alone does not define.
+_NEEDS_PACKAGES = (r"\mathscr", r"\mathfrak")
+
+
+def _latex_name(name: str) -> str:
+    r"""A declared name in LaTeX, as sympy typesets it (theta_m -> \theta_{m}), unless that
+    needs a package beyond amsmath: then the name as written, in italics."""
+    printed = sp.latex(sp.Symbol(name))
+    if any(command in printed for command in _NEEDS_PACKAGES):
+        return r"\mathit{" + name.replace("_", r"\_") + "}"
+    return printed
+
+
 def _dotted(name: str, dots: int) -> str:
     r"""theta_m -> \dot{\theta}_{m}: the dot goes on the symbol's head, not on its subscript."""
-    printed = sp.latex(sp.Symbol(name))
-    cut = min((i for i in (printed.find("_"), printed.find("^")) if i > 0), default=len(printed))
+    printed = _latex_name(name)
     accent = r"\dot" if dots == 1 else r"\ddot"
+    if printed.startswith(r"\mathit{"):  # one piece: the accent goes over all of it
+        return f"{accent}{{{printed}}}"
+    cut = min((i for i in (printed.find("_"), printed.find("^")) if i > 0), default=len(printed))
     return f"{accent}{{{printed[:cut]}}}{printed[cut:]}"
 
 
@@ -92,7 +107,9 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
 
 def render_latex(equations: Equations, standalone: bool = False) -> str:
     model = equations.model
-    names = {v: _dotted(q.name, 1) for q, v in zip(model.coordinates, model.velocities)}
+    declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
+    names = {s: _latex_name(s.name) for s in declared}
+    names.update({v: _dotted(q.name, 1) for q, v in zip(model.coordinates, model.velocities)})
     printer = _Printer(names)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]

@@ -1,10 +1,19 @@
-"""Writing generated files: all or nothing. Each file is written to a temporary beside its target
-and renamed over it; if any step fails, the files already replaced get their old contents back,
-so an error never leaves a half-written file nor half of a multi-file output."""
+"""Writing generated files: all or nothing, and only ever over regular files.
+
+A regular file (or a new one) is written to a temporary beside it and renamed over it; if any
+step fails, or the run is interrupted (Ctrl-C included), the files already replaced get their old
+contents back, so an error never leaves a half-written file nor half of a multi-file output.
+
+A symbolic link is followed: the file it points to is written (replaced as above), the link
+stays. What is not a regular file is never replaced: a character device (`/dev/null`, a
+terminal) or a FIFO with a reader is written through, after every regular file is in place;
+anything else (a block device, a socket, a FIFO nobody reads) is refused.
+"""
 
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -28,19 +37,60 @@ def _umask() -> int:
     return mask
 
 
+def _kind(path: Path) -> str:
+    """'new', 'regular', 'folder', 'stream' (written through) or 'refused: why' for the file at
+    `path`, links followed."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:  # nothing there, or a dangling link: the file it names is made
+        return "new"
+    if stat.S_ISREG(mode):
+        return "regular"
+    if stat.S_ISDIR(mode):
+        return "folder"
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return "stream"
+    what = "a block device" if stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a regular file"
+    return f"refused: it is {what}"
+
+
+def _open_stream(path: Path) -> int:
+    """A write descriptor on a character device or FIFO; a FIFO without a reader is refused
+    (opening it would block until one comes)."""
+    try:
+        descriptor = os.open(path, os.O_WRONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    except OSError as exc:
+        raise SpecError(None, f"cannot write {path}: {exc.strerror}"
+                              + (" (a FIFO nobody reads)" if exc.errno == 6 else "")) from None
+    os.set_blocking(descriptor, True)
+    return descriptor
+
+
 def write_files(targets: dict[Path, str], protected: Path) -> None:
     protected = protected.resolve()
-    for path in targets:
-        if path.resolve() == protected:
+    regular: dict[Path, str] = {}  # the real path (links followed) -> text
+    streams: list[tuple[Path, str]] = []
+    for path, text in targets.items():
+        real = path.resolve()
+        if real == protected:
             raise SpecError(None, f"refusing to write {path}: it is the description being read")
-        if path.is_dir():
+        kind = _kind(path)
+        if kind == "folder":
             raise SpecError(None, f"cannot write {path}: it is a folder")
+        if kind.startswith("refused"):
+            raise SpecError(None, f"refusing to write {path}: {kind.split(': ', 1)[1]}, not a regular file")
+        if kind == "stream":
+            streams.append((path, text))
+        else:
+            regular[real] = text
+    descriptors = [(_open_stream(path), path, text) for path, text in streams]  # before any file changes
     staged: list[tuple[str, Path]] = []  # (temporary, target)
     replaced: list[tuple[Path, str | None]] = []  # (target, backup of its old contents or None)
     try:
-        for path, text in targets.items():
+        for path, text in regular.items():
             path.parent.mkdir(parents=True, exist_ok=True)
-            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+            # a short name of its own: the target's name may be as long as the file system allows
+            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=".lagrangegen-", suffix=".tmp")
             staged.append((temporary, path))
             os.chmod(temporary, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
             with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
@@ -52,14 +102,22 @@ def write_files(targets: dict[Path, str], protected: Path) -> None:
                 os.link(path, backup)  # the old contents stay reachable until all renames are done
             replaced.append((path, backup))
             os.replace(temporary, path)
-    except OSError as exc:
+        for descriptor, path, text in descriptors:
+            data = text.encode("utf-8")
+            while data:
+                data = data[os.write(descriptor, data):]
+    except BaseException as exc:  # an error or an interrupt: every replaced file gets its old contents back
         for path, backup in reversed(replaced):
             if backup is not None:
                 os.replace(backup, path)
             elif path.exists():
                 path.unlink()
-        raise SpecError(None, f"cannot write the output: {exc}") from None
+        if isinstance(exc, OSError):
+            raise SpecError(None, f"cannot write the output: {exc.strerror or exc}") from None
+        raise
     finally:
+        for descriptor, _, _ in descriptors:
+            os.close(descriptor)
         for temporary, _ in staged:
             for leftover in (temporary, temporary + ".old"):
                 if os.path.exists(leftover):

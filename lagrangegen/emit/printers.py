@@ -9,6 +9,9 @@ printed in the order the engine stores them, which is deterministic.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
+
+from lagrangegen.errors import SpecError
 
 _SMALL_POWER = 4  # x**k up to this is written as products in C
 
@@ -27,11 +30,30 @@ def _is_number(expr) -> bool:
     return bool(expr.is_Number)
 
 
+def double_of(number) -> float:
+    """The correctly rounded double of an engine number. SymEngine's own float() of a rational
+    whose numerator and denominator exceed a double is NaN (1.0 in value), so rationals go
+    through Python's exact Fraction. A value a double cannot hold is an error, never inf."""
+    try:
+        if number.is_Integer:
+            value = float(int(number))
+        elif number.is_Rational:
+            value = float(Fraction(str(number)))
+        else:
+            value = float(number)
+    except OverflowError:
+        value = math.inf
+    if not math.isfinite(value):
+        raise SpecError(None, f"a constant of the derived equations ({str(number)[:40]}...) is beyond the range of "
+                              "double precision: scale the description's units")
+    return value
+
+
 def _negative(expr) -> bool:
     """Whether the expression prints with a leading minus (a negative number or coefficient)."""
     if _is_number(expr):
-        return float(expr) < 0
-    return bool(expr.is_Mul) and _is_number(expr.args[0]) and float(expr.args[0]) < 0
+        return double_of(expr) < 0
+    return bool(expr.is_Mul) and _is_number(expr.args[0]) and double_of(expr.args[0]) < 0
 
 
 class _Printer:
@@ -83,13 +105,13 @@ class _Printer:
         sign = ""
         if _is_number(factors[0]):
             coefficient = factors.pop(0)
-            if float(coefficient) < 0:
+            if double_of(coefficient) < 0:
                 sign, coefficient = "-", -coefficient
             if coefficient != 1:
                 factors.insert(0, coefficient)
         numerator, denominator = [], []
         for factor in factors:
-            if factor.is_Pow and _is_number(factor.args[1]) and float(factor.args[1]) < 0:
+            if factor.is_Pow and _is_number(factor.args[1]) and double_of(factor.args[1]) < 0:
                 denominator.append(factor.args[0] ** -factor.args[1])
             else:
                 numerator.append(factor)
@@ -103,7 +125,7 @@ class _Printer:
         if _kind(base) == "Exp1":
             return self.call("exp", [self.doprint(exponent)]), _ATOM
         if _is_number(exponent):
-            value = float(exponent)
+            value = double_of(exponent)
             if value == 0.5:
                 return self.call("sqrt", [self.doprint(base)]), _ATOM
             if value == -0.5:
@@ -122,7 +144,9 @@ class PythonPrinter(_Printer):
     (the math module for one state, numpy for a batch)."""
 
     def number(self, expr) -> tuple[str, int]:
-        text = str(int(expr)) if expr.is_Integer else repr(float(expr))
+        value = double_of(expr)
+        # integers beyond 2**53 as doubles too: Python's int times a float would overflow
+        text = str(int(expr)) if expr.is_Integer and abs(value) < 2**53 else repr(value)
         return text, _ATOM if not text.startswith("-") else _UNARY
 
     def one(self) -> str:
@@ -144,7 +168,7 @@ class CPrinter(_Printer):
     _NAMES = {"Abs": "fabs"}
 
     def number(self, expr) -> tuple[str, int]:
-        value = float(expr)
+        value = double_of(expr)
         text = f"{int(expr)}.0" if expr.is_Integer and abs(value) < 2**53 else repr(value)
         return text, _ATOM if value >= 0 else _UNARY
 
@@ -195,7 +219,7 @@ def operation_counts(expr) -> tuple[int, int]:
             continue
         if e.is_Add or e.is_Mul:
             operations += len(e.args) - 1
-            if e.is_Mul and _is_number(e.args[0]) and abs(float(e.args[0])) == 1:
+            if e.is_Mul and _is_number(e.args[0]) and abs(double_of(e.args[0])) == 1:
                 operations -= 1
         else:  # a function, or a power with a fractional exponent
             calls += 1

@@ -33,6 +33,7 @@ def environment() -> jinja2.Environment:
     env.filters["c_comment"] = escape.c_comment
     env.filters["latex_text"] = escape.latex_text
     env.filters["comment_text"] = escape.comment_text
+    env.filters["terminal_text"] = escape.terminal_text
     return env
 
 

@@ -90,6 +90,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
             level = table.parse_position(link.coulomb, f"{what}: coulomb")
             if link.coulomb_smoothing is not None:
                 width = table.parse_position(link.coulomb_smoothing, f"{what}: coulomb_smoothing")
+                table.require_nonzero(width, link.coulomb_smoothing, f"{what}: coulomb_smoothing")
                 friction[index] += level * sp.tanh(velocity / width)
             else:
                 friction[index] += level * sp.sign(velocity)

@@ -7,6 +7,7 @@ the total time derivative, with the velocity of coordinate q written as the symb
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable
 
 import sympy as sp
@@ -17,6 +18,16 @@ from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.model.kinematics import Form
 from lagrangegen.spec.schema import Expr, Spec
 from lagrangegen.trig import canonical, expanded_trig
+
+
+@dataclass(frozen=True)
+class LocatedValue:
+    """A value of the description that must be a real number (a mass, an inertia, a position),
+    with where it was written: `check` evaluates those that move with the state."""
+
+    where: Location
+    what: str
+    value: sp.Expr
 
 
 def velocity_symbol(coordinate: sp.Symbol) -> sp.Symbol:
@@ -49,22 +60,60 @@ class SymbolTable:
             self._pending[gear.driven.text] = (lambda g=gear: self._geared(g.driver, g.ratio))
         self._values: dict[str, sp.Expr] = {}
         self._resolving: list[str] = []
+        self._parsed: dict[Expr, sp.Expr] = {}  # a YAML alias repeats one Expr: parse it once
+        self._positions: dict[tuple[Expr, str], sp.Expr] = {}
+        self._defaults = {s: sp.Float(p.default, 30) for s, p in zip(self.parameters, spec.parameters)
+                          if p.default is not None}
+        self.moving_values: dict[Expr, LocatedValue] = {}  # positions that depend on the state
 
     @property
     def symbols(self) -> Symbols:
         return Symbols(self.coordinates + self.velocities + self.parameters)
 
     def parse(self, expr: Expr) -> sp.Expr:
-        return parse_expression(expr, self)
+        if expr not in self._parsed:
+            self._parsed[expr] = parse_expression(expr, self)
+        return self._parsed[expr]
 
     def parse_position(self, expr: Expr, what: str) -> sp.Expr:
         """An expression that may depend on the coordinates but not on velocities; sums inside
         sin and cos expanded, ready for the trigonometric normal form."""
-        value = self.parse(expr)
-        if value.free_symbols & set(self.velocities):
-            raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
-        self.require_differentiable(value, expr, what)
-        return expanded_trig(value)
+        if (expr, what) not in self._positions:
+            value = self.parse(expr)
+            if value.free_symbols & set(self.velocities):
+                raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
+            self.require_differentiable(value, expr, what)
+            self.require_real(value, expr, what)
+            self._positions[expr, what] = expanded_trig(value, required=self.form is canonical)
+        return self._positions[expr, what]
+
+    def require_real(self, value: sp.Expr, expr: Expr, what: str) -> None:
+        """A value must be a finite real number: checked here at the default parameters where it
+        does not move with the state, and by `check` at sampled states where it does."""
+        if value.free_symbols & set(self.coordinates + self.velocities):
+            self.moving_values.setdefault(expr, LocatedValue(expr.where, what, value))
+            return
+        number = self.at_defaults(value)
+        if number is None:
+            return
+        if number.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise SpecError(expr.where, f"{what} is not finite at the default parameters (a division by zero?)")
+        if not number.is_Number or not number.is_real:
+            raise SpecError(expr.where, f"{what} is not a real number at the default parameters ({number})")
+
+    def at_defaults(self, value: sp.Expr) -> sp.Expr | None:
+        """The value at the default parameters, or None where it depends on more than those."""
+        if not value.free_symbols <= set(self._defaults):
+            return None
+        return value.xreplace(self._defaults).evalf(20) if value.free_symbols else value.evalf(20)
+
+    def require_nonzero(self, value: sp.Expr, expr: Expr, what: str) -> None:
+        """A value the equations divide by: neither 0 itself nor 0 at the default parameters."""
+        at_defaults = self.at_defaults(value)
+        if value == 0 or canonical(value) == 0:
+            raise SpecError(expr.where, f"{what} is 0; the equations divide by it")
+        if at_defaults is not None and at_defaults == 0:
+            raise SpecError(expr.where, f"{what} is 0 at the default parameters; the equations divide by it")
 
     def require_differentiable(self, value: sp.Expr, expr: Expr, what: str) -> None:
         """Positions and kinetic terms are differentiated by the coordinates: abs and sign of an
@@ -130,4 +179,6 @@ class SymbolTable:
         if driver.text in self._kinds and self._kinds[driver.text] not in ("coordinate", "definition", "geared angle"):
             raise SpecError(driver.where, f"gear driver {driver.text!r} is a {self._kinds[driver.text]}; "
                                           "it must be a coordinate or a definition")
-        return self.value(driver.text, driver.where) / self.parse_position(ratio, "a gear ratio")
+        value = self.parse_position(ratio, "a gear ratio")
+        self.require_nonzero(value, ratio, "the gear ratio")
+        return self.value(driver.text, driver.where) / value

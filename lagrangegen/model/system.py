@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 import sympy as sp
@@ -11,7 +12,7 @@ from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_body
 from lagrangegen.model.chain import Joint, build_chain
 from lagrangegen.model.kinematics import as_built
-from lagrangegen.model.namespace import SymbolTable
+from lagrangegen.model.namespace import LocatedValue, SymbolTable
 from lagrangegen.spec.schema import Spec
 from lagrangegen.trig import canonical, require_expandable
 
@@ -53,6 +54,9 @@ class Model:
     # With joints and no potential but gravity: gravity in the chain base's axes (3 x 1), so that
     # the Newton-Euler recursion gives C q' + G at once; else None.
     chain_gravity: object | None = None
+    # The masses, inertias, positions and kinetic terms that move with the state: each must be
+    # real and finite wherever the system goes (`check` samples them).
+    moving_values: tuple[LocatedValue, ...] = ()
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
@@ -77,26 +81,27 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     bodies = (chain.bodies if chain else ()) + tuple(build_body(b, table, gravity, frames) for b in spec.bodies)
     symbols = table.symbols
 
-    potential = sp.Add(*(symbols.to_sympy(body.potential) for body in bodies))
+    potential = [symbols.to_sympy(body.potential) for body in bodies]
     for spring in spec.springs:
         stretch = table.parse_position(spring.on, "a spring's 'on'")
         if spring.rest is not None:
             stretch -= table.parse_position(spring.rest, "a spring's rest length")
-        potential += table.parse_position(spring.stiffness, "a stiffness") * stretch**2 / 2
+        potential.append(table.parse_position(spring.stiffness, "a stiffness") * stretch**2 / 2)
     for term in spec.potential:
-        potential += table.parse_position(term, "a potential energy term")
+        potential.append(table.parse_position(term, "a potential energy term"))
 
-    dissipation = symbols.to_sympy(chain.dissipation) if chain else sp.Integer(0)
+    dissipation = [symbols.to_sympy(chain.dissipation)] if chain else []
     for damper in spec.dampers:
         rate = table.total_derivative(table.parse_position(damper.on, "a damper's 'on'"))
-        dissipation += table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2
+        dissipation.append(table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2)
 
-    extra_kinetic = sp.Integer(0)
+    extra_kinetic = []
     for term in spec.kinetic:
         value = table.parse(term)
         table.require_differentiable(value, term, "a kinetic energy term")
+        table.require_real(value, term, "a kinetic energy term")
         _require_quadratic(value, table.velocities, term.where)
-        extra_kinetic += value
+        extra_kinetic.append(value)
 
     inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}"))
                    for symbol, i in zip(table.inputs, spec.inputs))
@@ -110,16 +115,24 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         parameters=tuple(Parameter(s, p.default) for s, p in zip(table.parameters, spec.parameters)),
         inputs=inputs,
         bodies=bodies,
-        extra_kinetic=extra_kinetic,
-        potential=potential,
-        dissipation=dissipation,
+        extra_kinetic=_total(extra_kinetic),
+        potential=_total(potential),
+        dissipation=_total(dissipation),
         friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
         symbols=symbols,
         expanded=expanded,
         joints=chain.joints if chain and not spec.bodies else None,
+        moving_values=tuple(table.moving_values.values()),
         chain_gravity=(chain.base_gravity if chain and chain.joints and not spec.bodies and not spec.springs
                        and not spec.potential else None),
     )
+
+
+def _total(terms: list[sp.Expr]) -> sp.Expr:
+    """The sum of the terms, each distinct one once with its count: a YAML alias may repeat one
+    term many thousand times, and sympy's sum grown term by term would take quadratic time."""
+    counts = Counter(terms)
+    return sp.Add(*(term * count if count > 1 else term for term, count in counts.items()))
 
 
 def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
@@ -141,8 +154,16 @@ def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
 
 
 def _require_quadratic(term: sp.Expr, velocities: tuple[sp.Symbol, ...], where: Location) -> None:
-    """T must be a quadratic form in q' whose matrix depends on q only (so D = Hessian of T)."""
+    """T must be a quadratic form in q' whose matrix depends on q only (so D = Hessian of T).
+    Decided from the expression's structure where it can be (bounds on the degree of every
+    term), else by expanding it, which is bounded first."""
     velocity_set = set(velocities)
+    low, high = _velocity_degrees(term, velocity_set)
+    if (low, high) == (2, 2):
+        return
+    if high is not None and high < 2 or low is not None and low > 2:
+        raise SpecError(where, "a kinetic energy term must be quadratic in the velocities "
+                               f"(its terms have degree {low} to {high} in them)")
     require_expandable(to_engine(term))
     for product in sp.Add.make_args(sp.expand(term)):
         degree = 0
@@ -155,3 +176,29 @@ def _require_quadratic(term: sp.Expr, velocities: tuple[sp.Symbol, ...], where: 
         if degree != 2:
             raise SpecError(where, "a kinetic energy term must be quadratic in the velocities "
                                    f"(found the term {product})")
+
+
+def _velocity_degrees(expr: sp.Expr, velocities: set) -> tuple[int | None, int | None]:
+    """(lowest, highest) degree in the velocities over the terms of the expanded expression, as
+    bounds from its structure alone; None where it is not a polynomial in them (or unknown)."""
+    if not expr.free_symbols & velocities:
+        return 0, 0
+    if expr in velocities:
+        return 1, 1
+    if expr.is_Add:
+        degrees = [_velocity_degrees(a, velocities) for a in expr.args]
+        if any(d is None for pair in degrees for d in pair):
+            return None, None
+        return min(d[0] for d in degrees), max(d[1] for d in degrees)
+    if expr.is_Mul:
+        low = high = 0
+        for factor in expr.args:
+            a, b = _velocity_degrees(factor, velocities)
+            if a is None or b is None:
+                return None, None
+            low, high = low + a, high + b
+        return low, high
+    if expr.is_Pow and expr.exp.is_Integer and expr.exp >= 0:
+        a, b = _velocity_degrees(expr.base, velocities)
+        return (None, None) if a is None else (a * int(expr.exp), b * int(expr.exp))
+    return None, None

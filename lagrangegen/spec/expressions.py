@@ -6,6 +6,7 @@ not allowed is an error naming it and its place.
 from __future__ import annotations
 
 import ast
+import sys
 from typing import Callable, Protocol
 
 import sympy as sp
@@ -16,7 +17,13 @@ from lagrangegen.spec.schema import Expr
 
 MAX_LENGTH = 4000  # characters of one expression
 MAX_DEPTH = 100  # nesting of operations and calls
-MAX_EXPONENT = 64  # largest |n| of a numeric power x**n
+MAX_EXPONENT = 64  # largest |n| of a numeric power x**n, as written or as powers combine
+# Numbers must be doubles in generated code: nonzero, at most the largest, at least the smallest.
+LARGEST_DOUBLE = sp.Rational(sys.float_info.max)
+SMALLEST_DOUBLE = sp.Rational(5e-324)  # the smallest subnormal; anything smaller rounds to 0
+# Characters that would change what Python's tokenizer reads: '#' starts a comment (the rest
+# would silently vanish), a backslash continues a line.
+_FORBIDDEN_CHARACTERS = {"#": "'#' (comments are not part of expressions)", "\\": "a backslash"}
 
 FUNCTIONS: dict[str, Callable[..., sp.Expr]] = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
@@ -58,6 +65,10 @@ def parse_expression(expr: Expr, names: Namespace) -> sp.Expr:
     text = expr.text
     if len(text) > MAX_LENGTH:
         raise SpecError(expr.where, f"expression is {len(text)} characters long; the limit is {MAX_LENGTH}")
+    for index, character in enumerate(text):
+        if character in _FORBIDDEN_CHARACTERS or (not character.isprintable() and not character.isspace()):
+            shown = _FORBIDDEN_CHARACTERS.get(character, f"the control character {character!r}")
+            raise SpecError(expr.where.shifted(index), f"{shown} is not allowed in an expression")
     if "\n" in text.strip():
         text = " ".join(text.split())  # a folded YAML scalar: positions past line one are approximate
     try:
@@ -68,13 +79,15 @@ def parse_expression(expr: Expr, names: Namespace) -> sp.Expr:
     except (ValueError, RecursionError, MemoryError):
         raise SpecError(expr.where, "cannot read the expression: it is malformed or too deeply nested") from None
     indent = len(text) - len(text.lstrip())
-    return _Builder(expr.where.shifted(indent), names).build(tree.body, 0)
+    return _Builder(expr.where.shifted(indent), names, text.strip()).build(tree.body, 0)
 
 
 class _Builder:
-    def __init__(self, origin: Location, names: Namespace):
+    def __init__(self, origin: Location, names: Namespace, text: str):
         self.origin = origin
         self.names = names
+        self.text = text
+        self.checked: set = set()  # subexpressions already found within limits
 
     def at(self, node: ast.AST) -> Location:
         return self.origin.shifted(getattr(node, "col_offset", 0))
@@ -115,19 +128,59 @@ class _Builder:
         result = combine(left, right)
         if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
             raise self.fail(node, "this expression is undefined (division by zero?)")
+        return self.within_limits(result, node)
+
+    def within_limits(self, result: sp.Expr, node: ast.AST) -> sp.Expr:
+        """The result, after checking what combining may have made of it: numbers a double can
+        hold, powers within MAX_EXPONENT ((x**64)**64 is x**4096), real constants."""
+        pending = [result]
+        while pending:
+            e = pending.pop()
+            if e in self.checked:
+                continue
+            self.checked.add(e)
+            if e.is_Number:
+                self.require_double(e, node)
+            elif e.is_Pow and e.exp.is_Number and abs(e.exp) > MAX_EXPONENT:
+                raise self.fail(node, f"this gives the power {e.exp}, too large (the limit is {MAX_EXPONENT})")
+            pending.extend(e.args)
+        if not result.free_symbols and not result.is_Number:
+            self.require_real_constant(result, node)
         return result
+
+    def require_double(self, number: sp.Expr, node: ast.AST) -> None:
+        if number == 0 or not number.is_Rational:
+            return
+        size = abs(number)
+        if size > LARGEST_DOUBLE:
+            raise self.fail(node, f"the number {_short(number)} is beyond the range of double precision "
+                                  "(about 1.8e308)")
+        if size < SMALLEST_DOUBLE:
+            raise self.fail(node, f"the number {_short(number)} is smaller than the smallest double "
+                                  "(about 4.9e-324): it would be 0 in generated code")
+
+    def require_real_constant(self, value: sp.Expr, node: ast.AST) -> None:
+        """A constant must be a real number in double range: sqrt(-1), log(-1), acos(2) are not."""
+        written = ast.get_source_segment(self.text, node) or str(value)
+        if value.has(sp.I) or value.is_extended_real is False:
+            raise self.fail(node, f"{written} is not a real number")
+        number = value.evalf(20)
+        if not number.is_Number:  # not decided numerically (no real value)
+            raise self.fail(node, f"{written} is not a real number")
+        if number.is_infinite or abs(number) > LARGEST_DOUBLE:
+            raise self.fail(node, f"{written} is beyond the range of double precision (about 1.8e308)")
 
     def constant(self, node: ast.Constant) -> sp.Expr:
         value = node.value
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             kind = "strings" if isinstance(value, (str, bytes)) else f"the constant {value!r}"
             raise self.fail(node, f"{kind} not allowed in expressions")
-        if isinstance(value, int):
-            return sp.Integer(value)
-        if value != value or value in (float("inf"), float("-inf")):
-            raise self.fail(node, "number is not finite")
-        # Exact: 0.5 is 1/2, so that derived equations cancel exactly.
-        return sp.Rational(repr(value))
+        # Exact, from the digits as written: 0.5 is 1/2, so that derived equations cancel exactly,
+        # and 1e-400 is not the 0.0 Python would read.
+        written = ast.get_source_segment(self.text, node) or repr(value)
+        number = sp.Integer(value) if isinstance(value, int) else sp.Rational(written.replace("_", ""))
+        self.require_double(number, node)
+        return number
 
     def name(self, node: ast.Name) -> sp.Expr:
         if node.id == "pi":
@@ -154,4 +207,10 @@ class _Builder:
         result = FUNCTIONS[function](*(self.build(a, depth + 1) for a in node.args))
         if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
             raise self.fail(node, f"{function}() is undefined here")
-        return result
+        return self.within_limits(result, node)
+
+
+def _short(number: sp.Expr) -> str:
+    """A number for a message: a few digits and its power of ten, not its 400 digits."""
+    text = str(number)
+    return text if len(text) <= 24 else f"{sp.Float(number, 4)}"

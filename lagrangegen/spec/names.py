@@ -46,6 +46,21 @@ M_2_PI M_2_SQRTPI M_SQRT2 M_SQRT1_2
 RESERVED = EXPRESSION_WORDS | C_KEYWORDS | CPP_KEYWORDS | PYTHON_KEYWORDS | C_MATH_MACROS
 
 
+def system_name_problem(text: str) -> str | None:
+    """Why `text` cannot name a system (the Python module NAME.py, the C files NAME.h and NAME.c
+    and the prefix NAME_ of the C identifiers), or None when it can."""
+    from lagrangegen import reserved
+
+    if text in reserved.PYTHON_MODULE_NAMES:
+        return f"{text!r} is the name of a Python module: the generated {text}.py would shadow it"
+    if text in reserved.C_HEADER_NAMES:
+        return f"{text!r} is the name of a C or POSIX header: {text}.h would shadow <{text}.h>"
+    for identifier in [f"{text}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE] + list(reserved.header_macros(text)):
+        if identifier in reserved.c_macros():
+            return f"the generated C would declare {identifier}, which system headers define as a macro"
+    return None
+
+
 def name_problem(text: str) -> str | None:
     """Why `text` cannot be a declared name, or None when it can."""
     if not IDENTIFIER.match(text):

@@ -7,14 +7,16 @@ the model stage parses them once all names are known.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 from typing import NoReturn
 
 import yaml
 
 from lagrangegen.errors import Location, SpecError
-from lagrangegen.spec.names import name_problem
+from lagrangegen.spec.names import name_problem, system_name_problem
 from lagrangegen.spec.source import compose_file, location, scalar_text_location
 
 
@@ -168,7 +170,14 @@ class Spec:
         return names
 
 
+_DECIMAL = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+
 MAX_COORDINATES = 64  # a derivation grows fast with them; far beyond any arm, short of hostile
+# The most entries of each list: far beyond real systems, bounded so that the work of each
+# entry (a column of B, a body's terms of D) stays bounded too. Checked before anything is read.
+MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
+               "springs": 1024, "dampers": 1024, "potential": 1024, "kinetic": 1024, "definitions": 4096,
+               "parameters": 4096}
 
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
@@ -256,19 +265,31 @@ class _Reader:
         scalar = self.scalar(node, what)
         if scalar.tag == "tag:yaml.org,2002:null":
             return None
-        if scalar.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float"):
+        # YAML 1.1 reads 1e-3 (no dot) as a string: a plain scalar written as a number is one
+        written = scalar.value.replace("_", "")
+        if scalar.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float") or (
+                scalar.style is None and _DECIMAL.fullmatch(written)):
             try:
-                value = float(scalar.value.replace("_", ""))
-            except ValueError:
-                value = math.nan
-            if math.isfinite(value):
+                value = float(written)
+                exact = Fraction(written)
+            except (ValueError, OverflowError):  # hexadecimal, octal and sexagesimal forms of YAML 1.1
+                value, exact = math.nan, None
+            if math.isfinite(value) and (value != 0 or exact == 0):
                 return value
+            if exact is not None and exact != 0 and value == 0:
+                self.fail(node, f"{what}: {scalar.value} is smaller than the smallest double (about 4.9e-324)")
         self.fail(node, f"{what} must be a finite number or null (no default), not {scalar.value!r}")
 
     # -- the description ---------------------------------------------------------------------
 
     def spec(self, root: yaml.Node, digest: str) -> Spec:
         top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
+        for key, limit in MAX_ENTRIES.items():
+            node = top.get(key)
+            if isinstance(node, (yaml.SequenceNode, yaml.MappingNode)) and len(node.value) > limit:
+                extra = node.value[limit]
+                self.fail(extra[0] if isinstance(extra, tuple) else extra,
+                          f"{key} has {len(node.value)} entries; the limit is {limit}")
         chain = self.chain(top["chain"]) if "chain" in top else None
         if "coordinates" in top:
             coordinates = self.coordinates(top["coordinates"])
@@ -306,7 +327,7 @@ class _Reader:
         spec = Spec(
             path=self.path,
             digest=digest,
-            name=self.name(top["name"], "name"),
+            name=self.system_name(top["name"]),
             description=self.text(top["description"], "description") if "description" in top else "",
             coordinates=coordinates,
             parameters=parameters,
@@ -380,6 +401,13 @@ class _Reader:
             inertia=inertia,
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
         )
+
+    def system_name(self, node: yaml.Node) -> Name:
+        name = self.name(node, "name")
+        problem = system_name_problem(name.text)
+        if problem:
+            self.fail(node, f"name: {problem}")
+        return name
 
     def name_reference(self, node: yaml.Node, what: str) -> Name:
         return Name(self.text(node, what), location(self.path, node))

@@ -8,6 +8,10 @@ scalar keeps its source text, which the expression parser reads itself.
 from __future__ import annotations
 
 import hashlib
+import os
+import re
+import select
+import stat
 from pathlib import Path
 
 import yaml
@@ -16,6 +20,7 @@ from lagrangegen.errors import Location, SpecError
 
 MAX_FILE_BYTES = 1 << 20  # a description is a few kilobytes; a megabyte is hostile
 MAX_NODES = 100_000  # visits, aliases counted each time: stops "billion laughs" documents
+STREAM_IDLE_SECONDS = 10.0  # a pipe or FIFO that sends nothing for this long is given up on
 
 _STANDARD_TAGS = {
     "tag:yaml.org,2002:" + name
@@ -32,19 +37,52 @@ def compose_file(path: Path) -> tuple[yaml.Node, str]:
     """The root node of the one YAML document in `path`, checked for size, tags and aliases, and
     the sha256 of the file's bytes (which names the description in generated files)."""
     shown = str(path)
+    data = read_bounded(path, shown)
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SpecError(Location(shown, 1, 1), f"file is {size} bytes; the limit is {MAX_FILE_BYTES}")
-        data = path.read_bytes()
         text = data.decode("utf-8")
-    except SpecError:
-        raise
     except UnicodeDecodeError as exc:
         raise SpecError(Location(shown, 1, 1), f"file is not UTF-8 text ({exc.reason})") from None
+    return compose_text(text, shown), hashlib.sha256(data).hexdigest()
+
+
+def read_bounded(path: Path, shown: str) -> bytes:
+    """The bytes of a file, a pipe or a FIFO, at most MAX_FILE_BYTES of them: a stream that
+    sends more (/dev/zero, an endless pipe) or nothing for STREAM_IDLE_SECONDS (a FIFO nobody
+    writes to) is an error, not a hang."""
+    too_large = lambda size: SpecError(Location(shown, 1, 1), f"file is {size} bytes; the limit is {MAX_FILE_BYTES}")
+    try:
+        # non-blocking: opening a FIFO must not wait for a writer
+        descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
     except OSError as exc:
         raise SpecError(None, f"{shown}: cannot read the description: {exc.strerror}") from None
-    return compose_text(text, shown), hashlib.sha256(data).hexdigest()
+    try:
+        mode = os.fstat(descriptor).st_mode
+        if stat.S_ISDIR(mode):
+            raise SpecError(None, f"{shown}: cannot read the description: it is a folder")
+        if stat.S_ISREG(mode) and os.fstat(descriptor).st_size > MAX_FILE_BYTES:
+            raise too_large(os.fstat(descriptor).st_size)
+        chunks, size = [], 0
+        poller = select.poll()
+        poller.register(descriptor, select.POLLIN)
+        while True:
+            if not stat.S_ISREG(mode) and not poller.poll(STREAM_IDLE_SECONDS * 1000):
+                raise SpecError(None, f"{shown}: nothing to read for {STREAM_IDLE_SECONDS:g} s "
+                                      "(a FIFO or pipe that nobody writes to?)")
+            try:
+                chunk = os.read(descriptor, 1 << 16)
+            except BlockingIOError:
+                continue
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+            if size > MAX_FILE_BYTES:
+                raise too_large(f"more than {size}" if not stat.S_ISREG(mode) else size)
+        return b"".join(chunks)
+    except OSError as exc:
+        raise SpecError(None, f"{shown}: cannot read the description: {exc.strerror}") from None
+    finally:
+        os.close(descriptor)
 
 
 def compose_text(text: str, shown: str) -> yaml.Node:
@@ -63,6 +101,9 @@ def compose_text(text: str, shown: str) -> yaml.Node:
     return root
 
 
+_SURROGATES = re.compile("[\ud800-\udfff]")
+
+
 def _check_nodes(root: yaml.Node, shown: str) -> None:
     """Reject non-standard tags and duplicate keys; bound the work an alias-heavy file causes."""
     visits = 0
@@ -75,6 +116,9 @@ def _check_nodes(root: yaml.Node, shown: str) -> None:
                             f"the document expands to more than {MAX_NODES} nodes (too many aliases?)")
         if node.tag not in _STANDARD_TAGS:
             raise SpecError(location(shown, node), f"YAML tag {node.tag!r} is not allowed")
+        if isinstance(node, yaml.ScalarNode) and _SURROGATES.search(node.value):
+            raise SpecError(location(shown, node), "a lone surrogate (an escape such as \\ud800) is not a character; "
+                                                   "write the character itself")
         if isinstance(node, yaml.MappingNode):
             seen: dict[str, yaml.Node] = {}
             for key, value in node.value:

@@ -1,0 +1,114 @@
+"""The identifiers generated code cannot leave to chance: the macros of C compilers and system
+headers, Python's builtins, and the names the templates use themselves.
+
+Declared names meet them in the generated code: as C struct fields (kept as declared, but
+shielded from a macro of the same name), as locals of the generated functions (renamed with a
+trailing underscore where they would collide), and in the file names (`NAME.py`, `NAME.h`),
+which must not shadow a module or header that the generated code or its users include.
+
+`c_macros.txt` lists the macros gcc and g++ define with the C99/C11 standard headers, the POSIX
+headers and common C++ headers included (in strict and GNU modes), plus some notorious ones of
+Windows headers; a name followed by "(" is a function-like macro. Refresh it with
+`python -m lagrangegen.reserved > lagrangegen/c_macros.txt` (tests/test_names_in_code.py checks
+it against the compiler at hand).
+"""
+
+from __future__ import annotations
+
+import builtins
+import re
+import subprocess
+import sys
+from functools import lru_cache
+from pathlib import Path
+
+C_HEADERS = """
+assert complex ctype errno fenv float inttypes iso646 limits locale math setjmp signal stdalign
+stdarg stdatomic stdbool stddef stdint stdio stdlib stdnoreturn string tgmath threads time uchar
+wchar wctype
+""".split()
+POSIX_HEADERS = """
+aio arpa/inet cpio dirent dlfcn fcntl fmtmsg fnmatch ftw glob grp iconv langinfo libgen monetary
+mqueue net/if netdb netinet/in netinet/tcp nl_types poll pthread pwd regex sched search semaphore
+spawn strings sys/ipc sys/mman sys/msg sys/resource sys/select sys/sem sys/shm sys/socket sys/stat
+sys/statvfs sys/time sys/times sys/types sys/uio sys/un sys/utsname sys/wait syslog tar termios
+ulimit unistd utime utmpx wordexp
+""".split()
+CPP_HEADERS = "cmath cstdlib cstdio iostream string vector algorithm complex atomic thread chrono functional memory".split()
+# Object-like macros of Windows headers that are ordinary words elsewhere.
+WINDOWS_MACROS = "near far small hyper pascal cdecl interface IN OUT OPTIONAL CONST VOID TRUE FALSE ERROR DELETE".split()
+
+# The functions of the contract, in this order in both backends (emit/code.py).
+ROUTINE_NAMES = ("D", "C", "G", "DCG", "F", "B", "forward_dynamics", "inverse_dynamics")
+# What the C file declares at file scope besides the routines, after the prefix NAME_.
+C_FILE_SCOPE = ("params", "default_params", "ldlt_solve")
+
+# The functions the generated C calls (emit/printers.py): a local of that name would hide one.
+C_FUNCTIONS_CALLED = "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt fabs pow".split()
+
+
+@lru_cache(maxsize=1)
+def _macro_lines() -> tuple[str, ...]:
+    return tuple((Path(__file__).with_name("c_macros.txt")).read_text().split())
+
+
+@lru_cache(maxsize=1)
+def c_object_macros() -> frozenset[str]:
+    """Macros that replace a bare identifier: no struct field or variable may be named so."""
+    return frozenset(m for m in _macro_lines() if not m.endswith("("))
+
+
+@lru_cache(maxsize=1)
+def c_macros() -> frozenset[str]:
+    """Every macro name, function-like ones included."""
+    return frozenset(m.rstrip("(") for m in _macro_lines())
+
+
+# Headers and modules a generated file must not be named like: `NAME.h` beside the source would
+# shadow <NAME.h> for a compiler given -I., `NAME.py` would shadow a module numpy imports.
+C_HEADER_NAMES = frozenset(h for h in C_HEADERS + POSIX_HEADERS if "/" not in h) | frozenset(CPP_HEADERS)
+PYTHON_MODULE_NAMES = frozenset(getattr(sys, "stdlib_module_names", ())) | {"numpy"}
+
+PYTHON_BUILTINS = frozenset(dir(builtins))
+
+
+@lru_cache(maxsize=1)
+def template_identifiers() -> frozenset[str]:
+    """Every identifier the code templates write as they stand (their text outside Jinja's tags;
+    the words of their comments too, which is harmless)."""
+    from lagrangegen.emit.templating import template_folder
+
+    words: set[str] = set()
+    for folder in ("python", "c"):
+        for template in sorted((template_folder() / folder).glob("*.j2")):
+            literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", " ", template.read_text(), flags=re.S)
+            words.update(re.findall(r"[A-Za-z][A-Za-z0-9_]*", literal))
+    return frozenset(words)
+
+
+def header_macros(prefix: str) -> tuple[str, ...]:
+    """The macros the generated header defines (tests/test_names_in_code.py keeps this true)."""
+    upper = prefix.upper()
+    return (f"{upper}_H", f"{upper}_NQ", f"{upper}_NU")
+
+
+def _compiler_macros() -> list[str]:
+    """The macros gcc and g++ define with all the headers above included, for c_macros.txt."""
+    c_source = "".join(f"#include <{h}.h>\n" for h in C_HEADERS + POSIX_HEADERS)
+    cpp_source = "".join(f"#include <{h}.h>\n" for h in POSIX_HEADERS) + "".join(f"#include <{h}>\n" for h in CPP_HEADERS)
+    found: set[str] = set()
+    runs = [("gcc", "c", "-std=gnu11", c_source), ("gcc", "c", "-std=c99", c_source), ("gcc", "c", "-std=c11", c_source),
+            ("g++", "c++", "-std=gnu++17", cpp_source), ("g++", "c++", "-std=c++11", cpp_source)]
+    for compiler, language, standard, source in runs:
+        for flags in ([], ["-D_GNU_SOURCE"]):
+            result = subprocess.run([compiler, "-x", language, standard, *flags, "-dM", "-E", "-"], input=source,
+                                    capture_output=True, text=True, check=True)
+            for line in result.stdout.splitlines():
+                match = re.match(r"#define ([A-Za-z][A-Za-z0-9_]*)(\()?", line)
+                if match:
+                    found.add(match.group(1) + ("(" if match.group(2) else ""))
+    return sorted(found)
+
+
+if __name__ == "__main__":
+    print("\n".join(sorted(set(_compiler_macros()) | set(WINDOWS_MACROS))))
