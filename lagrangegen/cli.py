@@ -174,9 +174,9 @@ def main() -> None:
         sys.exit(2)
     except KeyboardInterrupt:
         sys.exit(130)
-    except OSError as error:  # writing --help or a message to a full disk or closed pipe: not our error
+    except OSError as error:  # writing --help to a full disk or a closed pipe: not an internal error
         try:
-            typer.echo(f"error: cannot write to standard output: {error.strerror or error}", err=True)
+            typer.echo(f"error: cannot write: {error.strerror or error}", err=True)
         except OSError:
             pass
         sys.exit(2)

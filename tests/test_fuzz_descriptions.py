@@ -28,7 +28,12 @@ SOURCES = [(SPECS / f"{name}.yaml").read_text() for name in
            ("spring_mass", "two_link_planar", "single_link_gearbox", "cart_pole", "spherical_pendulum", "scara")]
 GARBAGE = ["", "0", "-1", "1e999", "null", "[]", "{}", "[1, 2", "x**99999", "__import__('os')", "q1.real",
            "lambda: 0", "'text'", "!!python/object:os.system", "*alias", "&anchor x", "sin(", "dot(dot(q1))",
-           "1/0", "yes", "\"\\u0000\"", "q1 if q2 else q3", "m1 @ m2", "é", "{{q1: q2}}", "- - -", ": :"]
+           "1/0", "yes", "\"\\u0000\"", "q1 if q2 else q3", "m1 @ m2", "é", "{{q1: q2}}", "- - -", ": :",
+           # issue 11: numbers at the edges of double range, values that are not real, comments,
+           # powers that combine, names the generated code uses, surrogates, zero divisors
+           "1e-400", "1e-3", "1.0e308", "1e300*1e300", "(10**300 + 1)/10**300", "2**1023*2", "sqrt(-1)", "acos(2)",
+           "log(-1)", "\"q1 # comment\"", "((q1**64)**64)**64", "sin(50*q1)", "unix", "rhs", "ValueError", "numpy",
+           "math", "MAXFLOAT", "0*q1", "\"\\ud800\"", "k - k", "sin(a+b+c+d+e+f+g+h+i+j+k+l+m+n+o+p+r+s)"]
 
 
 def run(path: str) -> tuple[int, str]:

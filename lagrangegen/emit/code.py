@@ -174,27 +174,45 @@ MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) ne
 
 
 def _split_long_sums(replacements, reduced, prefix: str):
-    """Sums of more than MAX_TERMS terms become sums of partial-sum temporaries."""
+    """Sums of more than MAX_TERMS terms, wherever they stand (2*(a + b + ...) too), become sums
+    of partial-sum temporaries."""
     count = len(replacements)
     out = []
+    done: dict = {}
 
     def shorten(expr):
         nonlocal count
-        while expr.is_Add and len(expr.args) > MAX_TERMS:
+        if not expr.args or not _has_long_sum(expr):
+            return expr
+        if expr in done:
+            return done[expr]
+        args = [shorten(a) for a in expr.args]
+        while expr.is_Add and len(args) > MAX_TERMS:
             parts = []
-            for start in range(0, len(expr.args), MAX_TERMS):
+            for start in range(0, len(args), MAX_TERMS):
                 symbol = E.Symbol(f"{prefix}{count}")
                 count += 1
-                out.append((symbol, E.Add(*expr.args[start:start + MAX_TERMS])))
+                out.append((symbol, E.Add(*args[start:start + MAX_TERMS])))
                 parts.append(symbol)
-            expr = E.Add(*parts)
-        return expr
+            args = parts
+        done[expr] = result = expr.func(*args)
+        return result
 
     for symbol, value in replacements:
         value = shorten(value)
         out.append((symbol, value))
     reduced = [shorten(e) for e in reduced]
     return out, reduced
+
+
+def _has_long_sum(expr) -> bool:
+    pending = [expr]
+    while pending:
+        e = pending.pop()
+        if e.is_Add and len(e.args) > MAX_TERMS:
+            return True
+        pending.extend(a for a in e.args if a.args)
+    return False
 
 
 def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:

@@ -44,14 +44,16 @@ def _kind(path: Path) -> str:
         mode = os.stat(path).st_mode
     except FileNotFoundError:  # nothing there, or a dangling link: the file it names is made
         return "new"
+    except OSError as exc:  # a file where a folder should be, a loop of links, no permission
+        return f"refused: {exc.strerror.lower()}"
     if stat.S_ISREG(mode):
         return "regular"
     if stat.S_ISDIR(mode):
         return "folder"
     if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
         return "stream"
-    what = "a block device" if stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a regular file"
-    return f"refused: it is {what}"
+    what = "a block device" if stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "something else"
+    return f"refused: it is {what}, not a regular file"
 
 
 def _open_stream(path: Path) -> int:
@@ -78,7 +80,7 @@ def write_files(targets: dict[Path, str], protected: Path) -> None:
         if kind == "folder":
             raise SpecError(None, f"cannot write {path}: it is a folder")
         if kind.startswith("refused"):
-            raise SpecError(None, f"refusing to write {path}: {kind.split(': ', 1)[1]}, not a regular file")
+            raise SpecError(None, f"cannot write {path}: {kind.split(': ', 1)[1]}")
         if kind == "stream":
             streams.append((path, text))
         else:
