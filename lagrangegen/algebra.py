@@ -10,6 +10,7 @@ Set LAGRANGEGEN_ENGINE=sympy to force pure sympy.
 from __future__ import annotations
 
 import os
+import re
 
 import sympy
 
@@ -81,3 +82,35 @@ def rebuilt(expressions) -> list:
             stack.pop()
             done[node] = node.func(*[done[a] for a in node.args]) if node.args else node
     return [done[e] for e in expressions]
+
+
+_CSE_NAME = re.compile(r"x[0-9]+")  # the engine's CSE names its temporaries x0, x1, ...
+
+
+def cse(expressions) -> tuple[list[tuple], list]:
+    """One common subexpression elimination over the engine expressions: ([(temporary, value)]
+    in order of computation, the expressions in terms of them). The one place that works around
+    the engine's CSE:
+    - sums are flattened first (`rebuilt`): SymEngine's CSE drops terms of a sum nested in a sum;
+    - symbols named like its own temporaries (x0, x1, ...) are hidden from it, and restored;
+    - a temporary that is a number or a bare symbol (SymEngine makes some that are 0) is put in
+      place where it is used: a C compiler cannot fold 0 * x, since x might be infinite."""
+    expressions = rebuilt(expressions)
+    clashing = {s for e in expressions for s in e.free_symbols if _CSE_NAME.fullmatch(s.name)}
+    hidden = {s: E.Symbol("@" + s.name) for s in clashing}
+    if hidden:
+        expressions = [e.xreplace(hidden) for e in expressions]
+    pairs, reduced = E.cse(expressions)
+    # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
+    known = {v: k for k, v in hidden.items()}
+    kept = []
+    for temporary, value in pairs:
+        if not value.free_symbols.isdisjoint(known):
+            value = value.xreplace(known)
+        if value.is_Number or value.is_Symbol:
+            known[temporary] = value
+        else:
+            known[temporary] = E.Symbol(f"cse#{len(kept)}")
+            kept.append((known[temporary], value))
+    reduced = [e.xreplace(known) if not e.free_symbols.isdisjoint(known) else e for e in reduced]
+    return kept, reduced

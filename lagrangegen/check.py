@@ -82,6 +82,15 @@ def _input_rank(numeric, states) -> int:
     return max(ranks, default=0)
 
 
+def _as_doubles(expr):
+    """Integers beyond 2**53 as floats (numpy's functions refuse Python's big integers), and the
+    infinities sympy leaves where a value is undefined at the parameters as NaN (which the
+    findings report; lambdify cannot print sympy's complex infinity)."""
+    big = {n: sp.Float(n) for n in expr.atoms(sp.Integer) if abs(n) > 2**53}
+    big.update({s: sp.nan for s in (sp.zoo, sp.oo, -sp.oo) if expr.has(s)})
+    return expr.xreplace(big) if big else expr
+
+
 class _Numeric:
     """The equations, and the energies they come from, as numpy functions at fixed parameters."""
 
@@ -90,7 +99,7 @@ class _Numeric:
         self.values = values
         q, qd = model.coordinates, model.velocities
         qdd = tuple(acceleration_symbol(s) for s in q)
-        fixed = lambda m: sp.Matrix(m).xreplace(values)
+        fixed = lambda m: _as_doubles(sp.Matrix(m).xreplace(values))
         self.D = sp.lambdify([q], fixed(equations.D), "numpy", cse=True)
         self.B = sp.lambdify([q], fixed(equations.B), "numpy", cse=True)
         self.lhs = sp.lambdify([q, qd, qdd], fixed(
@@ -127,7 +136,8 @@ def _real_values(equations: Equations, values: dict, states) -> Finding:
     model = equations.model
     name = f"masses, inertias and positions real and finite at {len(states)} sampled states"
     for located in model.moving_values:
-        function = sp.lambdify([model.coordinates, model.velocities], located.value.xreplace(values), "numpy")
+        function = sp.lambdify([model.coordinates, model.velocities], _as_doubles(located.value.xreplace(values)),
+                               "numpy")
         for q, qd, _ in states:
             try:
                 value = complex(function(q, qd))
@@ -172,7 +182,7 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
         N = D_dot - 2 * C
         bad = [(i + 1, j + 1) for i in range(n) for j in range(i, n) if canonical(N[i, j] + N[j, i]) != 0]
         return Finding(name, not bad, f"N + N^T is not zero at {bad}" if bad else "")
-    C_numeric = sp.lambdify([model.coordinates, model.velocities], equations.C.xreplace(numeric.values),
+    C_numeric = sp.lambdify([model.coordinates, model.velocities], _as_doubles(equations.C.xreplace(numeric.values)),
                             "numpy", cse=True)
     for q_value, qd_value, _ in states:
         D_dot = sum(d * v for d, v in zip(numeric.inertia_derivatives(q_value), qd_value))

@@ -37,9 +37,13 @@ GARBAGE = ["", "0", "-1", "1e999", "null", "[]", "{}", "[1, 2", "x**99999", "__i
 
 
 def run(path: str) -> tuple[int, str]:
+    return run_command(["derive", path])
+
+
+def run_command(arguments: list[str]) -> tuple[int, str]:
     from lagrangegen import cli
     err = io.StringIO()
-    with mock.patch.object(sys, "argv", ["lagrangegen", "derive", path]), contextlib.redirect_stderr(err), \
+    with mock.patch.object(sys, "argv", ["lagrangegen", *arguments]), contextlib.redirect_stderr(err), \
             contextlib.redirect_stdout(io.StringIO()):
         try:
             cli.main()
@@ -84,3 +88,40 @@ def test_mutated_descriptions_fail_cleanly(text, tmp_path):
     assert "Traceback" not in err
     if status == 2:
         assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), err
+
+
+_ATOMS = ["x", "y", "m", "0", "1", "-1", "2", "0.5", "pi", "1e308", "1e-308", "3e-320", "64", "-64", "k"]
+_FUNCTIONS = ["sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "exp", "log", "sqrt", "abs", "sign"]
+
+
+@st.composite
+def hostile_expression(draw, depth=3):
+    """Random expressions at the edges: domains (log 0, acos 2), huge and tiny numbers, powers."""
+    if depth == 0 or draw(st.integers(0, 9)) < 3:
+        return draw(st.sampled_from(_ATOMS))
+    kind = draw(st.integers(0, 19))
+    if kind < 7:
+        return f"{draw(st.sampled_from(_FUNCTIONS))}({draw(hostile_expression(depth - 1))})"
+    if kind == 7:
+        return f"atan2({draw(hostile_expression(depth - 1))}, {draw(hostile_expression(depth - 1))})"
+    operator = draw(st.sampled_from(["+", "-", "*", "/", "**"]))
+    return f"({draw(hostile_expression(depth - 1))}){operator}({draw(hostile_expression(depth - 1))})"
+
+
+@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(expression=hostile_expression(), where=st.sampled_from(["potential", "mass", "com", "kinetic"]))
+def test_hostile_expressions_never_crash(expression, where, tmp_path):
+    """Wherever such an expression stands, derive (text and C) and check end in 0, 1 (check only)
+    or 2: never an internal error."""
+    body = {"mass": f'  b: {{mass: "{expression}", com: [x, y]}}\n',
+            "com": f'  b: {{mass: m, com: ["{expression}", y]}}\n'}.get(where, "  b: {mass: m, com: [x, y]}\n")
+    extra = {"potential": f'potential: ["{expression}"]\n', "kinetic": f'kinetic: ["({expression})*dot(x)**2"]\n'}
+    path = tmp_path / "hostile.yaml"
+    path.write_text(f"name: hostile\ncoordinates: [x, y]\nparameters: {{m: 1.0, k: 2.0}}\nbodies:\n{body}"
+                    + extra.get(where, ""))
+    for command in (["derive", str(path)], ["derive", str(path), "-f", "c", "-o", f"{tmp_path}/out/"],
+                    ["check", str(path)]):
+        status, err = run_command(command)
+        assert status in ((0, 1, 2) if command[0] == "check" else (0, 2)), (command, expression, err)
+        assert "Traceback" not in err

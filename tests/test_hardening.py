@@ -11,7 +11,6 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -38,6 +37,7 @@ def lagrangegen(*args, timeout=60, **options) -> subprocess.CompletedProcess:
     (HEAD + BODY + "potential: [sqrt(-1)*x]\n", 6, 13, "sqrt(-1) is not a real number"),
     (HEAD + "bodies:\n  b: {mass: m, com: [x + log(-1), 0]}\n", 5, 26, "log(-1) is not a real number"),
     (HEAD + "bodies:\n  b: {mass: m, com: [x*exp(sqrt(-4)), 0]}\n", 5, 28, "not a real number"),
+    (HEAD + BODY + "potential: [(-1)**x]\n", 6, 13, "a negative number to a power that is not an integer"),
     (HEAD.replace("m: 1.0", "m: -1.0") + "bodies:\n  b: {mass: sqrt(m), com: [x, 0]}\n", 5, 13,
      "not a real number at the default parameters"),
     (HEAD.replace("m: 1.0", "m: 0.0") + "bodies:\n  b: {mass: 1/m, com: [x, 0]}\n", 5, 13, "not finite"),

@@ -8,13 +8,12 @@ the backends only *print* and render templates.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, powers, rebuilt, to_engine
+from lagrangegen.algebra import E, cse, powers, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
@@ -123,24 +122,17 @@ class CodeNames:
         return prefix
 
 
-_CSE_NAME = re.compile(r"x[0-9]+")  # the engine's CSE names its temporaries x0, x1, ...
-
-
 def common_subexpressions(expressions, names: CodeNames, prefix: str):
-    """One CSE pass over all the (engine) expressions: ([(temporary, value)], reduced), with the
-    temporaries named prefix0, prefix1, ... in order of computation, sin(x) and cos(x) computed
-    by temporaries named as `CodeNames.trig` says, and every symbol renamed to its code name.
+    """One CSE pass over all the (engine) expressions (`algebra.cse`): ([(temporary, value)],
+    reduced), with the temporaries named prefix0, prefix1, ... in order of computation, sin(x)
+    and cos(x) computed by temporaries named as `CodeNames.trig` says, and every symbol renamed
+    to its code name.
 
     The CSE runs on the expressions as derived: nested products share subtrees, which the CSE
     sees at once while any walk of them as trees (atoms, substitutions) would visit each shared
     subtree again. Renaming and the search for sin and cos happen on its small results."""
-    symbols = names.engine_of
-    hidden = {}
-    if any(_CSE_NAME.fullmatch(s.name) for s in symbols):  # a declared x0 would meet the CSE's own
-        hidden = {s: E.Symbol("@" + name) for s, name in symbols.items()}
-        expressions = [e.xreplace(hidden) for e in expressions]
-    pairs, reduced = E.cse(rebuilt(expressions))
-    shown = {v: E.Symbol(symbols[k]) for k, v in hidden.items()} or {s: E.Symbol(n) for s, n in symbols.items()}
+    pairs, reduced = cse(expressions)
+    shown = {s: E.Symbol(n) for s, n in names.engine_of.items()}
     in_code = lambda e: e.xreplace({x: shown[x] for x in e.free_symbols if x in shown})
     count = 0
     for temporary, value in pairs:
@@ -151,23 +143,6 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str):
             shown[temporary] = E.Symbol(f"{prefix}{count}")
             count += 1
     return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced]
-
-
-def _propagated(replacements, reduced):
-    """Temporaries whose value is a number or a symbol replaced by it in what follows (SymEngine's
-    CSE makes some that are 0, and 0 * x is not folded by a C compiler: x might be infinite)."""
-    known: dict = {}
-    kept = []
-    for temporary, value in replacements:
-        if known and not value.free_symbols.isdisjoint(known):
-            value = value.xreplace(known)
-        if value.is_Number or value.is_Symbol:
-            known[temporary] = value
-        else:
-            kept.append((temporary, value))
-    if known:
-        reduced = [e.xreplace(known) if not e.free_symbols.isdisjoint(known) else e for e in reduced]
-    return kept, reduced
 
 
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
@@ -329,7 +304,7 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
 
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
     # then common factors drawn out of each piece (before the CSE, that would hide shared products)
-    replacements, reduced = _propagated(*common_subexpressions(expressions, names, names.temporary_prefix))
+    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix)
     replacements = [(t, factored(numbers_distributed(v))) for t, v in replacements]
     reduced = [factored(numbers_distributed(e)) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)

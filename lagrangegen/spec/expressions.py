@@ -6,6 +6,7 @@ not allowed is an error naming it and its place.
 from __future__ import annotations
 
 import ast
+import math
 import sys
 from typing import Callable, Protocol
 
@@ -143,6 +144,8 @@ class _Builder:
                 self.require_double(e, node)
             elif e.is_Pow and e.exp.is_Number and abs(e.exp) > MAX_EXPONENT:
                 raise self.fail(node, f"this gives the power {e.exp}, too large (the limit is {MAX_EXPONENT})")
+            elif e.is_Pow and e.base.is_Number and e.base < 0 and not e.exp.is_Integer:
+                raise self.fail(node, f"{e} is not real: a negative number to a power that is not an integer")
             pending.extend(e.args)
         if not result.free_symbols and not result.is_Number:
             self.require_real_constant(result, node)
@@ -204,7 +207,14 @@ class _Builder:
         arity = FUNCTION_ARITY[function]
         if len(node.args) != arity:
             raise self.fail(node, f"{function}() takes {arity} argument{'s' if arity > 1 else ''}, not {len(node.args)}")
-        result = FUNCTIONS[function](*(self.build(a, depth + 1) for a in node.args))
+        arguments = [self.build(a, depth + 1) for a in node.args]
+        try:
+            result = FUNCTIONS[function](*arguments)
+        except (TypeError, ValueError, AttributeError, RecursionError):  # sympy's own evaluation failed
+            try:                                                          # (acos(cos(1e308)) does)
+                result = FUNCTIONS[function](*arguments, evaluate=False)
+            except (TypeError, ValueError, AttributeError, RecursionError):
+                raise self.fail(node, f"{function}() cannot be evaluated here") from None
         if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
             raise self.fail(node, f"{function}() is undefined here")
         return self.within_limits(result, node)
@@ -212,5 +222,9 @@ class _Builder:
 
 def _short(number: sp.Expr) -> str:
     """A number for a message: a few digits and its power of ten, not its 400 digits."""
-    text = str(number)
-    return text if len(text) <= 24 else f"{sp.Float(number, 4)}"
+    if 1e-20 < abs(number) < 1e20 and len(str(number)) <= 24:
+        return str(number)
+    # from logarithms: str() of a 5,000-digit integer is refused by Python itself
+    magnitude = math.log10(abs(int(number.p))) - math.log10(int(number.q))
+    exponent = math.floor(magnitude)
+    return f"{'-' if number < 0 else ''}{10 ** (magnitude - exponent):.3f}e{exponent:+d}"

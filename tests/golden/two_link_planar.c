@@ -30,8 +30,8 @@ void two_link_planar_D(const double *q, const two_link_planar_params *p, double 
     const double I2 = p->I2;
     const double t0 = l1*m2*cos(q2)*lc2;
     const double t1 = m2*lc2*lc2 + I2;
-    D[0] = t1 + m1*lc1*lc1 + 2.0*t0 + l1*l1*m2 + I1;
-    const double t2 = t1 + t0;
+    D[0] = I1 + l1*l1*m2 + 2.0*t0 + m1*lc1*lc1 + t1;
+    const double t2 = t0 + t1;
     D[1] = t2;
     D[2] = t2;
     D[3] = t1;
@@ -67,7 +67,7 @@ void two_link_planar_G(const double *q, const two_link_planar_params *p, double 
     const double t0 = g*cos(q1);
     const double t1 = t0*m2;
     const double t2 = lc2*(t1*cos(q2) - g*m2*sin(q2)*sin(q1));
-    G[0] = t2 + t1*l1 + t0*m1*lc1;
+    G[0] = t0*m1*lc1 + t1*l1 + t2;
     G[1] = t2;
 }
 
@@ -90,8 +90,8 @@ void two_link_planar_DCG(const double *q, const double *qd, const two_link_plana
     const double t1 = cos(q2)*lc2;
     const double t2 = t1*t0;
     const double t3 = m2*lc2*lc2 + I2;
-    D[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
-    const double t4 = t3 + t2;
+    D[0] = m1*lc1*lc1 + I1 + l1*l1*m2 + 2.0*t2 + t3;
+    const double t4 = t2 + t3;
     D[1] = t4;
     D[2] = t4;
     D[3] = t3;
@@ -104,7 +104,7 @@ void two_link_planar_DCG(const double *q, const double *qd, const two_link_plana
     C[2] = t8;
     const double t9 = g*cos(q1);
     const double t10 = m2*(t9*t1 - g*t5*sin(q1));
-    G[0] = t10 + t9*(m1*lc1 + t0);
+    G[0] = t10 + t9*(t0 + m1*lc1);
     G[1] = t10;
 }
 
@@ -192,16 +192,16 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double t1 = cos(q2)*lc2;
     const double t2 = t1*t0;
     const double t3 = m2*lc2*lc2 + I2;
-    L[0] = t3 + 2.0*t2 + l1*l1*m2 + I1 + m1*lc1*lc1;
-    L[1] = t3 + t2;
+    L[0] = m1*lc1*lc1 + I1 + l1*l1*m2 + 2.0*t2 + t3;
+    L[1] = t2 + t3;
     L[3] = t3;
     const double t4 = sin(q2)*lc2;
     const double t5 = t4*t0;
     const double t6 = t5*q1_dot;
     const double t7 = g*cos(q1);
     const double t8 = m2*(t7*t1 - g*t4*sin(q1));
-    qdd[0] = tau1 - (q2_dot*(-t6 - t5*q2_dot) + t7*m1*lc1 + t7*t0 + t8 - t6*q2_dot);
-    qdd[1] = tau2 - (t5*q1_dot*q1_dot + t8);
+    qdd[0] = tau1 - (t8 + q2_dot*(-t5*q2_dot - t6) + t7*t0 + t7*m1*lc1 - t6*q2_dot);
+    qdd[1] = tau2 - (t8 + t5*q1_dot*q1_dot);
 return two_link_planar_ldlt_solve(L, qdd);
 }
 
@@ -227,12 +227,12 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     const double t2 = t1*cos_q2;
     const double t3 = m2*lc2*lc2 + I2;
     const double t4 = g*cos(q1);
-    const double t5 = t3 + t2;
+    const double t5 = t2 + t3;
     const double sin_q2 = sin(q2);
     const double t6 = t1*sin_q2;
     const double t7 = t6*q1_dot;
     const double t8 = m2*lc2;
     const double t9 = t8*(t4*cos_q2 - g*sin(q1)*sin_q2);
-    tau[0] = t4*(m1*lc1 + t0) + q2_dot*(-t6*q2_dot - 2.0*t7) + t5*q2_ddot + (m1*lc1*lc1 + I1 + t3 + l1*l1*m2 + 2.0*t2)*q1_ddot + t9;
-    tau[1] = t9 + t6*q1_dot*q1_dot + t3*q2_ddot + t5*q1_ddot;
+    tau[0] = t4*(t0 + m1*lc1) + q2_dot*(-t6*q2_dot - 2.0*t7) + (t3 + I1 + 2.0*t2 + l1*l1*m2 + m1*lc1*lc1)*q1_ddot + t5*q2_ddot + t9;
+    tau[1] = t5*q1_ddot + t3*q2_ddot + t6*q1_dot*q1_dot + t9;
 }

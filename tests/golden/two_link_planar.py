@@ -87,8 +87,8 @@ def D(q, params=None):
     D = np.zeros(shape + (2, 2))
     t0 = l1*m2*fn.cos(q2)*lc2
     t1 = m2*lc2**2 + I2
-    D[..., 0, 0] = t1 + m1*lc1**2 + 2*t0 + l1**2*m2 + I1
-    t2 = t1 + t0
+    D[..., 0, 0] = I1 + l1**2*m2 + 2*t0 + m1*lc1**2 + t1
+    t2 = t0 + t1
     D[..., 0, 1] = t2
     D[..., 1, 0] = t2
     D[..., 1, 1] = t1
@@ -148,7 +148,7 @@ def G(q, params=None):
     t0 = g*fn.cos(q1)
     t1 = t0*m2
     t2 = lc2*(t1*fn.cos(q2) - g*m2*fn.sin(q2)*fn.sin(q1))
-    G[..., 0] = t2 + t1*l1 + t0*m1*lc1
+    G[..., 0] = t0*m1*lc1 + t1*l1 + t2
     G[..., 1] = t2
     return G
 
@@ -187,8 +187,8 @@ def DCG(q, qd, params=None):
     t1 = fn.cos(q2)*lc2
     t2 = t1*t0
     t3 = m2*lc2**2 + I2
-    D[..., 0, 0] = t3 + 2*t2 + l1**2*m2 + I1 + m1*lc1**2
-    t4 = t3 + t2
+    D[..., 0, 0] = m1*lc1**2 + I1 + l1**2*m2 + 2*t2 + t3
+    t4 = t2 + t3
     D[..., 0, 1] = t4
     D[..., 1, 0] = t4
     D[..., 1, 1] = t3
@@ -201,7 +201,7 @@ def DCG(q, qd, params=None):
     C[..., 1, 0] = t8
     t9 = g*fn.cos(q1)
     t10 = m2*(t9*t1 - g*t5*fn.sin(q1))
-    G[..., 0] = t10 + t9*(m1*lc1 + t0)
+    G[..., 0] = t10 + t9*(t0 + m1*lc1)
     G[..., 1] = t10
     return D, C, G
 
@@ -276,16 +276,16 @@ def forward_dynamics(q, qd, u, params=None):
     t1 = fn.cos(q2)*lc2
     t2 = t1*t0
     t3 = m2*lc2**2 + I2
-    D[..., 0, 0] = t3 + 2*t2 + l1**2*m2 + I1 + m1*lc1**2
-    D[..., 0, 1] = D[..., 1, 0] = t3 + t2
+    D[..., 0, 0] = m1*lc1**2 + I1 + l1**2*m2 + 2*t2 + t3
+    D[..., 0, 1] = D[..., 1, 0] = t2 + t3
     D[..., 1, 1] = t3
     t4 = fn.sin(q2)*lc2
     t5 = t4*t0
     t6 = t5*q1_dot
     t7 = g*fn.cos(q1)
     t8 = m2*(t7*t1 - g*t4*fn.sin(q1))
-    rhs[..., 0] = tau1 - (q2_dot*(-t6 - t5*q2_dot) + t7*m1*lc1 + t7*t0 + t8 - t6*q2_dot)
-    rhs[..., 1] = tau2 - (t5*q1_dot**2 + t8)
+    rhs[..., 0] = tau1 - (t8 + q2_dot*(-t5*q2_dot - t6) + t7*t0 + t7*m1*lc1 - t6*q2_dot)
+    rhs[..., 1] = tau2 - (t8 + t5*q1_dot**2)
     try:
         np.linalg.cholesky(D)
         if not np.all(np.isfinite(D)):  # numpy's Cholesky lets a NaN through in a batch
@@ -334,12 +334,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t2 = t1*cos_q2
     t3 = m2*lc2**2 + I2
     t4 = g*fn.cos(q1)
-    t5 = t3 + t2
+    t5 = t2 + t3
     sin_q2 = fn.sin(q2)
     t6 = t1*sin_q2
     t7 = t6*q1_dot
     t8 = m2*lc2
     t9 = t8*(t4*cos_q2 - g*fn.sin(q1)*sin_q2)
-    tau[..., 0] = t4*(m1*lc1 + t0) + q2_dot*(-t6*q2_dot - 2*t7) + t5*q2_ddot + (m1*lc1**2 + I1 + t3 + l1**2*m2 + 2*t2)*q1_ddot + t9
-    tau[..., 1] = t9 + t6*q1_dot**2 + t3*q2_ddot + t5*q1_ddot
+    tau[..., 0] = t4*(t0 + m1*lc1) + q2_dot*(-t6*q2_dot - 2*t7) + (t3 + I1 + 2*t2 + l1**2*m2 + m1*lc1**2)*q1_ddot + t5*q2_ddot + t9
+    tau[..., 1] = t5*q1_ddot + t3*q2_ddot + t6*q1_dot**2 + t9
     return tau
