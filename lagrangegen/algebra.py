@@ -61,6 +61,16 @@ def powers(term) -> list[tuple]:
 
 
 
+# What an expression holds where it is undefined: 0**x differentiated (log 0), 1/0 in a derivative.
+UNDEFINED_KINDS = ("ComplexInfinity", "NaN", "Infinity", "NegativeInfinity")
+
+
+def undefined_error(kind: str):
+    from lagrangegen.errors import SpecError
+    return SpecError(None, f"the derived equations are undefined ({kind}): a derivative of the description meets "
+                           "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
+
+
 def rebuilt(expressions) -> list:
     """The expressions rebuilt node by node, each shared subexpression once, so that every sum
     and product is flattened. SymEngine's differentiation can leave a sum as a term of another
@@ -75,6 +85,8 @@ def rebuilt(expressions) -> list:
             if node in done:
                 stack.pop()
                 continue
+            if type(node).__name__ in UNDEFINED_KINDS:
+                raise undefined_error(type(node).__name__)
             pending = [a for a in node.args if a not in done]
             if pending:
                 stack.extend(pending)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from lagrangegen.algebra import UNDEFINED_KINDS, undefined_error
 from lagrangegen.errors import SpecError
 
 _SMALL_POWER = 4  # x**k up to this is written as products in C
@@ -34,6 +35,8 @@ def double_of(number) -> float:
     """The correctly rounded double of an engine number. SymEngine's own float() of a rational
     whose numerator and denominator exceed a double is NaN (1.0 in value), so rationals go
     through Python's exact Fraction. A value a double cannot hold is an error, never inf."""
+    if type(number).__name__ in UNDEFINED_KINDS:
+        raise undefined_error(type(number).__name__)
     try:
         if number.is_Integer:
             value = float(int(number))
@@ -87,6 +90,8 @@ class _Printer:
             return self.call("exp", [self.doprint(expr.args[0])]), _ATOM
         if kind in FUNCTIONS:
             return self.call(kind, [self.doprint(a) for a in expr.args]), _ATOM
+        if kind in UNDEFINED_KINDS:
+            raise undefined_error(kind)
         raise ValueError(f"cannot print {expr!r} ({kind}) as code")
 
     def add(self, expr) -> tuple[str, int]:

@@ -15,9 +15,9 @@ import sympy as sp
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
-                                          point_rate, tidy)
+                                          point_rate, tidy, world_frame)
 from lagrangegen.model.namespace import SymbolTable
-from lagrangegen.spec.schema import BodySpec, RotationSpec
+from lagrangegen.spec.schema import BodySpec, JointSpec, RotationSpec
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -50,6 +50,70 @@ def elementary_rotation(axis: str, angle):
     }[axis]
 
 
+def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]) -> tuple[Body, ...]:
+    """The bodies in the order given; a body on a joint after its parent's frame is built (the
+    frames of bodies on joints join `frames`, by body name)."""
+    frames = dict(frames)
+    on_joints = {b.name.text: b for b in specs if b.joint is not None}
+
+    def frame_of(name: str) -> Frame:
+        if name not in frames:
+            body = on_joints[name]
+            parent = (world_frame(len(table.q), gravity if gravity is not None and len(gravity) == 3 else E.zeros(3, 1))
+                      if body.parent.text == "world" else frame_of(body.parent.text))
+            frames[name] = joint_frame(body.joint, parent, table, f"body {name!r}: joint")
+        return frames[name]
+
+    for name in on_joints:
+        frame_of(name)
+    return tuple(build_body(b, table, gravity, frames) for b in specs)
+
+
+def joint_frame(joint: JointSpec, parent: Frame, table: SymbolTable, what: str) -> Frame:
+    """The frame of a body on a joint: at xyz in the parent's frame, turned by rpy, then moved
+    by the joint's coordinate about or along its axis (URDF's joint)."""
+    position = lambda exprs, part: (E.Matrix([table.engine_position(e, f"{what}: {part}") for e in exprs])
+                                    if exprs is not None else E.zeros(3, 1))
+    xyz, rpy = position(joint.xyz, "origin xyz"), position(joint.rpy, "origin rpy")
+    rotation = elementary_rotation("z", rpy[2]) * elementary_rotation("y", rpy[1]) * elementary_rotation("x", rpy[0])
+    offset = xyz
+    if joint.type != "fixed":
+        axis = _unit_axis(joint, table, what)
+        q = to_engine(table.value(joint.coordinate.text, joint.coordinate.where))
+        if joint.type == "revolute":
+            rotation = rotation * axis_rotation(axis, q)
+        else:
+            offset = xyz + rotation * axis * q
+    return child_frame(parent, rotation, offset, table.q, table.qd, table.form)
+
+
+def _unit_axis(joint: JointSpec, table: SymbolTable, what: str):
+    if joint.axis is None:
+        return E.Matrix([1, 0, 0])  # URDF's default
+    axis = sp.Matrix([table.parse_position(e, f"{what}: axis") for e in joint.axis])
+    if axis.free_symbols & set(table.coordinates):
+        raise SpecError(joint.axis[0].where, f"{what}: the axis must be constant (it is given in the joint frame)")
+    length = sp.sqrt(sum(e**2 for e in axis))
+    if length == 0:
+        raise SpecError(joint.axis[0].where, f"{what}: the axis is zero")
+    table.require_nonzero(length, joint.axis[0], f"{what}: the axis' length")
+    return E.Matrix([to_engine(e / length) for e in axis])
+
+
+def axis_rotation(axis, angle):
+    """Rodrigues: the rotation by `angle` about the unit `axis`; an elementary rotation for a
+    coordinate axis (then no terms cancel only in the normal form)."""
+    for name, unit in (("x", (1, 0, 0)), ("y", (0, 1, 0)), ("z", (0, 0, 1))):
+        if tuple(axis) == unit:
+            return elementary_rotation(name, angle)
+        if tuple(axis) == tuple(-u for u in unit):
+            return elementary_rotation(name, -angle)
+    c, s = E.cos(angle), E.sin(angle)
+    x, y, z = axis
+    cross_matrix = E.Matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return E.eye(3) * c + cross_matrix * s + (axis * axis.T) * (1 - c)
+
+
 def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Frame]) -> Body:
     what = f"body {spec.name.text!r}"
     q = E.Matrix(table.q)
@@ -58,6 +122,10 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
     com = E.Matrix([table.engine_position(e, f"{what}: com") for e in spec.com]) if spec.com else None
     if spec.frame is not None:
         return _body_on_frame(spec, table, frames[spec.frame.text], mass, com, inertia)
+    if spec.joint is not None:
+        if inertia is not None and spec.inertia_about == "origin":
+            inertia = _about_com(inertia, mass, com, spec, table, what)
+        return _body_on_frame(spec, table, frames[spec.name.text], mass, com, inertia)
     linear = com.jacobian(q) if com is not None else None
     potential = -mass * (gravity.T * com)[0, 0] if com is not None and gravity is not None else E.Integer(0)
     jacobian = None
@@ -81,6 +149,16 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
         angular, angular_rate = body_frame.angular, body_frame.angular_rate
     return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia,
                 -mass * point_height(frame, point, table.form), frame.angular, point_rate(frame, point), angular_rate)
+
+
+def _about_com(inertia, mass, com, spec: BodySpec, table: SymbolTable, what: str):
+    """An inertia given about the frame's origin (in the body's axes) moved to the centre of
+    mass: I_com = I_origin - m (|c|^2 1 - c c^T), c the com in the body's axes."""
+    if com is None:
+        return inertia
+    rotation = rotation_matrix(spec.rotation, table, what) if spec.rotation is not None else E.eye(3)
+    c = rotation.T * com
+    return inertia - mass * ((c.T * c)[0, 0] * E.eye(3) - c * c.T)
 
 
 def rotation_matrix(spec: RotationSpec, table: SymbolTable, what: str):

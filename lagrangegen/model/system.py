@@ -9,7 +9,7 @@ import sympy as sp
 
 from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
-from lagrangegen.model.bodies import Body, build_body
+from lagrangegen.model.bodies import Body, build_bodies
 from lagrangegen.model.chain import Joint, build_chain
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
@@ -78,7 +78,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     gravity = matrix_to_engine(gravity) if gravity is not None else None
     chain = build_chain(spec.chain, table, gravity) if spec.chain else None
     frames = chain.frames if chain else {}
-    bodies = (chain.bodies if chain else ()) + tuple(build_body(b, table, gravity, frames) for b in spec.bodies)
+    bodies = (chain.bodies if chain else ()) + build_bodies(spec.bodies, table, gravity, frames)
     symbols = table.symbols
 
     potential = [symbols.to_sympy(body.potential) for body in bodies]
@@ -137,13 +137,13 @@ def _total(terms: list[sp.Expr]) -> sp.Expr:
 
 def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
     """The gravity vector, after checking that it and all world centres of mass agree in size."""
-    sizes = {len(b.com) for b in spec.bodies if b.com is not None and b.frame is None}
-    if spec.chain:
+    sizes = {len(b.com) for b in spec.bodies if b.com is not None and b.frame is None and b.joint is None}
+    if spec.chain or any(b.joint is not None for b in spec.bodies):
         sizes.add(3)
     if len(sizes) > 1:
         where = spec.chain.where if spec.chain else spec.bodies[0].name.where
         raise SpecError(where, "all centres of mass must have the same number of components (2 or 3; "
-                               "3 with a chain)")
+                               "3 with a chain or bodies on joints)")
     if spec.gravity is None:
         return None
     gravity = sp.ImmutableMatrix([table.parse_position(e, "gravity") for e in spec.gravity])

@@ -68,6 +68,20 @@ class RotationSpec:
 
 
 @dataclass(frozen=True)
+class JointSpec:
+    """A body's joint to its parent, as URDF means it: the joint frame at `xyz` in the parent's
+    frame, turned by `rpy` (fixed-axis roll, pitch, yaw: Rz(yaw) Ry(pitch) Rx(roll)); the body
+    turns about (revolute) or slides along (prismatic) `axis`, given in the joint frame."""
+
+    where: Location
+    type: str  # "revolute" ("continuous" is the same), "prismatic" or "fixed"
+    coordinate: Name | None  # None for a fixed joint
+    axis: tuple[Expr, ...] | None  # 3 entries; default (1, 0, 0) as in URDF
+    xyz: tuple[Expr, ...] | None
+    rpy: tuple[Expr, ...] | None
+
+
+@dataclass(frozen=True)
 class BodySpec:
     name: Name
     frame: Name | None  # a chain link whose frame com and rotation are given in, or None: world
@@ -77,6 +91,12 @@ class BodySpec:
     rotation: RotationSpec | None  # spatial orientation, world-from-body (or link-from-body)
     inertia: tuple[Expr, ...] | None  # 1 (planar), 3, 6 or 9 (3x3 row-major) entries
     inertia_where: Location | None
+    # A body on a joint: its parent (a body on a joint, a chain link or "world") and the joint;
+    # its com, rotation and inertia are then in its own frame, the inertia about the com or,
+    # with inertia_about: origin, about the frame's origin.
+    parent: Name | None = None
+    joint: JointSpec | None = None
+    inertia_about: str = "com"
 
 
 @dataclass(frozen=True)
@@ -186,10 +206,22 @@ TOP_LEVEL_KEYS = (
 
 
 def load_spec(path: str | Path) -> Spec:
-    """Read and validate a description file."""
+    """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf)."""
     path = Path(path)
+    if path.suffix.lower() == ".urdf":
+        from lagrangegen.spec.urdf import load_urdf
+        return load_urdf(path)
     root, digest = compose_file(path)
     return _Reader(str(path)).spec(root, digest)
+
+
+def validate(spec: Spec) -> Spec:
+    """The checks across a whole description (names unique, frames and trees sound), for a spec
+    made from another format."""
+    reader = _Reader(spec.path)
+    reader.check_unique(spec)
+    reader.check_frames(spec)
+    return spec
 
 
 class _Reader:
@@ -381,16 +413,30 @@ class _Reader:
 
     def body(self, name: Name, node: yaml.Node) -> BodySpec:
         what = f"body {name.text!r}"
-        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia", "frame"))
+        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia", "frame", "parent", "joint",
+                                         "inertia_about"))
         if "frame" in keys and "angle" in keys:
             self.fail(keys["angle"], f"{what}: a body on a chain link's frame is spatial: give 'rotation', not 'angle'")
         if "angle" in keys and "rotation" in keys:
             self.fail(keys["rotation"], f"{what}: give 'angle' (planar) or 'rotation' (spatial), not both")
+        on_joint = "joint" in keys or "parent" in keys
+        if on_joint and "frame" in keys:
+            self.fail(keys["frame"], f"{what}: give 'frame' (fixed on a chain link) or 'parent' and 'joint', not both")
+        if on_joint and "angle" in keys:
+            self.fail(keys["angle"], f"{what}: a body on a joint turns with its joint: give 'rotation' (in its own "
+                                     "frame) or nothing, not 'angle'")
+        if "inertia_about" in keys and not on_joint:
+            self.fail(keys["inertia_about"], f"{what}: inertia_about goes with a body on a joint")
+        about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else "com"
+        if about not in ("com", "origin"):
+            self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
         inertia = None
         if "inertia" in keys:
-            inertia = self.inertia(keys["inertia"], f"{what}: inertia", spatial="rotation" in keys)
-            if "angle" not in keys and "rotation" not in keys:
+            inertia = self.inertia(keys["inertia"], f"{what}: inertia", spatial="rotation" in keys or on_joint)
+            if "angle" not in keys and "rotation" not in keys and not on_joint:
                 self.fail(keys["inertia"], f"{what}: an inertia needs an 'angle' (planar) or a 'rotation' (spatial)")
+        if on_joint and "com" in keys and len(self.sequence(keys["com"], f"{what}: com")) != 3:
+            self.fail(keys["com"], f"{what}: the com of a body on a joint has 3 components, in its own frame")
         return BodySpec(
             name=name,
             frame=self.name_reference(keys["frame"], f"{what}: frame") if "frame" in keys else None,
@@ -400,7 +446,36 @@ class _Reader:
             rotation=self.rotation_spec(keys["rotation"], f"{what}: rotation") if "rotation" in keys else None,
             inertia=inertia,
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
+            parent=(self.name_reference(keys["parent"], f"{what}: parent") if "parent" in keys
+                    else Name("world", location(self.path, node)) if on_joint else None),
+            joint=self.joint(keys["joint"], what) if "joint" in keys else (
+                JointSpec(location(self.path, node), "fixed", None, None, None, None) if on_joint else None),
+            inertia_about=about,
         )
+
+    def joint(self, node: yaml.Node, what: str) -> JointSpec:
+        what = f"{what}: joint"
+        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin"), required=("type",))
+        kind = self.text(keys["type"], f"{what} type")
+        if kind not in ("revolute", "continuous", "prismatic", "fixed"):
+            self.fail(keys["type"], f"{what}: type must be revolute, continuous, prismatic or fixed, not {kind!r}")
+        kind = "revolute" if kind == "continuous" else kind
+        if kind == "fixed":
+            for key in ("coordinate", "axis"):
+                if key in keys:
+                    self.fail(keys[key], f"{what}: a fixed joint has no {key}")
+        elif "coordinate" not in keys:
+            self.fail(node, f"{what}: a {kind} joint needs the key 'coordinate'")
+        xyz = rpy = None
+        if "origin" in keys:
+            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy"))
+            xyz = self.exprs(origin["xyz"], f"{what}: origin xyz", (3,)) if "xyz" in origin else None
+            rpy = self.exprs(origin["rpy"], f"{what}: origin rpy", (3,)) if "rpy" in origin else None
+        return JointSpec(
+            where=location(self.path, node), type=kind,
+            coordinate=self.name_reference(keys["coordinate"], f"{what} coordinate") if "coordinate" in keys else None,
+            axis=self.exprs(keys["axis"], f"{what} axis", (3,)) if "axis" in keys else None,
+            xyz=xyz, rpy=rpy)
 
     def system_name(self, node: yaml.Node) -> Name:
         name = self.name(node, "name")
@@ -506,6 +581,31 @@ class _Reader:
                                                   f"chain link ({known})")
             if body.frame is not None and body.com is not None and len(body.com) != 3:
                 raise SpecError(body.frame.where, f"body {body.name.text!r}: a com in a link frame has 3 components")
+        self.check_tree(spec, links)
+
+    def check_tree(self, spec: Spec, links: set[str]) -> None:
+        """Bodies on joints: each parent exists and can carry a body, the coordinates are declared,
+        and no body is its own ancestor."""
+        on_joints = {b.name.text: b for b in spec.bodies if b.joint is not None}
+        coordinates = {c.text for c in spec.coordinates} | {d.name.text for d in spec.definitions}
+        if "world" in on_joints:
+            raise SpecError(on_joints["world"].name.where, "a body on a joint cannot be named 'world': that is its "
+                                                           "parent's name for the world")
+        for body in on_joints.values():
+            parent = body.parent.text
+            if parent != "world" and parent not in links and parent not in on_joints:
+                raise SpecError(body.parent.where, f"body {body.name.text!r}: parent {parent!r} is not 'world', a chain "
+                                                   "link or a body on a joint")
+            coordinate = body.joint.coordinate
+            if coordinate is not None and coordinate.text not in coordinates:
+                raise SpecError(coordinate.where, f"body {body.name.text!r}: the joint's coordinate {coordinate.text!r} "
+                                                  "is not among the coordinates (or definitions)")
+            seen = [body.name.text]
+            while parent in on_joints:
+                if parent in seen:
+                    raise SpecError(body.parent.where, f"bodies on joints form a cycle: {' -> '.join(seen + [parent])}")
+                seen.append(parent)
+                parent = on_joints[parent].parent.text
 
     def listed(self, top: dict[str, yaml.Node], key: str, read) -> tuple:
         if key not in top:

@@ -1,0 +1,229 @@
+"""A URDF robot read as a description: its links become bodies on joints (spec.schema.JointSpec),
+so that the model stage treats it like any description.
+
+The XML is parsed by defusedxml: no DTD, no entity (internal or external), nothing fetched; the
+same size limit as descriptions, and a bound on the elements. Every number keeps the file, line
+and column of its element, so that a bad value is a located error like any other.
+
+Coordinates are the non-fixed, non-mimic joints in the order Pinocchio's buildModelFromUrdf
+gives them (depth first from the root), named as identifiers; one torque input `tau_<q>` per
+coordinate; gravity (0, 0, -g) with g = 9.81; a mimic joint's angle is the definition
+multiplier * q + offset of the joint it follows; a joint's <dynamics damping> is a damper on it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+import defusedxml
+import defusedxml.ElementTree as SafeElementTree
+
+from lagrangegen.errors import Location, SpecError
+from lagrangegen.spec.names import name_problem, system_name_problem
+from lagrangegen.spec.schema import (BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr, InputSpec,
+                                     JointSpec, Name, ParameterSpec, RotationSpec, Spec, validate)
+from lagrangegen.spec.source import MAX_NODES, read_bounded
+
+
+class _LocatingBuilder(ElementTree.TreeBuilder):
+    """A tree builder that notes where each element starts."""
+
+    def __init__(self):
+        super().__init__()
+        self.parser = None
+        self.where: dict = {}
+
+    def start(self, tag, attributes):
+        element = super().start(tag, attributes)
+        expat = self.parser.parser
+        self.where[element] = (expat.CurrentLineNumber, expat.CurrentColumnNumber + 1)
+        if len(self.where) > MAX_NODES:
+            raise SpecError(None, f"the URDF has more than {MAX_NODES} elements")
+        return element
+
+
+def identifier(text: str, taken: set[str]) -> str:
+    """A declared name from a URDF name: other characters become '_', a leading digit or '_' gets
+    a prefix, a reserved word a trailing '_'; unique among `taken`."""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", text)
+    if not name or not name[0].isalpha():
+        name = "j" + name
+    while name_problem(name) is not None or name in taken:
+        name += "_"
+    taken.add(name)
+    return name
+
+
+def load_urdf(path: Path) -> Spec:
+    shown = str(path)
+    data = read_bounded(path, shown)
+    builder = _LocatingBuilder()
+    parser = SafeElementTree.XMLParser(target=builder, forbid_dtd=True, forbid_entities=True, forbid_external=True)
+    builder.parser = parser
+    try:
+        parser.feed(data)
+        root = parser.close()
+    except ElementTree.ParseError as exc:
+        line, column = exc.position
+        raise SpecError(Location(shown, line, column + 1), f"XML syntax error: {exc}".split(": line")[0]) from None
+    except (defusedxml.DTDForbidden, defusedxml.EntitiesForbidden, defusedxml.ExternalReferenceForbidden) as exc:
+        expat = parser.parser
+        raise SpecError(Location(shown, expat.CurrentLineNumber, expat.CurrentColumnNumber + 1),
+                        f"{type(exc).__name__.replace('Forbidden', '')} not allowed in a URDF (nothing is read from "
+                        "outside the file)") from None
+    return _Robot(shown, builder.where).spec(root, hashlib.sha256(data).hexdigest())
+
+
+class _Robot:
+    def __init__(self, shown: str, where: dict):
+        self.shown = shown
+        self.where = where
+
+    def at(self, element) -> Location:
+        line, column = self.where.get(element, (1, 1))
+        return Location(self.shown, line, column)
+
+    def fail(self, element, message: str):
+        raise SpecError(self.at(element), message)
+
+    def numbers(self, element, attribute: str, count: int, default: str) -> tuple[Expr, ...]:
+        text = element.get(attribute, default) if element is not None else default
+        parts = text.split()
+        if len(parts) != count:
+            self.fail(element, f"{attribute} must have {count} numbers, not {text!r}")
+        return tuple(Expr(p, self.at(element) if element is not None else Location(self.shown, 1, 1)) for p in parts)
+
+    def spec(self, root, digest: str) -> Spec:
+        if root.tag != "robot":
+            self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
+        taken: set[str] = {"g", "world"}  # "world" is the parent of the root link
+        name = re.sub(r"[^A-Za-z0-9_]", "_", root.get("name", "robot")) or "robot"
+        name = name if name[0].isalpha() else "robot_" + name
+        problem = system_name_problem(name) or name_problem(name)
+        if problem:
+            self.fail(root, f"robot name: {problem}")
+        taken.add(name)
+
+        links = {}
+        for link in root.findall("link"):
+            if not link.get("name"):
+                self.fail(link, "a <link> needs a name")
+            if link.get("name") in links:
+                self.fail(link, f"link {link.get('name')!r} appears twice")
+            links[link.get("name")] = link
+        joints, child_of = {}, {}
+        for joint in root.findall("joint"):
+            joint_name = joint.get("name")
+            if not joint_name:
+                self.fail(joint, "a <joint> needs a name")
+            if joint_name in joints:
+                self.fail(joint, f"joint {joint_name!r} appears twice")
+            kind = joint.get("type")
+            if kind in ("floating", "planar"):
+                self.fail(joint, f"joint {joint_name!r}: {kind} joints are not supported yet (a fixed base only)")
+            if kind not in ("revolute", "continuous", "prismatic", "fixed"):
+                self.fail(joint, f"joint {joint_name!r}: unknown type {kind!r}")
+            for end in ("parent", "child"):
+                element = joint.find(end)
+                if element is None or element.get("link") not in links:
+                    self.fail(element if element is not None else joint,
+                              f"joint {joint_name!r}: its {end} link {None if element is None else element.get('link')!r}"
+                              " is not a <link> of the robot")
+            child = joint.find("child").get("link")
+            if child in child_of:
+                self.fail(joint, f"link {child!r} is the child of two joints ({child_of[child].get('name')!r} too)")
+            child_of[child] = joint
+            joints[joint_name] = joint
+        roots = [n for n in links if n not in child_of]
+        if len(roots) != 1:
+            self.fail(root, f"the robot must have one root link, not {len(roots)}" + (f" ({', '.join(roots)})" if roots else
+                                                                                       " (the joints form a cycle)"))
+        children: dict[str, list] = {n: [] for n in links}
+        for joint in sorted(joints.values(), key=lambda j: j.get("name")):  # urdfdom keeps joints by name
+            children[joint.find("parent").get("link")].append(joint)
+
+        # depth first from the root, as Pinocchio's URDF parser visits the tree
+        order, stack = [], [roots[0]]
+        while stack:
+            link_name = stack.pop()
+            order.append(link_name)
+            stack.extend(j.find("child").get("link") for j in reversed(children[link_name]))
+        if len(order) != len(links):
+            self.fail(root, "some links are not reachable from the root (a cycle?)")
+
+        body_names = {n: identifier(n, taken) for n in order}
+        coordinate_of: dict[str, str] = {}
+        coordinates, definitions, dampers = [], [], []
+        for link_name in order[1:]:
+            joint = child_of[link_name]
+            if joint.get("type") != "fixed" and joint.find("mimic") is None:
+                coordinate_of[joint.get("name")] = identifier(joint.get("name"), taken)
+                coordinates.append(Name(coordinate_of[joint.get("name")], self.at(joint)))
+        for link_name in order[1:]:
+            joint = child_of[link_name]
+            mimic = joint.find("mimic")
+            if joint.get("type") != "fixed" and mimic is not None:
+                followed = mimic.get("joint")
+                if followed not in coordinate_of:
+                    self.fail(mimic, f"joint {joint.get('name')!r} mimics {followed!r}, which is not a moving joint")
+                angle = identifier(joint.get("name"), taken)
+                coordinate_of[joint.get("name")] = angle
+                value = f"{mimic.get('multiplier', '1')}*{coordinate_of[followed]} + {mimic.get('offset', '0')}"
+                definitions.append(DefinitionSpec(Name(angle, self.at(mimic)), Expr(value, self.at(mimic))))
+            dynamics = joint.find("dynamics")
+            if dynamics is not None and joint.get("name") in coordinate_of and float(dynamics.get("damping", 0) or 0):
+                dampers.append(DamperSpec(Expr(dynamics.get("damping"), self.at(dynamics)),
+                                          Expr(coordinate_of[joint.get("name")], self.at(dynamics))))
+        bodies = [self.body(link_name, links[link_name], body_names, child_of.get(link_name), coordinate_of)
+                  for link_name in order]
+        where = self.at(root)
+        return validate(Spec(
+            path=self.shown, digest=digest, name=Name(name, where), description=f"URDF robot {root.get('name', '')}",
+            coordinates=tuple(coordinates), parameters=(ParameterSpec(Name("g", where), 9.81),),
+            inputs=tuple(InputSpec(Name(identifier(f"tau_{c.text}", taken), c.where), Expr(c.text, c.where))
+                         for c in coordinates),
+            gravity=(Expr("0", where), Expr("0", where), Expr("-g", where)), gravity_where=where,
+            definitions=tuple(definitions), bodies=tuple(bodies), gears=(), springs=(), dampers=tuple(dampers),
+            potential=(), kinetic=(),
+        ))
+
+    def body(self, link_name: str, link, body_names: dict, joint, coordinate_of: dict) -> BodySpec:
+        where = self.at(link)
+        inertial = link.find("inertial")
+        mass = com = rotation = inertia = None
+        if inertial is not None:
+            mass_element = inertial.find("mass")
+            if mass_element is not None:
+                mass = Expr(mass_element.get("value", "0"), self.at(mass_element))
+                try:
+                    if float(mass.text) < 0:
+                        self.fail(mass_element, f"link {link_name!r}: the mass is negative")
+                except ValueError:
+                    pass  # the expression parser says what is wrong with it
+            origin = inertial.find("origin")
+            com = self.numbers(origin, "xyz", 3, "0 0 0")
+            roll, pitch, yaw = self.numbers(origin, "rpy", 3, "0 0 0")
+            if any(e.text.strip() not in ("0", "0.0", "0.") for e in (roll, pitch, yaw)):
+                rotation = RotationSpec(tuple(ElementaryRotation(a, e) for a, e in (("z", yaw), ("y", pitch), ("x", roll))),
+                                        None, self.at(origin))
+            tensor = inertial.find("inertia")
+            if tensor is not None:
+                inertia = tuple(Expr(tensor.get(k, "0"), self.at(tensor)) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+        if joint is None:  # the root link: fixed to the world
+            return BodySpec(Name(body_names[link_name], where), None, mass, com, None, rotation, inertia,
+                            where if inertia else None, Name("world", where),
+                            JointSpec(where, "fixed", None, None, None, None))
+        origin = joint.find("origin")
+        kind = {"continuous": "revolute"}.get(joint.get("type"), joint.get("type"))
+        axis = joint.find("axis")
+        spec_joint = JointSpec(
+            where=self.at(joint), type=kind,
+            coordinate=(Name(coordinate_of[joint.get("name")], self.at(joint)) if kind != "fixed" else None),
+            axis=self.numbers(axis, "xyz", 3, "1 0 0") if kind != "fixed" else None,
+            xyz=self.numbers(origin, "xyz", 3, "0 0 0"), rpy=self.numbers(origin, "rpy", 3, "0 0 0"))
+        parent = joint.find("parent").get("link")
+        return BodySpec(Name(body_names[link_name], where), None, mass, com, None, rotation, inertia,
+                        where if inertia else None, Name(body_names[parent], self.at(joint.find("parent"))), spec_joint)

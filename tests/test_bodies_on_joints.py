@@ -1,0 +1,134 @@
+"""Bodies on joints (issue 12, deliverable 1): a body names its parent and its joint with URDF's
+meaning, and gives its com, rotation and inertia in its own frame; no rotation is multiplied out
+by hand. Checked against a hand derivation (the Furuta pendulum) and against the same arm given
+as a modified-DH chain (the Panda), and for its located errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+import yaml
+
+from conftest import SPECS, code_equations_of
+from generated import import_python
+from lagrangegen.derive import derive, derive_for_code
+from lagrangegen.model import build_model
+from lagrangegen.spec import load_spec
+from lagrangegen.trig import canonical
+
+FURUTA = """
+name: furuta
+coordinates: [q1, q2]
+parameters: {m1: 0.3, lc1: 0.1, I1x: 0.0001, I1y: 0.002, I1z: 0.002, L1: 0.2, m2: 0.1, lc2: 0.15,
+             Jxx: 0.001, Jyy: 0.001, Jzz: 0.0002, g: 9.81}
+gravity: [0, 0, -g]
+inputs: {tau: q1}
+bodies:
+  arm:                      # turns about the vertical
+    joint: {type: revolute, coordinate: q1, axis: [0, 0, 1]}
+    mass: m1
+    com: [lc1, 0, 0]
+    inertia: [I1x, I1y, I1z]
+  pendulum:                 # hinged at the arm's tip, about the arm's axis; hangs down at q2 = 0
+    parent: arm
+    joint: {type: continuous, coordinate: q2, axis: [1, 0, 0], origin: {xyz: [L1, 0, 0]}}
+    mass: m2
+    com: [0, 0, -lc2]
+    inertia: [Jxx, Jyy, Jzz]
+"""
+
+
+def _christoffel(D, q, qd):
+    n = len(q)
+    return sp.Matrix(n, n, lambda k, j: sum(
+        (sp.diff(D[k, j], q[i]) + sp.diff(D[k, i], q[j]) - sp.diff(D[i, j], q[k])) / 2 * qd[i] for i in range(n)))
+
+
+def test_furuta_pendulum_against_the_hand_derivation(write_spec):
+    equations = derive(build_model(load_spec(write_spec(FURUTA))))
+    model = equations.model
+    q1, q2 = model.coordinates
+    s = {p.symbol.name: p.symbol for p in model.parameters}
+    c2, s2 = sp.cos(q2), sp.sin(q2)
+    # By hand: the pendulum's com at Rz(q1) (L1, lc2 sin q2, -lc2 cos q2); its angular velocity in
+    # its own axes (q2', q1' sin q2, q1' cos q2); the arm's (0, 0, q1').
+    D = sp.Matrix([
+        [s["I1z"] + s["m1"] * s["lc1"]**2 + s["m2"] * (s["L1"]**2 + s["lc2"]**2 * s2**2) + s["Jyy"] * s2**2
+         + s["Jzz"] * c2**2, s["m2"] * s["L1"] * s["lc2"] * c2],
+        [s["m2"] * s["L1"] * s["lc2"] * c2, s["m2"] * s["lc2"]**2 + s["Jxx"]]])
+    G = sp.Matrix([0, s["m2"] * s["g"] * s["lc2"] * s2])
+    C = _christoffel(D, model.coordinates, model.velocities)
+    for derived, hand in ((equations.D, D), (equations.G, G), (equations.C, C), (equations.B, sp.Matrix([1, 0]))):
+        assert all(canonical(sp.expand(a - b)) == 0 for a, b in zip(derived, hand)), (derived, hand)
+
+
+def test_furuta_pendulum_code_equals_the_equations(write_spec, tmp_path):
+    path = write_spec(FURUTA)
+    expanded = derive(build_model(load_spec(path)))
+    recursive = derive(build_model(load_spec(path), expanded=False))
+    module = import_python(derive_for_code(load_spec(path)), tmp_path)
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q, qd = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        values = {p.symbol: p.default for p in expanded.model.parameters}
+        at = {**values, **dict(zip(expanded.model.coordinates, q)), **dict(zip(expanded.model.velocities, qd))}
+        for equations in (expanded, recursive):
+            for name in ("D", "C", "G"):
+                reference = np.array(getattr(equations, name).xreplace(at), dtype=float).reshape(-1)
+                got = getattr(module, name)(q, qd) if name == "C" else getattr(module, name)(q)
+                assert np.allclose(np.ravel(got), reference, atol=1e-12), (name, got, reference)
+
+
+def _panda_on_joints() -> str:
+    """The Panda's modified-DH table as bodies on joints: Rx(alpha) Tx(a) Rz(theta) Tz(d) is the
+    joint frame at (a, -d sin alpha, d cos alpha) turned by roll alpha, then the turn about z."""
+    chain = yaml.safe_load((SPECS / "panda.yaml").read_text())["chain"]
+    lines = ["name: panda_on_joints", f"coordinates: [{', '.join(l['coordinate'] for l in chain['links'])}]",
+             "parameters: {g: 9.81}", "gravity: [0, 0, -g]", "bodies:"]
+    parent = "world"
+    for number, link in enumerate(chain["links"], start=1):
+        a, alpha, d = link.get("a", 0), str(link.get("alpha", 0)), link.get("d", 0)
+        lines += [f"  link{number}:", f"    parent: {parent}",
+                  f"    joint: {{type: revolute, coordinate: {link['coordinate']}, axis: [0, 0, 1], "
+                  f"origin: {{xyz: [{a}, '-{d}*sin({alpha})', '{d}*cos({alpha})'], rpy: ['{alpha}', 0, 0]}}}}",
+                  f"    mass: {link['mass']}", f"    com: {link['com']}", f"    inertia: {link['inertia']}"]
+        parent = f"link{number}"
+    inputs = ", ".join(f"tau_{l['coordinate']}: {l['coordinate']}" for l in chain["links"])
+    return "\n".join(lines[:4] + [f"inputs: {{{inputs}}}"] + lines[4:]) + "\n"
+
+
+@pytest.mark.slow
+def test_the_panda_as_bodies_on_joints_equals_its_chain(write_spec, tmp_path):
+    as_chain = import_python(code_equations_of(SPECS / "panda.yaml"), tmp_path)
+    on_joints = import_python(derive_for_code(load_spec(write_spec(_panda_on_joints(), "panda_on_joints.yaml"))),
+                              tmp_path)
+    rng = np.random.default_rng(5)
+    q, qd = rng.uniform(-2, 2, (20, 7)), rng.uniform(-2, 2, (20, 7))
+    for name in ("D", "G"):
+        assert np.allclose(getattr(on_joints, name)(q), getattr(as_chain, name)(q), atol=1e-10)
+    assert np.allclose(on_joints.C(q, qd), as_chain.C(q, qd), atol=1e-10)
+
+
+def test_inertia_about_the_origin_is_moved_to_the_com(write_spec):
+    about_com = FURUTA.replace("inertia: [Jxx, Jyy, Jzz]", "inertia: [Jxx, Jyy, Jzz]")
+    about_origin = FURUTA.replace(
+        "inertia: [Jxx, Jyy, Jzz]\n",
+        "inertia: [Jxx + m2*lc2**2, Jyy + m2*lc2**2, Jzz]\n    inertia_about: origin\n")
+    one = derive(build_model(load_spec(write_spec(about_com, "a.yaml"))))
+    other = derive(build_model(load_spec(write_spec(about_origin, "b.yaml"))))
+    assert all(canonical(sp.expand(a - b)) == 0 for a, b in zip(one.D, other.D))
+
+
+@pytest.mark.parametrize("change, message", [
+    (("parent: arm", "parent: nothing"), "parent 'nothing' is not 'world'"),
+    (("coordinate: q2, axis: [1, 0, 0]", "coordinate: q3, axis: [1, 0, 0]"), "'q3' is not among the coordinates"),
+    (("axis: [1, 0, 0]", "axis: [0, 0, 0]"), "the axis is zero"),
+    (("type: continuous", "type: floating"), "type must be revolute"),
+    (("coordinate: q2, axis: [1, 0, 0], ", ""), "needs the key 'coordinate'"),
+    (("    parent: arm\n", "    parent: pendulum\n"), "cycle"),
+])
+def test_malformed_joints_are_located(change, message, write_spec, run_cli):
+    path = write_spec(FURUTA.replace(*change))
+    status, _, err = run_cli("derive", path)
+    assert status == 2 and message in err and str(path) + ":" in err, err
