@@ -123,6 +123,18 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     """The equations generated code is made from: the expanded ones while they stay small (the
     most compact code for small systems and arms like the PUMA 560), else the recursive
     formulation (dense 3-D arms like the Panda, long planar arms), which expands nothing."""
+    recursive = None
+    if spec.chain is not None or (spec.bodies and all(b.joint is not None for b in spec.bodies)):
+        # A chain or tree has the recursions: bound the expansion from their D (nested, cheap)
+        # before building anything expanded; a large robot never pays for the attempt.
+        step("building the model for the recursive formulation")
+        recursive = build_model(spec, expanded=False)
+        if recursive.joints is not None:
+            D = composite_inertia_matrix(recursive.joints, len(recursive.coordinates))
+            sizes: dict = {}
+            n = D.shape[0]
+            if sum(expanded_size(D[i, j], sizes) for i in range(n) for j in range(i, n)) > EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS:
+                return derive(recursive, step)
     try:
         step("building the model")
         model = build_model(spec)
@@ -136,7 +148,7 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     except TooLarge:
         pass  # too large to expand: the recursive formulation expands nothing
     step("building the model for the recursive formulation")
-    return derive(build_model(spec, expanded=False), step)
+    return derive(recursive or build_model(spec, expanded=False), step)
 
 
 def inertia_matrix(model: Model, qd, form=canonical):

@@ -1,4 +1,5 @@
-"""Recursions on a serial chain for the recursive formulation, all in link frames: D by the
+"""Recursions on a kinematic tree (a serial chain is one) for the recursive formulation, all in
+link frames: D by the
 composite-rigid-body algorithm and C q' (+ G) by Newton-Euler (Featherstone), and the
 Christoffel C by the composite algorithm of Echeandia and Wensing.
 
@@ -8,7 +9,9 @@ ancestor, instead of summing m Jv^T Jv over every body. Spatial vectors are pair
 origin), never 6 x 6 matrices: a rotated 6 x 6 inertia keeps its mass as m (cos^2 + sin^2),
 which no CSE removes (the Panda's D: 958 operations as 6 x 6 matrices, 479 as triples).
 `model.chain.Joint` holds a link's placement in its parent, motion subspace and inertial
-parameters.
+parameters; the joints come parents first, each naming its parent's position (`_parents`). A
+fixed joint (index None) carries its link and adds no entries; joints may share a coordinate
+(a mimic joint, whose subspace is scaled by its multiplier).
 """
 
 from __future__ import annotations
@@ -18,17 +21,42 @@ from lagrangegen.model.chain import Joint
 from lagrangegen.model.kinematics import cross, skew
 
 
+def _parents(joints: tuple[Joint, ...]) -> list[int]:
+    """Each joint's parent position (-1: the base); -2 in a Joint means the joint before it."""
+    return [k - 1 if joint.parent == -2 else joint.parent for k, joint in enumerate(joints)]
+
+
+def _ancestors(parents: list[int], k: int):
+    """(ancestor, the joint below it on the path from k) for each ancestor of k, nearest first."""
+    below = k
+    while parents[below] >= 0:
+        yield parents[below], below
+        below = parents[below]
+
+
+def _composites(items: list, joints, parents, carry) -> list:
+    """Each item summed with its descendants' (carried to the parent by `carry`), children first."""
+    items = list(items)
+    for k in range(len(joints) - 1, -1, -1):
+        if parents[k] >= 0:
+            items[parents[k]] = _added(items[parents[k]], carry(items[k], joints[k]))
+    return items
+
+
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
-    """D (n x n) of the chain's links and motors."""
-    composites = [_link_inertia(joint) for joint in joints]  # of links k.., in link k's axes
-    for k in range(len(joints) - 1, 0, -1):
-        composites[k - 1] = _added(composites[k - 1], _inertia_in_parent(composites[k], joints[k]))
+    """D (n x n) of the tree's links and motors."""
+    parents = _parents(joints)
+    composites = _composites([_link_inertia(joint) for joint in joints], joints, parents, _inertia_in_parent)
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
-        force = _inertia_times(composites[k], *_subspace(joint))  # moves links k.. by a unit q'_k
+        if joint.index is None:
+            continue
+        force = _inertia_times(composites[k], *_subspace(joint))  # moves link k and its subtree by a unit q'_k
         D[joint.index, joint.index] += _pair(_subspace(joint), force) + joint.armature
-        for ancestor in range(k - 1, -1, -1):
-            force = _force_in_parent(force, joints[ancestor + 1])
+        for ancestor, below in _ancestors(parents, k):
+            force = _force_in_parent(force, joints[below])
+            if joints[ancestor].index is None:
+                continue
             entry = _pair(_subspace(joints[ancestor]), force)
             D[joint.index, joints[ancestor].index] += entry
             D[joints[ancestor].index, joint.index] += entry
@@ -39,23 +67,28 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down.
     (A motor's rotor, turning about a fixed axis at a rate set by one coordinate, adds none.)"""
-    velocity = acceleration = (E.zeros(3, 1), E.zeros(3, 1))
-    if gravity is not None:
-        acceleration = (E.zeros(3, 1), -gravity)
-    forces = []
-    for joint in joints:
+    parents = _parents(joints)
+    base = (E.zeros(3, 1), E.zeros(3, 1))
+    base_acceleration = (E.zeros(3, 1), -gravity) if gravity is not None else base
+    velocities, accelerations, forces = [], [], []
+    for k, joint in enumerate(joints):
         inertia = _link_inertia(joint)
-        relative = _scaled(_subspace(joint), qd[joint.index])
-        velocity = _added(_twist_in_link(velocity, joint), relative)
-        acceleration = _added(_twist_in_link(acceleration, joint), _motion_cross(velocity, relative))
+        parent = parents[k]
+        velocity = _twist_in_link(velocities[parent] if parent >= 0 else base, joint)
+        acceleration = _twist_in_link(accelerations[parent] if parent >= 0 else base_acceleration, joint)
+        if joint.index is not None:
+            relative = _scaled(_subspace(joint), qd[joint.index])
+            velocity = _added(velocity, relative)
+            acceleration = _added(acceleration, _motion_cross(velocity, relative))
+        velocities.append(velocity)
+        accelerations.append(acceleration)
         forces.append(_added(_inertia_times(inertia, *acceleration),
                              _force_cross(velocity, _inertia_times(inertia, *velocity))))
+    totals = _composites(forces, joints, parents, _force_in_parent)  # of each subtree, in its link's axes
     out = E.zeros(n, 1)
-    total = (E.zeros(3, 1), E.zeros(3, 1))
-    for k in range(len(joints) - 1, -1, -1):
-        total = _added(forces[k], total)
-        out[joints[k].index] = _pair(_subspace(joints[k]), total)
-        total = _force_in_parent(total, joints[k])
+    for joint, total in zip(joints, totals):
+        if joint.index is not None:
+            out[joint.index] += _pair(_subspace(joint), total)
     return out
 
 
@@ -73,10 +106,13 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
     inertia of no mass), the three forces of joint j up to each ancestor, where s_i is the
     joint's own constant twist (in one frame's axes instead, every body's inertia would have to
     be rotated there: the Panda's C 12 % more operations). (Rotors add nothing to C.)"""
+    parents = _parents(joints)
     velocities, inertias, inertia_rates, momenta = [], [], [], []  # the last two halved, as Bc takes them
-    velocity = (E.zeros(3, 1), E.zeros(3, 1))  # the link's, in its axes
-    for joint in joints:
-        velocity = _added(_twist_in_link(velocity, joint), _scaled(_subspace(joint), qd[joint.index]))
+    for k, joint in enumerate(joints):
+        parent = parents[k]
+        velocity = _twist_in_link(velocities[parent] if parent >= 0 else (E.zeros(3, 1), E.zeros(3, 1)), joint)
+        if joint.index is not None:  # the link's, in its axes
+            velocity = _added(velocity, _scaled(_subspace(joint), qd[joint.index]))
         velocities.append(velocity)
         angular, linear = velocity
         com, half_mass = joint.com, joint.mass / 2
@@ -88,12 +124,14 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
         inertia_rates.append((E.Integer(0), com_rate * half_mass, rotational_rate))
         # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
         momenta.append(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate * half_mass))
-    for k in range(len(joints) - 1, 0, -1):  # composites of links k.., in link k's axes
-        inertias[k - 1] = _added(inertias[k - 1], _inertia_in_parent(inertias[k], joints[k]))
-        inertia_rates[k - 1] = _added(inertia_rates[k - 1], _inertia_in_parent(inertia_rates[k], joints[k]))
-        momenta[k - 1] = _added(momenta[k - 1], _force_in_parent(momenta[k], joints[k]))
+    # composites of each subtree, in its link's axes
+    inertias = _composites(inertias, joints, parents, _inertia_in_parent)
+    inertia_rates = _composites(inertia_rates, joints, parents, _inertia_in_parent)
+    momenta = _composites(momenta, joints, parents, _force_in_parent)
     D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
+        if joints[j].index is None:
+            continue
         twist = _subspace(joints[j])
         driven = _inertia_times(inertia_rates[j], *twist)  # Ic' s_j / 2 (a rate has no mass)
         turned = _force_cross(twist, momenta[j])  # s_j x* hc / 2 = (hc xbar*) s_j / 2
@@ -103,8 +141,10 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
         index = joints[j].index
         D[index, index] += _pair(twist, carried) + joints[j].armature
         C[index, index] += _pair(twist, pushed)
-        for i in range(j - 1, -1, -1):
-            pushed, carried, reflected = (_force_in_parent(f, joints[i + 1]) for f in (pushed, carried, reflected))
+        for i, below in _ancestors(parents, j):
+            pushed, carried, reflected = (_force_in_parent(f, joints[below]) for f in (pushed, carried, reflected))
+            if joints[i].index is None:
+                continue
             ancestor, axis = joints[i].index, _subspace(joints[i])
             entry = _pair(axis, carried)
             D[ancestor, index] += entry

@@ -50,41 +50,85 @@ def elementary_rotation(axis: str, angle):
     }[axis]
 
 
-def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]) -> tuple[Body, ...]:
-    """The bodies in the order given; a body on a joint after its parent's frame is built (the
-    frames of bodies on joints join `frames`, by body name)."""
+@dataclass(frozen=True)
+class Placement:
+    """Where a body on a joint sits: its frame's rotation (frame-to-parent) and origin in its
+    parent's frame, the coordinate symbol it moves with (None: fixed) and its parent's name."""
+
+    rotation: object
+    offset: object
+    coordinate: object | None
+    parent: str
+
+
+def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
+    """(the bodies in the order given, the placements of the bodies on joints, parents first).
+    A body on a joint is built after its parent's frame (the frames of bodies on joints join
+    `frames`, by body name)."""
     frames = dict(frames)
     on_joints = {b.name.text: b for b in specs if b.joint is not None}
+    placements: dict[str, Placement] = {}
 
     def frame_of(name: str) -> Frame:
         if name not in frames:
             body = on_joints[name]
             parent = (world_frame(len(table.q), gravity if gravity is not None and len(gravity) == 3 else E.zeros(3, 1))
                       if body.parent.text == "world" else frame_of(body.parent.text))
-            frames[name] = joint_frame(body.joint, parent, table, f"body {name!r}: joint")
+            rotation, offset, coordinate = joint_placement(body.joint, table, f"body {name!r}: joint")
+            placements[name] = Placement(rotation, offset, coordinate, body.parent.text)
+            frames[name] = child_frame(parent, rotation, offset, table.q, table.qd, table.form)
         return frames[name]
 
     for name in on_joints:
         frame_of(name)
-    return tuple(build_body(b, table, gravity, frames) for b in specs)
+    return tuple(build_body(b, table, gravity, frames) for b in specs), placements
 
 
-def joint_frame(joint: JointSpec, parent: Frame, table: SymbolTable, what: str) -> Frame:
-    """The frame of a body on a joint: at xyz in the parent's frame, turned by rpy, then moved
-    by the joint's coordinate about or along its axis (URDF's joint)."""
+def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
+    """(rotation frame-to-parent, origin in the parent's frame, coordinate symbol or None) of a
+    body on a joint: at xyz in the parent's frame, turned by rpy, then moved by the joint's
+    coordinate about or along its axis (URDF's joint)."""
     position = lambda exprs, part: (E.Matrix([table.engine_position(e, f"{what}: {part}") for e in exprs])
                                     if exprs is not None else E.zeros(3, 1))
     xyz, rpy = position(joint.xyz, "origin xyz"), position(joint.rpy, "origin rpy")
     rotation = elementary_rotation("z", rpy[2]) * elementary_rotation("y", rpy[1]) * elementary_rotation("x", rpy[0])
-    offset = xyz
-    if joint.type != "fixed":
-        axis = _unit_axis(joint, table, what)
-        q = to_engine(table.value(joint.coordinate.text, joint.coordinate.where))
-        if joint.type == "revolute":
-            rotation = rotation * axis_rotation(axis, q)
-        else:
-            offset = xyz + rotation * axis * q
-    return child_frame(parent, rotation, offset, table.q, table.qd, table.form)
+    if joint.type == "fixed":
+        return rotation, xyz, None
+    axis = _unit_axis(joint, table, what)
+    q = to_engine(table.value(joint.coordinate.text, joint.coordinate.where))  # a coordinate, or a mimic's definition
+    if joint.type == "revolute":
+        return rotation * axis_rotation(axis, q), xyz, q
+    return rotation, xyz + rotation * axis * q, q
+
+
+def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTable):
+    """The bodies on joints in spatial form (model.chain.Joint), parents first, for the tree
+    recursions of derive.spatial; None where a joint moves with more than one coordinate."""
+    from lagrangegen.model.chain import tree_joint
+
+    by_name = {b.name: b for b in bodies}
+    spec_of = {s.name.text: s for s in specs}
+    order = [name for name in placements]  # frame_of placed parents before children
+    position = {name: k for k, name in enumerate(order)}
+    joints = []
+    for name in order:
+        placement, body, spec = placements[name], by_name[name], spec_of[name]
+        index = coordinate = None
+        if placement.coordinate is not None:
+            moving = [q for q in table.q if q in placement.coordinate.free_symbols]
+            if len(moving) != 1:
+                return None
+            coordinate, index = moving[0], table.q.index(moving[0])
+        com = (E.Matrix([table.engine_position(e, f"body {name!r}: com") for e in spec.com]) if spec.com
+               else E.zeros(3, 1))
+        inertia = body.inertia
+        if inertia is not None and spec.rotation is not None:  # in the frame's axes, not the inertia's own
+            turn = rotation_matrix(spec.rotation, table, f"body {name!r}")
+            inertia = turn * inertia * turn.T
+        joints.append(tree_joint(index, coordinate, placement.rotation, placement.offset,
+                                 Body(name, body.mass, None, None, inertia, E.Integer(0)), com,
+                                 position.get(placement.parent, -1)))
+    return tuple(joints)
 
 
 def _unit_axis(joint: JointSpec, table: SymbolTable, what: str):

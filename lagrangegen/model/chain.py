@@ -25,7 +25,7 @@ from lagrangegen.trig import canonical
 class Joint:
     """One link of a serial chain, as the recursions of lagrangegen.derive.spatial take it."""
 
-    index: int  # of its coordinate
+    index: int | None  # of its coordinate; None for a fixed joint (it carries, and adds no entries)
     rotation: object  # 3 x 3: link-to-parent
     offset: object  # 3 x 1: the link's origin in parent axes
     subspace: object  # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes
@@ -33,6 +33,7 @@ class Joint:
     com: object  # 3 x 1, link axes
     inertia: object  # 3 x 3 about the centre of mass, link axes
     armature: object  # the motor's ratio^2 * inertia (0 without a motor)
+    parent: int = -2  # the position of its parent among the joints, -1 for the base; -2: the one before
 
 
 @dataclass(frozen=True)
@@ -99,12 +100,21 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
                  base_gravity)
 
 
-def _joint(index: int, coordinate, rotation, offset, com, body: Body, armature) -> Joint:
-    angular = angular_jacobian(rotation, [coordinate], canonical)
-    linear = (rotation.T * offset.diff(coordinate)).applyfunc(canonical)  # constant for a DH row
-    subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
+def _joint(index: int | None, coordinate, rotation, offset, com, body: Body, armature, parent: int = -2) -> Joint:
+    """A link in spatial form; `coordinate` is the symbol it moves with (None for a fixed joint),
+    its motion subspace the derivative of its placement by it (constant for a DH row or a joint
+    about a fixed axis)."""
+    subspace = E.zeros(6, 1)
+    if coordinate is not None:
+        angular = angular_jacobian(rotation, [coordinate], canonical)
+        linear = (rotation.T * offset.diff(coordinate)).applyfunc(canonical)
+        subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
     inertia = body.inertia if body.inertia is not None else E.zeros(3, 3)
-    return Joint(index, rotation, offset, subspace, body.mass, com, inertia, armature)
+    return Joint(index, rotation, offset, subspace, body.mass, com, inertia, armature, parent)
+
+
+def tree_joint(index, coordinate, rotation, offset, body: Body, com, parent: int) -> Joint:
+    return _joint(index, coordinate, rotation, offset, com, body, E.Integer(0), parent)
 
 
 def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):

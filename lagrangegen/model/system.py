@@ -9,7 +9,7 @@ import sympy as sp
 
 from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
-from lagrangegen.model.bodies import Body, build_bodies
+from lagrangegen.model.bodies import Body, build_bodies, tree_joints
 from lagrangegen.model.chain import Joint, build_chain
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
@@ -78,7 +78,11 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     gravity = matrix_to_engine(gravity) if gravity is not None else None
     chain = build_chain(spec.chain, table, gravity) if spec.chain else None
     frames = chain.frames if chain else {}
-    bodies = (chain.bodies if chain else ()) + build_bodies(spec.bodies, table, gravity, frames)
+    own_bodies, placements = build_bodies(spec.bodies, table, gravity, frames)
+    bodies = (chain.bodies if chain else ()) + own_bodies
+    # A tree of bodies on joints alone gets the recursions of derive.spatial, as a chain does.
+    tree = (tree_joints(spec.bodies, own_bodies, placements, table)
+            if spec.bodies and not chain and all(b.joint is not None for b in spec.bodies) else None)
     symbols = table.symbols
 
     potential = [symbols.to_sympy(body.potential) for body in bodies]
@@ -121,11 +125,20 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
         symbols=symbols,
         expanded=expanded,
-        joints=chain.joints if chain and not spec.bodies else None,
+        joints=chain.joints if chain and not spec.bodies else tree,
         moving_values=tuple(table.moving_values.values()),
-        chain_gravity=(chain.base_gravity if chain and chain.joints and not spec.bodies and not spec.springs
-                       and not spec.potential else None),
+        chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
     )
+
+
+def _recursion_gravity(spec: Spec, chain, tree, gravity):
+    """Gravity in the base's axes where the recursions give C q' + G at once: a chain or a tree
+    of bodies on joints alone, with no potential but gravity; else None."""
+    if spec.springs or spec.potential:
+        return None
+    if chain is not None:
+        return chain.base_gravity if chain.joints and not spec.bodies else None
+    return gravity if tree is not None and gravity is not None else None
 
 
 def _total(terms: list[sp.Expr]) -> sp.Expr:

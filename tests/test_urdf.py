@@ -1,0 +1,132 @@
+"""URDF robots (issue 12, deliverables 2 and 3, first part): read with defusedxml into bodies on
+joints, and compared with Pinocchio's own parser (`pin.buildModelFromUrdf`, mimic joints
+included) on the robots of example-robot-data: D, C, G and inverse dynamics at random states;
+and hostile or malformed files refused, located, with nothing read from outside the file."""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+
+import numpy as np
+import pytest
+
+from generated import import_python
+from lagrangegen.derive import derive_for_code
+from lagrangegen.spec import load_spec
+
+pin = pytest.importorskip("pinocchio")
+
+
+def _robots_folder() -> str:
+    """Where the example-robot-data wheel puts its URDFs (cmeel.prefix in site-packages)."""
+    for entry in sys.path:
+        folder = os.path.join(entry, "cmeel.prefix", "share", "example-robot-data", "robots")
+        if os.path.isdir(folder):
+            return folder
+    pytest.skip("example-robot-data is not installed")
+
+
+ROBOTS = ["ur_description/urdf/ur5_robot.urdf", "ur_description/urdf/ur3_robot.urdf",
+          "double_pendulum_description/urdf/double_pendulum.urdf", "xarm_description/urdf/xarm7.urdf",
+          "z1_description/urdf/z1.urdf", "panda_description/urdf/panda.urdf",  # a mimic joint
+          "allegro_hand_description/urdf/allegro_right_hand.urdf", "baxter_description/urdf/baxter.urdf"]  # trees
+
+
+@pytest.mark.parametrize("robot", ROBOTS, ids=lambda r: os.path.basename(r))
+def test_urdf_robot_against_pinocchio(robot, tmp_path):
+    path = os.path.join(_robots_folder(), robot)
+    reference = pin.buildModelFromUrdf(path, mimic=True)
+    data = reference.createData()
+    module = import_python(derive_for_code(load_spec(path)), tmp_path)
+    assert list(module.COORDINATES) == [re.sub(r"[^A-Za-z0-9_]", "_", reference.names[j])
+                                        for j in range(1, reference.njoints) if reference.joints[j].nv == 1
+                                        ][:len(module.COORDINATES)]
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        q, qd, qdd = (rng.uniform(-1.5, 1.5, reference.nv) for _ in range(3))
+        q_pin = pin.integrate(reference, pin.neutral(reference), q)  # (cos, sin) for continuous joints
+        D = pin.crba(reference, data, q_pin)
+        D = np.triu(D) + np.triu(D, 1).T
+        assert np.allclose(module.D(q), D, atol=1e-10)
+        if "<mimic" not in open(path).read():
+            assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
+        else:  # Pinocchio's Coriolis matrix is not the Christoffel one with mimic joints (not even C q'
+            # agrees with its rnea there): dD/dt - 2C skew instead, and C q' through rnea below
+            h = 1e-6
+            D_dot = sum((module.D(q + h * e) - module.D(q - h * e)) / (2 * h) * v for e, v in zip(np.eye(len(q)), qd))
+            N = D_dot - 2 * module.C(q, qd)
+            assert np.abs(N + N.T).max() < 1e-7
+        assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
+        tau = module.inverse_dynamics(q, qd, qdd) - module.F(q, qd)  # Pinocchio's rnea has no friction
+        assert np.allclose(tau, pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+
+
+_ARM = """<?xml version="1.0"?>
+<robot name="two-link arm">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0 0 0.2" rpy="0.1 0.2 0.3"/><mass value="1.5"/>
+    <inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.02" iyz="0.002" izz="0.03"/></inertial></link>
+  <link name="lower"><inertial><origin xyz="0.1 0 0"/><mass value="0.7"/>
+    <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.005"/></inertial></link>
+  <link name="tool"><inertial><mass value="0.2"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/>
+    </inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><dynamics damping="0.3"/>
+    <limit effort="1" velocity="1" lower="-3" upper="3"/></joint>
+  <joint name="slide" type="prismatic"><parent link="upper"/><child link="lower"/>
+    <origin xyz="0 0 0.4" rpy="0 1.5707963267948966 0"/><axis xyz="1 0 0"/>
+    <limit effort="1" velocity="1" lower="-1" upper="1"/></joint>
+  <joint name="wrist" type="fixed"><parent link="lower"/><child link="tool"/><origin xyz="0.2 0 0"/></joint>
+</robot>
+"""
+
+
+def test_a_small_urdf_of_every_joint_type(tmp_path):
+    path = tmp_path / "arm.urdf"
+    path.write_text(_ARM)
+    spec = load_spec(path)
+    assert spec.name.text == "two_link_arm" and [c.text for c in spec.coordinates] == ["shoulder", "slide"]
+    reference = pin.buildModelFromUrdf(str(path))
+    data = reference.createData()
+    module = import_python(derive_for_code(spec), tmp_path)
+    q, qd = np.array([0.3, 0.05]), np.array([0.7, -0.2])
+    assert np.allclose(module.D(q), pin.crba(reference, data, q), atol=1e-12)
+    assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q), atol=1e-12)
+    assert np.allclose(module.F(q, qd), [0.3 * 0.7, 0.0])  # the joint's <dynamics damping>
+
+
+@pytest.mark.parametrize("text, line, message", [
+    ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">]>\n<robot name="r">&a;</robot>\n', 2, "not allowed"),
+    ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a SYSTEM "file:///etc/passwd">]>\n<robot name="r">&a;</robot>\n', 2,
+     "not allowed"),
+    ('<robot name="r">\n  <link name="a"/>\n  <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>\n'
+     '</robot>\n', 3, "child link 'b' is not a <link>"),
+    ('<robot name="r">\n  <link name="a"/><link name="b"/>\n  <joint name="j" type="revolute"><parent link="a"/>'
+     '<child link="b"/></joint>\n  <joint name="k" type="revolute"><parent link="b"/><child link="a"/></joint>\n</robot>\n',
+     1, "one root link, not 0"),
+    ('<robot name="r">\n  <link name="a"/><link name="b"/><link name="c"/>\n  <joint name="j" type="revolute">'
+     '<parent link="a"/><child link="b"/></joint>\n</robot>\n', 1, "one root link, not 2"),
+    ('<robot name="r">\n  <link name="a"/><link name="b"/>\n  <joint name="j" type="revolute"><parent link="a"/>'
+     '<child link="b"/><axis xyz="0 0 0"/></joint>\n</robot>\n', 3, "the axis is zero"),
+    ('<robot name="r">\n  <link name="a"/>\n  <link name="b"><inertial><mass value="-1"/></inertial></link>\n'
+     '  <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>\n</robot>\n', 3, "mass is negative"),
+    ('<robot name="r">\n  <link name="a"/><link name="b"/>\n  <joint name="j" type="floating"><parent link="a"/>'
+     '<child link="b"/></joint>\n</robot>\n', 3, "floating joints are not supported"),
+    ('<robot name="r">\n  <link name="a">\n</robot>\n', 3, "XML syntax error"),
+])
+def test_hostile_and_malformed_urdf_is_located(text, line, message, tmp_path, run_cli):
+    path = tmp_path / "bad.urdf"
+    path.write_text(text)
+    out = tmp_path / "out"
+    status, _, err = run_cli("derive", path, "--format", "c", "--output", f"{out}/")
+    assert status == 2 and message in err and re.match(re.escape(str(path)) + f":{line}:\\d+: ", err), err
+    assert not out.exists()
+
+
+def test_a_huge_urdf_is_refused(tmp_path, run_cli):
+    path = tmp_path / "huge.urdf"
+    path.write_text("<robot name='r'>" + "<link name='l'/>" * 80_000 + "</robot>")
+    status, _, err = run_cli("check", path)
+    assert status == 2 and "limit" in err, err
