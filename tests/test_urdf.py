@@ -25,6 +25,8 @@ def _robots_folder() -> str:
         folder = os.path.join(entry, "cmeel.prefix", "share", "example-robot-data", "robots")
         if os.path.isdir(folder):
             return folder
+    if os.environ.get("CI"):
+        pytest.fail("example-robot-data is missing in CI: the test extra must install it")
     pytest.skip("example-robot-data is not installed")
 
 
