@@ -63,7 +63,7 @@ def test_batched_forward_dynamics_refuses_a_nan_inertia(write_spec, tmp_path):
     module = import_python(derive_for_code(load_spec(path)), tmp_path)
     with pytest.raises(ValueError):  # one state: Python's math already refuses sqrt(-1)
         module.forward_dynamics([-1.0], [0.0], [1.0])
-    with pytest.raises(ValueError, match="not positive definite"):
+    with pytest.raises(ValueError, match="not positive definite"), np.errstate(invalid="ignore"):
         module.forward_dynamics(np.array([[1.0], [-1.0]]), np.zeros((2, 1)), np.ones((2, 1)))
 
 

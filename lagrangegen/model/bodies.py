@@ -104,7 +104,7 @@ def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
 def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTable):
     """The bodies on joints in spatial form (model.chain.Joint), parents first, for the tree
     recursions of derive.spatial; None where a joint moves with more than one coordinate."""
-    from lagrangegen.model.chain import tree_joint
+    from lagrangegen.model.chain import tree_joint  # (chain imports this module)
 
     by_name = {b.name: b for b in bodies}
     spec_of = {s.name.text: s for s in specs}
@@ -145,8 +145,8 @@ def _unit_axis(joint: JointSpec, table: SymbolTable, what: str):
 
 
 def axis_rotation(axis, angle):
-    """Rodrigues: the rotation by `angle` about the unit `axis`; an elementary rotation for a
-    coordinate axis (then no terms cancel only in the normal form)."""
+    """Rodrigues: the rotation by `angle` about the unit `axis`; for a coordinate axis the
+    elementary rotation itself, whose entries are plain sin and cos (nothing to cancel)."""
     for name, unit in (("x", (1, 0, 0)), ("y", (0, 1, 0)), ("z", (0, 0, 1))):
         if tuple(axis) == unit:
             return elementary_rotation(name, angle)
