@@ -41,3 +41,25 @@ def test_spherical_pendulum():
     th_d, ph_d = velocity("theta"), velocity("phi")
     sc = sp.sin(th) * sp.cos(th)
     assert_equal(eq.C, [[0, -k * sc * ph_d], [k * sc * ph_d, k * sc * th_d]], "C")
+
+
+def test_dampers_with_coulomb_friction(write_spec):
+    """A damper's dry friction fc sign(rate) acts along its rate: F_k gains fc sign(r') dr'/dq'_k
+    (issue 12, deliverable 6), smoothed as fc tanh(r'/eps) where asked."""
+    from lagrangegen.derive import derive
+    from lagrangegen.model import build_model
+    from lagrangegen.spec import load_spec
+    fc, b, r, eps = symbols("fc b r eps")
+    eq = derive(build_model(load_spec(write_spec("""
+        name: dry
+        coordinates: [x, th]
+        parameters: {m: 1.0, fc: 0.4, b: 0.1, r: 0.5, eps: 0.01}
+        bodies:
+          cart: {mass: m, com: [x, 0]}
+        dampers:
+          - {on: x, coulomb: fc}
+          - {on: r*th, coefficient: b, coulomb: fc, coulomb_smoothing: eps}
+        kinetic: [m/2*dot(th)**2]
+    """))))
+    x_d, th_d = velocity("x"), velocity("th")
+    assert_equal(eq.F, [fc * sp.sign(x_d), r * (b * r * th_d + fc * sp.tanh(r * th_d / eps))], "F")

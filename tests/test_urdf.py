@@ -75,7 +75,7 @@ _ARM = """<?xml version="1.0"?>
   <link name="tool"><inertial><mass value="0.2"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/>
     </inertial></link>
   <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><dynamics damping="0.3"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><dynamics damping="0.3" friction="0.05"/>
     <limit effort="1" velocity="1" lower="-3" upper="3"/></joint>
   <joint name="slide" type="prismatic"><parent link="upper"/><child link="lower"/>
     <origin xyz="0 0 0.4" rpy="0 1.5707963267948966 0"/><axis xyz="1 0 0"/>
@@ -96,7 +96,7 @@ def test_a_small_urdf_of_every_joint_type(tmp_path):
     q, qd = np.array([0.3, 0.05]), np.array([0.7, -0.2])
     assert np.allclose(module.D(q), pin.crba(reference, data, q), atol=1e-12)
     assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q), atol=1e-12)
-    assert np.allclose(module.F(q, qd), [0.3 * 0.7, 0.0])  # the joint's <dynamics damping>
+    assert np.allclose(module.F(q, qd), [0.3 * 0.7 + 0.05, 0.0])  # the joint's <dynamics damping friction>
 
 
 @pytest.mark.parametrize("text, line, message", [

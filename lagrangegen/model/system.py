@@ -95,9 +95,21 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         potential.append(table.parse_position(term, "a potential energy term"))
 
     dissipation = [symbols.to_sympy(chain.dissipation)] if chain else []
+    friction = list(chain.friction) if chain else [sp.Integer(0)] * len(table.coordinates)
     for damper in spec.dampers:
         rate = table.total_derivative(table.parse_position(damper.on, "a damper's 'on'"))
-        dissipation.append(table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2)
+        if damper.coefficient is not None:
+            dissipation.append(table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2)
+        if damper.coulomb is not None:  # the force fc sign(rate) along the rate: d(rate)/dq'_k of it per coordinate
+            level = table.parse_position(damper.coulomb, "a Coulomb friction level")
+            if damper.coulomb_smoothing is not None:
+                width = table.parse_position(damper.coulomb_smoothing, "a coulomb_smoothing")
+                table.require_nonzero(width, damper.coulomb_smoothing, "coulomb_smoothing")
+                force = level * sp.tanh(rate / width)
+            else:
+                force = level * sp.sign(rate)
+            for k, v in enumerate(table.velocities):
+                friction[k] += force * sp.diff(rate, v)
 
     extra_kinetic = []
     for term in spec.kinetic:
@@ -122,7 +134,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         extra_kinetic=_total(extra_kinetic),
         potential=_total(potential),
         dissipation=_total(dissipation),
-        friction=chain.friction if chain else (sp.Integer(0),) * len(table.coordinates),
+        friction=tuple(friction),
         symbols=symbols,
         expanded=expanded,
         joints=chain.joints if chain and not spec.bodies else tree,

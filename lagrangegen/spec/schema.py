@@ -150,8 +150,10 @@ class SpringSpec:
 
 @dataclass(frozen=True)
 class DamperSpec:
-    coefficient: Expr
+    coefficient: Expr | None  # viscous: Rayleigh b/2 (d on/dt)^2
     on: Expr
+    coulomb: Expr | None = None  # dry friction fc sign(d on/dt), or fc tanh(rate/eps) with smoothing eps
+    coulomb_smoothing: Expr | None = None
 
 
 @dataclass(frozen=True)
@@ -626,9 +628,14 @@ class _Reader:
                           self.expr(keys["rest"], f"{what}: rest") if "rest" in keys else None)
 
     def damper(self, node: yaml.Node, what: str) -> DamperSpec:
-        keys = self.mapping(node, what, ("coefficient", "on"), required=("coefficient", "on"))
-        return DamperSpec(self.expr(keys["coefficient"], f"{what}: coefficient"),
-                          self.expr(keys["on"], f"{what}: on"))
+        keys = self.mapping(node, what, ("coefficient", "on", "coulomb", "coulomb_smoothing"), required=("on",))
+        if "coefficient" not in keys and "coulomb" not in keys:
+            self.fail(node, f"{what} needs a 'coefficient' (viscous) or 'coulomb' (dry friction), or both")
+        if "coulomb_smoothing" in keys and "coulomb" not in keys:
+            self.fail(keys["coulomb_smoothing"], f"{what}: coulomb_smoothing goes with coulomb")
+        optional = lambda key: self.expr(keys[key], f"{what}: {key}") if key in keys else None
+        return DamperSpec(optional("coefficient"), self.expr(keys["on"], f"{what}: on"), optional("coulomb"),
+                          optional("coulomb_smoothing"))
 
     def terms(self, top: dict[str, yaml.Node], key: str) -> tuple[Expr, ...]:
         if key not in top:

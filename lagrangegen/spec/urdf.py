@@ -8,7 +8,8 @@ and column of its element, so that a bad value is a located error like any other
 Coordinates are the non-fixed, non-mimic joints in the order Pinocchio's buildModelFromUrdf
 gives them (depth first from the root), named as identifiers; one torque input `tau_<q>` per
 coordinate; gravity (0, 0, -g) with g = 9.81; a mimic joint's angle is the definition
-multiplier * q + offset of the joint it follows; a joint's <dynamics damping> is a damper on it.
+multiplier * q + offset of the joint it follows; a joint's <dynamics damping friction> is a
+damper on it, viscous and Coulomb.
 """
 
 from __future__ import annotations
@@ -174,9 +175,12 @@ class _Robot:
                 value = f"{mimic.get('multiplier', '1')}*{coordinate_of[followed]} + {mimic.get('offset', '0')}"
                 definitions.append(DefinitionSpec(Name(angle, self.at(mimic)), Expr(value, self.at(mimic))))
             dynamics = joint.find("dynamics")
-            if dynamics is not None and joint.get("name") in coordinate_of and float(dynamics.get("damping", 0) or 0):
-                dampers.append(DamperSpec(Expr(dynamics.get("damping"), self.at(dynamics)),
-                                          Expr(coordinate_of[joint.get("name")], self.at(dynamics))))
+            if dynamics is not None and joint.get("name") in coordinate_of:
+                value = lambda key: (Expr(dynamics.get(key), self.at(dynamics))
+                                     if dynamics.get(key, "0").strip() not in ("0", "0.0", "") else None)
+                if value("damping") or value("friction"):  # viscous, and Coulomb friction on the joint
+                    dampers.append(DamperSpec(value("damping"), Expr(coordinate_of[joint.get("name")], self.at(dynamics)),
+                                              value("friction")))
         bodies = [self.body(link_name, links[link_name], body_names, child_of.get(link_name), coordinate_of)
                   for link_name in order]
         where = self.at(root)
