@@ -132,3 +132,46 @@ def test_malformed_joints_are_located(change, message, write_spec, run_cli):
     path = write_spec(FURUTA.replace(*change))
     status, _, err = run_cli("derive", path)
     assert status == 2 and message in err and str(path) + ":" in err, err
+
+
+GIMBALS = """
+name: gyroscope
+coordinates: [psi, theta, phi]
+parameters: {Ar: 0.05, Cr: 0.09, Ao: 0.4, Bo: 0.1, Co: 0.5, Ai: 0.2, Bi: 0.3, Ci: 0.15}
+inputs: {spin: phi}
+bodies:
+  outer:                    # the outer gimbal turns about the vertical
+    joint: {type: revolute, coordinate: psi, axis: [0, 0, 1]}
+    inertia: [Ao, Bo, Co]
+  inner:                    # the inner gimbal about the outer one's x axis
+    parent: outer
+    joint: {type: revolute, coordinate: theta, axis: [1, 0, 0]}
+    inertia: [Ai, Bi, Ci]
+  rotor:                    # the rotor spins about the inner one's y axis
+    parent: inner
+    joint: {type: revolute, coordinate: phi, axis: [0, 1, 0]}
+    inertia: [Ar, Cr, Ar]
+"""
+
+# The same gyroscope the old way: each body's rotation written out in world axes by hand.
+GIMBALS_BY_HAND = """
+name: gyroscope_by_hand
+coordinates: [psi, theta, phi]
+parameters: {Ar: 0.05, Cr: 0.09, Ao: 0.4, Bo: 0.1, Co: 0.5, Ai: 0.2, Bi: 0.3, Ci: 0.15}
+inputs: {spin: phi}
+bodies:
+  outer: {rotation: [[z, psi]], inertia: [Ao, Bo, Co]}
+  inner: {rotation: [[z, psi], [x, theta]], inertia: [Ai, Bi, Ci]}
+  rotor: {rotation: [[z, psi], [x, theta], [y, phi]], inertia: [Ar, Cr, Ar]}
+"""
+
+
+def test_gyroscope_in_gimbals_equals_its_rotations_by_hand(write_spec):
+    on_joints = derive(build_model(load_spec(write_spec(GIMBALS, "a.yaml"))))
+    by_hand = derive(build_model(load_spec(write_spec(GIMBALS_BY_HAND, "b.yaml"))))
+    for name in ("D", "C", "G", "B"):
+        pairs = zip(getattr(on_joints, name), getattr(by_hand, name))
+        assert all(canonical(sp.expand(a - b)) == 0 for a, b in pairs), name
+    # and the textbook's rotor term: d33 = Cr (spin about its own axis, inertia Cr)
+    Cr = next(p.symbol for p in on_joints.model.parameters if p.symbol.name == "Cr")
+    assert sp.simplify(on_joints.D[2, 2] - Cr) == 0
