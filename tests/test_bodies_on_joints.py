@@ -134,12 +134,13 @@ def test_malformed_joints_are_located(change, message, write_spec, run_cli):
     assert status == 2 and message in err and str(path) + ":" in err, err
 
 
-GIMBALS = """
-name: gyroscope
+_GIMBALS_HEAD = """
 coordinates: [psi, theta, phi]
 parameters: {Ar: 0.05, Cr: 0.09, Ao: 0.4, Bo: 0.1, Co: 0.5, Ai: 0.2, Bi: 0.3, Ci: 0.15}
 inputs: {spin: phi}
-bodies:
+"""
+
+GIMBALS = "name: gyroscope" + _GIMBALS_HEAD + """bodies:
   outer:                    # the outer gimbal turns about the vertical
     joint: {type: revolute, coordinate: psi, axis: [0, 0, 1]}
     inertia: [Ao, Bo, Co]
@@ -154,12 +155,7 @@ bodies:
 """
 
 # The same gyroscope the old way: each body's rotation written out in world axes by hand.
-GIMBALS_BY_HAND = """
-name: gyroscope_by_hand
-coordinates: [psi, theta, phi]
-parameters: {Ar: 0.05, Cr: 0.09, Ao: 0.4, Bo: 0.1, Co: 0.5, Ai: 0.2, Bi: 0.3, Ci: 0.15}
-inputs: {spin: phi}
-bodies:
+GIMBALS_BY_HAND = "name: gyroscope_by_hand" + _GIMBALS_HEAD + """bodies:
   outer: {rotation: [[z, psi]], inertia: [Ao, Bo, Co]}
   inner: {rotation: [[z, psi], [x, theta]], inertia: [Ai, Bi, Ci]}
   rotor: {rotation: [[z, psi], [x, theta], [y, phi]], inertia: [Ar, Cr, Ar]}

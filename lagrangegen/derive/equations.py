@@ -124,7 +124,7 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     most compact code for small systems and arms like the PUMA 560), else the recursive
     formulation (dense 3-D arms like the Panda, long planar arms), which expands nothing."""
     recursive = None
-    if spec.chain is not None or (spec.bodies and all(b.joint is not None for b in spec.bodies)):
+    if spec.chain is not None or spec.is_tree:
         # A chain or tree has the recursions: bound the expansion from their D (nested, cheap)
         # before building anything expanded; a large robot never pays for the attempt.
         step("building the model for the recursive formulation")

@@ -104,7 +104,7 @@ def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
 def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTable):
     """The bodies on joints in spatial form (model.chain.Joint), parents first, for the tree
     recursions of derive.spatial; None where a joint moves with more than one coordinate."""
-    from lagrangegen.model.chain import tree_joint  # (chain imports this module)
+    from lagrangegen.model.chain import spatial_joint  # (chain imports this module)
 
     by_name = {b.name: b for b in bodies}
     spec_of = {s.name.text: s for s in specs}
@@ -125,9 +125,8 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
         if inertia is not None and spec.rotation is not None:  # in the frame's axes, not the inertia's own
             turn = rotation_matrix(spec.rotation, table, f"body {name!r}")
             inertia = turn * inertia * turn.T
-        joints.append(tree_joint(index, coordinate, placement.rotation, placement.offset,
-                                 Body(name, body.mass, None, None, inertia, E.Integer(0)), com,
-                                 position.get(placement.parent, -1)))
+        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, body.mass, com, inertia,
+                                    parent=position.get(placement.parent, -1)))
     return tuple(joints)
 
 

@@ -17,7 +17,7 @@ from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, 
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
                                           point_rate, world_frame)
 from lagrangegen.model.namespace import SymbolTable
-from lagrangegen.spec.schema import ChainSpec, LinkSpec
+from lagrangegen.spec.schema import ChainSpec, Expr, LinkSpec
 from lagrangegen.trig import canonical
 
 
@@ -84,37 +84,40 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
             inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
             motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
             armature = ratio**2 * inertia[0, 0]
-        joints.append(_joint(index, to_engine(coordinate), rotation, offset, com, body, armature))
+        joints.append(spatial_joint(index, to_engine(coordinate), rotation, offset, body.mass, com, body.inertia,
+                                    armature))
         if link.damping is not None:
             dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
         if link.coulomb is not None:
-            level = table.parse_position(link.coulomb, f"{what}: coulomb")
-            if link.coulomb_smoothing is not None:
-                width = table.parse_position(link.coulomb_smoothing, f"{what}: coulomb_smoothing")
-                table.require_nonzero(width, link.coulomb_smoothing, f"{what}: coulomb_smoothing")
-                friction[index] += level * sp.tanh(velocity / width)
-            else:
-                friction[index] += level * sp.sign(velocity)
+            friction[index] += coulomb_force(table, link.coulomb, link.coulomb_smoothing, velocity, what)
     serial = serial and len({j.index for j in joints}) == len(joints)
     return Chain(tuple(links + motors), frames, dissipation, tuple(friction), tuple(joints) if serial else None,
                  base_gravity)
 
 
-def _joint(index: int | None, coordinate, rotation, offset, com, body: Body, armature, parent: int = -2) -> Joint:
+def coulomb_force(table: SymbolTable, level: Expr, smoothing: Expr | None, rate, what: str):
+    """Dry friction on a rate: level sign(rate), or level tanh(rate / smoothing), smooth for
+    simulation (a smoothing of 0 would divide by 0)."""
+    force = table.parse_position(level, f"{what}: coulomb")
+    if smoothing is None:
+        return force * sp.sign(rate)
+    width = table.parse_position(smoothing, f"{what}: coulomb_smoothing")
+    table.require_nonzero(width, smoothing, f"{what}: coulomb_smoothing")
+    return force * sp.tanh(rate / width)
+
+
+def spatial_joint(index: int | None, coordinate, rotation, offset, mass, com, inertia, armature=E.Integer(0),
+                  parent: int = -2) -> Joint:
     """A link in spatial form; `coordinate` is the symbol it moves with (None for a fixed joint),
     its motion subspace the derivative of its placement by it (constant for a DH row or a joint
-    about a fixed axis)."""
+    about a fixed axis); `inertia` about the com in link axes (None: none)."""
     subspace = E.zeros(6, 1)
     if coordinate is not None:
         angular = angular_jacobian(rotation, [coordinate], canonical)
         linear = (rotation.T * offset.diff(coordinate)).applyfunc(canonical)
         subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
-    inertia = body.inertia if body.inertia is not None else E.zeros(3, 3)
-    return Joint(index, rotation, offset, subspace, body.mass, com, inertia, armature, parent)
-
-
-def tree_joint(index, coordinate, rotation, offset, body: Body, com, parent: int) -> Joint:
-    return _joint(index, coordinate, rotation, offset, com, body, E.Integer(0), parent)
+    return Joint(index, rotation, offset, subspace, mass, com, inertia if inertia is not None else E.zeros(3, 3),
+                 armature, parent)
 
 
 def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):

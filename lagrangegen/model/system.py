@@ -10,7 +10,7 @@ import sympy as sp
 from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, tree_joints
-from lagrangegen.model.chain import Joint, build_chain
+from lagrangegen.model.chain import Joint, build_chain, coulomb_force
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
 from lagrangegen.spec.schema import Spec
@@ -81,8 +81,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     own_bodies, placements = build_bodies(spec.bodies, table, gravity, frames)
     bodies = (chain.bodies if chain else ()) + own_bodies
     # A tree of bodies on joints alone gets the recursions of derive.spatial, as a chain does.
-    tree = (tree_joints(spec.bodies, own_bodies, placements, table)
-            if spec.bodies and not chain and all(b.joint is not None for b in spec.bodies) else None)
+    tree = tree_joints(spec.bodies, own_bodies, placements, table) if spec.is_tree else None
     symbols = table.symbols
 
     potential = [symbols.to_sympy(body.potential) for body in bodies]
@@ -101,13 +100,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         if damper.coefficient is not None:
             dissipation.append(table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2)
         if damper.coulomb is not None:  # the force fc sign(rate) along the rate: d(rate)/dq'_k of it per coordinate
-            level = table.parse_position(damper.coulomb, "a Coulomb friction level")
-            if damper.coulomb_smoothing is not None:
-                width = table.parse_position(damper.coulomb_smoothing, "a coulomb_smoothing")
-                table.require_nonzero(width, damper.coulomb_smoothing, "coulomb_smoothing")
-                force = level * sp.tanh(rate / width)
-            else:
-                force = level * sp.sign(rate)
+            force = coulomb_force(table, damper.coulomb, damper.coulomb_smoothing, rate, "a damper")
             for k, v in enumerate(table.velocities):
                 friction[k] += force * sp.diff(rate, v)
 

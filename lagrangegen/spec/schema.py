@@ -177,6 +177,11 @@ class Spec:
     chain: ChainSpec | None = None
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
 
+    @property
+    def is_tree(self) -> bool:
+        """Bodies on joints alone, no chain: a kinematic tree, which has the recursions."""
+        return bool(self.bodies) and self.chain is None and all(b.joint is not None for b in self.bodies)
+
     def declared_names(self) -> list[tuple[str, Name]]:
         """Every declared name with its kind, in declaration order."""
         names = [("coordinate", n) for n in self.coordinates]

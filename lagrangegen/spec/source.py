@@ -56,11 +56,12 @@ def read_bounded(path: Path, shown: str) -> bytes:
     except OSError as exc:
         raise SpecError(None, f"{shown}: cannot read the description: {exc.strerror}") from None
     try:
-        mode = os.fstat(descriptor).st_mode
+        status = os.fstat(descriptor)
+        mode = status.st_mode
         if stat.S_ISDIR(mode):
             raise SpecError(None, f"{shown}: cannot read the description: it is a folder")
-        if stat.S_ISREG(mode) and os.fstat(descriptor).st_size > MAX_FILE_BYTES:
-            raise too_large(os.fstat(descriptor).st_size)
+        if stat.S_ISREG(mode) and status.st_size > MAX_FILE_BYTES:
+            raise too_large(status.st_size)
         chunks, size = [], 0
         poller = select.poll()
         poller.register(descriptor, select.POLLIN)

@@ -46,12 +46,16 @@ class _LocatingBuilder(ElementTree.TreeBuilder):
         return element
 
 
-def identifier(text: str, taken: set[str]) -> str:
-    """A declared name from a URDF name: other characters become '_', a leading digit or '_' gets
-    a prefix, a reserved word a trailing '_'; unique among `taken`."""
+def _made_identifier(text: str, prefix: str) -> str:
+    """Characters outside [A-Za-z0-9_] become '_'; a name not starting with a letter gets `prefix`."""
     name = re.sub(r"[^A-Za-z0-9_]", "_", text)
-    if not name or not name[0].isalpha():
-        name = "j" + name
+    return name if name and name[0].isalpha() else prefix + name
+
+
+def identifier(text: str, taken: set[str]) -> str:
+    """A declared name from a URDF name (`_made_identifier`), a reserved word given a trailing
+    '_'; unique among `taken`."""
+    name = _made_identifier(text, "j")
     while name_problem(name) is not None or name in taken:
         name += "_"
     taken.add(name)
@@ -101,8 +105,7 @@ class _Robot:
         if root.tag != "robot":
             self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
         taken: set[str] = {"g", "world"}  # "world" is the parent of the root link
-        name = re.sub(r"[^A-Za-z0-9_]", "_", root.get("name", "robot")) or "robot"
-        name = name if name[0].isalpha() else "robot_" + name
+        name = _made_identifier(root.get("name") or "robot", "robot_")
         problem = system_name_problem(name) or name_problem(name)
         if problem:
             self.fail(root, f"robot name: {problem}")
