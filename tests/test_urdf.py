@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import import_python
 from lagrangegen.derive import derive_for_code
@@ -132,3 +133,48 @@ def test_a_huge_urdf_is_refused(tmp_path, run_cli):
     path.write_text("<robot name='r'>" + "<link name='l'/>" * 80_000 + "</robot>")
     status, _, err = run_cli("check", path)
     assert status == 2 and "limit" in err, err
+
+
+@st.composite
+def random_tree(draw) -> str:
+    """A URDF tree of 2 to 6 links: random parents (branches), joint types, axes, origins and
+    inertial parameters (a positive definite inertia, rotated by its own rpy)."""
+    count = draw(st.integers(2, 6))
+    number = lambda low, high: draw(st.floats(low, high, allow_nan=False, allow_infinity=False))
+    triple = lambda low, high: " ".join(f"{number(low, high):.4f}" for _ in range(3))
+    lines = ['<robot name="random_tree">', '  <link name="base"/>']
+    for k in range(1, count + 1):
+        ixx, iyy, izz = (number(0.01, 0.2) for _ in range(3))
+        lines.append(f'  <link name="l{k}"><inertial><origin xyz="{triple(-0.2, 0.2)}" rpy="{triple(-3, 3)}"/>'
+                     f'<mass value="{number(0.1, 3):.4f}"/><inertia ixx="{ixx:.4f}" ixy="{number(-.004, .004):.4f}" '
+                     f'ixz="0.001" iyy="{iyy:.4f}" iyz="{number(-.004, .004):.4f}" izz="{izz:.4f}"/></inertial></link>')
+    for k in range(1, count + 1):
+        parent = "base" if k == 1 else draw(st.sampled_from(["base"] + [f"l{j}" for j in range(1, k)]))
+        kind = draw(st.sampled_from(["revolute", "continuous", "prismatic", "fixed"]))
+        axis = draw(st.sampled_from(["1 0 0", "0 1 0", "0 0 1", "0 0 -1", "1 1 0", "0.3 -0.5 0.8"]))
+        limit = '<limit effort="1" velocity="1" lower="-3" upper="3"/>' if kind in ("revolute", "prismatic") else ""
+        lines.append(f'  <joint name="j{k}" type="{kind}"><parent link="{parent}"/><child link="l{k}"/>'
+                     f'<origin xyz="{triple(-0.5, 0.5)}" rpy="{triple(-3, 3)}"/><axis xyz="{axis}"/>{limit}</joint>')
+    return "\n".join(lines + ["</robot>"]) + "\n"
+
+
+@settings(max_examples=500 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 10, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(text=random_tree())
+def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tree")
+    path = folder / "random_tree.urdf"
+    path.write_text(text)
+    reference = pin.buildModelFromUrdf(str(path))
+    if reference.nv == 0:
+        return  # every joint fixed: nothing moves
+    data = reference.createData()
+    module = import_python(derive_for_code(load_spec(path)), folder)
+    rng = np.random.default_rng(2)
+    q, qd, qdd = (rng.uniform(-1.5, 1.5, reference.nv) for _ in range(3))
+    q_pin = pin.integrate(reference, pin.neutral(reference), q)
+    D = pin.crba(reference, data, q_pin)
+    assert np.allclose(module.D(q), np.triu(D) + np.triu(D, 1).T, atol=1e-10)
+    assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
+    assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
+    assert np.allclose(module.inverse_dynamics(q, qd, qdd), pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
