@@ -117,12 +117,64 @@ def cse(expressions) -> tuple[list[tuple], list]:
     known = {v: k for k, v in hidden.items()}
     kept = []
     for temporary, value in pairs:
-        if not value.free_symbols.isdisjoint(known):
-            value = value.xreplace(known)
+        value = replaced(value, known)
         if value.is_Number or value.is_Symbol:
             known[temporary] = value
         else:
             known[temporary] = E.Symbol(f"cse#{len(kept)}")
             kept.append((known[temporary], value))
-    reduced = [e.xreplace(known) if not e.free_symbols.isdisjoint(known) else e for e in reduced]
-    return kept, reduced
+    return kept, [replaced(e, known) for e in reduced]
+
+
+def replaced(expr, values: dict):
+    """expr.xreplace(values) for a dict of symbols, passing the engine only the symbols in expr:
+    SymEngine converts the whole dict on every call (thousands of temporaries, thousands of
+    calls: the time grew like n^4 in the joints)."""
+    used = {s: values[s] for s in expr.free_symbols if s in values}
+    return expr.xreplace(used) if used else expr
+
+
+class Tape:
+    """The intermediate quantities of a recursion, each named once as it is made: the recursions
+    of derive.spatial pass every link's velocities, composite inertias and carried forces through
+    `keep`, and the equations come out in terms of these names. Expressions then stay the size of
+    one recursion step (nested, they would share subtrees that the engine's sums flatten and its
+    numbers distribute over, which costs the CSE time growing like n^4 and loses sharing). The
+    same value kept twice gets the same name. Names hold '#', which no declared name can."""
+
+    def __init__(self):
+        self.entries: list[tuple] = []  # (symbol, value) in order of computation
+        self._named: dict = {}
+
+    def keep(self, quantity):
+        """The quantity (an expression, a matrix, or a tuple of them) with each entry named."""
+        if isinstance(quantity, tuple):
+            return tuple(self.keep(x) for x in quantity)
+        if hasattr(quantity, "shape"):
+            return E.Matrix(quantity.shape[0], quantity.shape[1], [self.named(e) for e in quantity])
+        return self.named(quantity)
+
+    def named(self, value):
+        if _is_leaf(value):
+            return value
+        if value not in self._named:
+            symbol = E.Symbol(f"tape#{len(self.entries)}")
+            self.entries.append((symbol, value))
+            self._named[value] = symbol
+        return self._named[value]
+
+    def values(self) -> dict:
+        """Each name's value in the declared symbols (for what reads the equations whole)."""
+        full: dict = {}
+        for symbol, value in self.entries:
+            full[symbol] = replaced(value, full)
+        return full
+
+
+def _is_leaf(value) -> bool:
+    """A number, a symbol, -x or sin(x) of a symbol x: naming it would save nothing."""
+    if not value.args:
+        return True
+    if value.is_Mul and len(value.args) == 2 and value.args[0].is_Number:
+        return not value.args[1].args
+    return not (value.is_Add or value.is_Mul or value.is_Pow) and all(not a.args for a in value.args)

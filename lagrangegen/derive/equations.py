@@ -23,8 +23,9 @@ from functools import cached_property
 
 import sympy as sp
 
-from lagrangegen.algebra import E, terms, to_engine
-from lagrangegen.derive.spatial import composite_inertia_matrix, inertia_and_christoffel_matrices, newton_euler_forces
+from lagrangegen.algebra import E, Tape, replaced, terms, to_engine
+from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia_and_christoffel_matrices,
+                                        newton_euler_forces)
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model, build_model
@@ -44,6 +45,7 @@ class EngineMatrices:
     bias_forces: object  # C q' + G (n x 1), computed directly where that is cheaper than from C and G
     D_with_C: object  # D as derived beside C, from C's own intermediate quantities where it has them
     # (for code computing both at once; the same values as D)
+    intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
 
 
 def _sympy_view(name: str) -> cached_property:
@@ -64,11 +66,25 @@ class Equations:
     B = _sympy_view("B")
 
     def _sympy(self, matrix) -> sp.ImmutableMatrix:
-        return self.model.symbols.matrix_to_sympy(matrix, *matrix.shape)
+        return self.model.symbols.matrix_to_sympy(self.in_declared_symbols(matrix), *matrix.shape)
+
+    def in_declared_symbols(self, matrix):
+        """An engine matrix of the equations with the intermediates (if any) written out."""
+        if not self.engine.intermediates:
+            return matrix
+        if self._values is None:
+            tape = Tape()
+            tape.entries = list(self.engine.intermediates)
+            object.__setattr__(self, "_values", tape.values())
+        return E.Matrix(*matrix.shape, [replaced(e, self._values) for e in matrix])
+
+    _values = None
 
 
-def derive(model: Model, step=lambda description: None, D=None) -> Equations:
-    """The equations of the model (D, if given, is its inertia matrix, already derived)."""
+def derive(model: Model, step=lambda description: None, D=None, tape: Tape | None = None) -> Equations:
+    """The equations of the model (D, if given, is its inertia matrix, already derived). With a
+    tape, the recursions of a chain or tree name their intermediate quantities on it (for code)."""
+    keep = tape.keep if tape is not None else as_is
     q = [to_engine(s) for s in model.coordinates]
     qd = [to_engine(s) for s in model.velocities]
     n, m = len(q), len(model.inputs)
@@ -77,7 +93,7 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     step("deriving the inertia matrix D")
     extra_inertia = _extra_inertia(model, qd)
     if D is None and chain is not None:
-        D = composite_inertia_matrix(chain, n) + extra_inertia
+        D = composite_inertia_matrix(chain, n, keep) + extra_inertia
     elif D is None:
         D = inertia_matrix(model, qd, form)
     step("deriving the Coriolis matrix C and G")
@@ -87,11 +103,11 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
         extra_C = coriolis_matrix(extra_inertia, q, qd)  # of the description's own kinetic terms
         extra = extra_C * E.Matrix(qd)
-        links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n)
+        links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n, keep)
         C = links_C + extra_C
         D_with_C = links_D + extra_inertia
-        bias = (newton_euler_forces(chain, qd, n, model.chain_gravity) + extra if model.chain_gravity is not None
-                else newton_euler_forces(chain, qd, n) + extra + G)
+        bias = (newton_euler_forces(chain, qd, n, model.chain_gravity, keep) + extra if model.chain_gravity is not None
+                else newton_euler_forces(chain, qd, n, keep=keep) + extra + G)
     elif model.expanded:
         C = coriolis_matrix(D, q, qd)
         bias = C * E.Matrix(qd) + G
@@ -106,7 +122,8 @@ def derive(model: Model, step=lambda description: None, D=None) -> Equations:
     for k in range(n):
         for j in range(m):
             B[k, j] = form(ons[j].diff(q[k]))
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C))
+    intermediates = tuple(tape.entries) if tape is not None else ()
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates))
 
 
 # The expanded formulation is tried for code while the expansion of D is bounded by this many
@@ -134,7 +151,7 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
             sizes: dict = {}
             n = D.shape[0]
             if sum(expanded_size(D[i, j], sizes) for i in range(n) for j in range(i, n)) > EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS:
-                return derive(recursive, step)
+                return derive(recursive, step, tape=Tape())
     try:
         step("building the model")
         model = build_model(spec)
@@ -148,7 +165,7 @@ def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     except TooLarge:
         pass  # too large to expand: the recursive formulation expands nothing
     step("building the model for the recursive formulation")
-    return derive(recursive or build_model(spec, expanded=False), step)
+    return derive(recursive or build_model(spec, expanded=False), step, tape=Tape())
 
 
 def inertia_matrix(model: Model, qd, form=canonical):

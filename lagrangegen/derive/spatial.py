@@ -21,6 +21,11 @@ from lagrangegen.model.chain import Joint
 from lagrangegen.model.kinematics import cross, skew
 
 
+def as_is(quantity):
+    """`keep` of the recursions when no tape records their quantities: nested expressions."""
+    return quantity
+
+
 def _parents(joints: tuple[Joint, ...]) -> list[int]:
     """Each joint's parent position (-1: the base); -2 in a Joint means the joint before it."""
     return [k - 1 if joint.parent == -2 else joint.parent for k, joint in enumerate(joints)]
@@ -34,27 +39,28 @@ def _ancestors(parents: list[int], k: int):
         below = parents[below]
 
 
-def _composites(items: list, joints, parents, carry) -> list:
+def _composites(items: list, joints, parents, carry, keep) -> list:
     """Each item summed with its descendants' (carried to the parent by `carry`), children first."""
     items = list(items)
     for k in range(len(joints) - 1, -1, -1):
         if parents[k] >= 0:
-            items[parents[k]] = _added(items[parents[k]], carry(items[k], joints[k]))
+            items[parents[k]] = keep(_added(items[parents[k]], carry(items[k], joints[k])))
     return items
 
 
-def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
+def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
     """D (n x n) of the tree's links and motors."""
     parents = _parents(joints)
-    composites = _composites([_link_inertia(joint) for joint in joints], joints, parents, _inertia_in_parent)
+    composites = _composites([keep(_link_inertia(joint)) for joint in joints], joints, parents,
+                             _inertia_in_parent, keep)
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
         if joint.index is None:
             continue
-        force = _inertia_times(composites[k], *_subspace(joint))  # moves link k and its subtree by a unit q'_k
+        force = keep(_inertia_times(composites[k], *_subspace(joint)))  # moves link k and its subtree by a unit q'_k
         D[joint.index, joint.index] += _pair(_subspace(joint), force) + joint.armature
         for ancestor, below in _ancestors(parents, k):
-            force = _force_in_parent(force, joints[below])
+            force = keep(_force_in_parent(force, joints[below]))
             if joints[ancestor].index is None:
                 continue
             entry = _pair(_subspace(joints[ancestor]), force)
@@ -63,7 +69,7 @@ def composite_inertia_matrix(joints: tuple[Joint, ...], n: int):
     return D
 
 
-def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
+def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, keep=as_is):
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down.
     (A motor's rotor, turning about a fixed axis at a rate set by one coordinate, adds none.)"""
@@ -74,17 +80,17 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     for k, joint in enumerate(joints):
         inertia = _link_inertia(joint)
         parent = parents[k]
-        velocity = _twist_in_link(velocities[parent] if parent >= 0 else base, joint)
+        velocity = keep(_twist_in_link(velocities[parent] if parent >= 0 else base, joint))
         acceleration = _twist_in_link(accelerations[parent] if parent >= 0 else base_acceleration, joint)
         if joint.index is not None:
             relative = _scaled(_subspace(joint), qd[joint.index])
-            velocity = _added(velocity, relative)
             acceleration = _added(acceleration, _motion_cross(velocity, relative))
-        velocities.append(velocity)
-        accelerations.append(acceleration)
-        forces.append(_added(_inertia_times(inertia, *acceleration),
-                             _force_cross(velocity, _inertia_times(inertia, *velocity))))
-    totals = _composites(forces, joints, parents, _force_in_parent)  # of each subtree, in its link's axes
+            velocity = _added(velocity, relative)
+        velocities.append(keep(velocity))
+        accelerations.append(keep(acceleration))
+        forces.append(keep(_added(_inertia_times(inertia, *acceleration),
+                                  _force_cross(velocity, keep(_inertia_times(inertia, *velocity))))))
+    totals = _composites(forces, joints, parents, _force_in_parent, keep)  # of each subtree, in its link's axes
     out = E.zeros(n, 1)
     for joint, total in zip(joints, totals):
         if joint.index is not None:
@@ -92,7 +98,7 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None):
     return out
 
 
-def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
+def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep=as_is):
     """(D, C), n x n each: D of the chain's links and motors, and their Christoffel C, from the
     same composites (for code computing both at once; D alone is cheaper by
     `composite_inertia_matrix`). C by the composite algorithm of Echeandia and Wensing (2021,
@@ -113,36 +119,38 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int):
         velocity = _twist_in_link(velocities[parent] if parent >= 0 else (E.zeros(3, 1), E.zeros(3, 1)), joint)
         if joint.index is not None:  # the link's, in its axes
             velocity = _added(velocity, _scaled(_subspace(joint), qd[joint.index]))
+        velocity = keep(velocity)
         velocities.append(velocity)
         angular, linear = velocity
         com, half_mass = joint.com, joint.mass / 2
         com_rate = linear + cross(angular, com)
         turning = skew(angular) * (joint.inertia / 2)
-        rotational_rate = turning + turning.T + _moved_rotational(com, com_rate) * half_mass
-        inertia = _link_inertia(joint)
+        rotational_rate = turning + turning.T + _moved_rotational(com, com_rate * half_mass)
+        inertia = keep(_link_inertia(joint))
         inertias.append(inertia)
-        inertia_rates.append((E.Integer(0), com_rate * half_mass, rotational_rate))
+        com_rate = keep(com_rate * half_mass)
+        inertia_rates.append(keep((E.Integer(0), com_rate, rotational_rate)))
         # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
-        momenta.append(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate * half_mass))
+        momenta.append(keep(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate)))
     # composites of each subtree, in its link's axes
-    inertias = _composites(inertias, joints, parents, _inertia_in_parent)
-    inertia_rates = _composites(inertia_rates, joints, parents, _inertia_in_parent)
-    momenta = _composites(momenta, joints, parents, _force_in_parent)
+    inertias = _composites(inertias, joints, parents, _inertia_in_parent, keep)
+    inertia_rates = _composites(inertia_rates, joints, parents, _inertia_in_parent, keep)
+    momenta = _composites(momenta, joints, parents, _force_in_parent, keep)
     D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
         if joints[j].index is None:
             continue
         twist = _subspace(joints[j])
-        driven = _inertia_times(inertia_rates[j], *twist)  # Ic' s_j / 2 (a rate has no mass)
-        turned = _force_cross(twist, momenta[j])  # s_j x* hc / 2 = (hc xbar*) s_j / 2
-        pushed = _added(_inertia_times(inertias[j], *_motion_cross(velocities[j], twist)), _added(driven, turned))
-        carried = _inertia_times(inertias[j], *twist)
-        reflected = _added(driven, _scaled(turned, -1))  # Bc^T s_j
+        driven = keep(_inertia_times(inertia_rates[j], *twist))  # Ic' s_j / 2 (a rate has no mass)
+        turned = keep(_force_cross(twist, momenta[j]))  # s_j x* hc / 2 = (hc xbar*) s_j / 2
+        pushed = keep(_added(_inertia_times(inertias[j], *_motion_cross(velocities[j], twist)), _added(driven, turned)))
+        carried = keep(_inertia_times(inertias[j], *twist))
+        reflected = keep(_added(driven, _scaled(turned, -1)))  # Bc^T s_j
         index = joints[j].index
         D[index, index] += _pair(twist, carried) + joints[j].armature
         C[index, index] += _pair(twist, pushed)
         for i, below in _ancestors(parents, j):
-            pushed, carried, reflected = (_force_in_parent(f, joints[below]) for f in (pushed, carried, reflected))
+            pushed, carried, reflected = (keep(_force_in_parent(f, joints[below])) for f in (pushed, carried, reflected))
             if joints[i].index is None:
                 continue
             ancestor, axis = joints[i].index, _subspace(joints[i])

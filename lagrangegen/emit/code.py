@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, cse, powers, to_engine
+from lagrangegen.algebra import E, cse, powers, replaced, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
@@ -122,19 +122,21 @@ class CodeNames:
         return prefix
 
 
-def common_subexpressions(expressions, names: CodeNames, prefix: str):
-    """One CSE pass over all the (engine) expressions (`algebra.cse`): ([(temporary, value)],
-    reduced), with the temporaries named prefix0, prefix1, ... in order of computation, sin(x)
-    and cos(x) computed by temporaries named as `CodeNames.trig` says, and every symbol renamed
-    to its code name.
+def common_subexpressions(expressions, names: CodeNames, prefix: str, intermediates=()):
+    """One CSE pass over all the (engine) expressions (`algebra.cse`) and the intermediates they
+    are written in (`algebra.Tape` entries, each (symbol, value)): ([(temporary, value)], reduced),
+    the intermediates among the temporaries, named prefix0, prefix1, ..., sin(x) and cos(x)
+    computed by temporaries named as `CodeNames.trig` says, and every symbol renamed to its code
+    name.
 
     The CSE runs on the expressions as derived: nested products share subtrees, which the CSE
     sees at once while any walk of them as trees (atoms, substitutions) would visit each shared
     subtree again. Renaming and the search for sin and cos happen on its small results."""
-    pairs, reduced = cse(expressions)
+    count = len(intermediates)
+    pairs, reduced = cse([value for _, value in intermediates] + list(expressions))
     shown = {s: E.Symbol(n) for s, n in names.engine_of.items()}
-    in_code = lambda e: e.xreplace({x: shown[x] for x in e.free_symbols if x in shown})
-    count = 0
+    shown.update({symbol: E.Symbol(f"{prefix}{k}") for k, (symbol, _) in enumerate(intermediates)})
+    in_code = lambda e: replaced(e, shown)
     for temporary, value in pairs:
         function = type(value).__name__
         if function in ("sin", "cos"):
@@ -142,7 +144,39 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str):
         else:
             shown[temporary] = E.Symbol(f"{prefix}{count}")
             count += 1
-    return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced]
+    pairs += [(symbol, value) for (symbol, _), value in zip(intermediates, reduced)]
+    return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced[len(intermediates):]]
+
+
+def needed_intermediates(expressions, intermediates) -> list[tuple]:
+    """The intermediates (symbol, value), in their order, that the expressions need; each used
+    only once is written into where it is used instead (numbers then meet and merge, and no
+    temporary holds a value read once)."""
+    position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
+    uses: dict = {}
+    pending = [s for e in expressions for s in e.free_symbols if s in position]
+    seen = set()
+    for symbol in pending:
+        uses[symbol] = uses.get(symbol, 0) + 1
+    while pending:
+        symbol = pending.pop()
+        if symbol in seen:
+            continue
+        seen.add(symbol)
+        for s in intermediates[position[symbol]][1].free_symbols:
+            if s in position:
+                uses[s] = uses.get(s, 0) + 1
+                pending.append(s)
+    kept, inline = [], {}
+    for symbol, value in intermediates:
+        if symbol not in seen:
+            continue
+        value = replaced(value, inline)
+        if uses[symbol] == 1:
+            inline[symbol] = value
+        else:
+            kept.append((symbol, value))
+    return kept, inline
 
 
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms
@@ -301,10 +335,12 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
+    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates)
+    expressions = [replaced(e, inline) for e in expressions]
 
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
     # then common factors drawn out of each piece (before the CSE, that would hide shared products)
-    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix)
+    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix, intermediates)
     replacements = [(t, factored(numbers_distributed(v))) for t, v in replacements]
     reduced = [factored(numbers_distributed(e)) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
