@@ -105,7 +105,7 @@ class _Numeric:
         self.lhs = sp.lambdify([q, qd, qdd], fixed(
             equations.D * sp.Matrix(qdd) + equations.C * sp.Matrix(qd) + equations.G + equations.F),
             "numpy", cse=True)
-        self.V = sp.lambdify([q], fixed(sp.Matrix([model.potential])), "numpy", cse=True)
+        self.V = sp.lambdify([q], fixed(sp.Matrix([model.total_potential])), "numpy", cse=True)
         self.R = sp.lambdify([q, qd], fixed(sp.Matrix([model.dissipation])), "numpy", cse=True)
         self.friction = sp.lambdify([q, qd], fixed(sp.Matrix(model.friction)), "numpy", cse=True)
 
@@ -195,7 +195,7 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
 
 def _gravity_gradient(equations: Equations) -> Finding:
     model = equations.model
-    potential = to_engine(model.potential)
+    potential = to_engine(model.total_potential)
     bad = [k + 1 for k, q in enumerate(model.coordinates)
            if canonical(equations.engine.G[k] - potential.diff(to_engine(q))) != 0]
     return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")

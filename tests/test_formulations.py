@@ -41,18 +41,41 @@ def test_recursive_formulation_differs_in_form():
     assert any(a != b for a, b in zip(recursive.engine.C, expanded.engine.C))
 
 
-def test_code_takes_the_recursive_formulation_only_where_the_expanded_one_swells(write_spec):
-    assert derive_for_code(load_spec(SPECS / "puma560.yaml")).model.expanded
-    assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).model.expanded
+def cheapest_per_function(equations):
+    """For each generated function: (operations of the one code made, of each formulation's)."""
+    from lagrangegen.emit.code import CodeNames, _plan, _routine, routines
+    names = CodeNames(equations)
+    made = {r.name: sum(r.operation_counts()) for r in routines(equations, names)}
+    each: dict = {}
+    for candidate in [equations, equations.alternative]:
+        if candidate is not None:
+            for name, arguments, outputs in _plan(candidate, names)[1]:
+                routine = _routine(name, arguments, outputs, candidate, names)
+                each.setdefault(name, []).append(sum(routine.operation_counts()))
+    return {name: (made[name], each[name]) for name in made}
+
+
+@pytest.mark.parametrize("path", [*SPECS_BUT_PANDA, "random5"], ids=lambda p: getattr(p, "stem", p))
+def test_code_takes_the_cheaper_formulation_function_by_function(path, write_spec):
+    """Both formulations are derived where expanding is affordable, and each function's code is
+    the cheaper one's: the CSE skipped for a formulation that cannot win never skips the winner."""
+    if path == "random5":
+        from test_chains import random_chain_description
+        path = write_spec(random_chain_description(3, "dh"))
+    equations = derive_for_code(load_spec(path))
+    assert equations.formulation == "recursive"
+    for name, (made, each) in cheapest_per_function(equations).items():
+        assert made == min(each), (name, made, each)
+
+
+def test_the_expanded_formulation_is_tried_only_where_expanding_is_affordable(write_spec):
+    assert derive_for_code(load_spec(SPECS / "puma560.yaml")).alternative.formulation == "expanded"
+    assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).alternative is not None
     import sys
     sys.path.insert(0, str(SPECS.parent / "benchmarks"))
     from run import planar_arm  # absolute angles: the expansion of a 6R arm's D is 120,000 terms
-    assert not derive_for_code(load_spec(write_spec(planar_arm(6)))).model.expanded
-
-
-@pytest.mark.slow
-def test_the_panda_code_takes_the_recursive_formulation():
-    assert not derive_for_code(load_spec(SPECS / "panda.yaml")).model.expanded
+    assert derive_for_code(load_spec(write_spec(planar_arm(6)))).alternative is None
+    assert derive_for_code(load_spec(SPECS / "panda.yaml")).alternative is None
 
 
 # Found by test_fuzz_systems: SymEngine's derivative left a sum nested inside a sum here, and its

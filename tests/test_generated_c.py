@@ -99,7 +99,7 @@ def test_every_function_prints_to_the_same_value_in_python_and_c(write_spec, tmp
     c, py = CModel(eq, tmp_path), import_python(eq, tmp_path)
     x = eq.model.coordinates[0]
     values = {p.symbol: p.default for p in eq.model.parameters}
-    expected = sp.lambdify(x, eq.model.potential.diff(x).xreplace(values))
+    expected = sp.lambdify(x, eq.model.total_potential.diff(x).xreplace(values))
     states = np.linspace(-1.9, 1.9, 7)
     batch = py.G(states[:, None])
     for state, batched in zip(states, batch):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SPECS, equations_of
+from conftest import SPECS, code_equations_of, equations_of
 from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION, USE_SYMENGINE
 from lagrangegen.cli import _render, Format
 
@@ -22,7 +22,8 @@ CASES = [(Format.text, False), (Format.latex, False), (Format.latex, True), (For
 def test_two_link_planar_matches_golden_files(format, standalone, request):
     if format in (Format.python, Format.c) and not USE_SYMENGINE:
         pytest.skip("the code golden files are SymEngine's (sympy orders terms differently)")
-    files = _render(equations_of(SPECS / "two_link_planar.yaml"), format, standalone)
+    of = code_equations_of if format in (Format.python, Format.c) else equations_of  # as the command line does
+    files = _render(of(SPECS / "two_link_planar.yaml"), format, standalone)
     for name, text in files.items():
         # the engine is named in every file; the rest of text and LaTeX is the same in either
         text = text.replace(f"({ENGINE_NAME} {ENGINE_VERSION})", "(ENGINE VERSION)")

@@ -26,11 +26,9 @@ import sympy as sp
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine
 from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia_and_christoffel_matrices,
                                         newton_euler_forces)
-from lagrangegen.errors import TooLarge
 from lagrangegen.model.kinematics import as_built, cross, rate
-from lagrangegen.model.system import Model, build_model
-from lagrangegen.spec.schema import Spec
-from lagrangegen.trig import canonical, expanded_size
+from lagrangegen.model.system import Model
+from lagrangegen.trig import canonical
 
 
 @dataclass(frozen=True)
@@ -57,6 +55,14 @@ def _sympy_view(name: str) -> cached_property:
 class Equations:
     model: Model
     engine: EngineMatrices
+    # the same equations in the other formulation, for code to take whichever is cheaper per
+    # function (derive.formulation); None where only one was derived
+    alternative: Equations | None = None
+
+    @property
+    def formulation(self) -> str:
+        """"expanded" (the trigonometric normal form) or "recursive" (nested, as built)."""
+        return "expanded" if self.model.expanded else "recursive"
 
     # sympy views with the model's own symbols, converted when first asked for
     D = _sympy_view("D")
@@ -97,8 +103,11 @@ def derive(model: Model, step=lambda description: None, D=None, tape: Tape | Non
     elif D is None:
         D = inertia_matrix(model, qd, form)
     step("deriving the Coriolis matrix C and G")
-    potential, dissipation = to_engine(model.potential), to_engine(model.dissipation)
-    G = E.Matrix([form(potential.diff(x)) for x in q])
+    potential, dissipation = to_engine(model.potential) + model.weights, to_engine(model.dissipation)
+    if chain is not None and model.chain_gravity is not None:  # the links' weights, carried down the tree
+        G = newton_euler_forces(chain, [E.Integer(0)] * n, n, model.chain_gravity, keep)
+    else:
+        G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
         extra_C = coriolis_matrix(extra_inertia, q, qd)  # of the description's own kinetic terms
@@ -126,54 +135,12 @@ def derive(model: Model, step=lambda description: None, D=None, tape: Tape | Non
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates))
 
 
-# The expanded formulation is tried for code while the expansion of D is bounded by this many
-# terms (trig.expanded_size, before cancellation): the PUMA's is 2,240, a planar 5R arm's (absolute
-# angles) 19,593, the Panda's 17,895; a planar 6R arm's 122,976, whose expansion takes seconds.
-EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
-# A serial chain has the spatial recursions instead, which beat expansion beyond about this size:
-# the PUMA's 2,240 terms expand to fewer operations, the Panda's 17,895 and the symbolic PUMA's
-# 5,459 do not (and their C would not be expanded: the expansion of D is wasted time).
-EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS = 4_000
-
-
-def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
-    """The equations generated code is made from: the expanded ones while they stay small (the
-    most compact code for small systems and arms like the PUMA 560), else the recursive
-    formulation (dense 3-D arms like the Panda, long planar arms), which expands nothing."""
-    recursive = None
-    if spec.chain is not None or spec.is_tree:
-        # A chain or tree has the recursions: bound the expansion from their D (nested, cheap)
-        # before building anything expanded; a large robot never pays for the attempt.
-        step("building the model for the recursive formulation")
-        recursive = build_model(spec, expanded=False)
-        if recursive.joints is not None:
-            D = composite_inertia_matrix(recursive.joints, len(recursive.coordinates))
-            sizes: dict = {}
-            n = D.shape[0]
-            if sum(expanded_size(D[i, j], sizes) for i in range(n) for j in range(i, n)) > EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS:
-                return derive(recursive, step, tape=Tape())
-    try:
-        step("building the model")
-        model = build_model(spec)
-        sums = _inertia_sums(model, [to_engine(s) for s in model.velocities])
-        limit = EXPAND_CHAIN_FOR_CODE_UP_TO_TERMS if model.joints is not None else EXPAND_FOR_CODE_UP_TO_TERMS
-        if sum(expanded_size(entry) for entry in sums.values()) <= limit:
-            step("deriving the inertia matrix D")
-            D = _symmetric(sums, len(model.velocities), canonical)
-            if coriolis_is_expanded(D):
-                return derive(model, step, D)
-    except TooLarge:
-        pass  # too large to expand: the recursive formulation expands nothing
-    step("building the model for the recursive formulation")
-    return derive(recursive or build_model(spec, expanded=False), step, tape=Tape())
-
-
 def inertia_matrix(model: Model, qd, form=canonical):
     """D as an engine matrix, from the bodies' Jacobians and the extra kinetic terms."""
-    return _symmetric(_inertia_sums(model, qd), len(qd), form)
+    return symmetric(inertia_sums(model, qd), len(qd), form)
 
 
-def _inertia_sums(model: Model, qd) -> dict[tuple[int, int], object]:
+def inertia_sums(model: Model, qd) -> dict[tuple[int, int], object]:
     """D's upper triangle as sums of the bodies' terms, not yet in any form: (i, j) for j >= i."""
     n = len(qd)
     terms = [[[] for _ in range(n)] for _ in range(n)]
@@ -189,7 +156,7 @@ def _inertia_sums(model: Model, qd) -> dict[tuple[int, int], object]:
     return {(i, j): E.Add(*terms[i][j]) for i in range(n) for j in range(i, n)}
 
 
-def _symmetric(upper: dict, n: int, form):
+def symmetric(upper: dict, n: int, form):
     D = E.zeros(n, n)
     for (i, j), entry in upper.items():
         D[i, j] = D[j, i] = form(entry)

@@ -53,6 +53,7 @@ class Routine:
     parameters: tuple[str, ...]  # code names of the parameters used
     steps: tuple[Assignment | Output, ...]
     shapes: dict[str, tuple[int, ...]]  # per output, in order: (n,) for vectors, (rows, columns) for matrices
+    formulation: str  # of the equations it was made from: "expanded" or "recursive"
 
     def operation_counts(self) -> tuple[int, int]:
         """(arithmetic operations, function calls) of the code, after CSE."""
@@ -225,7 +226,26 @@ def _has_long_sum(expr) -> bool:
 
 
 def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
-    """The functions of the contract, each with its outputs."""
+    """The functions of the contract, each with its outputs; each made from whichever
+    formulation (the equations, or their `alternative`) gives it fewer operations."""
+    candidates = [_plan(equations, names)]
+    if equations.alternative is not None:
+        candidates.append(_plan(equations.alternative, names))
+    chosen = []
+    for k, (name, arguments, _) in enumerate(candidates[0][1]):
+        options = []
+        for formulation, plan in candidates:
+            if options and unshared_operations(plan[k][2]) * CSE_KEEPS_AT_LEAST > min(options)[0]:
+                continue  # cannot be cheaper: not worth its CSE
+            routine = _routine(name, arguments, plan[k][2], formulation, names)
+            # at equal cost the expanded form, which reads like the equations
+            options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
+        chosen.append(min(options, key=lambda option: option[:2])[2])
+    return tuple(chosen)
+
+
+def _plan(equations: Equations, names: CodeNames):
+    """(equations, [(routine name, arguments, {output: engine matrix})]) in ROUTINE_NAMES order."""
     model = equations.model
     D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
                      equations.engine.B)
@@ -250,7 +270,28 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         ("inverse_dynamics", ("q", "qd", "qdd"), {"tau": tau}),
     ]
     assert tuple(name for name, _, _ in plan) == reserved.ROUTINE_NAMES
-    return tuple(_routine(name, arguments, outputs, equations, names) for name, arguments, outputs in plan)
+    return equations, plan
+
+
+# The CSE of generated code never left fewer than this fraction of the operations its input has
+# with each distinct subexpression counted once (measured on the specs, random chains and the
+# URDF robots: 0.6 to 1): a formulation whose input falls short of the best code by more cannot
+# win, and its CSE (the expensive step) is skipped.
+CSE_KEEPS_AT_LEAST = 0.15
+
+
+def unshared_operations(outputs: dict) -> int:
+    """The arithmetic operations of the outputs, each distinct subexpression counted once."""
+    seen, count = set(), 0
+    pending = [e for matrix in outputs.values() for e in matrix]
+    while pending:
+        e = pending.pop()
+        if e in seen or not e.args:
+            continue
+        seen.add(e)
+        count += max(len(e.args) - 1, 1)
+        pending.extend(e.args)
+    return count
 
 
 VECTORS = ("G", "F", "rhs", "tau")
@@ -332,6 +373,7 @@ def _in_order_of_need(replacements, outputs: list[Output]) -> list[Assignment | 
 
 def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -> Routine:
     model = equations.model
+    recursive = equations.formulation == "recursive"
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
@@ -348,7 +390,7 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     outputs = [Output(key, k, e) for (key, k), e in zip(places, reduced)]
     # The recursions build composites from the last link to the first: their last entries need the
     # fewest values, and computing those first keeps fewer alive (the Panda's C: 15 % faster)
-    steps = _in_order_of_need(replacements, outputs if model.expanded else outputs[::-1])
+    steps = _in_order_of_need(replacements, outputs[::-1] if recursive else outputs)
 
     used = set()
     for step in steps:
@@ -359,4 +401,4 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
-    return Routine(name, tuple(arguments), inputs, parameters, tuple(steps), shapes)
+    return Routine(name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation)

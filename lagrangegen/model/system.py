@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.algebra import Symbols, matrix_to_engine, to_engine
+from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, tree_joints
 from lagrangegen.model.chain import Joint, build_chain, coulomb_force
@@ -43,7 +43,7 @@ class Model:
     inputs: tuple[Input, ...]
     bodies: tuple[Body, ...]
     extra_kinetic: sp.Expr  # the description's `kinetic` terms, quadratic in the velocities
-    potential: sp.Expr  # V: gravity, springs and the `potential` terms
+    potential: sp.Expr  # V: gravity, springs and the `potential` terms; but see `weights`
     dissipation: sp.Expr  # R: Rayleigh's function of the dampers and joint damping
     friction: tuple[sp.Expr, ...]  # generalized Coulomb friction forces, added to F = dR/dq'
     symbols: Symbols  # converts engine expressions back to sympy with this model's symbols
@@ -57,6 +57,14 @@ class Model:
     # The masses, inertias, positions and kinetic terms that move with the state: each must be
     # real and finite wherever the system goes (`check` samples them).
     moving_values: tuple[LocatedValue, ...] = ()
+    # The recursive model's bodies' potential, not in `potential`: an engine expression of nested
+    # products, which a conversion to sympy would walk as trees (a 30-joint chain: minutes).
+    weights: object = 0
+
+    @property
+    def total_potential(self) -> sp.Expr:
+        """V in sympy, the bodies' weights included."""
+        return self.potential + self.symbols.to_sympy(self.weights) if self.weights != 0 else self.potential
 
     @property
     def masses(self) -> tuple[sp.Expr, ...]:
@@ -84,7 +92,10 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     tree = tree_joints(spec.bodies, own_bodies, placements, table) if spec.is_tree else None
     symbols = table.symbols
 
-    potential = [symbols.to_sympy(body.potential) for body in bodies]
+    # The recursive model keeps the bodies' potential in the engine: their heights are nested
+    # products there, which a conversion to sympy would walk as trees (a 30-joint chain: minutes)
+    # and which only `derive` reads, when the recursions do not give G themselves.
+    potential = [symbols.to_sympy(body.potential) for body in bodies] if expanded else []
     for spring in spec.springs:
         stretch = table.parse_position(spring.on, "a spring's 'on'")
         if spring.rest is not None:
@@ -126,6 +137,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         bodies=bodies,
         extra_kinetic=_total(extra_kinetic),
         potential=_total(potential),
+        weights=E.Integer(0) if expanded else E.Add(*[body.potential for body in bodies]),
         dissipation=_total(dissipation),
         friction=tuple(friction),
         symbols=symbols,
