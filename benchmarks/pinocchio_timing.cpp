@@ -1,14 +1,18 @@
 // Pinocchio's C++ per call, on the model and states benchmarks/run.py writes:
 //   pinocchio_timing MODEL_FILE STATES_FILE REPEAT
 // prints "seconds per crba + computeCoriolisMatrix + computeGeneralizedGravity" and "per aba".
-// MODEL_FILE: one joint per line: "RZ|PZ parent  R(9, row-major) p(3)  mass  com(3)  I(9)  armature"
-// (the joint's placement in its parent, the body's inertia about its centre of mass in joint axes).
+// MODEL_FILE: one joint per line: "R|P parent  axis(3)  R(9, row-major) p(3)  mass  com(3)  I(9)  armature"
+// (revolute or prismatic about the axis in joint axes, the joint's placement in its parent, the
+// body's inertia about its centre of mass in joint axes); a coordinate axis gets Pinocchio's
+// specialized joint (RX, RY, RZ, PX, PY, PZ), any other its unaligned one.
 // STATES_FILE: "N nq", then N lines of q (nq numbers) and qd (nq numbers).
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/compute-all-terms.hpp>
+
+#include <pinocchio/multibody/joint/joints.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -24,8 +28,9 @@ int main(int argc, char **argv) {
     std::vector<double> armature;
     while (description >> kind) {
         int parent;
-        double R[9], p[3], mass, com[3], I[9], rotor;
+        double axis[3], R[9], p[3], mass, com[3], I[9], rotor;
         description >> parent;
+        for (double &x : axis) description >> x;
         for (double &x : R) description >> x;
         for (double &x : p) description >> x;
         description >> mass;
@@ -36,9 +41,22 @@ int main(int argc, char **argv) {
         rotation << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
         tensor << I[0], I[1], I[2], I[3], I[4], I[5], I[6], I[7], I[8];
         pinocchio::SE3 placement(rotation, Eigen::Vector3d(p[0], p[1], p[2]));
-        pinocchio::JointIndex id = kind == "RZ"
-            ? model.addJoint(parent, pinocchio::JointModelRZ(), placement, "j" + std::to_string(model.njoints))
-            : model.addJoint(parent, pinocchio::JointModelPZ(), placement, "j" + std::to_string(model.njoints));
+        const std::string name = "j" + std::to_string(model.njoints);
+        const bool revolute = kind == "R";
+        const Eigen::Vector3d direction(axis[0], axis[1], axis[2]);
+        pinocchio::JointIndex id;
+        if (direction == Eigen::Vector3d::UnitX())
+            id = revolute ? model.addJoint(parent, pinocchio::JointModelRX(), placement, name)
+                          : model.addJoint(parent, pinocchio::JointModelPX(), placement, name);
+        else if (direction == Eigen::Vector3d::UnitY())
+            id = revolute ? model.addJoint(parent, pinocchio::JointModelRY(), placement, name)
+                          : model.addJoint(parent, pinocchio::JointModelPY(), placement, name);
+        else if (direction == Eigen::Vector3d::UnitZ())
+            id = revolute ? model.addJoint(parent, pinocchio::JointModelRZ(), placement, name)
+                          : model.addJoint(parent, pinocchio::JointModelPZ(), placement, name);
+        else
+            id = revolute ? model.addJoint(parent, pinocchio::JointModelRevoluteUnaligned(direction), placement, name)
+                          : model.addJoint(parent, pinocchio::JointModelPrismaticUnaligned(direction), placement, name);
         model.appendBodyToJoint(id, pinocchio::Inertia(mass, Eigen::Vector3d(com[0], com[1], com[2]), tensor),
                                 pinocchio::SE3::Identity());
         armature.push_back(rotor);

@@ -33,45 +33,16 @@ from pathlib import Path
 
 import numpy as np
 
+from lagrangegen.examples import pinocchio_model, planar_arm, random_chain_description, robots_folder, symbolic_puma
+
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
-sys.path.insert(0, str(ROOT / "tests"))  # test_chains builds Pinocchio models from DH tables
-
-
-# -- the systems -----------------------------------------------------------------------------
-
-def planar_arm(n: int) -> str:
-    """A planar nR arm with symbolic parameters, as explicit bodies (relative joint angles)."""
-    lines = [f"name: planar{n}r", f"coordinates: [{', '.join(f'q{i}' for i in range(1, n + 1))}]", "parameters:"]
-    for i in range(1, n + 1):
-        lines += [f"  m{i}: 1.0", f"  l{i}: 1.0", f"  lc{i}: 0.5", f"  I{i}: 0.1"]
-    lines += ["  g: 9.81", "gravity: [0, -g]", "inputs:"]
-    lines += [f"  tau{i}: q{i}" for i in range(1, n + 1)]
-    lines += ["bodies:"]
-    x, y, angle = "0", "0", ""
-    for i in range(1, n + 1):
-        angle = f"q{i}" if i == 1 else f"{angle} + q{i}"
-        lines += [f"  link{i}:", f"    mass: m{i}", f"    com: [{x} + lc{i}*cos({angle}), {y} + lc{i}*sin({angle})]",
-                  f"    angle: {angle}", f"    inertia: I{i}"]
-        x, y = f"{x} + l{i}*cos({angle})", f"{y} + l{i}*sin({angle})"
-    return "\n".join(lines) + "\n"
-
-
-def symbolic_puma() -> str:
-    """The PUMA 560 with mass, centre of mass and the six inertia entries of every link symbolic
-    (parameters whose defaults are the numeric description's values)."""
-    import yaml
-    spec = yaml.safe_load((SPECS / "puma560.yaml").read_text())
-    spec["name"] = "puma560_symbolic"
-    for i, link in enumerate(spec["chain"]["links"], start=1):
-        xx, yy, zz = link["inertia"]
-        values = {f"m{i}": link["mass"], f"cx{i}": link["com"][0], f"cy{i}": link["com"][1], f"cz{i}": link["com"][2],
-                  f"Ixx{i}": xx, f"Iyy{i}": yy, f"Izz{i}": zz, f"Ixy{i}": 0, f"Ixz{i}": 0, f"Iyz{i}": 0}
-        spec["parameters"].update({k: float(v) for k, v in values.items()})
-        link["mass"] = f"m{i}"
-        link["com"] = [f"cx{i}", f"cy{i}", f"cz{i}"]
-        link["inertia"] = [f"Ixx{i}", f"Iyy{i}", f"Izz{i}", f"Ixy{i}", f"Ixz{i}", f"Iyz{i}"]
-    return yaml.safe_dump(spec, sort_keys=False)
+# sympy.physics.mechanics derives these (and the planar arms) for comparison: the others are
+# URDFs, which it cannot read, or chains it takes longer than the time limit for
+REFERENCE_DERIVATIONS = ("puma560", "puma560_symbolic", "panda")
+URDF_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("xarm7", "xarm_description/urdf/xarm7.urdf"),
+               ("allegro", "allegro_hand_description/urdf/allegro_right_hand.urdf"),
+               ("baxter", "baxter_description/urdf/baxter.urdf")]
 
 
 # -- references: sympy.physics.mechanics -------------------------------------------------------
@@ -253,17 +224,19 @@ def write_states(path: Path, nq: int, count: int = 64) -> None:
 
 def c_call_times(name: str, folder: Path, states: Path, repeat: int, timeout: float):
     """Seconds per call of D + C + G (three calls), of forward dynamics and of DCG (D, C, G in one
-    call); None if gcc takes over `timeout`."""
+    call), and the seconds gcc took; None if gcc takes over `timeout`."""
     source = folder / "bench.c"
     source.write_text("#include <stdlib.h>\n" + HARNESS.format(name=name, NAME=name.upper()))
     binary = folder / "bench"
+    start = time.perf_counter()
     try:
         subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
                         str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return None
+    compiled = time.perf_counter() - start
     out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
-    return tuple(float(x) for x in out.stdout.split()[:3])
+    return (*(float(x) for x in out.stdout.split()[:3]), compiled)
 
 
 PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
@@ -282,15 +255,38 @@ def build_pinocchio_timing(folder: Path) -> tuple[subprocess.Popen, Path] | None
 
 
 def write_pinocchio_model(model, path: Path) -> None:
-    """The Pinocchio model (from test_chains, built from the DH table) in pinocchio_timing's format."""
+    """A Pinocchio model of revolute and prismatic joints (the DH chains of lagrangegen.examples,
+    or a URDF as pin.buildModelFromUrdf reads it) in pinocchio_timing's format."""
     lines = []
     for i in range(1, model.njoints):
-        placement, inertia = model.jointPlacements[i], model.inertias[i]
-        kind = "RZ" if model.joints[i].shortname().endswith("RZ") else "PZ"
-        numbers = [*placement.rotation.ravel(), *placement.translation, inertia.mass, *inertia.lever,
-                   *inertia.inertia.ravel(), model.armature[model.joints[i].idx_v]]
+        placement, inertia, joint = model.jointPlacements[i], model.inertias[i], model.joints[i]
+        kind, axis = _kind_and_axis(joint)
+        numbers = [*axis, *placement.rotation.ravel(), *placement.translation, inertia.mass, *inertia.lever,
+                   *inertia.inertia.ravel(), model.armature[joint.idx_v]]
         lines.append(f"{kind} {model.parents[i]} " + " ".join(f"{x:.17g}" for x in numbers))
     path.write_text("\n".join(lines) + "\n")
+
+
+def _kind_and_axis(joint) -> tuple[str, list[float]]:
+    """("R" or "P", the axis in joint axes) of a one-degree-of-freedom Pinocchio joint (a
+    continuous joint, RUBX..Z in Pinocchio, turns as a revolute one)."""
+    name = joint.shortname()
+    if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
+        return name[10], list(joint.axis)
+    letter = name[-1]
+    kind = "P" if name.startswith("JointModelP") else "R"
+    if letter not in "XYZ" or not (name.startswith(("JointModelR", "JointModelP"))):
+        raise ValueError(f"pinocchio_timing has no joint like {name}")
+    return kind, [float(letter == c) for c in "XYZ"]
+
+
+def pinocchio_reference(label: str, path: Path):
+    """Pinocchio's model of a benchmark system: its own URDF parser for a URDF, else built from
+    the DH table (the symbolic PUMA: the numeric one, its defaults)."""
+    import pinocchio as pin
+    if path.suffix == ".urdf":
+        return pin.buildModelFromUrdf(str(path))
+    return pinocchio_model(path if label != "puma560_symbolic" else SPECS / "puma560.yaml")
 
 
 def per_call(function, repeat: int) -> float:
@@ -337,8 +333,17 @@ def main() -> None:
         path.write_text(planar_arm(n))
         systems.append((f"planar{n}r", path))
     symbolic = work / "puma560_symbolic.yaml"
-    symbolic.write_text(symbolic_puma())
+    symbolic.write_text(symbolic_puma(SPECS / "puma560.yaml"))
     systems += [("puma560", SPECS / "puma560.yaml"), ("puma560_symbolic", symbolic), ("panda", SPECS / "panda.yaml")]
+    robots = robots_folder()
+    for label, robot in ([] if robots is None else URDF_ROBOTS):
+        path = work / f"{label}.urdf"  # mimic joints as joints of their own: Pinocchio's C++ model reads no mimic
+        path.write_text(re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text()))
+        systems.append((label, path))
+    for n in (12,) if options.quick else (12, 20, 30):
+        path = work / f"chain{n}.yaml"
+        path.write_text(random_chain_description(n, "dh", links=n).replace("name: random_chain", f"name: chain{n}"))
+        systems.append((f"chain{n}", path))
 
     print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
     print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
@@ -349,7 +354,7 @@ def main() -> None:
         ours, peak = our_derivation(path, folder, 600)
         reference = path.stem if label.startswith("planar") else str(path)
         row = f"{label:17} {seconds(ours, 600)} {peak or float('nan'):6.0f}"
-        for method in ("lagrange", "kane"):
+        for method in ("lagrange", "kane") if label in REFERENCE_DERIVATIONS or label.startswith("planar") else ():
             wall, memory = _measured([sys.executable, __file__, "--reference", method, reference], limit)
             shown = ratio(ours, wall) if wall or not ours else f"<{ours / limit:5.2f}"
             row += f" {seconds(wall, limit):>12} {memory or float('nan'):6.0f} {shown:>6}"
@@ -368,9 +373,8 @@ def main() -> None:
     print("\n== 3. Generated C per call (gcc -O2) vs Pinocchio C++ (g++ -O2), same models and states ==")
     import pinocchio as pin
     from lagrangegen.spec import load_spec
-    from test_chains import pinocchio_model
     print(f"{'system':17} {'D+C+G [us]':>10} {'DCG [us]':>9} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8}"
-          f" {'D+C+G/pin':>9} {'DCG/pin':>8} {'fwd/aba':>8}")
+          f" {'D+C+G/pin':>9} {'DCG/pin':>8} {'fwd/aba':>8} {'gcc [s]':>8}")
     built = None
     if cpp is not None:
         process, binary = cpp
@@ -381,24 +385,24 @@ def main() -> None:
     repeat = 200 if options.quick else 2000
     for label, path in systems:
         folder = work / label
-        name = path.stem
+        name = next(folder.glob("*.h")).stem  # the system's name (a URDF's robot name)
         states = folder / "states.txt"
         nq = len(load_spec(path).coordinates)
         write_states(states, nq)
-        times = c_call_times(name, folder, states, repeat, 600)
+        times = c_call_times(name, folder, states, max(repeat // nq, 20), 600)
         if times is None:
             print(f"{label:17} gcc -O2 took more than 600 s")
             continue
         pin_times = (None, None)
         if built is not None and not label.startswith("planar"):
-            write_pinocchio_model(pinocchio_model(path if label != "puma560_symbolic" else SPECS / "puma560.yaml"),
-                                  folder / "model.txt")
-            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
+            write_pinocchio_model(pinocchio_reference(label, path), folder / "model.txt")
+            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(max(repeat // nq, 20))],
                                  capture_output=True, text=True, check=True).stdout.split()
             pin_times = (float(out[0]), float(out[1]))
         print(f"{label:17} {times[0] * 1e6:10.3f} {times[2] * 1e6:9.3f} {times[1] * 1e6:9.3f} "
               f"{(pin_times[0] or float('nan')) * 1e6:10.3f} {(pin_times[1] or float('nan')) * 1e6:8.3f} "
-              f"{ratio(times[0], pin_times[0]):>9} {ratio(times[2], pin_times[0]):>8} {ratio(times[1], pin_times[1]):>8}")
+              f"{ratio(times[0], pin_times[0]):>9} {ratio(times[2], pin_times[0]):>8} {ratio(times[1], pin_times[1]):>8}"
+              f" {times[3]:8.1f}", flush=True)
     if built is None:
         print("(Pinocchio C++ not timed: --quick, --no-pinocchio-cpp, or no headers; `pip install pin cmeel-eigen`)")
 
@@ -423,7 +427,7 @@ def main() -> None:
         batch_dcg = per_call(lambda: module.DCG(Q, V), 2 if options.quick else 5) / 10000
         pin_call = None
         if not label.startswith("planar"):
-            model = pinocchio_model(path)
+            model = pinocchio_reference(label, path)
             data = model.createData()
             pin_call = per_call(lambda: (pin.crba(model, data, q), pin.computeCoriolisMatrix(model, data, q, v),
                                          pin.computeGeneralizedGravity(model, data, q)), 20000)

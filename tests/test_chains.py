@@ -11,76 +11,12 @@ import sympy as sp
 from conftest import SPECS, code_equations_of, equations_of
 from generated import close, import_python
 from lagrangegen.derive import derive
+from lagrangegen.examples import pinocchio_model, random_chain_description
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
-from lagrangegen.spec.expressions import parse_expression
 from test_lecture_examples import assert_equal, symbols, velocity
 
 pin = pytest.importorskip("pinocchio")
-
-
-class _Constants:
-    """Reads the numbers of a DH table (expressions of numbers and pi only)."""
-
-    def value(self, name, where):
-        raise AssertionError(f"a robot for Pinocchio has numbers only, not {name}")
-
-    time_derivative = value
-
-
-def number(expr, default=0.0) -> float:
-    return default if expr is None else float(parse_expression(expr, _Constants()))
-
-
-def rot(axis: str, angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
-
-
-def se3(rotation=np.eye(3), translation=(0, 0, 0)):
-    return pin.SE3(np.asarray(rotation, dtype=float), np.asarray(translation, dtype=float))
-
-
-def inertia_tensor(values) -> np.ndarray:
-    v = [number(e) for e in values]
-    if len(v) == 3:
-        return np.diag(v)
-    if len(v) == 6:
-        xx, yy, zz, xy, xz, yz = v
-        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-    return np.array(v).reshape(3, 3)
-
-
-def pinocchio_model(path):
-    """Pinocchio's model of the chain in `path`, built from its DH table."""
-    chain = load_spec(path).chain
-    model = pin.Model()
-    parent, placement = 0, se3()
-    for i, link in enumerate(chain.links):
-        a, alpha, offset = number(link.a), number(link.alpha), number(link.offset)
-        revolute = link.joint == "revolute"
-        fixed = number(link.d) if revolute else number(link.theta)  # d of a revolute, theta of a prismatic
-        rz = offset if revolute else fixed
-        tz = fixed if revolute else offset
-        # The motion of joint i (about or along z) and X, the constant rest of its DH row.
-        if chain.convention == "dh":
-            X = se3(rot("z", rz)) * se3(translation=(0, 0, tz)) * se3(translation=(a, 0, 0)) * se3(rot("x", alpha))
-            joint_placement = placement
-        else:
-            joint_placement = (se3(rot("x", alpha)) * se3(translation=(a, 0, 0)) * se3(rot("z", rz))
-                               * se3(translation=(0, 0, tz)))
-            X = se3()
-        joint = pin.JointModelRZ() if revolute else pin.JointModelPZ()
-        parent = model.addJoint(parent, joint, joint_placement, f"joint{i + 1}")
-        com = np.array([number(e) for e in link.com]) if link.com else np.zeros(3)
-        tensor = inertia_tensor(link.inertia) if link.inertia else np.zeros((3, 3))
-        body = pin.Inertia(number(link.mass), X.rotation @ com + X.translation, X.rotation @ tensor @ X.rotation.T)
-        model.appendBodyToJoint(parent, body, se3())
-        if link.motor is not None:
-            model.armature[i] = number(link.motor.ratio, 1.0) ** 2 * number(link.motor.inertia)
-        placement = X if chain.convention == "dh" else se3()
-    model.gravity.linear = np.array([0.0, 0.0, -9.81])
-    return model
 
 
 def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
@@ -122,31 +58,6 @@ def test_recursive_formulation_of_a_robot_agrees_with_pinocchio(name, tmp_path):
 @pytest.mark.slow
 def test_panda_agrees_with_pinocchio(tmp_path):
     compare_with_pinocchio(SPECS / "panda.yaml", tmp_path)
-
-
-def random_chain_description(seed: int, convention: str) -> str:
-    """Five links, revolute or prismatic at random, with random lengths, twists of 0 or +-90
-    degrees, random masses, centres of mass and full (positive definite) inertia tensors. The
-    numbers have few digits: the derivation is exact, and long decimals only make it slower."""
-    rng = np.random.default_rng(seed)
-    short = lambda x, digits=2: float(round(float(x), digits))
-    rows = []
-    for i in range(5):
-        joint = "prismatic" if rng.random() < 0.4 else "revolute"
-        moving = "theta" if joint == "prismatic" else "d"
-        alpha = ["0", "pi/2", "-pi/2"][rng.integers(3)]
-        off = np.round(rng.uniform(-0.05, 0.05, 3), 3)
-        diagonal = np.round(rng.uniform(0.05, 0.2, 3), 2)
-        six = [*diagonal, *off]
-        com = [short(c) for c in rng.uniform(-0.2, 0.2, 3)]
-        row = (f"    - {{joint: {joint}, coordinate: q{i + 1}, a: {short(rng.uniform(-0.5, 0.5))}, alpha: {alpha}, "
-               f"{moving}: {short(rng.uniform(-0.4, 0.4))}, mass: {short(rng.uniform(0.5, 3))}, "
-               f"com: [{', '.join(map(str, com))}], inertia: [{', '.join(str(float(x)) for x in six)}]")
-        if rng.random() < 0.5:
-            row += f", motor: {{inertia: {short(rng.uniform(1e-4, 1e-3), 5)}, ratio: {short(rng.uniform(10, 100), 1)}}}"
-        rows.append(row + "}")
-    return (f"name: random_chain\nparameters: {{g: 9.81}}\nchain:\n  convention: {convention}\n  links:\n"
-            + "\n".join(rows) + "\n")
 
 
 @pytest.mark.parametrize("convention", ["dh", "modified_dh"])

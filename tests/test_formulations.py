@@ -60,7 +60,7 @@ def test_code_takes_the_cheaper_formulation_function_by_function(path, write_spe
     """Both formulations are derived where expanding is affordable, and each function's code is
     the cheaper one's: the CSE skipped for a formulation that cannot win never skips the winner."""
     if path == "random5":
-        from test_chains import random_chain_description
+        from lagrangegen.examples import random_chain_description
         path = write_spec(random_chain_description(3, "dh"))
     equations = derive_for_code(load_spec(path))
     assert equations.formulation == "recursive"
@@ -71,9 +71,7 @@ def test_code_takes_the_cheaper_formulation_function_by_function(path, write_spe
 def test_the_expanded_formulation_is_tried_only_where_expanding_is_affordable(write_spec):
     assert derive_for_code(load_spec(SPECS / "puma560.yaml")).alternative.formulation == "expanded"
     assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).alternative is not None
-    import sys
-    sys.path.insert(0, str(SPECS.parent / "benchmarks"))
-    from run import planar_arm  # absolute angles: the expansion of a 6R arm's D is 120,000 terms
+    from lagrangegen.examples import planar_arm  # absolute angles: the expansion of a 6R arm's D is 120,000 terms
     assert derive_for_code(load_spec(write_spec(planar_arm(6)))).alternative is None
     assert derive_for_code(load_spec(SPECS / "panda.yaml")).alternative is None
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import os
 import re
-import sys
 
 import numpy as np
 import pytest
@@ -15,17 +14,16 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import import_python
 from lagrangegen.derive import derive_for_code
+from lagrangegen.examples import robots_folder
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
 
 
 def _robots_folder() -> str:
-    """Where the example-robot-data wheel puts its URDFs (cmeel.prefix in site-packages)."""
-    for entry in sys.path:
-        folder = os.path.join(entry, "cmeel.prefix", "share", "example-robot-data", "robots")
-        if os.path.isdir(folder):
-            return folder
+    folder = robots_folder()
+    if folder is not None:
+        return str(folder)
     if os.environ.get("CI"):
         pytest.fail("example-robot-data is missing in CI: the test extra must install it")
     pytest.skip("example-robot-data is not installed")
