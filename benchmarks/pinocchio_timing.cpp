@@ -12,8 +12,6 @@
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/compute-all-terms.hpp>
 
-#include <pinocchio/multibody/joint/joints.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>

@@ -126,11 +126,11 @@ def derive(model: Model, step=lambda description: None, D=None, tape: Tape | Non
         bias = coriolis_forces + G
     step("deriving F and B")
     F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
-    ons = [to_engine(i.on) for i in model.inputs]
     B = E.zeros(n, m)
-    for k in range(n):
-        for j in range(m):
-            B[k, j] = form(ons[j].diff(q[k]))
+    for j, given in enumerate(model.inputs):
+        on = to_engine(given.on) if given.on is not None else None
+        for k in range(n):
+            B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
     intermediates = tuple(tape.entries) if tape is not None else ()
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates))
 

@@ -62,9 +62,9 @@ class Placement:
 
 
 def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
-    """(the bodies in the order given, the placements of the bodies on joints, parents first).
-    A body on a joint is built after its parent's frame (the frames of bodies on joints join
-    `frames`, by body name)."""
+    """(the bodies in the order given, the placements of the bodies on joints, parents first, and
+    the frames: the given ones and those of the bodies on joints, by body name). A body on a
+    joint is built after its parent's frame."""
     frames = dict(frames)
     on_joints = {b.name.text: b for b in specs if b.joint is not None}
     placements: dict[str, Placement] = {}
@@ -81,7 +81,7 @@ def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
 
     for name in on_joints:
         frame_of(name)
-    return tuple(build_body(b, table, gravity, frames) for b in specs), placements
+    return tuple(build_body(b, table, gravity, frames) for b in specs), placements, frames
 
 
 def joint_placement(joint: JointSpec, table: SymbolTable, what: str):

@@ -34,6 +34,7 @@ class Frame:
     # only the recursive formulation uses them.
     angular_rate: object
     linear_rate: object
+    rotation: object = None  # 3 x 3 world-from-frame, as built (for forces given in world axes)
 
 
 def tidy(matrix, form: Form):
@@ -46,7 +47,7 @@ def skew(r):
 
 
 def world_frame(size: int, gravity) -> Frame:
-    return Frame(E.zeros(3, size), E.zeros(3, size), gravity, E.Integer(0), E.zeros(3, 1), E.zeros(3, 1))
+    return Frame(E.zeros(3, size), E.zeros(3, size), gravity, E.Integer(0), E.zeros(3, 1), E.zeros(3, 1), E.eye(3))
 
 
 def rate(vector, coordinates, velocities):
@@ -93,6 +94,7 @@ def child_frame(parent: Frame, rotation, offset, coordinates, velocities, form: 
         height=form(parent.height + (parent.gravity.T * offset)[0, 0]),
         angular_rate=angular_rate,
         linear_rate=linear_rate,
+        rotation=parent.rotation * rotation,
     )
 
 

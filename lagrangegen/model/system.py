@@ -10,6 +10,7 @@ import sympy as sp
 from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, tree_joints
+from lagrangegen.model.forces import input_column
 from lagrangegen.model.chain import Joint, build_chain, coulomb_force
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
@@ -26,7 +27,8 @@ class Parameter:
 @dataclass(frozen=True)
 class Input:
     symbol: sp.Symbol
-    on: sp.Expr  # the input does virtual work u * d(on); its column of B is grad(on)
+    on: sp.Expr | None  # the input does virtual work u * d(on); its column of B is grad(on)
+    column: object = None  # else its column of B (n x 1, engine): a force or torque on a body (model.forces)
 
 
 @dataclass(frozen=True)
@@ -86,7 +88,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     gravity = matrix_to_engine(gravity) if gravity is not None else None
     chain = build_chain(spec.chain, table, gravity) if spec.chain else None
     frames = chain.frames if chain else {}
-    own_bodies, placements = build_bodies(spec.bodies, table, gravity, frames)
+    own_bodies, placements, frames = build_bodies(spec.bodies, table, gravity, frames)
     bodies = (chain.bodies if chain else ()) + own_bodies
     # A tree of bodies on joints alone gets the recursions of derive.spatial, as a chain does.
     tree = tree_joints(spec.bodies, own_bodies, placements, table) if spec.is_tree else None
@@ -123,7 +125,9 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         _require_quadratic(value, table.velocities, term.where)
         extra_kinetic.append(value)
 
-    inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}"))
+    by_name = {body.name: body for body in own_bodies}
+    inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}")) if i.on is not None
+                   else Input(symbol, None, input_column(i, spec, by_name, frames, table))
                    for symbol, i in zip(table.inputs, spec.inputs))
     return Model(
         name=spec.name.text,

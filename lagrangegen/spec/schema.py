@@ -43,7 +43,12 @@ class ParameterSpec:
 @dataclass(frozen=True)
 class InputSpec:
     name: Name
-    on: Expr
+    on: Expr | None  # virtual work u * d(on); else a force or torque on a body:
+    torque: tuple[Expr, ...] | None = None  # per unit u (3 components; 1 in a plane)
+    force: tuple[Expr, ...] | None = None  # per unit u (3 components; 2 in a plane), at `at`
+    body: Name | None = None  # the body it acts on (a body, or a chain link: link1, link2, ...)
+    at: tuple[Expr, ...] | None = None  # the force's point, in the body's axes (default: its com)
+    axes: str = "world"  # whose axes torque, force are given in: "world" or "body"
 
 
 @dataclass(frozen=True)
@@ -403,9 +408,34 @@ class _Reader:
         out = []
         for text, (key, value) in self.entries(node, "inputs").items():
             what = f"input {text!r}"
-            if isinstance(value, yaml.MappingNode):
-                value = self.mapping(value, what, ("on",), required=("on",))["on"]
-            out.append(InputSpec(self.name(key, "input"), self.expr(value, f"{what}: on")))
+            name = self.name(key, "input")
+            if not isinstance(value, yaml.MappingNode):
+                out.append(InputSpec(name, self.expr(value, f"{what}: on")))
+                continue
+            keys = self.mapping(value, what, ("on", "torque", "force", "body", "at", "axes"))
+            kinds = [k for k in ("on", "torque", "force") if k in keys]
+            if len(kinds) != 1:
+                self.fail(value, f"{what}: give one of 'on' (virtual work), 'torque' or 'force' (on a body)")
+            if kinds == ["on"]:
+                for extra in ("body", "at", "axes"):
+                    if extra in keys:
+                        self.fail(keys[extra], f"{what}: '{extra}' belongs to a torque or force on a body, not 'on'")
+                out.append(InputSpec(name, self.expr(keys["on"], f"{what}: on")))
+                continue
+            kind = kinds[0]
+            if "body" not in keys:
+                self.fail(value, f"{what}: a {kind} needs the 'body' it acts on")
+            if "at" in keys and kind == "torque":
+                self.fail(keys["at"], f"{what}: a torque acts on the whole body: 'at' is for a force")
+            axes = self.text(keys["axes"], f"{what}: axes") if "axes" in keys else "world"
+            if axes not in ("world", "body"):
+                self.fail(keys["axes"], f"{what}: axes must be 'world' or 'body'")
+            direction = self.exprs(keys[kind], f"{what}: {kind}", (1, 3) if kind == "torque" else (2, 3))
+            out.append(InputSpec(name, None, torque=direction if kind == "torque" else None,
+                                 force=direction if kind == "force" else None,
+                                 body=self.name_reference(keys["body"], f"{what}: body"),
+                                 at=self.exprs(keys["at"], f"{what}: at", (2, 3)) if "at" in keys else None,
+                                 axes=axes))
         return tuple(out)
 
     def definitions(self, node: yaml.Node) -> tuple[DefinitionSpec, ...]:

@@ -1,0 +1,104 @@
+"""Inputs that are forces or torques on a body: their generalized forces, B's columns.
+
+By virtual work, a torque tau acting on a body contributes Jw^T tau and a force f at a point
+Jp^T f, with Jw the body's angular-velocity Jacobian and Jp the point's velocity Jacobian, both in
+the axes the torque or force is given in. Unlike an input `on` an expression (whose column is a
+gradient), such a column need not be a gradient: a torque about a body-fixed axis of a top in
+Euler angles is one.
+"""
+
+from __future__ import annotations
+
+from lagrangegen.algebra import E
+from lagrangegen.errors import SpecError
+from lagrangegen.model.bodies import Body, elementary_rotation, rotation_matrix
+from lagrangegen.model.kinematics import Frame, point_jacobian
+from lagrangegen.model.namespace import SymbolTable
+from lagrangegen.spec.schema import InputSpec, Spec
+
+
+def input_column(given: InputSpec, spec: Spec, bodies: dict[str, Body], frames: dict[str, Frame],
+                 table: SymbolTable):
+    """The input's generalized force per unit input, an n x 1 engine matrix."""
+    name = given.body.text
+    what = f"input {given.name.text!r}"
+    kind = "torque" if given.torque is not None else "force"
+    direction = _vector(given.torque if kind == "torque" else given.force, table, f"{what}: {kind}")
+    at = _vector(given.at, table, f"{what}: at") if given.at is not None else None
+    body_spec = next((b for b in spec.bodies if b.name.text == name), None)
+    link = _link_com(spec, name, table, what)
+    if body_spec is None and link is None:
+        raise SpecError(given.body.where, f"{what}: there is no body or chain link {name!r}")
+    where = (given.torque or given.force)[0].where
+    if link is not None or body_spec.joint is not None or body_spec.frame is not None:
+        # in a frame of the kinematics: a chain link's, a body's on a joint, or the link frame a body sits in
+        frame = frames[body_spec.frame.text if body_spec is not None and body_spec.frame is not None else name]
+        turn = (rotation_matrix(body_spec.rotation, table, what)
+                if body_spec is not None and body_spec.frame is not None and body_spec.rotation is not None
+                else E.eye(3))  # body axes to frame axes
+        _require_length(direction, 3, where, what, kind)
+        in_frame = turn * direction if given.axes == "body" else frame.rotation.T * direction
+        if kind == "torque":
+            return frame.angular.T * in_frame
+        com = link if link is not None else _com(body_spec, table, what)
+        point = com if at is None else _placed(at, 3, where, what)
+        return point_jacobian(frame, point, table.form).T * in_frame
+    return _world_body_column(given, body_spec, bodies[name], direction, at, kind, where, what, table)
+
+
+def _world_body_column(given, body_spec, body: Body, direction, at, kind, where, what, table: SymbolTable):
+    """A body in world coordinates: its com and rotation (or angle) are the world's."""
+    planar = body_spec.com is not None and len(body_spec.com) == 2 or body_spec.angle is not None
+    q = E.Matrix(table.q)
+    if planar:
+        angle = table.engine_position(body_spec.angle, f"{what}: angle") if body_spec.angle is not None else None
+        rotation = (elementary_rotation("z", angle)[:2, :2] if angle is not None else E.eye(2))
+    else:
+        rotation = rotation_matrix(body_spec.rotation, table, what) if body_spec.rotation is not None else E.eye(3)
+    size = 2 if planar else 3
+    if kind == "torque":
+        _require_length(direction, 1 if planar else 3, where, what, kind)
+        if body.angular_jacobian is None:
+            raise SpecError(where, f"{what}: body {body_spec.name.text!r} has no angle or rotation: a torque on it "
+                                   "does no work")
+        if planar:
+            return body.angular_jacobian.T * direction
+        return body.angular_jacobian.T * (direction if given.axes == "body" else rotation.T * direction)
+    _require_length(direction, size, where, what, kind)
+    com = _com(body_spec, table, what)
+    point = com if at is None else com + rotation * _placed(at, size, where, what)
+    world = rotation * direction if given.axes == "body" else direction
+    return point.jacobian(q).T * world
+
+
+def _link_com(spec: Spec, name: str, table: SymbolTable, what: str):
+    """The com of chain link `name` (link1, link2, ...) in its frame, or None if it is no link."""
+    if spec.chain is None or not name.startswith("link") or not name[4:].isdigit():
+        return None
+    number = int(name[4:])
+    if not 1 <= number <= len(spec.chain.links):
+        return None
+    link = spec.chain.links[number - 1]
+    return _vector(link.com, table, f"{what}: chain link com") if link.com else E.zeros(3, 1)
+
+
+def _com(body_spec, table: SymbolTable, what: str):
+    if body_spec.com is None:
+        return E.zeros(2 if body_spec.angle is not None else 3, 1)
+    return _vector(body_spec.com, table, f"{what}: com")
+
+
+def _vector(exprs, table: SymbolTable, what: str):
+    return E.Matrix([table.engine_position(e, what) for e in exprs])
+
+
+def _placed(at, size: int, where, what: str):
+    if at.shape[0] != size:
+        raise SpecError(where, f"{what}: 'at' has {at.shape[0]} components, the body's space {size}")
+    return at
+
+
+def _require_length(direction, size: int, where, what: str, kind: str) -> None:
+    if direction.shape[0] != size:
+        raise SpecError(where, f"{what}: a {kind} on this body has {size} component{'s' * (size != 1)}, "
+                               f"not {direction.shape[0]}")
