@@ -272,7 +272,7 @@ def _kind_and_axis(joint) -> tuple[str, list[float]]:
     continuous joint, RUBX..Z in Pinocchio, turns as a revolute one)."""
     name = joint.shortname()
     if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
-        return name[10], list(joint.axis)
+        return name[10], list(joint.extract().axis)
     letter = name[-1]
     kind = "P" if name.startswith("JointModelP") else "R"
     if letter not in "XYZ" or not (name.startswith(("JointModelR", "JointModelP"))):

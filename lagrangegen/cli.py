@@ -97,14 +97,18 @@ def options(
     _debug = debug
 
 
-def _equations(spec_path: Path, step, for_code: bool = False):
+EXACT_ANGLES_HELP = ("URDF: take rpy angles literally (by default a right angle written to 4 or more decimals, "
+                     "1.5708, is exactly pi/2).")
+
+
+def _equations(spec_path: Path, step, for_code: bool = False, exact_angles: bool = False):
     """The equations; for generated code in the formulation `derive_for_code` chooses."""
     from lagrangegen.derive import derive as derive_equations, derive_for_code
     from lagrangegen.model import build_model
     from lagrangegen.spec import load_spec
 
     step("reading the description")
-    spec = load_spec(spec_path)
+    spec = load_spec(spec_path, exact_angles)
     if for_code:
         return derive_for_code(spec, step)
     step("building the model")
@@ -118,6 +122,7 @@ def derive(
     output: Optional[str] = typer.Option(None, "--output", "-o",
                                           help="A folder for the generated files, or a file path for one-file formats."),
     standalone: bool = typer.Option(False, "--standalone", help="LaTeX: a whole document instead of a fragment."),
+    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
     from lagrangegen.emit.output import destinations, write_files
@@ -126,7 +131,7 @@ def derive(
     if standalone and format is not Format.latex:
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
     with progress() as step, _interruptible():
-        equations = _equations(spec, step, for_code=format in (Format.python, Format.c))
+        equations = _equations(spec, step, for_code=format in (Format.python, Format.c), exact_angles=exact_angles)
         step(f"generating {format.value}")
         files = _render(equations, format, standalone)
     if output is None:
@@ -139,13 +144,14 @@ def derive(
 
 
 @app.command()
-def check(spec: Path = typer.Argument(..., help="The system description (YAML).")) -> None:
+def check(spec: Path = typer.Argument(..., help="The system description (YAML)."),
+          exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP)) -> None:
     """Validate a description and verify the properties of its equations."""
     from lagrangegen.check import check as check_equations
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        equations = _equations(spec, step)
+        equations = _equations(spec, step, exact_angles=exact_angles)
         step("checking properties")
         report = check_equations(equations)
     n, m = report.degrees_of_freedom, len(report.inputs)

@@ -15,6 +15,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from generated import import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.examples import robots_folder
+from lagrangegen.spec.urdf import right_angle
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
@@ -35,12 +36,49 @@ ROBOTS = ["ur_description/urdf/ur5_robot.urdf", "ur_description/urdf/ur3_robot.u
           "allegro_hand_description/urdf/allegro_right_hand.urdf", "baxter_description/urdf/baxter.urdf"]  # trees
 
 
+def right_angled(path: str, folder) -> str:
+    """A copy of the URDF with each rpy angle that lagrangegen reads as a right angle written as
+    the nearest double (what Pinocchio then reads)."""
+    def rewritten(match):
+        angles = [right_angle(a) for a in match.group(1).split()]
+        return 'rpy="' + " ".join(repr(int(a.split("*")[0]) * np.pi / 2) if "pi" in a else a for a in angles) + '"'
+    copy = os.path.join(folder, os.path.basename(path))
+    with open(path) as source, open(copy, "w") as target:
+        target.write(re.sub(r'rpy="([^"]*)"', rewritten, source.read()))
+    return copy
+
+
 @pytest.mark.parametrize("robot", ROBOTS, ids=lambda r: os.path.basename(r))
 def test_urdf_robot_against_pinocchio(robot, tmp_path):
     path = os.path.join(_robots_folder(), robot)
-    reference = pin.buildModelFromUrdf(path, mimic=True)
+    compare_with_pinocchio(path, pin.buildModelFromUrdf(right_angled(path, tmp_path), mimic=True),
+                           derive_for_code(load_spec(path)), tmp_path)
+
+
+def test_urdf_angles_taken_literally_agree_with_pinocchio_on_the_file_itself(tmp_path):
+    """--exact-angles: the xArm7's 1.5708 is 1.5708, as Pinocchio reads it (and by default the
+    equations differ from that by about 1e-6, the difference of 1.5708 and pi/2)."""
+    path = os.path.join(_robots_folder(), "xarm_description/urdf/xarm7.urdf")
+    literal = pin.buildModelFromUrdf(path)
+    compare_with_pinocchio(path, literal, derive_for_code(load_spec(path, exact_angles=True)), tmp_path)
+    with pytest.raises(AssertionError):
+        compare_with_pinocchio(path, literal, derive_for_code(load_spec(path)), tmp_path / "default")
+
+
+@pytest.mark.parametrize("written, read", [
+    ("1.5708", "1*pi/2"), ("-1.5708", "-1*pi/2"), ("1.57079632679", "1*pi/2"), ("3.14159265359", "2*pi/2"),
+    ("1.57079633", "1*pi/2"), ("4.71239", "3*pi/2"), ("1.5707963267948966", "1*pi/2"),
+    ("3.1415", "3.1415"),  # not pi rounded (3.1416 is)
+    ("1.571", "1.571"), ("1.6", "1.6"),  # fewer than 4 decimals: meant as written
+    ("0.7854", "0.7854"), ("0", "0"), ("1e0", "1e0"), ("2.0", "2.0")])
+def test_right_angles_as_written(written, read):
+    assert right_angle(written) == read
+
+
+def compare_with_pinocchio(path, reference, equations, folder):
+    os.makedirs(folder, exist_ok=True)
     data = reference.createData()
-    module = import_python(derive_for_code(load_spec(path)), tmp_path)
+    module = import_python(equations, folder)
     assert list(module.COORDINATES) == [re.sub(r"[^A-Za-z0-9_]", "_", reference.names[j])
                                         for j in range(1, reference.njoints) if reference.joints[j].nv == 1
                                         ][:len(module.COORDINATES)]

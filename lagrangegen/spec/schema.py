@@ -217,12 +217,13 @@ TOP_LEVEL_KEYS = (
 )
 
 
-def load_spec(path: str | Path) -> Spec:
-    """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf)."""
+def load_spec(path: str | Path, exact_angles: bool = False) -> Spec:
+    """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf; `exact_angles`:
+    its rpy angles taken literally, see spec.urdf.right_angle)."""
     path = Path(path)
     if path.suffix.lower() == ".urdf":
         from lagrangegen.spec.urdf import load_urdf
-        return load_urdf(path)
+        return load_urdf(path, exact_angles)
     root, digest = compose_file(path)
     return _Reader(str(path)).spec(root, digest)
 

@@ -15,6 +15,7 @@ damper on it, viscous and Coulomb.
 from __future__ import annotations
 
 import hashlib
+from decimal import Decimal
 import re
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
@@ -62,7 +63,34 @@ def identifier(text: str, taken: set[str]) -> str:
     return name
 
 
-def load_urdf(path: Path) -> Spec:
+# pi to 40 digits, for comparing written angles with right angles beyond double precision
+_PI = Decimal("3.141592653589793238462643383279502884197")
+# A written angle is read as a right angle from this many decimals on (1.5708 is, 1.571 is not).
+RIGHT_ANGLE_DECIMALS = 4
+
+
+def right_angle(text: str) -> str:
+    """The angle as written, or "k*pi/2" where the text is a nonzero multiple of pi/2 correctly
+    rounded to the decimals it is written with, and has at least RIGHT_ANGLE_DECIMALS of them:
+    URDFs write right angles so (1.5708, 1.57079632679, 3.14159265359), and read literally their
+    rotations would be full of terms of 1e-6 .. 1e-12 that every product carries along (the
+    xArm7's D + C + G: 37 % more operations)."""
+    number = text.strip()
+    if not re.fullmatch(r"[-+]?[0-9]+\.[0-9]+", number):
+        return text
+    decimals = len(number.split(".")[1])
+    if decimals < RIGHT_ANGLE_DECIMALS:
+        return text
+    value = Decimal(number)
+    quarter = int((value / (_PI / 2)).to_integral_value())
+    if quarter == 0 or abs(value - quarter * _PI / 2) > Decimal(5) / Decimal(10) ** (decimals + 1):
+        return text
+    return f"{quarter}*pi/2"
+
+
+def load_urdf(path: Path, exact_angles: bool = False) -> Spec:
+    """A URDF robot as a description; right angles as written are right angles (`right_angle`)
+    unless `exact_angles`."""
     shown = str(path)
     data = read_bounded(path, shown)
     builder = _LocatingBuilder()
@@ -79,13 +107,14 @@ def load_urdf(path: Path) -> Spec:
         raise SpecError(Location(shown, expat.CurrentLineNumber, expat.CurrentColumnNumber + 1),
                         f"{type(exc).__name__.replace('Forbidden', '')} not allowed in a URDF (nothing is read from "
                         "outside the file)") from None
-    return _Robot(shown, builder.where).spec(root, hashlib.sha256(data).hexdigest())
+    return _Robot(shown, builder.where, exact_angles).spec(root, hashlib.sha256(data).hexdigest())
 
 
 class _Robot:
-    def __init__(self, shown: str, where: dict):
+    def __init__(self, shown: str, where: dict, exact_angles: bool = False):
         self.shown = shown
         self.where = where
+        self.exact_angles = exact_angles
 
     def at(self, element) -> Location:
         line, column = self.where.get(element, (1, 1))
@@ -97,6 +126,8 @@ class _Robot:
     def numbers(self, element, attribute: str, count: int, default: str) -> tuple[Expr, ...]:
         text = element.get(attribute, default) if element is not None else default
         parts = text.split()
+        if attribute == "rpy" and not self.exact_angles:
+            parts = [right_angle(p) for p in parts]
         if len(parts) != count:
             self.fail(element, f"{attribute} must have {count} numbers, not {text!r}")
         return tuple(Expr(p, self.at(element) if element is not None else Location(self.shown, 1, 1)) for p in parts)
