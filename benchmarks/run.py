@@ -280,6 +280,17 @@ def _kind_and_axis(joint) -> tuple[str, list[float]]:
     return kind, [float(letter == c) for c in "XYZ"]
 
 
+def right_angles_written_out(urdf: str) -> str:
+    """The URDF with each rpy angle lagrangegen reads as a right angle written as the nearest
+    double, so that Pinocchio's C++ model is the same robot."""
+    from lagrangegen.spec.urdf import right_angle
+
+    def rewritten(match):
+        angles = [right_angle(a) for a in match.group(1).split()]
+        return 'rpy="' + " ".join(repr(int(a.split("*")[0]) * np.pi / 2) if "pi" in a else a for a in angles) + '"'
+    return re.sub(r'rpy="([^"]*)"', rewritten, urdf)
+
+
 def pinocchio_reference(label: str, path: Path):
     """Pinocchio's model of a benchmark system: its own URDF parser for a URDF, else built from
     the DH table (the symbolic PUMA: the numeric one, its defaults)."""
@@ -338,7 +349,7 @@ def main() -> None:
     robots = robots_folder()
     for label, robot in ([] if robots is None else URDF_ROBOTS):
         path = work / f"{label}.urdf"  # mimic joints as joints of their own: Pinocchio's C++ model reads no mimic
-        path.write_text(re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text()))
+        path.write_text(right_angles_written_out(re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text())))
         systems.append((label, path))
     for n in (12,) if options.quick else (12, 20, 30):
         path = work / f"chain{n}.yaml"

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from generated import import_python
+from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.examples import robots_folder
 from lagrangegen.spec.urdf import right_angle
@@ -201,11 +201,13 @@ def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
     folder = tmp_path_factory.mktemp("tree")
     path = folder / "random_tree.urdf"
     path.write_text(text)
-    reference = pin.buildModelFromUrdf(str(path))
+    (folder / "pinocchio").mkdir()
+    reference = pin.buildModelFromUrdf(right_angled(str(path), folder / "pinocchio"))
     if reference.nv == 0:
         return  # every joint fixed: nothing moves
     data = reference.createData()
-    module = import_python(derive_for_code(load_spec(path)), folder)
+    equations = derive_for_code(load_spec(path))
+    module = import_python(equations, folder)
     rng = np.random.default_rng(2)
     q, qd, qdd = (rng.uniform(-1.5, 1.5, reference.nv) for _ in range(3))
     q_pin = pin.integrate(reference, pin.neutral(reference), q)
@@ -214,3 +216,30 @@ def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
     assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
     assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
     assert np.allclose(module.inverse_dynamics(q, qd, qdd), pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+    # the C forward dynamics factors D along the tree's branches (coordinate_parents): against aba
+    c = CModel(equations, folder)
+    tau = rng.uniform(-1, 1, reference.nv)
+    status, qdd_c = c.call("forward_dynamics", [q, qd, tau + module.F(q, qd)], reference.nv, c.params())
+    assert status == 0
+    assert np.allclose(qdd_c, pin.aba(reference, data, q_pin, qd, tau), rtol=1e-8, atol=1e-8)
+
+
+def test_a_hand_factors_its_inertia_matrix_finger_by_finger(tmp_path):
+    """The Allegro hand's four fingers hang from the palm: coordinate_parents follows them, so
+    the generated C visits no pair of joints on different fingers; its forward dynamics against
+    Pinocchio's aba."""
+    from lagrangegen.emit.code import coordinate_parents
+    path = os.path.join(_robots_folder(), "allegro_hand_description/urdf/allegro_right_hand.urdf")
+    equations = derive_for_code(load_spec(path))
+    parents = coordinate_parents(equations)
+    assert parents.count(-1) == 4 and parents != list(range(-1, len(parents) - 1))
+    reference = pin.buildModelFromUrdf(right_angled(path, tmp_path))
+    data = reference.createData()
+    c = CModel(equations, tmp_path)
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q, qd, tau = (rng.uniform(-1, 1, reference.nv) for _ in range(3))
+        q_pin = pin.integrate(reference, pin.neutral(reference), q)
+        friction = import_python(equations, tmp_path).F(q, qd)
+        status, qdd = c.call("forward_dynamics", [q, qd, tau + friction], reference.nv, c.params())
+        assert status == 0 and np.allclose(qdd, pin.aba(reference, data, q_pin, qd, tau), rtol=1e-8, atol=1e-8)

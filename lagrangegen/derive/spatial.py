@@ -9,7 +9,7 @@ ancestor, instead of summing m Jv^T Jv over every body. Spatial vectors are pair
 origin), never 6 x 6 matrices: a rotated 6 x 6 inertia keeps its mass as m (cos^2 + sin^2),
 which no CSE removes (the Panda's D: 958 operations as 6 x 6 matrices, 479 as triples).
 `model.chain.Joint` holds a link's placement in its parent, motion subspace and inertial
-parameters; the joints come parents first, each naming its parent's position (`_parents`). A
+parameters; the joints come parents first, each naming its parent's position (`tree_parents`). A
 fixed joint (index None) carries its link and adds no entries; joints may share a coordinate
 (a mimic joint, whose subspace is scaled by its multiplier).
 """
@@ -26,7 +26,7 @@ def as_is(quantity):
     return quantity
 
 
-def _parents(joints: tuple[Joint, ...]) -> list[int]:
+def tree_parents(joints: tuple[Joint, ...]) -> list[int]:
     """Each joint's parent position (-1: the base); -2 in a Joint means the joint before it."""
     return [k - 1 if joint.parent == -2 else joint.parent for k, joint in enumerate(joints)]
 
@@ -50,7 +50,7 @@ def _composites(items: list, joints, parents, carry, keep) -> list:
 
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
     """D (n x n) of the tree's links and motors."""
-    parents = _parents(joints)
+    parents = tree_parents(joints)
     composites = _composites([keep(_link_inertia(joint)) for joint in joints], joints, parents,
                              _inertia_in_parent, keep)
     D = E.zeros(n, n)
@@ -73,7 +73,7 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down.
     (A motor's rotor, turning about a fixed axis at a rate set by one coordinate, adds none.)"""
-    parents = _parents(joints)
+    parents = tree_parents(joints)
     base = (E.zeros(3, 1), E.zeros(3, 1))
     base_acceleration = (E.zeros(3, 1), -gravity) if gravity is not None else base
     velocities, accelerations, forces = [], [], []
@@ -112,7 +112,7 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep
     inertia of no mass), the three forces of joint j up to each ancestor, where s_i is the
     joint's own constant twist (in one frame's axes instead, every body's inertia would have to
     be rotated there: the Panda's C 12 % more operations). (Rotors add nothing to C.)"""
-    parents = _parents(joints)
+    parents = tree_parents(joints)
     velocities, inertias, inertia_rates, momenta = [], [], [], []  # the last two halved, as Bc takes them
     for k, joint in enumerate(joints):
         parent = parents[k]

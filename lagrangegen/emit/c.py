@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, coordinate_parents, routines
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
@@ -44,6 +44,7 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
         functions=[_function(r) for r in routines(equations, names)],
+        parents=coordinate_parents(equations),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
     )

@@ -15,6 +15,7 @@ import sympy as sp
 from lagrangegen import reserved
 from lagrangegen.algebra import E, cse, powers, replaced, to_engine
 from lagrangegen.derive import Equations
+from lagrangegen.derive.spatial import tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.namespace import acceleration_symbol
 
@@ -292,6 +293,41 @@ def unshared_operations(outputs: dict) -> int:
         count += max(len(e.args) - 1, 1)
         pending.extend(e.args)
     return count
+
+
+def coordinate_parents(equations: Equations) -> list[int]:
+    """Each coordinate's parent in the tree of the system's joints (the nearest ancestor joint
+    with a coordinate of its own; -1 at a root), where D is zero between coordinates on different
+    branches and every parent comes before its children; else the chain k - 1, which fits any D.
+    The factorization of D in generated C visits only the pairs on each path."""
+    n = len(equations.model.coordinates)
+    chain = list(range(-1, n - 1))
+    joints = equations.model.joints
+    indices = [joint.index for joint in joints or ()]
+    moving = [k for k in indices if k is not None]
+    if joints is None or sorted(moving) != list(range(n)):  # no tree, or coordinates shared (mimic)
+        return chain
+    parents = spatial_parents(joints)
+    of_coordinate = [-1] * n
+    for k, joint in enumerate(joints):
+        if joint.index is None:
+            continue
+        above = parents[k]
+        while above >= 0 and joints[above].index is None:  # through fixed joints
+            above = parents[above]
+        of_coordinate[joint.index] = joints[above].index if above >= 0 else -1
+    if any(parent >= child for child, parent in enumerate(of_coordinate)):
+        return chain
+    D = equations.engine.D
+    for i in range(n):
+        for j in range(i + 1, n):
+            related, k = False, j
+            while k >= 0 and not related:
+                k = of_coordinate[k]
+                related = k == i
+            if not related and D[i, j] != 0:  # (description's own kinetic terms)
+                return chain
+    return of_coordinate
 
 
 VECTORS = ("G", "F", "rhs", "tau")

@@ -128,45 +128,42 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
 }
 
 /* Solves A x = b in place for symmetric positive definite A, of which only the upper triangle
- * is read: A = U^T diag(d) U with U unit upper triangular overwriting it (no square roots), then
- * U^T y = b, y /= d and U x = y. Returns -1 if A is not positive definite (a NaN counts as not). */
+ * is read: A = L^T diag(d) L with L unit lower triangular overwriting it (no square roots),
+ * eliminating from the last coordinate to the first (Featherstone's LTDL). parent[k] is the
+ * coordinate before k in the tree of the system's joints (-1 at a root): A's entries between
+ * coordinates on different branches are zero and stay zero, so only the pairs on each path are
+ * visited; for a chain, and any system that is not a tree, parent[k] = k - 1 (the dense
+ * factorization). Returns -1 if A is not positive definite (a NaN counts as not). */
 static int two_link_planar_ldlt_solve(double *A, double *x)
 {
+    static const int parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
     const int n = TWO_LINK_PLANAR_NQ;
-    double d[TWO_LINK_PLANAR_NQ], inverse[TWO_LINK_PLANAR_NQ], w[TWO_LINK_PLANAR_NQ];
     int i, j, k;
-    for (j = 0; j < n; ++j) {
-        double djj = A[j * n + j];
-        for (k = 0; k < j; ++k) {
-            w[k] = A[k * n + j] * d[k];  /* U[k][j] d[k] */
-            djj -= w[k] * A[k * n + j];
-        }
-        if (!(djj > 0.0)) {
+    for (k = n - 1; k >= 0; --k) {
+        const double dkk = A[k * n + k];
+        if (!(dkk > 0.0)) {
             return -1;
         }
-        d[j] = djj;
-        inverse[j] = 1.0 / djj;
-        for (i = j + 1; i < n; ++i) {
-            double s = A[j * n + i];
-            for (k = 0; k < j; ++k) {
-                s -= w[k] * A[k * n + i];
+        for (i = parent[k]; i >= 0; i = parent[i]) {
+            const double a = A[i * n + k] / dkk;  /* L[k][i] */
+            for (j = i; j >= 0; j = parent[j]) {
+                A[j * n + i] -= a * A[j * n + k];
             }
-            A[j * n + i] = s * inverse[j];
+            A[i * n + k] = a;
         }
     }
-    for (i = 0; i < n; ++i) {
-        double s = x[i];
-        for (k = 0; k < i; ++k) {
-            s -= A[k * n + i] * x[k];
+    for (k = n - 1; k >= 0; --k) {  /* L^T y = b */
+        for (i = parent[k]; i >= 0; i = parent[i]) {
+            x[i] -= A[i * n + k] * x[k];
         }
-        x[i] = s;
     }
-    for (i = n - 1; i >= 0; --i) {
-        double s = x[i] * inverse[i];
-        for (k = i + 1; k < n; ++k) {
-            s -= A[i * n + k] * x[k];
+    for (k = 0; k < n; ++k) {
+        x[k] /= A[k * n + k];
+    }
+    for (k = 0; k < n; ++k) {  /* L x = y / d */
+        for (i = parent[k]; i >= 0; i = parent[i]) {
+            x[k] -= A[i * n + k] * x[i];
         }
-        x[i] = s;
     }
     return 0;
 }
