@@ -65,6 +65,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
     serial = all(e == 0 for e in list(frame.angular) + list(frame.linear))  # the base stays
     dissipation = E.Integer(0)
     friction = [sp.Integer(0)] * n
+    previous = (E.Integer(0), E.Integer(0))  # (a, alpha) of the row before, for the joints' frames
     for number, link in enumerate(spec.links, start=1):
         what = f"chain link {number}"
         coordinate = table.value(link.coordinate.text, link.coordinate.where)
@@ -84,8 +85,13 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
             inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
             motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
             armature = ratio**2 * inertia[0, 0]
-        joints.append(spatial_joint(index, to_engine(coordinate), rotation, offset, body.mass, com, body.inertia,
-                                    armature))
+        if spec.convention == "dh":  # the recursions take each link in the frame at its joint's axis
+            joint_rotation, joint_offset, joint_com, joint_inertia, previous = _at_the_joint(
+                link, to_engine(coordinate), previous, com, body.inertia, table, what)
+        else:
+            joint_rotation, joint_offset, joint_com, joint_inertia = rotation, offset, com, body.inertia
+        joints.append(spatial_joint(index, to_engine(coordinate), joint_rotation, joint_offset, body.mass, joint_com,
+                                    joint_inertia, armature))
         if link.damping is not None:
             dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
         if link.coulomb is not None:
@@ -120,14 +126,34 @@ def spatial_joint(index: int | None, coordinate, rotation, offset, mass, com, in
                  armature, parent)
 
 
-def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):
-    """(rotation child-to-parent, origin of the child in parent axes) of one DH row."""
+def _at_the_joint(link: LinkSpec, coordinate, previous, com, inertia, table: SymbolTable, what: str):
+    """A standard-DH link in the frame at its joint's axis, as modified DH places it: (rotation
+    and origin in the previous joint's frame, com and inertia there, (a, alpha) of this row).
+    Standard DH puts link i's frame at the far end, Tz(d) Tx(a) Rx(alpha) after the joint's own
+    rotation; each link's quantities carried through those constants cost the recursions about a
+    quarter more operations than the same arm in modified DH (a random 6-joint arm: forward
+    dynamics 982 against 760). Tx(a) Rx(alpha) moves to the next joint's placement instead."""
+    a, alpha, theta, d = _dh_parameters(link, coordinate, table, what)
+    rotation = elementary_rotation("x", previous[1]) * elementary_rotation("z", theta)
+    origin = E.Matrix([previous[0], -E.sin(previous[1]) * d, E.cos(previous[1]) * d])
+    turn = elementary_rotation("x", alpha)  # link frame to joint frame, with the origin at (a, 0, 0)
+    moved_com = turn * com + E.Matrix([a, 0, 0])
+    moved_inertia = turn * inertia * turn.T if inertia is not None else None
+    return rotation, origin, moved_com, moved_inertia, (a, alpha)
+
+
+def _dh_parameters(link: LinkSpec, coordinate, table: SymbolTable, what: str):
+    """(a, alpha, theta, d) of a DH row, the joint's coordinate in theta or d."""
     value = lambda e: table.engine_position(e, f"{what}: DH parameter") if e is not None else E.Integer(0)
     a, alpha, offset = value(link.a), value(link.alpha), value(link.offset)
     if link.joint == "revolute":
-        theta, d = coordinate + offset, value(link.d)
-    else:
-        theta, d = value(link.theta), coordinate + offset
+        return a, alpha, coordinate + offset, value(link.d)
+    return a, alpha, value(link.theta), coordinate + offset
+
+
+def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTable, what: str):
+    """(rotation child-to-parent, origin of the child in parent axes) of one DH row."""
+    a, alpha, theta, d = _dh_parameters(link, coordinate, table, what)
     if convention == "dh":
         rotation = elementary_rotation("z", theta) * elementary_rotation("x", alpha)
         origin = E.Matrix([a * E.cos(theta), a * E.sin(theta), d])
