@@ -83,10 +83,11 @@ def _input_rank(numeric, states) -> int:
 
 
 def _as_doubles(expr):
-    """Integers beyond 2**53 as floats (numpy's functions refuse Python's big integers), and the
-    infinities sympy leaves where a value is undefined at the parameters as NaN (which the
-    findings report; lambdify cannot print sympy's complex infinity)."""
-    big = {n: sp.Float(n) for n in expr.atoms(sp.Integer) if abs(n) > 2**53}
+    """Integers beyond 2**53 and fractions of them as floats (numpy's functions refuse Python's
+    big integers, and Python prints none of more than 4,300 digits), and the infinities sympy
+    leaves where a value is undefined at the parameters as NaN (which the findings report;
+    lambdify cannot print sympy's complex infinity)."""
+    big = {n: sp.Float(n, 17) for n in expr.atoms(sp.Rational) if max(abs(n.p), n.q) > 2**53}
     big.update({s: sp.nan for s in (sp.zoo, sp.oo, -sp.oo) if expr.has(s)})
     return expr.xreplace(big) if big else expr
 

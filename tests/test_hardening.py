@@ -230,3 +230,16 @@ def test_ctrl_c_acts_at_once_inside_a_long_derivation():
         process.kill()
     assert time.monotonic() - started < 3, "Ctrl-C took more than 3 s to act"
     assert process.returncode in (-signal.SIGINT, 130)
+
+
+def test_numbers_of_thousands_of_digits_in_every_output(write_spec, run_cli, tmp_path):
+    """Found by the hostile-expression fuzzer: (1e-308 - atan2(-64, 0.5))**-64 expands to exact
+    fractions of 20,000 digits, past what Python converts to text: the text shows them as
+    decimals, the code as doubles, check as floats; no output fails."""
+    path = write_spec("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\n"
+                      "bodies:\n  b: {mass: m, com: [x, y]}\n"
+                      'kinetic: ["(((abs(1e-308))-(atan2(-64, 0.5)))**(-64))*dot(x)**2"]\n')
+    for command in (["derive", path], ["derive", path, "-f", "latex"], ["derive", path, "-f", "c", "-o", f"{tmp_path}/c/"],
+                    ["derive", path, "-f", "python", "-o", f"{tmp_path}/p.py"], ["check", path]):
+        status, out, err = run_cli(*command)
+        assert status == 0, (command, err)

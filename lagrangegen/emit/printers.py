@@ -8,6 +8,7 @@ printed in the order the engine stores them, which is deterministic.
 
 from __future__ import annotations
 
+import decimal
 import math
 from fractions import Fraction
 
@@ -31,6 +32,9 @@ def _is_number(expr) -> bool:
     return bool(expr.is_Number)
 
 
+HUGE_DIGITS = 4000  # (Python converts at most 4,300 digits of text to an int)
+
+
 def double_of(number) -> float:
     """The correctly rounded double of an engine number. SymEngine's own float() of a rational
     whose numerator and denominator exceed a double is NaN (1.0 in value), so rationals go
@@ -38,10 +42,16 @@ def double_of(number) -> float:
     if type(number).__name__ in UNDEFINED_KINDS:
         raise undefined_error(type(number).__name__)
     try:
-        if number.is_Integer:
+        text = str(number)
+        if number.is_Rational and len(text) > HUGE_DIGITS:  # past what Python's int() takes from text
+            numerator, _, denominator = text.partition("/")
+            with decimal.localcontext() as context:
+                context.prec = 40  # then rounded to the double: off by far less than its last bit
+                value = float(decimal.Decimal(numerator) / decimal.Decimal(denominator or "1"))
+        elif number.is_Integer:
             value = float(int(number))
         elif number.is_Rational:
-            value = float(Fraction(str(number)))
+            value = float(Fraction(text))
         else:
             value = float(number)
     except OverflowError:

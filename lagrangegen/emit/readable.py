@@ -14,7 +14,17 @@ from lagrangegen.trig import recombine_angle_sums
 MAX_TERMS = 60
 
 
+# A fraction whose numerator or denominator has more bits than this (about 30 digits) is shown as
+# a 17-digit decimal: exact, it would be thousands of digits (a double's powers: 1e-308**-64),
+# past what Python even converts to text.
+MAX_FRACTION_BITS = 100
+
+
 def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
+    huge = {r: sp.Float(r, 17) for r in expr.atoms(sp.Rational)
+            if max(abs(r.p).bit_length(), abs(r.q).bit_length()) > MAX_FRACTION_BITS}
+    if huge:
+        expr = expr.xreplace(huge)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
     expr = sp.expand(expr)

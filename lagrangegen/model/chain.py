@@ -65,7 +65,7 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
     serial = all(e == 0 for e in list(frame.angular) + list(frame.linear))  # the base stays
     dissipation = E.Integer(0)
     friction = [sp.Integer(0)] * n
-    previous = (E.Integer(0), E.Integer(0))  # (a, alpha) of the row before, for the joints' frames
+    previous = (E.Integer(0),) * 3  # (a, alpha, fixed d) of the row before, for the joints' frames
     for number, link in enumerate(spec.links, start=1):
         what = f"chain link {number}"
         coordinate = table.value(link.coordinate.text, link.coordinate.where)
@@ -85,11 +85,8 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
             inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
             motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
             armature = ratio**2 * inertia[0, 0]
-        if spec.convention == "dh":  # the recursions take each link in the frame at its joint's axis
-            joint_rotation, joint_offset, joint_com, joint_inertia, previous = _at_the_joint(
-                link, to_engine(coordinate), previous, com, body.inertia, table, what)
-        else:
-            joint_rotation, joint_offset, joint_com, joint_inertia = rotation, offset, com, body.inertia
+        joint_rotation, joint_offset, joint_com, joint_inertia, previous = _at_the_joint(
+            spec.convention, link, to_engine(coordinate), previous, com, body.inertia, table, what)
         joints.append(spatial_joint(index, to_engine(coordinate), joint_rotation, joint_offset, body.mass, joint_com,
                                     joint_inertia, armature))
         if link.damping is not None:
@@ -126,20 +123,31 @@ def spatial_joint(index: int | None, coordinate, rotation, offset, mass, com, in
                  armature, parent)
 
 
-def _at_the_joint(link: LinkSpec, coordinate, previous, com, inertia, table: SymbolTable, what: str):
-    """A standard-DH link in the frame at its joint's axis, as modified DH places it: (rotation
-    and origin in the previous joint's frame, com and inertia there, (a, alpha) of this row).
+def _at_the_joint(convention: str, link: LinkSpec, coordinate, previous, com, inertia, table: SymbolTable,
+                  what: str):
+    """A DH link as the recursions take it: in the frame at its joint's axis, turned by the joint,
+    with the link's fixed offset along a revolute axis (d) moved to the link's side. Returns
+    (rotation and origin in the previous such frame, com and inertia there, what the next row
+    needs: (a, alpha, d) to place it).
+
     Standard DH puts link i's frame at the far end, Tz(d) Tx(a) Rx(alpha) after the joint's own
-    rotation; each link's quantities carried through those constants cost the recursions about a
-    quarter more operations than the same arm in modified DH (a random 6-joint arm: forward
-    dynamics 982 against 760). Tx(a) Rx(alpha) moves to the next joint's placement instead."""
+    rotation; carried through those constants, each link's quantities cost the recursions about
+    a quarter more operations than the same arm in modified DH (a random 6-joint arm: forward
+    dynamics 982 against 760), so they move to the next joint's placement. In either convention a
+    revolute joint's fixed d then sits with the link it moves with, as a URDF places it (5 % fewer
+    operations than with the joint); a prismatic joint's d is its coordinate and stays."""
     a, alpha, theta, d = _dh_parameters(link, coordinate, table, what)
-    rotation = elementary_rotation("x", previous[1]) * elementary_rotation("z", theta)
-    origin = E.Matrix([previous[0], -E.sin(previous[1]) * d, E.cos(previous[1]) * d])
-    turn = elementary_rotation("x", alpha)  # link frame to joint frame, with the origin at (a, 0, 0)
-    moved_com = turn * com + E.Matrix([a, 0, 0])
-    moved_inertia = turn * inertia * turn.T if inertia is not None else None
-    return rotation, origin, moved_com, moved_inertia, (a, alpha)
+    previous_a, previous_alpha, previous_d = previous
+    placed_a, placed_alpha = (previous_a, previous_alpha) if convention == "dh" else (a, alpha)
+    slide = d if link.joint == "prismatic" else E.Integer(0)
+    rotation = elementary_rotation("x", placed_alpha) * elementary_rotation("z", theta)
+    origin = E.Matrix([placed_a, -E.sin(placed_alpha) * slide, previous_d + E.cos(placed_alpha) * slide])
+    along = d if link.joint == "revolute" else E.Integer(0)
+    if convention == "dh":  # the link's frame is Tz(d) Tx(a) Rx(alpha) from the joint's
+        turn = elementary_rotation("x", alpha)
+        return (rotation, origin, turn * com + E.Matrix([a, 0, along]),
+                turn * inertia * turn.T if inertia is not None else None, (a, alpha, along))
+    return rotation, origin, com + E.Matrix([0, 0, along]), inertia, (E.Integer(0), E.Integer(0), along)
 
 
 def _dh_parameters(link: LinkSpec, coordinate, table: SymbolTable, what: str):
