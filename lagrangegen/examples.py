@@ -149,3 +149,93 @@ def robots_folder() -> Path | None:
         if folder.is_dir():
             return folder
     return None
+
+
+def same_arm_four_ways(seed: int, joints: int = 6, prismatic: float = 0.25) -> dict[str, tuple[str, str]]:
+    """One random arm (revolute joints, prismatic with probability `prismatic`; twists of 0 or
+    +-90 degrees; full inertias) as {form: (file name, text)} in four forms: a standard-DH chain,
+    a modified-DH chain, bodies on joints, and a URDF. Link i's frame in the last two is the one
+    at its joint (standard DH's frame i-1 turned by the joint), so the com and inertia given in
+    standard DH's link frame i are moved by its Tz(d) Tx(a) Rx(alpha) there (modified DH: by its
+    Tz(d))."""
+    rng = np.random.default_rng(seed)
+    short = lambda low, high, digits=2: float(round(float(rng.uniform(low, high)), digits))
+    twists = {"0": 0.0, "pi/2": np.pi / 2, "-pi/2": -np.pi / 2}
+    links = []
+    for _ in range(joints):
+        links.append(dict(joint="prismatic" if rng.random() < prismatic else "revolute",
+                          a=short(-0.5, 0.5), alpha=str(rng.choice(list(twists))), fixed=short(-0.4, 0.4),
+                          mass=short(0.5, 3), com=np.array([short(-0.2, 0.2) for _ in range(3)]),
+                          inertia=[short(0.05, 0.2) for _ in range(3)] + [short(-0.03, 0.03, 3) for _ in range(3)]))
+    text = lambda values: ", ".join(repr(float(x)) for x in values)
+    six = lambda m: [m[0, 0], m[1, 1], m[2, 2], m[0, 1], m[0, 2], m[1, 2]]
+
+    def tensor(v):
+        xx, yy, zz, xy, xz, yz = v
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+
+    def turn(axis: str, angle: float):
+        c, s = np.cos(angle), np.sin(angle)
+        if abs(c) < 1e-12:  # a right angle, exactly
+            c = 0.0
+        return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+                "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+
+    def chain(convention: str) -> str:
+        rows = []
+        for i, link in enumerate(links):
+            moving = "theta" if link["joint"] == "prismatic" else "d"
+            if convention == "dh":
+                a, alpha, com, inertia = link["a"], link["alpha"], link["com"], link["inertia"]
+            else:  # modified DH: this row takes the previous row's a and alpha; frame i at joint i
+                before = links[i - 1] if i else dict(a=0.0, alpha="0")
+                a, alpha = before["a"], before["alpha"]
+                R = turn("x", twists[link["alpha"]])
+                com = R @ link["com"] + np.array([link["a"], 0, 0])
+                inertia = six(R @ tensor(link["inertia"]) @ R.T)
+            rows.append(f"    - {{joint: {link['joint']}, coordinate: q{i + 1}, a: {a}, alpha: {alpha}, "
+                        f"{moving}: {link['fixed']}, mass: {link['mass']}, com: [{text(com)}], "
+                        f"inertia: [{text(inertia)}]}}")
+        return (f"name: arm\nparameters: {{g: 9.81}}\nchain:\n  convention: {convention}\n  links:\n"
+                + "\n".join(rows) + "\n")
+
+    # Joint i's frame in the parent joint's: the parent's constants Tz(d) Tx(a) Rx(alpha) (d only
+    # if the parent is revolute; a prismatic parent's constant Rz(theta) comes first), and the
+    # link's com and inertia in its joint frame: its own constants applied.
+    bodies, urdf = [], ['<robot name="arm">', '  <link name="base"/>']
+    for i, link in enumerate(links):
+        before = links[i - 1] if i else None
+        xyz, roll, yaw = np.zeros(3), "0", 0.0
+        if before is not None:
+            roll = before["alpha"]
+            if before["joint"] == "revolute":
+                xyz = np.array([before["a"], 0.0, before["fixed"]])
+            else:
+                yaw = before["fixed"]
+                xyz = turn("z", yaw) @ np.array([before["a"], 0.0, 0.0])
+        R = turn("x", twists[link["alpha"]])
+        if link["joint"] == "revolute":
+            R_link, shift = R, np.array([link["a"], 0.0, link["fixed"]])
+        else:
+            R_link, shift = turn("z", link["fixed"]) @ R, turn("z", link["fixed"]) @ np.array([link["a"], 0.0, 0.0])
+        com = R_link @ link["com"] + shift
+        inertia = six(R_link @ tensor(link["inertia"]) @ R_link.T)
+        parent = "world" if i == 0 else f"l{i}"
+        bodies.append(f"  l{i + 1}:\n    parent: {parent}\n    joint: {{type: {link['joint']}, coordinate: q{i + 1}, "
+                      f"axis: [0, 0, 1], origin: {{xyz: [{text(xyz)}], rpy: [{roll}, 0, {yaw!r}]}}}}\n"
+                      f"    mass: {link['mass']}\n    com: [{text(com)}]\n    inertia: [{text(inertia)}]")
+        kind = "prismatic" if link["joint"] == "prismatic" else "continuous"
+        limit = '<limit effort="1" velocity="1" lower="-1" upper="1"/>' if kind == "prismatic" else ""
+        urdf.append(f'  <link name="l{i + 1}"><inertial><origin xyz="{" ".join(repr(float(x)) for x in com)}"/>'
+                    f'<mass value="{link["mass"]}"/><inertia ' + " ".join(
+                        f'{k}="{v!r}"' for k, v in zip(("ixx", "iyy", "izz", "ixy", "ixz", "iyz"), map(float, inertia)))
+                    + '/></inertial></link>')
+        urdf.append(f'  <joint name="j{i + 1}" type="{kind}"><parent link="{"base" if i == 0 else f"l{i}"}"/>'
+                    f'<child link="l{i + 1}"/><origin xyz="{" ".join(repr(float(x)) for x in xyz)}" '
+                    f'rpy="{twists[roll]!r} 0 {yaw!r}"/><axis xyz="0 0 1"/>{limit}</joint>')
+    coordinates = ", ".join(f"q{i + 1}" for i in range(joints))
+    on_joints = (f"name: arm\ncoordinates: [{coordinates}]\nparameters: {{g: 9.81}}\ngravity: [0, 0, -g]\n"
+                 "inputs: {" + ", ".join(f"tau_q{i + 1}: q{i + 1}" for i in range(joints)) + "}\n"
+                 "bodies:\n" + "\n".join(bodies) + "\n")
+    return {"dh": ("arm_dh.yaml", chain("dh")), "modified_dh": ("arm_modified.yaml", chain("modified_dh")),
+            "bodies_on_joints": ("arm_joints.yaml", on_joints), "urdf": ("arm.urdf", "\n".join(urdf + ["</robot>"]) + "\n")}

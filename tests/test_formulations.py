@@ -119,3 +119,38 @@ def test_a_number_times_a_sum_is_multiplied_out_where_that_saves_an_operation():
     assert numbers_distributed(2 * (3 * a + 5 * b)) == 6 * a + 10 * b
     assert numbers_distributed(a + 2 * (3 * a + 5 * b) * b) == a + 2 * (3 * a + 5 * b) * b  # not a plain product
     assert numbers_distributed(2 * (a + b)) == 2 * (a + b)  # would cost one more
+
+
+@pytest.mark.parametrize("seed", [6, 7])
+def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed, tmp_path):
+    """A random arm as a standard-DH chain, a modified-DH chain, bodies on joints and a URDF:
+    the same D, C, G at random states (against Pinocchio's model of the DH table too), and code
+    of the same cost within 5 % (one tree model inside: each link in the frame at its joint)."""
+    import numpy as np
+
+    import pinocchio as pin
+    from generated import import_python
+    from lagrangegen.emit.code import CodeNames, routines
+    from lagrangegen.examples import pinocchio_model, same_arm_four_ways
+    costs, modules = {}, {}
+    for form, (name, text) in same_arm_four_ways(seed).items():
+        path = tmp_path / name
+        path.write_text(text)
+        equations = derive_for_code(load_spec(path))
+        costs[form] = {r.name: sum(r.operation_counts()) for r in routines(equations, CodeNames(equations))}
+        (tmp_path / form).mkdir()
+        modules[form] = import_python(equations, tmp_path / form)
+    reference = pinocchio_model(tmp_path / "arm_dh.yaml")
+    data = reference.createData()
+    rng = np.random.default_rng(seed)
+    for _ in range(3):
+        q, qd = rng.uniform(-1.5, 1.5, (2, 6))
+        D = pin.crba(reference, data, q)
+        D = np.triu(D) + np.triu(D, 1).T
+        for form, module in modules.items():
+            assert np.allclose(module.D(q), D, atol=1e-10), form
+            assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q, qd), atol=1e-10), form
+            assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q), atol=1e-10), form
+    for function in ("DCG", "forward_dynamics", "inverse_dynamics"):
+        counts = [cost[function] for cost in costs.values()]
+        assert max(counts) <= 1.05 * min(counts), (function, costs)
