@@ -243,3 +243,74 @@ def test_a_hand_factors_its_inertia_matrix_finger_by_finger(tmp_path):
         friction = import_python(equations, tmp_path).F(q, qd)
         status, qdd = c.call("forward_dynamics", [q, qd, tau + friction], reference.nv, c.params())
         assert status == 0 and np.allclose(qdd, pin.aba(reference, data, q_pin, qd, tau), rtol=1e-8, atol=1e-8)
+
+
+UR5_TUNED = """
+name: ur5_tuned
+urdf: {urdf}
+parameters: {{g: 9.81, J_m: 0.0001}}
+root: base_link
+tip: wrist_2_link
+motors: {{shoulder_pan_joint: {{inertia: J_m, ratio: 100}}}}
+damping: {{shoulder_pan_joint: 0.5}}
+coulomb: {{elbow_joint: 0.1}}
+symbolic: [forearm_link]
+"""
+
+
+def test_a_description_from_a_urdf_with_a_sub_tree_motors_friction_and_symbolic_links(tmp_path):
+    """`urdf:` in a description: the UR5 from its base to wrist_2 (wrist_3 and the tool dropped),
+    a motor's rotor on the first joint, damping and Coulomb friction, the forearm's inertial
+    parameters symbolic. Against Pinocchio's model of the URDF cut by hand to the same links,
+    with the rotor as armature and the forearm's mass changed."""
+    import xml.etree.ElementTree as ET
+    source = os.path.join(_robots_folder(), "ur_description/urdf/ur5_robot.urdf")
+    description = tmp_path / "ur5_tuned.yaml"
+    description.write_text(UR5_TUNED.format(urdf=source))
+    equations = derive_for_code(load_spec(description))
+    module = import_python(equations, tmp_path)
+    assert list(module.COORDINATES) == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                                        "wrist_2_joint"]
+    assert module.PARAMETERS["m_forearm_link"] == 2.275  # the URDF's mass, now a parameter
+    tree = ET.parse(source)
+    robot = tree.getroot()
+    dropped = {"wrist_3_link", "ee_link", "tool0"}
+    for element in list(robot):
+        if (element.tag == "link" and element.get("name") in dropped) or (
+                element.tag == "joint" and element.find("child").get("link") in dropped):
+            robot.remove(element)
+    cut = tmp_path / "ur5_cut.urdf"
+    tree.write(cut)
+    reference = pin.buildModelFromUrdf(str(cut))
+    assert reference.nv == 5
+    reference.armature[0] = 100**2 * 0.0001
+    forearm = reference.getJointId("elbow_joint")
+    heavier = dict(module.PARAMETERS, m_forearm_link=3.0)
+    inertia = reference.inertias[forearm]
+    reference.inertias[forearm] = pin.Inertia(3.0, inertia.lever, inertia.inertia)
+    data = reference.createData()
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        q, qd = rng.uniform(-1.5, 1.5, (2, 5))
+        D = pin.crba(reference, data, q)
+        assert np.allclose(module.D(q, heavier), np.triu(D) + np.triu(D, 1).T, atol=1e-10)
+        assert np.allclose(module.C(q, qd, heavier), pin.computeCoriolisMatrix(reference, data, q, qd), atol=1e-10)
+        assert np.allclose(module.G(q, heavier), pin.computeGeneralizedGravity(reference, data, q), atol=1e-10)
+        friction = np.array([0.5 * qd[0], 0, 0.1 * np.sign(qd[2]), 0, 0])
+        assert np.allclose(module.F(q, qd), friction, atol=1e-12)
+
+
+@pytest.mark.parametrize("line, message", [
+    ("tip: nowhere_link", "'nowhere_link' is not a link of the robot"),
+    ("motors: {no_joint: {inertia: 1}}", "'no_joint' is not a moving joint"),
+    ("symbolic: [nothing]", "'nothing' is not a link"),
+    ("bodies: {}", "unknown key"),
+])
+def test_bad_urdf_descriptions_are_located(line, message, tmp_path):
+    from lagrangegen.errors import SpecError
+    source = os.path.join(_robots_folder(), "ur_description/urdf/ur5_robot.urdf")
+    description = tmp_path / "bad.yaml"
+    description.write_text(f"urdf: {source}\n{line}\n")
+    with pytest.raises(SpecError) as error:
+        load_spec(description)
+    assert message in str(error.value) and error.value.where.line >= 1, str(error.value)

@@ -225,7 +225,7 @@ def load_spec(path: str | Path, exact_angles: bool = False) -> Spec:
         from lagrangegen.spec.urdf import load_urdf
         return load_urdf(path, exact_angles)
     root, digest = compose_file(path)
-    return _Reader(str(path)).spec(root, digest)
+    return _Reader(str(path), exact_angles).spec(root, digest)
 
 
 def validate(spec: Spec) -> Spec:
@@ -240,8 +240,9 @@ def validate(spec: Spec) -> Spec:
 class _Reader:
     """Turns YAML nodes into spec objects; every complaint names the node's place."""
 
-    def __init__(self, path: str):
+    def __init__(self, path: str, exact_angles: bool = False):
         self.path = path
+        self.exact_angles = exact_angles  # of a URDF that the description names (spec.robot)
 
     def fail(self, node: yaml.Node, message: str) -> NoReturn:
         raise SpecError(location(self.path, node), message)
@@ -328,6 +329,10 @@ class _Reader:
     # -- the description ---------------------------------------------------------------------
 
     def spec(self, root: yaml.Node, digest: str) -> Spec:
+        if isinstance(root, yaml.MappingNode) and any(getattr(k, "value", None) == "urdf" for k, _ in root.value):
+            from lagrangegen.spec.robot import ROBOT_KEYS, robot_description
+            return robot_description(self, self.mapping(root, "the description", ROBOT_KEYS, required=("urdf",)),
+                                     digest, self.exact_angles)
         top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
         for key, limit in MAX_ENTRIES.items():
             node = top.get(key)

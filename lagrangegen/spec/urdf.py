@@ -88,9 +88,10 @@ def right_angle(text: str) -> str:
     return f"{quarter}*pi/2"
 
 
-def load_urdf(path: Path, exact_angles: bool = False) -> Spec:
+def load_urdf(path: Path, exact_angles: bool = False, root_link=None, tips=()) -> Spec:
     """A URDF robot as a description; right angles as written are right angles (`right_angle`)
-    unless `exact_angles`."""
+    unless `exact_angles`. With `root_link` and `tips` (Names of links), the sub-tree from that
+    link (held fixed where it is at zero joint angles) to those links (default: all below it)."""
     shown = str(path)
     data = read_bounded(path, shown)
     builder = _LocatingBuilder()
@@ -107,7 +108,33 @@ def load_urdf(path: Path, exact_angles: bool = False) -> Spec:
         raise SpecError(Location(shown, expat.CurrentLineNumber, expat.CurrentColumnNumber + 1),
                         f"{type(exc).__name__.replace('Forbidden', '')} not allowed in a URDF (nothing is read from "
                         "outside the file)") from None
-    return _Robot(shown, builder.where, exact_angles).spec(root, hashlib.sha256(data).hexdigest())
+    return _Robot(shown, builder.where, exact_angles).spec(root, hashlib.sha256(data).hexdigest(), root_link, tips)
+
+
+def _sub_tree(order: list[str], child_of: dict, root_link, tips) -> tuple[list[str], set[str]]:
+    """(the links of the sub-tree from `root_link` to `tips`, in the same order, with the path
+    down to `root_link` first; the links on that path, whose joints are held at zero)."""
+    parent = {link: joint.find("parent").get("link") for link, joint in child_of.items()}
+    ancestors = lambda link: [] if link not in parent else [parent[link], *ancestors(parent[link])]
+    for name in ([root_link] if root_link is not None else []) + list(tips):
+        if name.text not in order:
+            raise SpecError(name.where, f"{name.text!r} is not a link of the robot")
+    top = root_link.text if root_link is not None else order[0]
+    below = {link for link in order if link == top or top in ancestors(link)}
+    if tips:
+        for tip in tips:
+            if tip.text not in below:
+                raise SpecError(tip.where, f"link {tip.text!r} is not below the root link {top!r}")
+        below = {link for link in below if link == top or any(link == t.text or link in ancestors(t.text) for t in tips)}
+    held = set(ancestors(top) + [top]) if top != order[0] else set()  # the path from the robot's root
+    return [link for link in order if link in below or link in held], held & set(child_of)
+
+
+def _held(joint):
+    """A copy of the joint, fixed at its zero position."""
+    copy = ElementTree.Element("joint", dict(joint.attrib, type="fixed"))
+    copy.extend(child for child in joint if child.tag != "mimic")
+    return copy
 
 
 class _Robot:
@@ -132,7 +159,7 @@ class _Robot:
             self.fail(element, f"{attribute} must have {count} numbers, not {text!r}")
         return tuple(Expr(p, self.at(element) if element is not None else Location(self.shown, 1, 1)) for p in parts)
 
-    def spec(self, root, digest: str) -> Spec:
+    def spec(self, root, digest: str, root_link=None, tips=()) -> Spec:
         if root.tag != "robot":
             self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
         taken: set[str] = {"g", "world"}  # "world" is the parent of the root link
@@ -188,6 +215,11 @@ class _Robot:
             stack.extend(j.find("child").get("link") for j in reversed(children[link_name]))
         if len(order) != len(links):
             self.fail(root, "some links are not reachable from the root (a cycle?)")
+        order, held = _sub_tree(order, child_of, root_link, tips)
+        for link in held:
+            joint = child_of[link]
+            child_of[link] = _held(joint)
+            self.where[child_of[link]] = self.where.get(joint, (1, 1))
 
         body_names = {n: identifier(n, taken) for n in order}
         coordinate_of: dict[str, str] = {}
