@@ -3,13 +3,16 @@
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
-parameters of every link symbolic) and the Panda:
+parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
+xArm7, the Allegro hand and Baxter, read from their files; mimic joints as joints of their own,
+which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 and 30 joints:
   1. `lagrangegen derive --format c` end to end (a new process: start-up included) and its peak
      memory, next to sympy.physics.mechanics' LagrangesMethod and KanesMethod deriving the same
-     system (mass matrix and forcing), each in a new process with a time limit;
+     system (mass matrix and forcing), each in a new process with a time limit (the arms and the
+     PUMA and Panda: mechanics reads no URDF, and takes past the limit for the long chains);
   2. operation counts (arithmetic, and function calls) of the generated D, C, G after CSE;
   3. the generated C per call (D + C + G as three calls and as the one call DCG; forward
-     dynamics), gcc -O2, next to Pinocchio's C++
+     dynamics) and gcc's time for it, gcc -O2, next to Pinocchio's C++
      (crba + computeCoriolisMatrix + computeGeneralizedGravity; aba), g++ -O2 from the headers of
      the `pin` wheel (Eigen from `pip install cmeel-eigen`), on the same models and states;
   4. the generated Python per call, one state and per state in a batch of 10,000, next to

@@ -163,12 +163,14 @@ class Tape:
             self._named[value] = symbol
         return self._named[value]
 
-    def values(self) -> dict:
-        """Each name's value in the declared symbols (for what reads the equations whole)."""
-        full: dict = {}
-        for symbol, value in self.entries:
-            full[symbol] = replaced(value, full)
-        return full
+
+def written_out(intermediates) -> dict:
+    """{name: value in the declared symbols} of a tape's entries (for what reads the equations
+    whole: text, check; small systems)."""
+    full: dict = {}
+    for symbol, value in intermediates:
+        full[symbol] = replaced(value, full)
+    return full
 
 
 def _is_leaf(value) -> bool:

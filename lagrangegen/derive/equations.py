@@ -23,7 +23,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from lagrangegen.algebra import E, Tape, replaced, terms, to_engine
+from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia_and_christoffel_matrices,
                                         newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross, rate
@@ -79,9 +79,7 @@ class Equations:
         if not self.engine.intermediates:
             return matrix
         if self._values is None:
-            tape = Tape()
-            tape.entries = list(self.engine.intermediates)
-            object.__setattr__(self, "_values", tape.values())
+            object.__setattr__(self, "_values", written_out(self.engine.intermediates))
         return E.Matrix(*matrix.shape, [replaced(e, self._values) for e in matrix])
 
     _values = None

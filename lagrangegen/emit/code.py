@@ -150,10 +150,10 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str, intermedia
     return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced[len(intermediates):]]
 
 
-def needed_intermediates(expressions, intermediates) -> list[tuple]:
-    """The intermediates (symbol, value), in their order, that the expressions need; each used
-    only once is written into where it is used instead (numbers then meet and merge, and no
-    temporary holds a value read once)."""
+def needed_intermediates(expressions, intermediates) -> tuple[list[tuple], dict]:
+    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
+    value} of those used only once): these are written into where they are used instead
+    (numbers then meet and merge, and no temporary holds a value read once)."""
     position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
     uses: dict = {}
     pending = [s for e in expressions for s in e.free_symbols if s in position]
@@ -275,14 +275,16 @@ def _plan(equations: Equations, names: CodeNames):
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
-# with each distinct subexpression counted once (measured on the specs, random chains and the
-# URDF robots: 0.6 to 1): a formulation whose input falls short of the best code by more cannot
-# win, and its CSE (the expensive step) is skipped.
+# with each distinct subexpression counted once (measured on the specs and random chains: 0.34 at
+# the lowest, the symbolic 3R arm's expanded C; tests/test_formulations.py checks that no winner
+# is skipped): the expanded formulation, whose input falls short of the other's code by more,
+# cannot win, and its CSE (the expensive step) is skipped.
 CSE_KEEPS_AT_LEAST = 0.15
 
 
 def unshared_operations(outputs: dict) -> int:
-    """The arithmetic operations of the outputs, each distinct subexpression counted once."""
+    """The arithmetic operations of the outputs (of equations without intermediates), each
+    distinct subexpression counted once."""
     seen, count = set(), 0
     pending = [e for matrix in outputs.values() for e in matrix]
     while pending:
