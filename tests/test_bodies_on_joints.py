@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 import yaml
 
-from conftest import SPECS, code_equations_of
+from conftest import SPECS, code_equations_of, equations_of
 from generated import import_python
 from lagrangegen.derive import derive, derive_for_code
 from lagrangegen.model import build_model
@@ -171,3 +171,55 @@ def test_gyroscope_in_gimbals_equals_its_rotations_by_hand(write_spec):
     # and the textbook's rotor term: d33 = Cr (spin about its own axis, inertia Cr)
     Cr = next(p.symbol for p in on_joints.model.parameters if p.symbol.name == "Cr")
     assert sp.simplify(on_joints.D[2, 2] - Cr) == 0
+
+
+PLANAR_TREE_ON_JOINTS = """
+name: tree
+coordinates: [q1, q2, q3]
+parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
+gravity: [0, -g, 0]
+bodies:
+  torso:                       # turns about z at the origin, its com at its middle
+    joint: {type: revolute, coordinate: q1, axis: [0, 0, 1]}
+    mass: m1
+    inertia: [0, 0, I1]
+  left:                        # two arms hinged at the torso's two ends: the tree branches
+    parent: torso
+    joint: {type: revolute, coordinate: q2, axis: [0, 0, 1], origin: {xyz: [L, 0, 0]}}
+    mass: m2
+    com: [l2, 0, 0]
+    inertia: [0, 0, I2]
+  right:
+    parent: torso
+    joint: {type: revolute, coordinate: q3, axis: [0, 0, 1], origin: {xyz: [-L, 0, 0], rpy: [0, 0, pi]}}
+    mass: m3
+    com: [l3, 0, 0]
+    inertia: [0, 0, I3]
+"""
+
+PLANAR_TREE_BY_HAND = """
+name: tree
+coordinates: [q1, q2, q3]
+parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
+gravity: [0, -g]
+bodies:
+  torso: {mass: m1, com: [0, 0], angle: q1, inertia: I1}
+  left: {mass: m2, com: [L*cos(q1) + l2*cos(q1 + q2), L*sin(q1) + l2*sin(q1 + q2)], angle: q1 + q2, inertia: I2}
+  right: {mass: m3, com: [-L*cos(q1) - l3*cos(q1 + q3), -L*sin(q1) - l3*sin(q1 + q3)], angle: q1 + q3 + pi,
+          inertia: I3}
+"""
+
+
+def test_a_branching_planar_tree_equals_its_positions_written_out(write_spec):
+    """A torso with an arm hinged at each end, as bodies on joints (in 3-D, about z) and as planar
+    bodies whose positions and angles are written by hand: the same D, C, G, symbolically."""
+    tree = equations_of(write_spec(PLANAR_TREE_ON_JOINTS, "tree.yaml"))
+    hand = equations_of(write_spec(PLANAR_TREE_BY_HAND, "by_hand.yaml"))
+    for name in "DCG":
+        difference = (getattr(tree, name) - getattr(hand, name)).applyfunc(canonical)
+        assert difference == sp.zeros(*difference.shape), name
+    recursive = derive(build_model(load_spec(write_spec(PLANAR_TREE_ON_JOINTS, "tree_r.yaml")), expanded=False))
+    assert recursive.model.joints is not None and [j.parent for j in recursive.model.joints] == [-1, 0, 0]
+    for name in "DCG":  # the tree's recursions too
+        difference = (getattr(recursive, name) - getattr(hand, name)).applyfunc(canonical)
+        assert difference == sp.zeros(*difference.shape), name

@@ -216,6 +216,10 @@ def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
     assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
     assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
     assert np.allclose(module.inverse_dynamics(q, qd, qdd), pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+    # each generated function is the cheaper formulation's (the CSE skipped skips no winner)
+    from test_formulations import cheapest_per_function
+    for function, (made, each) in cheapest_per_function(equations).items():
+        assert made == min(each), (function, made, each)
     # the C forward dynamics factors D along the tree's branches (coordinate_parents): against aba
     c = CModel(equations, folder)
     tau = rng.uniform(-1, 1, reference.nv)
