@@ -223,3 +223,63 @@ def test_a_branching_planar_tree_equals_its_positions_written_out(write_spec):
     for name in "DCG":  # the tree's recursions too
         difference = (getattr(recursive, name) - getattr(hand, name)).applyfunc(canonical)
         assert difference == sp.zeros(*difference.shape), name
+
+
+PLANAR_TREE_IN_2D = """
+name: tree
+coordinates: [q1, q2, q3]
+parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
+gravity: [0, -g]
+bodies:
+  torso: {joint: {type: revolute, coordinate: q1}, mass: m1, inertia: I1}
+  left: {parent: torso, joint: {type: revolute, coordinate: q2, origin: {xy: [L, 0]}}, mass: m2, com: [l2, 0],
+         inertia: I2}
+  right: {parent: torso, joint: {type: revolute, coordinate: q3, origin: {xy: [-L, 0], angle: pi}}, mass: m3,
+          com: [l3, 0], inertia: I3}
+"""
+
+CART_POLE_ON_JOINTS = """
+name: cart_pole
+coordinates: [x, theta]
+parameters: {M: 1.0, m: 0.1, l: 0.5, I: 0.0083, b: 0.1, g: 9.81}
+inputs: {force: x}
+gravity: [0, -g]
+bodies:
+  cart: {joint: {type: prismatic, coordinate: x, axis: [1, 0]}, mass: M}
+  pole:                         # upright at theta = 0, theta clockwise
+    parent: cart
+    joint: {type: revolute, coordinate: theta, origin: {angle: pi/2}}
+    mass: m
+    com: [l, 0]
+    inertia: I
+dampers:
+  - {coefficient: b, on: x}
+"""
+
+
+def test_planar_bodies_on_joints_in_2d(write_spec):
+    """The same branching tree written in 2-D (com [x, y], a scalar inertia, origin xy and
+    angle), and a cart-pole as a cart on a prismatic joint with the pole hinged on it: the same
+    D, C, G, F, B as written out by hand (the cart-pole of specs/, whose pole turns the other way)."""
+    tree = equations_of(write_spec(PLANAR_TREE_IN_2D, "tree2d.yaml"))
+    hand = equations_of(write_spec(PLANAR_TREE_BY_HAND, "by_hand2.yaml"))
+    same = lambda a, b: all(canonical(e) == 0 for e in (a - b))
+    for name in "DCG":
+        assert same(getattr(tree, name), getattr(hand, name)), name
+    cart = equations_of(write_spec(CART_POLE_ON_JOINTS, "cart.yaml"))
+    reference = equations_of(SPECS / "cart_pole.yaml")
+    # the joint's angle is counter-clockwise, the reference's theta clockwise: q = -theta, so
+    # D, C turn to flip D flip and G, F, B to flip G (flip = diag(1, -1)), q and q' negated
+    theta, theta_dot = reference.model.coordinates[1], reference.model.velocities[1]
+    negated = {theta: -theta, theta_dot: -theta_dot}
+    flip = sp.diag(1, -1)
+    for name in "DCGFB":
+        ours = flip * getattr(cart, name).xreplace(negated)
+        ours = ours * flip if name in "DC" else ours
+        assert same(ours, getattr(reference, name)), (name, ours)
+
+
+def test_a_planar_body_on_a_joint_refuses_spatial_keys(write_spec, run_cli):
+    text = PLANAR_TREE_IN_2D.replace("origin: {xy: [L, 0]}", "axis: [0, 0, 1], origin: {xy: [L, 0]}")
+    status, _, err = run_cli("check", write_spec(text, "bad2d.yaml"))
+    assert status == 2 and "turns about z: give no axis" in err, err

@@ -72,7 +72,7 @@ def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
     def frame_of(name: str) -> Frame:
         if name not in frames:
             body = on_joints[name]
-            parent = (world_frame(len(table.q), gravity if gravity is not None and len(gravity) == 3 else E.zeros(3, 1))
+            parent = (world_frame(len(table.q), in_space(gravity) if gravity is not None else E.zeros(3, 1))
                       if body.parent.text == "world" else frame_of(body.parent.text))
             rotation, offset, coordinate = joint_placement(body.joint, table, f"body {name!r}: joint")
             placements[name] = Placement(rotation, offset, coordinate, body.parent.text)
@@ -82,6 +82,12 @@ def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
     for name in on_joints:
         frame_of(name)
     return tuple(build_body(b, table, gravity, frames) for b in specs), placements, frames
+
+
+def in_space(gravity):
+    """Gravity as a 3-vector: a planar one (gx, gy) lies in the plane z = 0 that planar bodies on
+    joints are embedded in."""
+    return E.Matrix([*gravity, 0]) if len(gravity) == 2 else gravity
 
 
 def joint_placement(joint: JointSpec, table: SymbolTable, what: str):

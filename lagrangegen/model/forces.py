@@ -30,6 +30,8 @@ def input_column(given: InputSpec, spec: Spec, bodies: dict[str, Body], frames: 
     if body_spec is None and link is None:
         raise SpecError(given.body.where, f"{what}: there is no body or chain link {name!r}")
     where = (given.torque or given.force)[0].where
+    if body_spec is not None and body_spec.joint is not None and body_spec.joint.planar:
+        direction, at = _in_space(direction, kind, where, what), _in_space(at, "force", where, what)
     if link is not None or body_spec.joint is not None or body_spec.frame is not None:
         # in a frame of the kinematics: a chain link's, a body's on a joint, or the link frame a body sits in
         frame = frames[body_spec.frame.text if body_spec is not None and body_spec.frame is not None else name]
@@ -69,6 +71,16 @@ def _world_body_column(given, body_spec, body: Body, direction, at, kind, where,
     point = com if at is None else com + rotation * _placed(at, size, where, what)
     world = rotation * direction if given.axes == "body" else direction
     return point.jacobian(q).T * world
+
+
+def _in_space(vector, kind: str, where, what: str):
+    """A planar body on a joint's 2-D force or point (x, y) as (x, y, 0), its torque t as (0, 0, t)
+    (it is embedded in 3-D, turning about z)."""
+    if vector is None:
+        return None
+    size = 1 if kind == "torque" else 2
+    _require_length(vector, size, where, what, kind)
+    return E.Matrix([0, 0, vector[0]]) if kind == "torque" else E.Matrix([vector[0], vector[1], 0])
 
 
 def _link_com(spec: Spec, name: str, table: SymbolTable, what: str):

@@ -9,7 +9,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
-from lagrangegen.model.bodies import Body, build_bodies, tree_joints
+from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column
 from lagrangegen.model.chain import Joint, build_chain, coulomb_force
 from lagrangegen.model.kinematics import as_built
@@ -159,7 +159,7 @@ def _recursion_gravity(spec: Spec, chain, tree, gravity):
         return None
     if chain is not None:
         return chain.base_gravity if chain.joints and not spec.bodies else None
-    return gravity if tree is not None and gravity is not None else None
+    return in_space(gravity) if tree is not None and gravity is not None else None
 
 
 def _total(terms: list[sp.Expr]) -> sp.Expr:
@@ -172,8 +172,10 @@ def _total(terms: list[sp.Expr]) -> sp.Expr:
 def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
     """The gravity vector, after checking that it and all world centres of mass agree in size."""
     sizes = {len(b.com) for b in spec.bodies if b.com is not None and b.frame is None and b.joint is None}
-    if spec.chain or any(b.joint is not None for b in spec.bodies):
+    if spec.chain or any(b.joint is not None and not b.joint.planar for b in spec.bodies):
         sizes.add(3)
+    if any(b.joint is not None and b.joint.planar for b in spec.bodies):
+        sizes.add(2)  # (embedded in 3-D: they take gravity as (gx, gy, 0))
     if len(sizes) > 1:
         where = spec.chain.where if spec.chain else spec.bodies[0].name.where
         raise SpecError(where, "all centres of mass must have the same number of components (2 or 3; "

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
 from typing import NoReturn
@@ -84,6 +84,9 @@ class JointSpec:
     axis: tuple[Expr, ...] | None  # 3 entries; default (1, 0, 0) as in URDF
     xyz: tuple[Expr, ...] | None
     rpy: tuple[Expr, ...] | None
+    # A planar joint, written in 2-D (origin xy and angle, a prismatic axis [x, y]) and embedded
+    # here in 3-D: turning about z, its plane z = 0.
+    planar: bool = False
 
 
 @dataclass(frozen=True)
@@ -474,13 +477,19 @@ class _Reader:
         if about not in ("com", "origin"):
             self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
         inertia = None
+        joint = self.joint(keys["joint"], what) if "joint" in keys else None
+        com_size = len(self.sequence(keys["com"], f"{what}: com")) if "com" in keys else None
+        planar = on_joint and (com_size == 2 or (joint is not None and joint.planar)
+                               or ("inertia" in keys and isinstance(keys["inertia"], yaml.ScalarNode)))
         if "inertia" in keys:
-            inertia = self.inertia(keys["inertia"], f"{what}: inertia", spatial="rotation" in keys or on_joint)
+            inertia = self.inertia(keys["inertia"], f"{what}: inertia",
+                                   spatial="rotation" in keys or (on_joint and not planar))
             if "angle" not in keys and "rotation" not in keys and not on_joint:
                 self.fail(keys["inertia"], f"{what}: an inertia needs an 'angle' (planar) or a 'rotation' (spatial)")
-        if on_joint and "com" in keys and len(self.sequence(keys["com"], f"{what}: com")) != 3:
-            self.fail(keys["com"], f"{what}: the com of a body on a joint has 3 components, in its own frame")
-        return BodySpec(
+        if on_joint and com_size is not None and com_size != (2 if planar else 3):
+            self.fail(keys["com"], f"{what}: the com of a body on a {'planar' if planar else 'spatial'} joint has "
+                                   f"{2 if planar else 3} components, in its own frame")
+        body = BodySpec(
             name=name,
             frame=self.name_reference(keys["frame"], f"{what}: frame") if "frame" in keys else None,
             mass=self.expr(keys["mass"], f"{what}: mass") if "mass" in keys else None,
@@ -491,10 +500,11 @@ class _Reader:
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
             parent=(self.name_reference(keys["parent"], f"{what}: parent") if "parent" in keys
                     else Name("world", location(self.path, node)) if on_joint else None),
-            joint=self.joint(keys["joint"], what) if "joint" in keys else (
+            joint=joint if joint is not None else (
                 JointSpec(location(self.path, node), "fixed", None, None, None, None) if on_joint else None),
             inertia_about=about,
         )
+        return self.planar_on_joint(body, node, keys, what) if planar else body
 
     def joint(self, node: yaml.Node, what: str) -> JointSpec:
         what = f"{what}: joint"
@@ -510,15 +520,52 @@ class _Reader:
         elif "coordinate" not in keys:
             self.fail(node, f"{what}: a {kind} joint needs the key 'coordinate'")
         xyz = rpy = None
+        planar = False
         if "origin" in keys:
-            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy"))
-            xyz = self.exprs(origin["xyz"], f"{what}: origin xyz", (3,)) if "xyz" in origin else None
-            rpy = self.exprs(origin["rpy"], f"{what}: origin rpy", (3,)) if "rpy" in origin else None
+            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy", "xy", "angle"))
+            planar = "xy" in origin or "angle" in origin
+            if planar and ("xyz" in origin or "rpy" in origin):
+                self.fail(keys["origin"], f"{what}: origin: give xy and angle (planar) or xyz and rpy (spatial)")
+            if planar:
+                where = location(self.path, keys["origin"])
+                xy = self.exprs(origin["xy"], f"{what}: origin xy", (2,)) if "xy" in origin else (Expr("0", where),) * 2
+                xyz = (*xy, Expr("0", where))
+                angle = self.expr(origin["angle"], f"{what}: origin angle") if "angle" in origin else Expr("0", where)
+                rpy = (Expr("0", where), Expr("0", where), angle)
+            else:
+                xyz = self.exprs(origin["xyz"], f"{what}: origin xyz", (3,)) if "xyz" in origin else None
+                rpy = self.exprs(origin["rpy"], f"{what}: origin rpy", (3,)) if "rpy" in origin else None
+        axis = self.exprs(keys["axis"], f"{what} axis", (2, 3)) if "axis" in keys else None
+        if axis is not None and (len(axis) == 2 or planar):
+            if kind != "prismatic":
+                self.fail(keys["axis"], f"{what}: a planar revolute joint turns about z: give no axis")
+            if len(axis) != 2:
+                self.fail(keys["axis"], f"{what}: a planar joint's axis has 2 components")
+            axis, planar = (*axis, Expr("0", location(self.path, keys["axis"]))), True
         return JointSpec(
             where=location(self.path, node), type=kind,
             coordinate=self.name_reference(keys["coordinate"], f"{what} coordinate") if "coordinate" in keys else None,
-            axis=self.exprs(keys["axis"], f"{what} axis", (3,)) if "axis" in keys else None,
-            xyz=xyz, rpy=rpy)
+            axis=axis, xyz=xyz, rpy=rpy, planar=planar)
+
+    def planar_on_joint(self, body: BodySpec, node: yaml.Node, keys: dict, what: str) -> BodySpec:
+        """A body on a joint given in 2-D (its com [x, y], inertia a scalar, or a planar joint),
+        embedded in 3-D: com (x, y, 0), inertia (0, 0, I), a revolute joint about z."""
+        joint = body.joint
+        if body.rotation is not None:
+            self.fail(keys["rotation"], f"{what}: a planar body on a joint turns with its joint: give no rotation")
+        if joint.type == "revolute" and joint.axis is not None:
+            self.fail(keys["joint"], f"{what}: a planar revolute joint turns about z: give no axis")
+        if not joint.planar and (joint.xyz is not None or joint.rpy is not None or joint.axis is not None):
+            self.fail(keys["joint"], f"{what}: a planar body's joint has origin {{xy, angle}} and a 2-D axis, "
+                                     "not xyz, rpy or a 3-D axis")
+        where = location(self.path, node)
+        zero = Expr("0", where)
+        com = (*body.com, zero) if body.com is not None else None
+        inertia = (zero, zero, body.inertia[0]) if body.inertia is not None else None
+        axis = joint.axis if joint.type != "revolute" else (zero, zero, Expr("1", where))
+        if joint.type == "prismatic" and axis is None:
+            axis = (Expr("1", where), zero, zero)
+        return replace(body, com=com, inertia=inertia, joint=replace(joint, axis=axis, planar=True))
 
     def system_name(self, node: yaml.Node) -> Name:
         name = self.name(node, "name")
