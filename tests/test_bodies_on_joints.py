@@ -173,11 +173,13 @@ def test_gyroscope_in_gimbals_equals_its_rotations_by_hand(write_spec):
     assert sp.simplify(on_joints.D[2, 2] - Cr) == 0
 
 
-PLANAR_TREE_ON_JOINTS = """
+TREE_HEAD = """
 name: tree
 coordinates: [q1, q2, q3]
 parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
-gravity: [0, -g, 0]
+"""
+
+PLANAR_TREE_ON_JOINTS = TREE_HEAD + """gravity: [0, -g, 0]
 bodies:
   torso:                       # turns about z at the origin, its com at its middle
     joint: {type: revolute, coordinate: q1, axis: [0, 0, 1]}
@@ -197,11 +199,7 @@ bodies:
     inertia: [0, 0, I3]
 """
 
-PLANAR_TREE_BY_HAND = """
-name: tree
-coordinates: [q1, q2, q3]
-parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
-gravity: [0, -g]
+PLANAR_TREE_BY_HAND = TREE_HEAD + """gravity: [0, -g]
 bodies:
   torso: {mass: m1, com: [0, 0], angle: q1, inertia: I1}
   left: {mass: m2, com: [L*cos(q1) + l2*cos(q1 + q2), L*sin(q1) + l2*sin(q1 + q2)], angle: q1 + q2, inertia: I2}
@@ -215,21 +213,18 @@ def test_a_branching_planar_tree_equals_its_positions_written_out(write_spec):
     bodies whose positions and angles are written by hand: the same D, C, G, symbolically."""
     tree = equations_of(write_spec(PLANAR_TREE_ON_JOINTS, "tree.yaml"))
     hand = equations_of(write_spec(PLANAR_TREE_BY_HAND, "by_hand.yaml"))
-    for name in "DCG":
-        difference = (getattr(tree, name) - getattr(hand, name)).applyfunc(canonical)
-        assert difference == sp.zeros(*difference.shape), name
     recursive = derive(build_model(load_spec(write_spec(PLANAR_TREE_ON_JOINTS, "tree_r.yaml")), expanded=False))
     assert recursive.model.joints is not None and [j.parent for j in recursive.model.joints] == [-1, 0, 0]
     for name in "DCG":  # the tree's recursions too
-        difference = (getattr(recursive, name) - getattr(hand, name)).applyfunc(canonical)
-        assert difference == sp.zeros(*difference.shape), name
+        assert _same(getattr(tree, name), getattr(hand, name)), name
+        assert _same(getattr(recursive, name), getattr(hand, name)), name
 
 
-PLANAR_TREE_IN_2D = """
-name: tree
-coordinates: [q1, q2, q3]
-parameters: {m1: 2.0, m2: 0.7, m3: 0.4, L: 0.3, l2: 0.25, l3: 0.35, I1: 0.05, I2: 0.01, I3: 0.02, g: 9.81}
-gravity: [0, -g]
+def _same(a, b) -> bool:
+    return all(canonical(e) == 0 for e in (a - b))
+
+
+PLANAR_TREE_IN_2D = TREE_HEAD + """gravity: [0, -g]
 bodies:
   torso: {joint: {type: revolute, coordinate: q1}, mass: m1, inertia: I1}
   left: {parent: torso, joint: {type: revolute, coordinate: q2, origin: {xy: [L, 0]}}, mass: m2, com: [l2, 0],
@@ -263,9 +258,8 @@ def test_planar_bodies_on_joints_in_2d(write_spec):
     D, C, G, F, B as written out by hand (the cart-pole of specs/, whose pole turns the other way)."""
     tree = equations_of(write_spec(PLANAR_TREE_IN_2D, "tree2d.yaml"))
     hand = equations_of(write_spec(PLANAR_TREE_BY_HAND, "by_hand2.yaml"))
-    same = lambda a, b: all(canonical(e) == 0 for e in (a - b))
     for name in "DCG":
-        assert same(getattr(tree, name), getattr(hand, name)), name
+        assert _same(getattr(tree, name), getattr(hand, name)), name
     cart = equations_of(write_spec(CART_POLE_ON_JOINTS, "cart.yaml"))
     reference = equations_of(SPECS / "cart_pole.yaml")
     # the joint's angle is counter-clockwise, the reference's theta clockwise: q = -theta, so
@@ -276,7 +270,7 @@ def test_planar_bodies_on_joints_in_2d(write_spec):
     for name in "DCGFB":
         ours = flip * getattr(cart, name).xreplace(negated)
         ours = ours * flip if name in "DC" else ours
-        assert same(ours, getattr(reference, name)), (name, ours)
+        assert _same(ours, getattr(reference, name)), (name, ours)
 
 
 def test_a_planar_body_on_a_joint_refuses_spatial_keys(write_spec, run_cli):
