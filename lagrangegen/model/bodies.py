@@ -8,7 +8,7 @@ rotation at a time, which keeps the expressions small.
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 
@@ -133,6 +133,33 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             inertia = turn * inertia * turn.T
         joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, body.mass, com, inertia,
                                     parent=position.get(placement.parent, -1)))
+    return _offsets_along_axes_moved(joints)
+
+
+def _offsets_along_axes_moved(joints: list) -> tuple:
+    """The joints with each revolute joint's offset along its own axis moved to its link's side:
+    a shift s along the axis commutes with the turn about it, so the link's frame may sit s
+    nearer its parent (its com and its children's origins s further out). Done where the axis is a
+    coordinate axis of the parent's frame (URDFs put shoulder offsets so: the UR5's 0.13585 along
+    its lift axis), which leaves that offset component zero and the recursions fewer products
+    (DH chains get the same in model.chain)."""
+    joints = list(joints)
+    for k, joint in enumerate(joints):
+        angular, linear = joint.subspace[:3, 0], joint.subspace[3:, 0]
+        if joint.index is None or any(e != 0 for e in linear):
+            continue
+        direction = joint.rotation * angular  # the axis in the parent's frame: constant for a turn about it
+        unit = [i for i, e in enumerate(direction) if e != 0]
+        if len(unit) != 1 or abs(direction[unit[0]]) != 1 or joint.offset[unit[0]] == 0:
+            continue
+        along = joint.offset[unit[0]] * direction[unit[0]]  # s: the offset's length along the axis
+        offset = E.Matrix(joint.offset)
+        offset[unit[0]] = 0
+        shift = angular * along  # the link's frame moves back by it: what it holds comes nearer by it
+        joints[k] = replace(joint, offset=offset, com=joint.com + shift)
+        for c, child in enumerate(joints):
+            if child.parent == k:
+                joints[c] = replace(child, offset=child.offset + shift)
     return tuple(joints)
 
 
