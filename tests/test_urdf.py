@@ -318,3 +318,27 @@ def test_bad_urdf_descriptions_are_located(line, message, tmp_path):
     with pytest.raises(SpecError) as error:
         load_spec(description)
     assert message in str(error.value) and error.value.where.line >= 1, str(error.value)
+
+
+def _deep_chain(links: int, moving: int) -> str:
+    """A URDF chain of `links` links, the first `moving` joints revolute, the rest fixed."""
+    inertial = '<inertial><mass value="0.1"/><inertia ixx="0.01" iyy="0.01" izz="0.01"/></inertial>'
+    parts = [f'<link name="l{i}">{inertial}</link>' for i in range(links)]
+    parts += [f'<joint name="j{i}" type="{"continuous" if i <= moving else "fixed"}"><parent link="l{i - 1}"/>'
+              f'<child link="l{i}"/><origin xyz="0 0 0.01"/><axis xyz="0 1 0"/></joint>' for i in range(1, links)]
+    return '<robot name="deep">\n' + "\n".join(parts) + "\n</robot>\n"
+
+
+def test_deep_and_motionless_urdfs(tmp_path, run_cli):
+    """A chain 1,000 links deep (past Python's recursion limit) derives; more links than a
+    description may have bodies, and a robot with no moving joint, are located errors."""
+    deep = tmp_path / "deep.urdf"
+    deep.write_text(_deep_chain(1000, 2))
+    status, _, err = run_cli("derive", deep, "--format", "python", "--output", f"{tmp_path}/deep.py")
+    assert status == 0, err
+    deep.write_text(_deep_chain(1100, 2))
+    status, _, err = run_cli("check", deep)
+    assert status == 2 and "1100 links; the limit is 1024" in err, err
+    deep.write_text(_deep_chain(5, 0))
+    status, _, err = run_cli("check", deep)
+    assert status == 2 and "no moving joint" in err and re.match(re.escape(str(deep)) + r":\d+:\d+: ", err), err

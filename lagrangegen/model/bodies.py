@@ -70,13 +70,18 @@ def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
     placements: dict[str, Placement] = {}
 
     def frame_of(name: str) -> Frame:
-        if name not in frames:
-            body = on_joints[name]
+        path = [name]  # the bodies from this one up to the first whose frame is made (no recursion:
+        while path[-1] not in frames and on_joints[path[-1]].parent.text != "world":  # trees are deep)
+            path.append(on_joints[path[-1]].parent.text)
+        for link in reversed(path):
+            if link in frames:
+                continue
+            body = on_joints[link]
             parent = (world_frame(len(table.q), in_space(gravity) if gravity is not None else E.zeros(3, 1))
-                      if body.parent.text == "world" else frame_of(body.parent.text))
-            rotation, offset, coordinate = joint_placement(body.joint, table, f"body {name!r}: joint")
-            placements[name] = Placement(rotation, offset, coordinate, body.parent.text)
-            frames[name] = child_frame(parent, rotation, offset, table.q, table.qd, table.form)
+                      if body.parent.text == "world" else frames[body.parent.text])
+            rotation, offset, coordinate = joint_placement(body.joint, table, f"body {link!r}: joint")
+            placements[link] = Placement(rotation, offset, coordinate, body.parent.text)
+            frames[link] = child_frame(parent, rotation, offset, table.q, table.qd, table.form)
         return frames[name]
 
     for name in on_joints:

@@ -25,8 +25,8 @@ import defusedxml.ElementTree as SafeElementTree
 
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.names import name_problem, system_name_problem
-from lagrangegen.spec.schema import (BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr, InputSpec,
-                                     JointSpec, Name, ParameterSpec, RotationSpec, Spec, validate)
+from lagrangegen.spec.schema import (MAX_ENTRIES, BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr,
+                                     InputSpec, JointSpec, Name, ParameterSpec, RotationSpec, Spec, validate)
 from lagrangegen.spec.source import MAX_NODES, read_bounded
 
 
@@ -113,20 +113,37 @@ def load_urdf(path: Path, exact_angles: bool = False, root_link=None, tips=()) -
 
 def _sub_tree(order: list[str], child_of: dict, root_link, tips) -> tuple[list[str], set[str]]:
     """(the links of the sub-tree from `root_link` to `tips`, in the same order, with the path
-    down to `root_link` first; the links on that path, whose joints are held at zero)."""
+    down to `root_link` first; the links on that path, whose joints are held at zero). Linear in
+    the links, without recursion (a URDF may be a chain of thousands)."""
+    if root_link is None and not tips:
+        return order, set()
     parent = {link: joint.find("parent").get("link") for link, joint in child_of.items()}
-    ancestors = lambda link: [] if link not in parent else [parent[link], *ancestors(parent[link])]
+
+    def path_up(link: str) -> list[str]:  # the link and its ancestors, nearest first
+        path = [link]
+        while path[-1] in parent:
+            path.append(parent[path[-1]])
+        return path
+
     for name in ([root_link] if root_link is not None else []) + list(tips):
-        if name.text not in order:
+        if name.text not in parent and name.text != order[0]:
             raise SpecError(name.where, f"{name.text!r} is not a link of the robot")
     top = root_link.text if root_link is not None else order[0]
-    below = {link for link in order if link == top or top in ancestors(link)}
+    below = {top}
+    for link in order:  # parents come first in the depth-first order
+        if link in parent and parent[link] in below:
+            below.add(link)
     if tips:
+        kept = {top}
         for tip in tips:
             if tip.text not in below:
                 raise SpecError(tip.where, f"link {tip.text!r} is not below the root link {top!r}")
-        below = {link for link in below if link == top or any(link == t.text or link in ancestors(t.text) for t in tips)}
-    held = set(ancestors(top) + [top]) if top != order[0] else set()  # the path from the robot's root
+            for link in path_up(tip.text):
+                if link == top or link in kept:
+                    break
+                kept.add(link)
+        below = kept
+    held = set(path_up(top)) if top != order[0] else set()  # the path from the robot's root
     return [link for link in order if link in below or link in held], held & set(child_of)
 
 
@@ -170,6 +187,9 @@ class _Robot:
         taken.add(name)
 
         links = {}
+        if len(root.findall("link")) > MAX_ENTRIES["bodies"]:
+            self.fail(root.findall("link")[MAX_ENTRIES["bodies"]],
+                      f"the robot has {len(root.findall('link'))} links; the limit is {MAX_ENTRIES['bodies']}")
         for link in root.findall("link"):
             if not link.get("name"):
                 self.fail(link, "a <link> needs a name")
@@ -229,6 +249,8 @@ class _Robot:
             if joint.get("type") != "fixed" and joint.find("mimic") is None:
                 coordinate_of[joint.get("name")] = identifier(joint.get("name"), taken)
                 coordinates.append(Name(coordinate_of[joint.get("name")], self.at(joint)))
+        if not coordinates:
+            self.fail(root, "the robot has no moving joint (every joint is fixed): nothing to derive")
         for link_name in order[1:]:
             joint = child_of[link_name]
             mimic = joint.find("mimic")
