@@ -78,11 +78,11 @@ class Equations:
         """An engine matrix of the equations with the intermediates (if any) written out."""
         if not self.engine.intermediates:
             return matrix
-        if self._values is None:
-            object.__setattr__(self, "_values", written_out(self.engine.intermediates))
-        return E.Matrix(*matrix.shape, [replaced(e, self._values) for e in matrix])
+        return E.Matrix(*matrix.shape, [replaced(e, self._written_out) for e in matrix])
 
-    _values = None
+    @cached_property
+    def _written_out(self) -> dict:
+        return written_out(self.engine.intermediates)
 
 
 def derive(model: Model, step=lambda description: None, D=None, tape: Tape | None = None) -> Equations:

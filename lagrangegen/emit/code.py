@@ -234,13 +234,13 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         candidates.append(_plan(equations.alternative, names))
     chosen = []
     for k, (name, arguments, _) in enumerate(candidates[0][1]):
-        options = []
+        options = []  # (operations, not expanded, routine)
         for formulation, plan in candidates:
-            if options and unshared_operations(plan[k][2]) * CSE_KEEPS_AT_LEAST > min(options)[0]:
+            if options and unshared_operations(plan[k][2]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
             routine = _routine(name, arguments, plan[k][2], formulation, names)
-            # at equal cost the expanded form, which reads like the equations
             options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
+        # at equal cost the expanded form, which reads like the equations
         chosen.append(min(options, key=lambda option: option[:2])[2])
     return tuple(chosen)
 

@@ -42,8 +42,8 @@ def double_of(number) -> float:
     if type(number).__name__ in UNDEFINED_KINDS:
         raise undefined_error(type(number).__name__)
     try:
-        text = str(number)
-        if number.is_Rational and len(text) > HUGE_DIGITS:  # past what Python's int() takes from text
+        text = str(number) if number.is_Rational else ""
+        if len(text) > HUGE_DIGITS:  # past what Python's int() takes from text
             numerator, _, denominator = text.partition("/")
             with decimal.localcontext() as context:
                 context.prec = 40  # then rounded to the double: off by far less than its last bit

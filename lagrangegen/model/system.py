@@ -94,9 +94,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     tree = tree_joints(spec.bodies, own_bodies, placements, table) if spec.is_tree else None
     symbols = table.symbols
 
-    # The recursive model keeps the bodies' potential in the engine: their heights are nested
-    # products there, which a conversion to sympy would walk as trees (a 30-joint chain: minutes)
-    # and which only `derive` reads, when the recursions do not give G themselves.
+    # the recursive model keeps the bodies' potential in the engine (`weights`): only `derive` reads it
     potential = [symbols.to_sympy(body.potential) for body in bodies] if expanded else []
     for spring in spec.springs:
         stretch = table.parse_position(spring.on, "a spring's 'on'")
@@ -179,7 +177,7 @@ def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
     if len(sizes) > 1:
         where = spec.chain.where if spec.chain else spec.bodies[0].name.where
         raise SpecError(where, "all centres of mass must have the same number of components (2 or 3; "
-                               "3 with a chain or bodies on joints)")
+                               "3 with a chain or spatial bodies on joints, 2 with planar ones)")
     if spec.gravity is None:
         return None
     gravity = sp.ImmutableMatrix([table.parse_position(e, "gravity") for e in spec.gravity])

@@ -108,7 +108,6 @@ def _symbolic(body, where):
         except ValueError:
             raise SpecError(exprs[0].where, f"symbolic: link {link!r} has an inertial value that is no number") from None
 
-
     def named(prefix: str, value: float) -> Expr:
         new.append(ParameterSpec(Name(f"{prefix}_{link}", where), value))
         return Expr(f"{prefix}_{link}", where)
