@@ -144,24 +144,42 @@ class Tape:
 
     def __init__(self):
         self.entries: list[tuple] = []  # (symbol, value) in order of computation
+        self.labels: dict = {}  # symbol -> (kind, link, component) where the recursion said what it is
         self._named: dict = {}
 
-    def keep(self, quantity):
-        """The quantity (an expression, a matrix, or a tuple of them) with each entry named."""
+    def keep(self, quantity, label=None):
+        """The quantity (an expression, a matrix, or a tuple of them) with each entry named.
+        `label` says what it is, for people: (kind, link) for a vector or matrix, whose entries
+        are then labelled (kind, link, "x"), (kind, link, "xy"), ...; a tuple of them for a tuple."""
         if isinstance(quantity, tuple):
-            return tuple(self.keep(x) for x in quantity)
+            labels = label if label is not None else (None,) * len(quantity)
+            return tuple(self.keep(x, part) for x, part in zip(quantity, labels))
         if hasattr(quantity, "shape"):
-            return E.Matrix(quantity.shape[0], quantity.shape[1], [self.named(e) for e in quantity])
-        return self.named(quantity)
+            rows, columns = quantity.shape
+            return E.Matrix(rows, columns, [
+                self.named(quantity[i, j], label and (*label, _component(i, j, rows, columns)))
+                for i in range(rows) for j in range(columns)])
+        return self.named(quantity, label and (*label, ""))
 
-    def named(self, value):
+    def named(self, value, label=None):
         if _is_leaf(value):
             return value
         if value not in self._named:
             symbol = E.Symbol(f"tape#{len(self.entries)}")
             self.entries.append((symbol, value))
             self._named[value] = symbol
+            if label is not None:
+                self.labels[symbol] = label
         return self._named[value]
+
+
+def _component(i: int, j: int, rows: int, columns: int) -> str:
+    """"x", "y", "z" of a 3-vector; "xy" of a 3 x 3 matrix; else the indices from 1."""
+    if rows == 3 and columns == 1:
+        return "xyz"[i]
+    if rows == 3 and columns == 3:
+        return "xyz"[i] + "xyz"[j]
+    return f"{i + 1}{j + 1}"
 
 
 def written_out(intermediates) -> dict:

@@ -15,11 +15,12 @@ import sympy as sp
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.equations import coriolis_is_expanded
-from lagrangegen.model.namespace import acceleration_symbol
+from lagrangegen.numeric import Program
 from lagrangegen.trig import canonical
 
 SAMPLES = 20
 STEP = 1e-5  # of the central differences
+TOLERANCE = 1e-6  # of a numeric comparison, relative to the larger of 1 and the values compared
 
 
 @dataclass(frozen=True)
@@ -65,20 +66,26 @@ def check(equations: Equations) -> Report:
     with np.errstate(all="ignore"):  # a value that is not real is a finding, not a warning
         findings = (
             _real_values(equations, values, states),
-            _symmetric(equations.D),
+            _symmetric(equations, numeric, states),
             _positive_definite(numeric, states),
             _skew(equations, numeric, states),
-            _gravity_gradient(equations),
-            _euler_lagrange(equations, numeric, states),
+            _gravity_gradient(equations, numeric, states),
+            _euler_lagrange(numeric, states),
         )
         rank = _input_rank(numeric, states) if model.inputs else 0
     return Report(n, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
                   int(rank), tuple(sampled), findings)
 
 
+def _symbolic(equations: Equations) -> bool:
+    """Whether a property is decided on the entries themselves (the expanded formulation's
+    normal form decides exactly); else numerically at the sampled states (the recursive one,
+    whose entries written out can be millions of terms)."""
+    return equations.formulation == "expanded"
+
+
 def _input_rank(numeric, states) -> int:
-    ranks = [np.linalg.matrix_rank(B) for B in (np.asarray(numeric.B(s[0]), dtype=float) for s in states)
-             if np.all(np.isfinite(B))]
+    ranks = [np.linalg.matrix_rank(B) for B in numeric.at(states[:, 0]).B if np.all(np.isfinite(B))]
     return max(ranks, default=0)
 
 
@@ -92,43 +99,69 @@ def _as_doubles(expr):
     return expr.xreplace(big) if big else expr
 
 
+@dataclass(frozen=True)
+class _Values:
+    """The equations and energies at P states: D, C (P, n, n), G, F, friction (P, n), B (P, n, m), V, R (P,)."""
+
+    D: np.ndarray
+    C: np.ndarray
+    G: np.ndarray
+    F: np.ndarray
+    B: np.ndarray
+    V: np.ndarray
+    R: np.ndarray
+    friction: np.ndarray
+
+
 class _Numeric:
-    """The equations, and the energies they come from, as numpy functions at fixed parameters."""
+    """The equations, and the energies they come from, as one numeric program (numeric.Program)
+    at fixed parameters, evaluated at many states at once."""
 
     def __init__(self, equations: Equations, values: dict):
-        model = equations.model
+        model, engine = equations.model, equations.engine
+        self.n, self.m = len(model.coordinates), len(model.inputs)
         self.values = values
-        q, qd = model.coordinates, model.velocities
-        qdd = tuple(acceleration_symbol(s) for s in q)
-        fixed = lambda m: _as_doubles(sp.Matrix(m).xreplace(values))
-        self.D = sp.lambdify([q], fixed(equations.D), "numpy", cse=True)
-        self.B = sp.lambdify([q], fixed(equations.B), "numpy", cse=True)
-        self.lhs = sp.lambdify([q, qd, qdd], fixed(
-            equations.D * sp.Matrix(qdd) + equations.C * sp.Matrix(qd) + equations.G + equations.F),
-            "numpy", cse=True)
-        self.V = sp.lambdify([q], fixed(sp.Matrix([model.total_potential])), "numpy", cse=True)
-        self.R = sp.lambdify([q, qd], fixed(sp.Matrix([model.dissipation])), "numpy", cse=True)
-        self.friction = sp.lambdify([q, qd], fixed(sp.Matrix(model.friction)), "numpy", cse=True)
+        potential = to_engine(model.potential) + model.weights
+        outputs = ([*engine.D, *engine.C, *engine.G, *engine.F, *engine.B, potential, to_engine(model.dissipation)]
+                   + [to_engine(f) for f in model.friction])
+        self.program = Program([*model.coordinates, *model.velocities], outputs, engine.intermediates, values)
 
-    def inertia(self, q) -> np.ndarray:
-        return np.asarray(self.D(q), dtype=float)
+    def at(self, q, qd=None) -> _Values:
+        """The values at the states q[p], qd[p] (P x n each; q' = 0 if not given)."""
+        q = np.atleast_2d(q)
+        qd = np.zeros_like(q) if qd is None else np.atleast_2d(qd)
+        out = self.program(np.concatenate([q, qd], axis=1).T).T  # P x outputs
+        n, m, P = self.n, self.m, len(q)
+        sizes = [n * n, n * n, n, n, n * m, 1, 1, n]
+        parts = np.split(out, np.cumsum(sizes)[:-1], axis=1)
+        shapes = [(P, n, n), (P, n, n), (P, n), (P, n), (P, n, m), (P,), (P,), (P, n)]
+        return _Values(*(part.reshape(shape) for part, shape in zip(parts, shapes)))
 
-    def inertia_derivatives(self, q) -> list[np.ndarray]:
-        """[dD/dq_i] by central differences."""
-        steps = STEP * np.eye(len(q))
-        return [(self.inertia(q + e) - self.inertia(q - e)) / (2 * STEP) for e in steps]
+    def inertia_rates(self, q, qd) -> np.ndarray:
+        """dD/dt = sum dD/dq_i q'_i: D's derivative along q', by a central difference (P x n x n)."""
+        step = STEP / np.maximum(1.0, np.abs(qd).max(axis=1, keepdims=True))
+        ahead, behind = self.at(q + step * qd).D, self.at(q - step * qd).D
+        return (ahead - behind) / (2 * step[:, :, None])
+
+    def gradients(self, q, qd):
+        """(dV/dq, dR/dq' (P x n each), [dD/dq_i] (n of P x n x n)) by central differences."""
+        grad_V, grad_R, dD = [], [], []
+        for e in STEP * np.eye(self.n):
+            ahead, behind = self.at(q + e, qd), self.at(q - e, qd)
+            grad_V.append((ahead.V - behind.V) / (2 * STEP))
+            dD.append((ahead.D - behind.D) / (2 * STEP))
+            grad_R.append((self.at(q, qd + e).R - self.at(q, qd - e).R) / (2 * STEP))
+        return np.stack(grad_V, axis=1), np.stack(grad_R, axis=1), dD
 
     def euler_lagrange(self, q, qd, qdd):
-        """d/dt(dT/dq') - dT/dq + dV/dq + dR/dq' + friction, with T = q'^T D q' / 2, by central
-        differences of D, V and R only: independent of the derived C and G."""
-        dD = self.inertia_derivatives(q)
-        steps = STEP * np.eye(len(q))
-        grad_V = np.array([float(self.V(q + e)[0][0]) - float(self.V(q - e)[0][0]) for e in steps]) / (2 * STEP)
-        grad_R = np.array([float(self.R(q, qd + e)[0][0]) - float(self.R(q, qd - e)[0][0]) for e in steps]) / (2 * STEP)
-        D_dot = sum(d * v for d, v in zip(dD, qd))
-        dT_dq = np.array([qd @ d @ qd / 2 for d in dD])
-        friction = np.asarray(self.friction(q, qd), dtype=float).ravel()
-        return self.inertia(q) @ qdd + D_dot @ qd - dT_dq + grad_V + grad_R + friction
+        """d/dt(dT/dq') - dT/dq + dV/dq + dR/dq' + friction (P x n), with T = q'^T D q' / 2, by
+        central differences of D, V and R only: independent of the derived C and G."""
+        grad_V, grad_R, dD = self.gradients(q, qd)
+        here = self.at(q, qd)
+        D_dot = sum(d * v[:, None, None] for d, v in zip(dD, qd.T))
+        dT_dq = np.stack([np.einsum("pi,pij,pj->p", qd, d, qd) / 2 for d in dD], axis=1)
+        return (np.einsum("pij,pj->pi", here.D, qdd) + np.einsum("pij,pj->pi", D_dot, qd) - dT_dq + grad_V + grad_R
+                + here.friction)
 
 
 def _real_values(equations: Equations, values: dict, states) -> Finding:
@@ -150,64 +183,80 @@ def _real_values(equations: Equations, values: dict, states) -> Finding:
     return Finding(name, True)
 
 
-def _symmetric(D: sp.Matrix) -> Finding:
-    n = D.shape[0]
-    bad = [(i + 1, j + 1) for i in range(n) for j in range(i) if sp.expand(D[i, j] - D[j, i]) != 0]
-    return Finding("D symmetric", not bad, f"asymmetric entries {bad}" if bad else "")
+def _symmetric(equations: Equations, numeric: _Numeric, states) -> Finding:
+    if _symbolic(equations):
+        D = equations.D
+        n = D.shape[0]
+        bad = [(i + 1, j + 1) for i in range(n) for j in range(i) if sp.expand(D[i, j] - D[j, i]) != 0]
+        return Finding("D symmetric", not bad, f"asymmetric entries {bad}" if bad else "")
+    name = f"D symmetric at {len(states)} sampled states"
+    D = numeric.at(states[:, 0]).D
+    asymmetry = np.abs(D - D.transpose(0, 2, 1)).max(axis=0)
+    bad = [(i + 1, j + 1) for i in range(numeric.n) for j in range(i)
+           if not asymmetry[i, j] <= TOLERANCE * max(1.0, np.abs(D).max())]
+    return Finding(name, not bad, f"asymmetric entries {bad}" if bad else "")
 
 
 def _positive_definite(numeric: _Numeric, states) -> Finding:
-    for state in states:
-        D = numeric.inertia(state[0])
+    name = f"D positive definite at {len(states)} sampled states"
+    for q, D in zip(states[:, 0], numeric.at(states[:, 0]).D):
         if not np.all(np.isfinite(D)):
-            return Finding(f"D positive definite at {len(states)} sampled states", False,
-                           f"at q = {np.round(state[0], 4).tolist()} D is not finite")
+            return Finding(name, False, f"at q = {np.round(q, 4).tolist()} D is not finite")
         eigenvalues = np.linalg.eigvalsh(D)
         if eigenvalues.min() <= 1e-12 * max(1.0, abs(eigenvalues).max()):
-            return Finding(f"D positive definite at {len(states)} sampled states", False,
-                           f"at q = {np.round(state[0], 4).tolist()} the smallest eigenvalue is {eigenvalues.min():.6g}")
-    return Finding(f"D positive definite at {len(states)} sampled states", True)
+            return Finding(name, False, f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {eigenvalues.min():.6g}")
+    return Finding(name, True)
 
 
 def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
-    """Symbolically, in the normal form; numerically where D is too large to expand C."""
+    """Symbolically, in the normal form; numerically where C is not expanded."""
     model = equations.model
-    n = equations.D.shape[0]
+    n = numeric.n
     name = "dD/dt - 2C skew-symmetric"
-    q, qd = [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities]
     D, C = equations.engine.D, equations.engine.C
-    if model.expanded and coriolis_is_expanded(D):
+    if _symbolic(equations) and coriolis_is_expanded(D):
+        q, qd = [to_engine(s) for s in model.coordinates], [to_engine(s) for s in model.velocities]
         D_dot = E.zeros(n, n)
         for x, v in zip(q, qd):
             D_dot += D.diff(x) * v
         N = D_dot - 2 * C
         bad = [(i + 1, j + 1) for i in range(n) for j in range(i, n) if canonical(N[i, j] + N[j, i]) != 0]
         return Finding(name, not bad, f"N + N^T is not zero at {bad}" if bad else "")
-    C_numeric = sp.lambdify([model.coordinates, model.velocities], _as_doubles(equations.C.xreplace(numeric.values)),
-                            "numpy", cse=True)
-    for q_value, qd_value, _ in states:
-        D_dot = sum(d * v for d, v in zip(numeric.inertia_derivatives(q_value), qd_value))
-        N = D_dot - 2 * np.asarray(C_numeric(q_value, qd_value), dtype=float)
-        if not np.abs(N + N.T).max() <= 1e-6 * max(1.0, np.abs(D_dot).max()):  # a NaN fails too
+    q, qd = states[:, 0], states[:, 1]
+    D_dot = numeric.inertia_rates(q, qd)
+    N = D_dot - 2 * numeric.at(q, qd).C
+    for p in range(len(q)):
+        error = np.abs(N[p] + N[p].T).max()
+        if not error <= TOLERANCE * max(1.0, np.abs(D_dot[p]).max()):  # a NaN fails too
             return Finding(name + f" at {len(states)} sampled states", False,
-                           f"|N + N^T| = {np.abs(N + N.T).max():.3g} at q = {np.round(q_value, 4).tolist()}")
+                           f"|N + N^T| = {error:.3g} at q = {np.round(q[p], 4).tolist()}")
     return Finding(name + f" at {len(states)} sampled states", True)
 
 
-def _gravity_gradient(equations: Equations) -> Finding:
+def _gravity_gradient(equations: Equations, numeric: _Numeric, states) -> Finding:
     model = equations.model
-    potential = to_engine(model.total_potential)
-    bad = [k + 1 for k, q in enumerate(model.coordinates)
-           if canonical(equations.engine.G[k] - potential.diff(to_engine(q))) != 0]
-    return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")
+    if _symbolic(equations):
+        potential = to_engine(model.total_potential)
+        bad = [k + 1 for k, q in enumerate(model.coordinates)
+               if canonical(equations.engine.G[k] - potential.diff(to_engine(q))) != 0]
+        return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")
+    q = states[:, 0]
+    G = numeric.at(q).G
+    grad_V = numeric.gradients(q, np.zeros_like(q))[0]
+    scale = np.maximum(1.0, np.abs(grad_V).max(axis=1, keepdims=True))
+    error = np.abs(G - grad_V) / scale
+    bad = [k + 1 for k in range(numeric.n) if not np.all(error[:, k] <= TOLERANCE)]
+    return Finding(f"G = dV/dq at {len(states)} sampled states", not bad, f"differs in rows {bad}" if bad else "")
 
 
-def _euler_lagrange(equations: Equations, numeric: _Numeric, states) -> Finding:
+def _euler_lagrange(numeric: _Numeric, states) -> Finding:
     name = f"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq' at {len(states)} sampled states"
-    for q, qd, qdd in states:
-        ours = np.asarray(numeric.lhs(q, qd, qdd), dtype=float).ravel()
-        reference = numeric.euler_lagrange(q, qd, qdd)
-        error = np.abs(ours - reference).max()
-        if not error <= 1e-6 * max(1.0, np.abs(reference).max()):  # a NaN fails too
-            return Finding(name, False, f"differs by {error:.3g} at q = {np.round(q, 4).tolist()}")
+    q, qd, qdd = states[:, 0], states[:, 1], states[:, 2]
+    here = numeric.at(q, qd)
+    ours = (np.einsum("pij,pj->pi", here.D, qdd) + np.einsum("pij,pj->pi", here.C, qd) + here.G + here.F)
+    reference = numeric.euler_lagrange(q, qd, qdd)
+    for p in range(len(q)):
+        error = np.abs(ours[p] - reference[p]).max()
+        if not error <= TOLERANCE * max(1.0, np.abs(reference[p]).max()):  # a NaN fails too
+            return Finding(name, False, f"differs by {error:.3g} at q = {np.round(q[p], 4).tolist()}")
     return Finding(name, True)

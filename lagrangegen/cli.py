@@ -102,17 +102,13 @@ EXACT_ANGLES_HELP = ("URDF: take rpy angles literally (by default a right angle 
 
 
 def _equations(spec_path: Path, step, for_code: bool = False, exact_angles: bool = False):
-    """The equations; for generated code in the formulation `derive_for_code` chooses."""
-    from lagrangegen.derive import derive as derive_equations, derive_for_code
-    from lagrangegen.model import build_model
+    """The equations in the formulations derive.formulation chooses for code or for people."""
+    from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
     spec = load_spec(spec_path, exact_angles)
-    if for_code:
-        return derive_for_code(spec, step)
-    step("building the model")
-    return derive_equations(build_model(spec), step)
+    return (derive_for_code if for_code else derive_for_people)(spec, step)
 
 
 @app.command()

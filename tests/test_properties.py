@@ -12,7 +12,11 @@ import numpy as np
 
 from conftest import EXPLICIT_SPECS, SPECS, SPECS_BUT_PANDA, equations_of
 from generated import import_python, random_parameters
+from lagrangegen.algebra import E, Tape, to_engine
 from lagrangegen.check import check
+from lagrangegen.derive import derive, derive_for_people
+from lagrangegen.model import build_model
+from lagrangegen.spec import load_spec
 
 
 @pytest.mark.parametrize("path", EXPLICIT_SPECS, ids=lambda p: p.stem)
@@ -73,6 +77,58 @@ def test_check_detects_a_wrong_gravity_vector():
     eq = equations_of(SPECS / "two_link_planar.yaml")
     broken = _altered(eq, G=eq.engine.G * 2)
     assert not {f.name: f.ok for f in check(broken).findings}["G = dV/dq"]
+
+
+def _recursive_equations_of(path):
+    return derive(build_model(load_spec(path), expanded=False), tape=Tape())
+
+
+def _failed(equations) -> set[str]:
+    report = check(equations)
+    return {f.name.split(" at ")[0] for f in report.findings if not f.ok}
+
+
+def _mutations(equations):
+    """Wrong equations, each breaking some property: by name, the altered equations."""
+    D, C, G = equations.engine.D, equations.engine.C, equations.engine.G
+    n = D.shape[0]
+    asymmetric = E.Matrix(D)
+    asymmetric[0, n - 1] = asymmetric[0, n - 1] + 1
+    shifted = E.Matrix(G)
+    shifted[n - 1] = shifted[n - 1] + E.sin(to_engine(equations.model.coordinates[0]))
+    return {"C doubled": _altered(equations, C=C * 2), "C transposed": _altered(equations, C=C.T),
+            "G doubled": _altered(equations, G=G * 2), "G shifted": _altered(equations, G=shifted),
+            "D asymmetric": _altered(equations, D=asymmetric), "D negated": _altered(equations, D=-D)}
+
+
+@pytest.mark.parametrize("name", ["puma560", "scara", "arm3_symbolic", "spherical_pendulum", "cart_pole"])
+def test_check_of_the_recursive_formulation_finds_what_the_expanded_one_finds(name):
+    """The recursive formulation is checked numerically, the expanded one symbolically: the same
+    wrong equations must fail the same properties (and the right ones none)."""
+    path = SPECS / f"{name}.yaml"
+    expanded, recursive = equations_of(path), _recursive_equations_of(path)
+    assert recursive.formulation == "recursive" and expanded.formulation == "expanded"
+    assert _failed(recursive) == _failed(expanded) == set()
+    found = {}
+    for (what, wrong_expanded), wrong_recursive in zip(_mutations(expanded).items(), _mutations(recursive).values()):
+        found[what] = _failed(wrong_recursive)
+        assert found[what] == _failed(wrong_expanded), what
+    assert "dD/dt - 2C skew-symmetric" in found["C doubled"]
+    assert "D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq'" in found["C transposed"]
+    assert "G = dV/dq" in found["G doubled"] and "G = dV/dq" in found["G shifted"]
+    assert "D symmetric" in found["D asymmetric"] and "D positive definite" in found["D negated"]
+
+
+def test_check_reads_the_recursive_formulation_where_the_expanded_one_is_large(run_cli):
+    """The Panda's D expanded has 3,421 terms: `check` verifies its recursive equations, numerically."""
+    equations = derive_for_people(load_spec(SPECS / "panda.yaml"))
+    assert equations.formulation == "recursive" and equations.engine.intermediates
+    assert derive_for_people(load_spec(SPECS / "puma560.yaml")).formulation == "expanded"
+    assert _failed(equations) == set()
+    status, out, _ = run_cli("check", SPECS / "panda.yaml")
+    assert status == 0 and out.count("  ok  ") == 6 and "D symmetric at 20 sampled states" in out
+    wrong = _altered(equations, C=equations.engine.C.T)
+    assert _failed(wrong) == {"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq'"}
 
 
 def test_check_command_exits_1_for_an_indefinite_inertia(write_spec, run_cli):

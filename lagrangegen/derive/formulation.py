@@ -1,7 +1,7 @@
 """Which formulation the equations are derived in, chosen in this one module.
 
 - Text, LaTeX and `check` read the expanded formulation (the trigonometric normal form: what
-  people read; `derive.equations.derive` of `build_model(spec)`).
+  people read) where it stays readable, else the recursive one (`derive_for_people`).
 - Generated code is made from whichever formulation gives the cheaper code, function by function
   (`emit.code.routines` counts the operations of both after CSE): `derive_for_code` derives the
   recursive formulation always (it expands nothing, so it is cheap at any size) and the expanded
@@ -12,7 +12,7 @@
 
 from __future__ import annotations
 
-from lagrangegen.algebra import Tape, to_engine
+from lagrangegen.algebra import Tape, terms, to_engine
 from lagrangegen.derive.equations import Equations, coriolis_is_expanded, derive, inertia_sums, symmetric
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.system import build_model
@@ -24,28 +24,59 @@ from lagrangegen.trig import canonical, expanded_size
 # (a planar 6R arm in absolute angles: 122,976 terms). Where it is tried, the cheaper code wins.
 EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
 
+# People read the expanded formulation while D has at most this many terms in it (the PUMA 560's:
+# 167; a page holds about 60): beyond, the recursive one, its intermediate quantities named
+# (emit.named). The Panda's D has 3,421: expanded, its text was 4.3 MB.
+SHOW_EXPANDED_UP_TO_TERMS = 400
+
 
 def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
     """The recursive equations (their intermediates on a tape), with the expanded ones as their
     `alternative` where expanding is affordable."""
+    return _derived(spec, None, step, both=True)
+
+
+def derive_for_people(spec: Spec, step=lambda description: None) -> Equations:
+    """The equations that text, LaTeX and `check` read: expanded where that stays readable, else
+    recursive (their intermediates on a tape, which the text names)."""
+    return _derived(spec, SHOW_EXPANDED_UP_TO_TERMS, step, both=False)
+
+
+def _derived(spec: Spec, limit: int | None, step, both: bool) -> Equations:
+    """The expanded equations where they are affordable and D has at most `limit` terms (`both`:
+    with the recursive ones, as `alternative`), else the recursive ones. A chain or tree's bound
+    on the expansion comes from its recursive D, before anything is expanded."""
     step("building the model for the recursive formulation")
-    recursive = derive(build_model(spec, expanded=False), step, tape=Tape())
-    if recursive.model.joints is not None and expanded_bound(recursive) > EXPAND_FOR_CODE_UP_TO_TERMS:
-        return recursive
+    recursive_model = build_model(spec, expanded=False)
+    recursive = None
+    if recursive_model.joints is not None or both:
+        recursive = derive(recursive_model, step, tape=Tape())
+    if recursive_model.joints is None or expanded_bound(recursive) <= EXPAND_FOR_CODE_UP_TO_TERMS:
+        expanded = _expanded(spec, limit, step)
+        if expanded is not None:
+            return Equations(recursive.model, recursive.engine, alternative=expanded) if both else expanded
+    return recursive if recursive is not None else derive(recursive_model, step, tape=Tape())
+
+
+def _expanded(spec: Spec, limit: int | None, step) -> Equations | None:
+    """The expanded equations where D's expansion is affordable, D has at most `limit` terms and
+    C expands too (left as sums of dD/dq, it is never cheaper nor more readable than the
+    recursions); else None."""
     try:
         step("building the model")
         model = build_model(spec)
         sums = inertia_sums(model, [to_engine(s) for s in model.velocities])
         if sum(expanded_size(entry) for entry in sums.values()) > EXPAND_FOR_CODE_UP_TO_TERMS:
-            return recursive
+            return None
         step("deriving the inertia matrix D")
         D = symmetric(sums, len(model.velocities), canonical)
-        if not coriolis_is_expanded(D):
-            return recursive  # C would be left as sums of dD/dq: never cheaper than the recursions
-        expanded = derive(model, step, D)
+        n = D.shape[0]
+        if not coriolis_is_expanded(D) or limit is not None and sum(
+                len(terms(D[i, j])) for i in range(n) for j in range(i, n)) > limit:
+            return None
+        return derive(model, step, D)
     except TooLarge:
-        return recursive  # too large to expand: the recursive formulation expands nothing
-    return Equations(recursive.model, recursive.engine, alternative=expanded)
+        return None  # too large to expand: the recursive formulation expands nothing
 
 
 def expanded_bound(equations: Equations) -> int:

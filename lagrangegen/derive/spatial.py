@@ -21,9 +21,22 @@ from lagrangegen.model.chain import Joint
 from lagrangegen.model.kinematics import cross, skew
 
 
-def as_is(quantity):
-    """`keep` of the recursions when no tape records their quantities: nested expressions."""
+def as_is(quantity, label=None):
+    """`keep` of the recursions when no tape records their quantities: nested expressions. (With
+    a tape, `label` names what a quantity is, for people: see `algebra.Tape.keep`.)"""
     return quantity
+
+
+# What the recursions' quantities of a link are, as labels for people (text and LaTeX name
+# them so; emit.named): kinds of (angular, linear) pairs and of (mass, first moment, rotational
+# inertia) triples, each of link k in its own axes.
+VELOCITY = ("w", "v")  # the link's angular and linear velocity
+ACCELERATION = ("dw", "dv")  # their rates at q'' = 0 (with gravity: the base accelerating up)
+MOMENTUM = ("L", "p")  # angular and linear momentum
+FORCE = ("n", "f")  # the torque and force that move the link alone
+SUBTREE_FORCE = ("nc", "fc")  # the same for the link and all it carries
+INERTIA = ("m", "h", "I")  # mass, first moment m c, rotational inertia about the origin
+COMPOSITE = ("mc", "hc", "Ic")  # the same of the link and all it carries
 
 
 def tree_parents(joints: tuple[Joint, ...]) -> list[int]:
@@ -39,20 +52,27 @@ def _ancestors(parents: list[int], k: int):
         below = parents[below]
 
 
-def _composites(items: list, joints, parents, carry, keep) -> list:
-    """Each item summed with its descendants' (carried to the parent by `carry`), children first."""
+def _composites(items: list, joints, parents, carry, keep, label=None) -> list:
+    """Each item summed with its descendants' (carried to the parent by `carry`), children first;
+    `label` (kinds) names the sums of a link and its subtree."""
     items = list(items)
     for k in range(len(joints) - 1, -1, -1):
         if parents[k] >= 0:
-            items[parents[k]] = keep(_added(items[parents[k]], carry(items[k], joints[k])))
+            parent = parents[k]
+            items[parent] = keep(_added(items[parent], carry(items[k], joints[k])), _labels(label, parent))
     return items
+
+
+def _labels(kinds, k: int):
+    """The labels of a quantity of link k (numbered from 1) for `keep`: ("w", "v") -> (("w", 1), ("v", 1))."""
+    return None if kinds is None else tuple((kind, k + 1) for kind in kinds)
 
 
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
     """D (n x n) of the tree's links and motors."""
     parents = tree_parents(joints)
-    composites = _composites([keep(_link_inertia(joint)) for joint in joints], joints, parents,
-                             _inertia_in_parent, keep)
+    composites = _composites([keep(_link_inertia(joint), _labels(INERTIA, k)) for k, joint in enumerate(joints)],
+                             joints, parents, _inertia_in_parent, keep, COMPOSITE)
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
         if joint.index is None:
@@ -86,11 +106,12 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
             relative = _scaled(_subspace(joint), qd[joint.index])
             acceleration = _added(acceleration, _motion_cross(velocity, relative))
             velocity = _added(velocity, relative)
-        velocities.append(keep(velocity))
-        accelerations.append(keep(acceleration))
-        forces.append(keep(_added(_inertia_times(inertia, *acceleration),
-                                  _force_cross(velocity, keep(_inertia_times(inertia, *velocity))))))
-    totals = _composites(forces, joints, parents, _force_in_parent, keep)  # of each subtree, in its link's axes
+        velocities.append(keep(velocity, _labels(VELOCITY, k)))
+        accelerations.append(keep(acceleration, _labels(ACCELERATION, k)))
+        momentum = keep(_inertia_times(inertia, *velocity), _labels(MOMENTUM, k))
+        forces.append(keep(_added(_inertia_times(inertia, *acceleration), _force_cross(velocity, momentum)),
+                           _labels(FORCE, k)))
+    totals = _composites(forces, joints, parents, _force_in_parent, keep, SUBTREE_FORCE)  # of each subtree, in its link's axes
     out = E.zeros(n, 1)
     for joint, total in zip(joints, totals):
         if joint.index is not None:
@@ -119,21 +140,21 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep
         velocity = _twist_in_link(velocities[parent] if parent >= 0 else (E.zeros(3, 1), E.zeros(3, 1)), joint)
         if joint.index is not None:  # the link's, in its axes
             velocity = _added(velocity, _scaled(_subspace(joint), qd[joint.index]))
-        velocity = keep(velocity)
+        velocity = keep(velocity, _labels(VELOCITY, k))
         velocities.append(velocity)
         angular, linear = velocity
         com, half_mass = joint.com, joint.mass / 2
         com_rate = linear + cross(angular, com)
         turning = skew(angular) * (joint.inertia / 2)
         rotational_rate = turning + turning.T + _moved_rotational(com, com_rate * half_mass)
-        inertia = keep(_link_inertia(joint))
+        inertia = keep(_link_inertia(joint), _labels(INERTIA, k))
         inertias.append(inertia)
         com_rate = keep(com_rate * half_mass)
         inertia_rates.append(keep((E.Integer(0), com_rate, rotational_rate)))
         # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
         momenta.append(keep(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate)))
     # composites of each subtree, in its link's axes
-    inertias = _composites(inertias, joints, parents, _inertia_in_parent, keep)
+    inertias = _composites(inertias, joints, parents, _inertia_in_parent, keep, COMPOSITE)
     inertia_rates = _composites(inertia_rates, joints, parents, _inertia_in_parent, keep)
     momenta = _composites(momenta, joints, parents, _force_in_parent, keep)
     D, C = E.zeros(n, n), E.zeros(n, n)

@@ -1,0 +1,98 @@
+"""Derived expressions as one numpy function over many states at once, for `check`.
+
+The recursive formulation's entries are written in the intermediate quantities of its tape
+(`algebra.Tape`); written out, they would be too large to evaluate (a 30-joint chain's D:
+millions of terms). A `Program` computes the needed intermediates in order, then the outputs
+after one common subexpression elimination, every value an array over the states.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
+from lagrangegen.algebra import cse, replaced, to_engine
+
+
+class _Printer(NumPyPrinter):
+    """numpy's printer with our own names for the symbols, and every number as a double (a
+    Python fraction of big integers would be converted at run time, or overflow)."""
+
+    def __init__(self, names: dict[str, str]):
+        super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
+        self._names = names
+
+    def _print_Symbol(self, symbol):
+        return self._names[symbol.name]
+
+    def _print_Rational(self, number):
+        return _double(float(number))
+
+    def _print_Integer(self, number):
+        return str(int(number)) if abs(number) < 2**53 else _double(float(number))
+
+    def _print_Float(self, number):
+        return _double(float(number))
+
+    def _print_ComplexInfinity(self, expr):
+        return "numpy.nan"
+
+    _print_Infinity = _print_NegativeInfinity = _print_NaN = _print_ComplexInfinity
+
+
+def _double(value: float) -> str:
+    return repr(value) if np.isfinite(value) else "numpy.nan"
+
+
+class Program:
+    """outputs(arguments) for engine expressions, with `values` (engine symbol -> number) fixed
+    and `intermediates` ((symbol, value) in order of computation) the outputs may be written in."""
+
+    def __init__(self, arguments, outputs, intermediates=(), values=None):
+        values = {to_engine(k): to_engine(v) for k, v in (values or {}).items()}
+        names = {to_engine(a).name: f"x[{k}]" for k, a in enumerate(arguments)}
+        outputs = [replaced(to_engine(e), values) for e in outputs]
+        lines = []
+        for number, (symbol, value) in enumerate(_needed(intermediates, outputs)):
+            names[symbol.name] = f"t{number}"
+        printer = _Printer(names)
+        for symbol, value in _needed(intermediates, outputs):
+            lines.append(f"    {names[symbol.name]} = {printer.doprint(_sympy(replaced(value, values)))}")
+        temporaries, reduced = cse(outputs)
+        for number, (symbol, value) in enumerate(temporaries):
+            names[symbol.name] = f"c{number}"
+            lines.append(f"    c{number} = {printer.doprint(_sympy(value))}")
+        returned = ", ".join(printer.doprint(_sympy(e)) for e in reduced)
+        source = "def program(x):\n" + "\n".join(lines) + f"\n    return [{returned}]\n"
+        namespace = {"numpy": np}
+        exec(compile(source, "<lagrangegen.numeric>", "exec"), namespace)  # code we printed, of no user text
+        self._function = namespace["program"]
+        self.size = len(outputs)
+
+    def __call__(self, points: np.ndarray) -> np.ndarray:
+        """points (arguments x P) -> outputs (outputs x P)."""
+        points = np.asarray(points, dtype=float)
+        with np.errstate(all="ignore"):  # a value that is not real or finite is a finding
+            values = self._function(points)
+        out = np.empty((self.size, points.shape[1]))
+        for k, value in enumerate(values):
+            if np.iscomplexobj(value):  # not real: a finding, as NaN
+                value = np.where(np.imag(value) == 0, np.real(value), np.nan)
+            out[k] = value
+        return out
+
+
+def _sympy(expr) -> sp.Expr:
+    return sp.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
+
+
+def _needed(intermediates, outputs) -> list[tuple]:
+    """The intermediates the outputs depend on, in order of computation."""
+    wanted = {s for e in outputs for s in e.free_symbols}
+    kept = []
+    for symbol, value in reversed(intermediates):
+        if symbol in wanted:
+            kept.append((symbol, value))
+            wanted.update(value.free_symbols)
+    return kept[::-1]
