@@ -182,6 +182,38 @@ def _component(i: int, j: int, rows: int, columns: int) -> str:
     return f"{i + 1}{j + 1}"
 
 
+def needed_intermediates(expressions, intermediates, inline=lambda symbol, value: True) -> tuple[list[tuple], dict]:
+    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
+    value} of those used only once and `inline`d): these are written into where they are used
+    instead (numbers then meet and merge, and no temporary holds a value read once). The values
+    returned are in terms of the kept ones."""
+    position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
+    uses: dict = {}
+    pending = [s for e in expressions for s in e.free_symbols if s in position]
+    seen = set()
+    for symbol in pending:
+        uses[symbol] = uses.get(symbol, 0) + 1
+    while pending:
+        symbol = pending.pop()
+        if symbol in seen:
+            continue
+        seen.add(symbol)
+        for s in intermediates[position[symbol]][1].free_symbols:
+            if s in position:
+                uses[s] = uses.get(s, 0) + 1
+                pending.append(s)
+    kept, inlined = [], {}
+    for symbol, value in intermediates:
+        if symbol not in seen:
+            continue
+        value = replaced(value, inlined)
+        if uses[symbol] == 1 and inline(symbol, value):
+            inlined[symbol] = value
+        else:
+            kept.append((symbol, value))
+    return kept, inlined
+
+
 def written_out(intermediates) -> dict:
     """{name: value in the declared symbols} of a tape's entries (for what reads the equations
     whole: text, check; small systems)."""

@@ -34,15 +34,15 @@ class Format(str, Enum):
     c = "c"
 
 
-def _render(equations, format: Format, standalone: bool) -> dict[str, str]:
+def _render(equations, format: Format, standalone: bool, digits: int = 6, step=lambda description: None) -> dict[str, str]:
     """The generated files by name; `--format c` gives two."""
     name = equations.model.name
     if format is Format.text:
         from lagrangegen.emit.text import render_text
-        return {f"{name}.txt": render_text(equations)}
+        return {f"{name}.txt": render_text(equations, digits, step)}
     if format is Format.latex:
         from lagrangegen.emit.latex import render_latex
-        return {f"{name}.tex": render_latex(equations, standalone)}
+        return {f"{name}.tex": render_latex(equations, standalone, digits, step)}
     if format is Format.python:
         from lagrangegen.emit.python import render_python
         return {f"{name}.py": render_python(equations)}
@@ -119,6 +119,8 @@ def derive(
                                           help="A folder for the generated files, or a file path for one-file formats."),
     standalone: bool = typer.Option(False, "--standalone", help="LaTeX: a whole document instead of a fragment."),
     exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+    digits: int = typer.Option(6, "--digits", min=1, max=17,
+                               help="Text and LaTeX: significant digits of a number shown as a decimal."),
 ) -> None:
     """Derive the equations of motion and print or write them."""
     from lagrangegen.emit.output import destinations, write_files
@@ -129,7 +131,7 @@ def derive(
     with progress() as step, _interruptible():
         equations = _equations(spec, step, for_code=format in (Format.python, Format.c), exact_angles=exact_angles)
         step(f"generating {format.value}")
-        files = _render(equations, format, standalone)
+        files = _render(equations, format, standalone, digits, step)
     if output is None:
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",

@@ -12,7 +12,7 @@ import numpy as np
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from lagrangegen.algebra import cse, replaced, to_engine
+from lagrangegen.algebra import cse, needed_intermediates, replaced, to_engine
 
 
 class _Printer(NumPyPrinter):
@@ -53,13 +53,12 @@ class Program:
         values = {to_engine(k): to_engine(v) for k, v in (values or {}).items()}
         names = {to_engine(a).name: f"x[{k}]" for k, a in enumerate(arguments)}
         outputs = [replaced(to_engine(e), values) for e in outputs]
-        lines = []
-        for number, (symbol, value) in enumerate(_needed(intermediates, outputs)):
+        needed, inline = needed_intermediates(outputs, [(s, replaced(v, values)) for s, v in intermediates])
+        for number, (symbol, _) in enumerate(needed):
             names[symbol.name] = f"t{number}"
         printer = _Printer(names)
-        for symbol, value in _needed(intermediates, outputs):
-            lines.append(f"    {names[symbol.name]} = {printer.doprint(_sympy(replaced(value, values)))}")
-        temporaries, reduced = cse(outputs)
+        lines = [f"    {names[symbol.name]} = {printer.doprint(_sympy(value))}" for symbol, value in needed]
+        temporaries, reduced = cse([replaced(e, inline) for e in outputs])
         for number, (symbol, value) in enumerate(temporaries):
             names[symbol.name] = f"c{number}"
             lines.append(f"    c{number} = {printer.doprint(_sympy(value))}")
@@ -85,14 +84,3 @@ class Program:
 
 def _sympy(expr) -> sp.Expr:
     return sp.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
-
-
-def _needed(intermediates, outputs) -> list[tuple]:
-    """The intermediates the outputs depend on, in order of computation."""
-    wanted = {s for e in outputs for s in e.free_symbols}
-    kept = []
-    for symbol, value in reversed(intermediates):
-        if symbol in wanted:
-            kept.append((symbol, value))
-            wanted.update(value.free_symbols)
-    return kept[::-1]

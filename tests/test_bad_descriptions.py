@@ -126,7 +126,7 @@ def test_an_internal_error_exits_3_with_a_short_message(run_cli, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("a bug")
 
-    monkeypatch.setattr(derive_module, "derive", broken)
+    monkeypatch.setattr(derive_module, "derive_for_people", broken)
     status, _, err = run_cli("derive", SPECS / "spring_mass.yaml")
     assert status == 3
     assert "internal error" in err and "Traceback" not in err and "a bug" not in err
@@ -145,16 +145,18 @@ HUGE = """
 """
 
 
-def test_a_derivation_too_large_to_expand_says_so_at_once(write_spec, run_cli, tmp_path):
-    """(a + ... + f + 1)**64 expands to C(70, 6) = 131 million terms: refused in a moment, exit 2,
-    instead of filling the memory; the generated code, which expands nothing, is still made."""
+def test_a_derivation_too_large_to_expand_is_shown_and_checked_unexpanded(write_spec, run_cli, tmp_path):
+    """(a + ... + f + 1)**64 expands to C(70, 6) = 131 million terms: text, LaTeX and check take
+    the recursive formulation at once instead of filling the memory, and so does the code."""
     import time
     path = write_spec(HUGE)
     start = time.perf_counter()
     for command in (["derive", path], ["derive", path, "--format", "latex"], ["check", path]):
         status, out, err = run_cli(*command)
-        assert status == 2 and "too large for the expanded form" in err and "Traceback" not in err, command
+        assert status == 0 and "Traceback" not in err, (command, err)
     assert time.perf_counter() - start < 30
+    status, out, _ = run_cli("derive", path)
+    assert "t1 = 64*k*(a + b + c + d + e + f + 1)^63" in out and "G6 = t1" in out
     status, _, err = run_cli("derive", path, "--format", "c", "--output", str(tmp_path / "out") + "/")
     assert status == 0, err
     assert "pow(" in (tmp_path / "out" / "huge.c").read_text()

@@ -44,6 +44,7 @@ class EngineMatrices:
     D_with_C: object  # D as derived beside C, from C's own intermediate quantities where it has them
     # (for code computing both at once; the same values as D)
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
+    labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
 
 def _sympy_view(name: str) -> cached_property:
@@ -130,7 +131,8 @@ def derive(model: Model, step=lambda description: None, D=None, tape: Tape | Non
         for k in range(n):
             B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
     intermediates = tuple(tape.entries) if tape is not None else ()
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates))
+    labels = tuple(tape.labels.items()) if tape is not None else ()
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates, labels))
 
 
 def inertia_matrix(model: Model, qd, form=canonical):

@@ -37,6 +37,16 @@ FORCE = ("n", "f")  # the torque and force that move the link alone
 SUBTREE_FORCE = ("nc", "fc")  # the same for the link and all it carries
 INERTIA = ("m", "h", "I")  # mass, first moment m c, rotational inertia about the origin
 COMPOSITE = ("mc", "hc", "Ic")  # the same of the link and all it carries
+MEANINGS = {
+    "w": "angular velocity", "v": "linear velocity of the origin",
+    "dw": "angular acceleration at zero joint accelerations", "dv": "linear acceleration at zero joint accelerations (gravity: the base accelerating up)",
+    "L": "angular momentum about the origin", "p": "linear momentum",
+    "n": "torque on the link alone", "f": "force on the link alone",
+    "nc": "torque on the link and all it carries", "fc": "force on the link and all it carries",
+    "m": "mass", "h": "first moment of mass m c", "I": "inertia about the origin",
+    "mc": "mass of the link and all it carries", "hc": "first moment of the link and all it carries",
+    "Ic": "inertia of the link and all it carries, about the origin",
+}
 
 
 def tree_parents(joints: tuple[Joint, ...]) -> list[int]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, cse, powers, replaced, to_engine
+from lagrangegen.algebra import E, cse, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
@@ -148,37 +148,6 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str, intermedia
             count += 1
     pairs += [(symbol, value) for (symbol, _), value in zip(intermediates, reduced)]
     return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced[len(intermediates):]]
-
-
-def needed_intermediates(expressions, intermediates) -> tuple[list[tuple], dict]:
-    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
-    value} of those used only once): these are written into where they are used instead
-    (numbers then meet and merge, and no temporary holds a value read once)."""
-    position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
-    uses: dict = {}
-    pending = [s for e in expressions for s in e.free_symbols if s in position]
-    seen = set()
-    for symbol in pending:
-        uses[symbol] = uses.get(symbol, 0) + 1
-    while pending:
-        symbol = pending.pop()
-        if symbol in seen:
-            continue
-        seen.add(symbol)
-        for s in intermediates[position[symbol]][1].free_symbols:
-            if s in position:
-                uses[s] = uses.get(s, 0) + 1
-                pending.append(s)
-    kept, inline = [], {}
-    for symbol, value in intermediates:
-        if symbol not in seen:
-            continue
-        value = replaced(value, inline)
-        if uses[symbol] == 1:
-            inline[symbol] = value
-        else:
-            kept.append((symbol, value))
-    return kept, inline
 
 
 MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) nest a sum's terms

@@ -10,10 +10,12 @@ from sympy.printing.latex import LatexPrinter
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.header import header_facts
-from lagrangegen.emit.presentation import Block, blocks
+from lagrangegen.emit.presentation import Block, presented
+from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.templating import render
 
-LINE_WIDTH = 55  # visible characters of mathematics per line before a sum is broken
+LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
+LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
 
 TITLES = {
     "D": r"Inertia matrix $D(q)$, symmetric:",
@@ -25,13 +27,19 @@ TITLES = {
 
 
 class _Printer(LatexPrinter):
-    """sympy's LaTeX with \\sin q_{2} for a plain symbol but \\sin(q_{1} + q_{2}) otherwise."""
+    """sympy's LaTeX with \\sin q_{2} for a plain symbol but \\sin(q_{1} + q_{2}) otherwise, and
+    decimals to a number of significant digits (7.42775 \\cdot 10^{-6})."""
 
-    def __init__(self, names: dict[sp.Symbol, str]):
+    def __init__(self, names: dict[sp.Symbol, str], digits: int = DIGITS):
         super().__init__({"symbol_names": names, "fold_func_brackets": True})
+        self._digits = digits
 
     def _needs_function_brackets(self, expr) -> bool:
         return not expr.is_Symbol
+
+    def _print_Float(self, number):
+        mantissa, exponent = decimal_text(number, self._digits)
+        return mantissa if exponent is None else rf"{mantissa} \cdot 10^{{{exponent}}}"
 
 
 # Commands sympy's name modifiers (xscr, Mfrak) produce that amsmath alone does not define.
@@ -63,24 +71,56 @@ def _visible_width(latex: str) -> int:
     return len(re.sub(r"[{}_^]", "", re.sub(r"\\(left|right)\b", "", re.sub(r"\\[A-Za-z]+", "x", latex))))
 
 
-def _lines(printer: _Printer, expr: sp.Expr) -> list[str]:
-    """The expression in lines of at most LINE_WIDTH, broken only between the terms of a sum."""
-    if not expr.is_Add:
-        return [printer.doprint(expr)]
+def _lines(printer: _Printer, expr: sp.Expr, width: int = LINE_WIDTH) -> list[str]:
+    """The expression in lines of at most `width` visible characters: broken between the terms
+    of a sum, and inside the bracket of a product too wide for a line (a factor that cannot be
+    broken, a long function argument, stays whole)."""
+    terms = printer._as_ordered_terms(expr) if expr.is_Add else [expr]
     lines, current = [], ""
-    for index, term in enumerate(printer._as_ordered_terms(expr)):
+    for index, term in enumerate(terms):
         negative = term.could_extract_minus_sign()
-        body = printer.doprint(-term if negative else term)
-        if term.is_Add:
+        magnitude = -term if negative else term
+        sign = ("- " if negative else "") if index == 0 else (" - " if negative else " + ")
+        body = printer.doprint(magnitude)
+        if magnitude.is_Add:
             body = rf"\left({body}\right)"
-        piece = ("- " if negative else "") + body if index == 0 else (" - " if negative else " + ") + body
-        if current and _visible_width(current + piece) > LINE_WIDTH:
+        broken = _broken_product(printer, magnitude, width) if _visible_width(body) > width else None
+        if broken is not None:
+            if current:
+                lines.append(current)
+            lines.append((sign if not (lines or current) else sign.lstrip()) + broken[0])
+            lines.extend(broken[1:])
+            current = lines.pop()
+        elif current and _visible_width(current + sign + body) > width:
             lines.append(current)
-            current = piece.lstrip()
+            current = sign.lstrip() + body
         else:
-            current += piece
+            current += sign + body
     lines.append(current)
     return lines
+
+
+def _row_lines(printer: _Printer, label: str, expr: sp.Expr) -> list[str]:
+    """The lines of an aligned row `label &= ...`: every line starts at the alignment point, so
+    the label's width is taken from each."""
+    return _lines(printer, expr, LINE_WIDTH - max(0, _visible_width(label) - LABEL_ALLOWANCE))
+
+
+def _broken_product(printer: _Printer, term: sp.Expr, width: int) -> list[str] | None:
+    """A product with a sum among its factors as lines: the other factors, then the widest sum
+    in \\bigl( \\bigr), itself in lines (which \\left( \\right) cannot span); None if it has no sum."""
+    if not term.is_Mul:
+        return None
+    sums = [f for f in term.args if f.is_Add]
+    if not sums:
+        return None
+    widest = max(sums, key=lambda f: _visible_width(printer.doprint(f)))
+    others = sp.Mul(*[f for f in term.args if f is not widest])
+    prefix = "" if others == 1 else printer.doprint(others) + r" \,"
+    inner = _lines(printer, widest, width - 4)
+    inner[0] = prefix + r"\bigl(" + inner[0]
+    inner[-1] += r"\bigr)"
+    return inner
 
 
 def _entry_label(symbol: str, row: int, column: int | None, wide: bool) -> str:
@@ -96,7 +136,7 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
         label = _entry_label(block.symbol, entry.row, entry.column, wide)
         if block.symbol == "D" and entry.column != entry.row:
             label += " = " + _entry_label(block.symbol, entry.column, entry.row, wide)
-        rows.append({"label": label, "lines": _lines(printer, entry.value)})
+        rows.append({"label": label, "lines": _row_lines(printer, label, entry.value)})
     count = block.shape[0] * block.shape[1]
     shown = sum(2 if block.symbol == "D" and e.row != e.column else 1 for e in block.entries)
     letter = block.symbol.lower()
@@ -105,19 +145,38 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
             "others_zero": 0 < shown < count, "all_zero": not block.entries, "empty": count == 0}
 
 
-def render_latex(equations: Equations, standalone: bool = False) -> str:
+# How the kinds of named quantities (emit.named) are typeset: the head, before link and component.
+_HEADS = {"w": r"\omega", "v": "v", "dw": r"\dot{\omega}", "dv": r"\dot{v}", "L": "L", "p": "p", "n": "n",
+          "f": "f", "nc": "n^{c}", "fc": "f^{c}", "m": "m", "h": "h", "I": "I", "mc": "m^{c}", "hc": "h^{c}",
+          "Ic": "I^{c}", "t": "t"}
+
+
+def _quantity_name(quantity) -> str:
+    r"""\omega_{3x}: link 3's angular velocity, x component; t_{12}: shared term 12."""
+    if quantity.link is None:
+        return f"{_HEADS[quantity.kind]}_{{{quantity.component}}}"
+    return f"{_HEADS[quantity.kind]}_{{{quantity.link}{quantity.component}}}"
+
+
+def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,
+                 step=lambda description: None) -> str:
     model = equations.model
+    shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
     names = {s: _latex_name(s.name) for s in declared}
     names.update({v: _dotted(q.name, 1) for q, v in zip(model.coordinates, model.velocities)})
-    printer = _Printer(names)
+    names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
+    printer = _Printer(names, digits)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]
     context = dict(
         header_facts(equations),
         q=symbols(model.coordinates),
         u=symbols([i.symbol for i in model.inputs]),
-        blocks=[_block(b, printer, wide) for b in blocks(equations)],
+        meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
+        quantities=[{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
+                    for q in shown.quantities],
+        blocks=[_block(b, printer, wide) for b in shown.blocks],
         standalone=standalone,
     )
     return render("latex/equations.tex.j2", **context)

@@ -1,4 +1,6 @@
-"""The entries of D, C, G, F, B in readable form, shared by the formats meant for people."""
+"""The entries of D, C, G, F, B in readable form, shared by the formats meant for people: in
+the expanded formulation the entries themselves, in the recursive one the named quantities they
+are written in first (emit.named); numbers from decimals as decimals (readable.decimals)."""
 
 from __future__ import annotations
 
@@ -7,7 +9,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.readable import readable
+from lagrangegen.emit.named import Quantity, named
+from lagrangegen.emit.readable import DIGITS, decimals, readable
 
 
 @dataclass(frozen=True)
@@ -25,9 +28,25 @@ class Block:
     shape: tuple[int, int]
 
 
-def blocks(equations: Equations) -> tuple[Block, ...]:
+@dataclass(frozen=True)
+class Presentation:
+    quantities: tuple[Quantity, ...]  # what the entries are written in (none in the expanded formulation)
+    meanings: tuple[tuple[str, str], ...]  # (kind of quantity, what it is)
+    blocks: tuple[Block, ...]
+
+
+def presented(equations: Equations, digits: int = DIGITS, step=lambda description: None) -> Presentation:
     model = equations.model
-    tidy = lambda e: readable(e, model.masses, model.velocities)
+    if equations.formulation == "expanded":
+        quantities, meanings = (), ()
+        matrices = {"D": equations.D, "C": equations.C, "G": equations.G, "F": equations.F, "B": equations.B}
+    else:
+        step("naming the intermediate quantities")
+        shown = named(equations)
+        quantities = tuple(Quantity(q.symbol, q.kind, q.link, q.component, readable(decimals(q.value, digits)))
+                           for q in shown.quantities)
+        meanings, matrices = shown.meanings, shown.matrices
+    tidy = lambda e: readable(decimals(e, digits), model.masses, model.velocities)
 
     def matrix(symbol, title, M, upper=False):
         entries = tuple(Entry(i + 1, j + 1, tidy(M[i, j])) for i in range(M.shape[0]) for j in range(M.shape[1])
@@ -38,10 +57,11 @@ def blocks(equations: Equations) -> tuple[Block, ...]:
         return Block(symbol, title, tuple(Entry(i + 1, None, tidy(M[i])) for i in range(M.shape[0]) if M[i] != 0),
                      M.shape)
 
-    return (
-        matrix("D", "Inertia matrix D(q), symmetric", equations.D, upper=True),
-        matrix("C", "Coriolis and centrifugal matrix C(q, q')", equations.C),
-        vector("G", "Gravity and spring forces G(q) = dV/dq", equations.G),
-        vector("F", "Dissipative forces F(q, q') = dR/dq'", equations.F),
-        matrix("B", "Input matrix B(q)", equations.B),
-    )
+    step("bringing the entries to a readable form")
+    return Presentation(quantities, meanings, (
+        matrix("D", "Inertia matrix D(q), symmetric", matrices["D"], upper=True),
+        matrix("C", "Coriolis and centrifugal matrix C(q, q')", matrices["C"]),
+        vector("G", "Gravity and spring forces G(q) = dV/dq", matrices["G"]),
+        vector("F", "Dissipative forces F(q, q') = dR/dq'", matrices["F"]),
+        matrix("B", "Input matrix B(q)", matrices["B"]),
+    ))

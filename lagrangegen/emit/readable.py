@@ -5,27 +5,54 @@ whichever is shorter. Every step is an identity; nothing here changes the maths.
 
 from __future__ import annotations
 
+import mpmath
 import sympy as sp
 
-from lagrangegen.trig import recombine_angle_sums
+from lagrangegen.algebra import to_engine
+from lagrangegen.trig import expanded_size, recombine_angle_sums
 
 
 # Past this many terms an entry is shown as derived: regrouping it would take long and read no better.
 MAX_TERMS = 60
+MAX_EXPANDED = 1000  # nor is one regrouped whose expansion could have more terms ((a + b + 1)**63)
 
 
-# A fraction whose numerator or denominator has more bits than this (about 30 digits) is shown as
-# a 17-digit decimal: exact, it would be thousands of digits (a double's powers: 1e-308**-64),
-# past what Python even converts to text.
-MAX_FRACTION_BITS = 100
+# Significant digits of a number shown as a decimal (`--digits`).
+DIGITS = 6
+
+# A fraction p/q with q up to this and |p| up to SIMPLE_NUMERATOR stays a fraction (1/2, 2/3,
+# 5/12): the structure of a symbolic system. Any other is shown as a decimal.
+SIMPLE_DENOMINATOR = 12
+SIMPLE_NUMERATOR = 100
+
+
+# An integer of more bits than this (about 30 digits) is shown as a decimal too: a double's powers
+# can have thousands of digits (1e-308**-64), past what Python even converts to text.
+MAX_INTEGER_BITS = 100
+
+
+def decimals(expr: sp.Expr, digits: int = DIGITS) -> sp.Expr:
+    """Every fraction that is not simple as a decimal: 29711/4000000000 as 7.42775e-6, 219/10000
+    as 0.0219. Kept to 15 digits while terms are grouped; printers show `digits` of them."""
+    numbers = {r: sp.Float(r, max(15, digits)) for r in expr.atoms(sp.Rational)
+               if r.q > SIMPLE_DENOMINATOR or abs(r.p) > SIMPLE_NUMERATOR and not r.is_Integer
+               or abs(r.p).bit_length() > MAX_INTEGER_BITS}
+    return expr.xreplace(numbers) if numbers else expr
+
+
+def decimal_text(number: sp.Float, digits: int) -> tuple[str, int | None]:
+    """(mantissa, exponent of 10 or None) of a decimal to `digits` significant digits, with no
+    trailing zeros: (7.42775, -6), (0.0219, None)."""
+    text = mpmath.nstr(mpmath.mpf(number._mpf_ if isinstance(number, sp.Float) else number), digits,
+                       min_fixed=-4, max_fixed=digits, strip_zeros=True)
+    mantissa, _, exponent = text.partition("e")
+    if mantissa.endswith(".0"):
+        mantissa = mantissa[:-2]
+    return mantissa, int(exponent) if exponent else None
 
 
 def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
-    huge = {r: sp.Float(r, 17) for r in expr.atoms(sp.Rational)
-            if max(abs(r.p).bit_length(), abs(r.q).bit_length()) > MAX_FRACTION_BITS}
-    if huge:
-        expr = expr.xreplace(huge)
-    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
+    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS) or expanded_size(to_engine(expr)) > MAX_EXPANDED:
         return expr
     expr = sp.expand(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):

@@ -1,20 +1,54 @@
-"""`--format text`: the equations for a terminal."""
+"""`--format text`: the equations for a terminal, no line longer than LINE_WIDTH."""
 
 from __future__ import annotations
 
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.header import header_facts
-from lagrangegen.emit.presentation import blocks
+from lagrangegen.emit.presentation import presented
+from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.templating import render
 
+LINE_WIDTH = 100  # characters; a longer entry continues on the next lines, indented
+INDENT = 6
 
-def to_text(expr: sp.Expr) -> str:
-    return sp.sstr(expr).replace("**", "^")
+
+class _Printer(StrPrinter):
+    """sympy's text with decimals to a number of significant digits."""
+
+    def __init__(self, digits: int):
+        super().__init__()
+        self._digits = digits
+
+    def _print_Float(self, number):
+        mantissa, exponent = decimal_text(number, self._digits)
+        return mantissa if exponent is None else f"{mantissa}e{exponent}"
 
 
-def render_text(equations: Equations) -> str:
+def to_text(expr: sp.Expr, digits: int = DIGITS) -> str:
+    return _Printer(digits).doprint(expr).replace("**", "^")
+
+
+def wrapped(text: str, width: int = LINE_WIDTH, indent: int = INDENT) -> list[str]:
+    """The text in lines of at most `width`, the first `indent` narrower... each continuation
+    indented: broken before a ' + ' or ' - ' where it can, else after a '*'."""
+    lines, rest, room = [], text, width
+    while len(rest) > room:
+        cut = max(rest.rfind(" + ", 0, room), rest.rfind(" - ", 0, room))
+        if cut <= 0:
+            cut = rest.rfind("*", 0, room) + 1
+        if cut <= 0:  # one unbreakable token (a long name or number): as it is
+            cut = len(rest)
+        lines.append(rest[:cut].rstrip())
+        rest = rest[cut:].lstrip()
+        room = width - indent
+    lines.append(rest)
+    return [lines[0]] + [" " * indent + line for line in lines[1:] if line]
+
+
+def render_text(equations: Equations, digits: int = DIGITS, step=lambda description: None) -> str:
     model = equations.model
     compact = len(model.coordinates) < 10 and len(model.inputs) < 10
 
@@ -23,14 +57,18 @@ def render_text(equations: Equations) -> str:
             return f"{symbol}{entry.row}" if compact else f"{symbol}[{entry.row}]"
         return f"{symbol}{entry.row}{entry.column}" if compact else f"{symbol}[{entry.row},{entry.column}]"
 
-    shown = [
-        {"title": b.title, "entries": [{"label": label(b.symbol, e), "text": to_text(e.value)} for e in b.entries]}
-        for b in blocks(equations)
-    ]
+    def line(name: str, value) -> list[str]:
+        return wrapped(f"  {name} = {to_text(value, digits)}")
+
+    shown = presented(equations, digits, step)
+    blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)]}
+              for b in shown.blocks]
     return render(
         "text/equations.txt.j2",
         **header_facts(equations),
-        blocks=shown,
+        meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
+        quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
+        blocks=blocks,
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
     )

@@ -1,0 +1,111 @@
+"""Finished outputs kept in the user's cache folder, so that the same command on the same
+description answers at once (a new process spends most of a small derivation importing sympy).
+
+An entry's key is the hash of everything the output depends on: the command and its options,
+the description's bytes and the path it was given by, and the versions of lagrangegen, Python
+and the algebra engines. A file the description reads (a URDF it names) is recorded in the
+entry with its hash, and checked on every hit. Entries are written to a temporary file and
+renamed into place (concurrent runs never see half an entry), and carry the hash of their
+content: a truncated or altered entry is a miss, and is written anew.
+
+The folder: $LAGRANGEGEN_CACHE_DIR, else $XDG_CACHE_HOME/lagrangegen, else ~/.cache/lagrangegen
+(%LOCALAPPDATA%\\lagrangegen on Windows). Nothing here imports more than the standard library.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+FORMAT = "lagrangegen-cache 1"
+
+
+def folder() -> Path:
+    if os.environ.get("LAGRANGEGEN_CACHE_DIR"):
+        return Path(os.environ["LAGRANGEGEN_CACHE_DIR"])
+    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
+        return Path(os.environ["LOCALAPPDATA"]) / "lagrangegen"
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "lagrangegen"
+
+
+def _versions() -> list[str]:
+    """Of everything that shapes an output. Read from the packages' metadata, not by importing them."""
+    from importlib import metadata
+
+    from lagrangegen import __version__
+
+    found = [f"lagrangegen {__version__}", f"python {sys.version}", f"engine {os.environ.get('LAGRANGEGEN_ENGINE', '')}"]
+    for package in ("sympy", "symengine", "numpy", "jinja2"):
+        try:
+            found.append(f"{package} {metadata.version(package)}")
+        except metadata.PackageNotFoundError:
+            found.append(f"{package} none")
+    return found
+
+
+def key(command: list[str], source: str | Path) -> str | None:
+    """The entry's key for `command` (its name and options) on the description `source`; None
+    where the description cannot be read (the command then says why)."""
+    try:
+        content = Path(source).read_bytes()
+    except (OSError, ValueError):
+        return None
+    digest = hashlib.sha256()
+    for part in [FORMAT, *_versions(), *command, str(source)]:
+        digest.update(part.encode("utf-8", "surrogateescape") + b"\0")
+    digest.update(content)
+    return digest.hexdigest()
+
+
+def _hash_of(path: str) -> str | None:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except (OSError, ValueError):
+        return None
+
+
+def load(entry_key: str | None) -> dict | None:
+    """The stored result, or None: missing, unreadable, corrupt, or a file it read has changed."""
+    if entry_key is None:
+        return None
+    try:
+        data = (folder() / entry_key).read_bytes()
+        header, _, payload = data.partition(b"\n")
+        if header != f"{FORMAT} {hashlib.sha256(payload).hexdigest()}".encode():
+            return None
+        entry = json.loads(payload)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(entry, dict) or not isinstance(entry.get("files"), dict):
+        return None
+    if any(_hash_of(path) != digest for path, digest in entry.get("reads", [])):
+        return None
+    return entry
+
+
+def store(entry_key: str | None, result: dict, reads: tuple[str, ...] = ()) -> None:
+    """Keep `result` (JSON: the outputs by name, ...) under the key; `reads`: the other files it
+    depends on. A cache that cannot be written is no error: the next run derives again."""
+    if entry_key is None:
+        return
+    entry = dict(result, reads=[(str(Path(p).resolve()), _hash_of(p)) for p in reads])
+    payload = json.dumps(entry, sort_keys=True).encode()
+    data = f"{FORMAT} {hashlib.sha256(payload).hexdigest()}\n".encode() + payload
+    try:
+        where = folder()
+        where.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=where, prefix=".part-")
+        try:
+            with os.fdopen(handle, "wb") as file:
+                file.write(data)
+            os.replace(temporary, where / entry_key)
+        except BaseException:
+            os.unlink(temporary)
+            raise
+    except OSError:
+        pass
