@@ -1,3 +1,3 @@
-from lagrangegen.cli import main
+from lagrangegen.launch import main
 
 main()

@@ -20,7 +20,7 @@ import typer
 from lagrangegen import __version__
 from lagrangegen.errors import SpecError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="Equations of motion D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u "
                        "from a YAML description of a mechanical system.")
 
@@ -102,13 +102,17 @@ EXACT_ANGLES_HELP = ("URDF: take rpy angles literally (by default a right angle 
 
 
 def _equations(spec_path: Path, step, for_code: bool = False, exact_angles: bool = False):
-    """The equations in the formulations derive.formulation chooses for code or for people."""
+    """(the description's files, the equations in the formulation derive.formulation chooses
+    for code or for people)."""
     from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
     spec = load_spec(spec_path, exact_angles)
-    return (derive_for_code if for_code else derive_for_people)(spec, step)
+    return spec.files, (derive_for_code if for_code else derive_for_people)(spec, step)
+
+
+NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
 
 
 @app.command()
@@ -121,35 +125,63 @@ def derive(
     exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
     digits: int = typer.Option(6, "--digits", min=1, max=17,
                                help="Text and LaTeX: significant digits of a number shown as a decimal."),
+    no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
-    from lagrangegen.emit.output import destinations, write_files
-    from lagrangegen.progress import progress
+    from lagrangegen import cache
 
     if standalone and format is not Format.latex:
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
-    with progress() as step, _interruptible():
-        equations = _equations(spec, step, for_code=format in (Format.python, Format.c), exact_angles=exact_angles)
-        step(f"generating {format.value}")
-        files = _render(equations, format, standalone, digits, step)
+    entry = None if no_cache else cache.key(
+        ["derive", format.value, f"standalone={standalone}", f"exact-angles={exact_angles}", f"digits={digits}"], spec)
+    found = cache.load(entry)
+    if found is not None:
+        files = found["files"]
+    else:
+        from lagrangegen.progress import progress
+
+        with progress() as step, _interruptible():
+            reads, equations = _equations(spec, step, for_code=format in (Format.python, Format.c),
+                                          exact_angles=exact_angles)
+            step(f"generating {format.value}")
+            files = _render(equations, format, standalone, digits, step)
+        cache.store(entry, {"files": files}, reads)
     if output is None:
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
                                      param_hint="--output")
         _say("".join(files.values()))
     else:
+        from lagrangegen.emit.output import destinations, write_files
+
         write_files(destinations(output, files), protected=spec)
 
 
 @app.command()
 def check(spec: Path = typer.Argument(..., help="The system description (YAML)."),
-          exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP)) -> None:
+          exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+          no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP)) -> None:
     """Validate a description and verify the properties of its equations."""
+    from lagrangegen import cache
+
+    entry = None if no_cache else cache.key(["check", f"exact-angles={exact_angles}"], spec)
+    found = cache.load(entry)
+    if found is None:
+        reads, report_text, ok = _checked(spec, exact_angles)
+        found = {"files": {}, "report": report_text, "ok": ok}
+        cache.store(entry, found, reads)
+    _say(found["report"])
+    if not found["ok"]:
+        raise typer.Exit(1)
+
+
+def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool]:
+    """(the description's files, the report of `check`, whether every property holds)."""
     from lagrangegen.check import check as check_equations
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        equations = _equations(spec, step, exact_angles=exact_angles)
+        reads, equations = _equations(spec, step, exact_angles=exact_angles)
         step("checking properties")
         report = check_equations(equations)
     n, m = report.degrees_of_freedom, len(report.inputs)
@@ -165,9 +197,7 @@ def check(spec: Path = typer.Argument(..., help="The system description (YAML)."
         lines.append(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
     for finding in report.findings:
         lines.append(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
-    _say("".join(line + "\n" for line in lines))
-    if not report.ok:
-        raise typer.Exit(1)
+    return reads, "".join(line + "\n" for line in lines), report.ok
 
 
 def main() -> None:

@@ -51,6 +51,13 @@ def pytest_addoption(parser):
                      help="rewrite the golden files in tests/golden from the current output")
 
 
+@pytest.fixture(autouse=True)
+def own_cache(tmp_path_factory, monkeypatch):
+    """Each test its own empty cache folder (for the commands it runs, in this process or in
+    others): no result of another test, or of the user, is ever found."""
+    monkeypatch.setenv("LAGRANGEGEN_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+
+
 @pytest.fixture
 def write_spec(tmp_path):
     """Write a description (dedented) to a file and return its path."""

@@ -20,8 +20,9 @@ MAX_EXPANDED = 1000  # nor is one regrouped whose expansion could have more term
 # Significant digits of a number shown as a decimal (`--digits`).
 DIGITS = 6
 
-# A fraction p/q with q up to this and |p| up to SIMPLE_NUMERATOR stays a fraction (1/2, 2/3,
-# 5/12): the structure of a symbolic system. Any other is shown as a decimal.
+# A fraction p/q with q up to this, q not a multiple of 5, and |p| up to SIMPLE_NUMERATOR stays a
+# fraction (1/2, 2/3, 3/4, 5/12): the structure of a symbolic system. Any other is shown as a
+# decimal (0.2, 0.3, 0.0219: what a description writes, 0.2 being exactly 1/5 to us).
 SIMPLE_DENOMINATOR = 12
 SIMPLE_NUMERATOR = 100
 
@@ -35,7 +36,7 @@ def decimals(expr: sp.Expr, digits: int = DIGITS) -> sp.Expr:
     """Every fraction that is not simple as a decimal: 29711/4000000000 as 7.42775e-6, 219/10000
     as 0.0219. Kept to 15 digits while terms are grouped; printers show `digits` of them."""
     numbers = {r: sp.Float(r, max(15, digits)) for r in expr.atoms(sp.Rational)
-               if r.q > SIMPLE_DENOMINATOR or abs(r.p) > SIMPLE_NUMERATOR and not r.is_Integer
+               if r.q > SIMPLE_DENOMINATOR or r.q % 5 == 0 or abs(r.p) > SIMPLE_NUMERATOR and not r.is_Integer
                or abs(r.p).bit_length() > MAX_INTEGER_BITS}
     return expr.xreplace(numbers) if numbers else expr
 

@@ -93,7 +93,8 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
                    description=(reader.text(top["description"], "description") if "description" in top
                                 else robot.description),
                    parameters=tuple(parameters.values()), bodies=tuple(bodies), kinetic=tuple(kinetic),
-                   dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1])
+                   dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
+                   files=(str(file),))
     return validate(spec)
 
 

@@ -184,6 +184,7 @@ class Spec:
     kinetic: tuple[Expr, ...]
     chain: ChainSpec | None = None
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
+    files: tuple[str, ...] = ()  # the other files the description was read from (a URDF it names)
 
     @property
     def is_tree(self) -> bool:
