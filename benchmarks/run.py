@@ -1,6 +1,6 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
-    python benchmarks/run.py [--quick] [--no-pinocchio-cpp]
+    python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -16,7 +16,11 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      (crba + computeCoriolisMatrix + computeGeneralizedGravity; aba), g++ -O2 from the headers of
      the `pin` wheel (Eigen from `pip install cmeel-eigen`), on the same models and states;
   4. the generated Python per call, one state and per state in a batch of 10,000, next to
-     Pinocchio's Python bindings.
+     Pinocchio's Python bindings;
+  5. for people (`--people`: this section alone): wall time and peak memory of `derive` (text,
+     LaTeX) and `check` for the 2R arm, the PUMA, the Panda and the 12- and 30-joint chains, and
+     the start-up of the command (--version, --help, the 2R arm with and without the cache)
+     next to the interpreter's own and KanesMethod's for the 2R arm.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -43,6 +47,7 @@ SPECS = ROOT / "specs"
 # sympy.physics.mechanics derives these (and the planar arms) for comparison: the others are
 # URDFs, which it cannot read, or chains it takes longer than the time limit for
 REFERENCE_DERIVATIONS = ("puma560", "puma560_symbolic", "panda")
+PEOPLE = ("planar2r", "puma560", "panda", "chain12", "chain30")  # section 5's systems
 URDF_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("xarm7", "xarm_description/urdf/xarm7.urdf"),
                ("allegro", "allegro_hand_description/urdf/allegro_right_hand.urdf"),
                ("baxter", "baxter_description/urdf/baxter.urdf")]
@@ -175,7 +180,58 @@ def our_derivation(spec: Path, folder: Path, timeout: float) -> tuple[float | No
               "    assert not e.code, e.code\n"
               "print('RESULT', time.perf_counter() - start, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
     return _measured([sys.executable, "-c", script, "derive", str(spec), "--format", "c", "--output",
-                      str(folder) + "/"], timeout)
+                      str(folder) + "/", "--no-cache"], timeout)
+
+
+def our_command(arguments: list[str], timeout: float) -> tuple[float | None, float | None]:
+    """`lagrangegen ARGUMENTS` in a new process (exit 0 or 1, check's): wall s, peak MiB."""
+    script = ("import sys, resource; from lagrangegen.launch import main\n"
+              "sys.argv = ['lagrangegen'] + sys.argv[1:]\ntry:\n    main()\nexcept SystemExit as e:\n"
+              "    assert e.code in (None, 0, 1), e.code\n"
+              "print('RESULT 0', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
+    return _measured([sys.executable, "-c", script, *arguments], timeout)
+
+
+def fastest_start(command: list[str], environment: dict, runs: int) -> float:
+    """The shortest wall time of `runs` runs of a command in a new process."""
+    best = float("inf")
+    for _ in range(runs):
+        start = time.perf_counter()
+        subprocess.run(command, capture_output=True, env=environment, check=False)
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def for_people(systems: list[tuple[str, Path]], work: Path, quick: bool) -> None:
+    """Section 5: text, LaTeX and check at every size, and the start-up of a small derivation."""
+    print("\n== 5. For people: derive (text, LaTeX) and check, each in a new process, no cache ==")
+    print(f"{'system':17} {'text [s]':>8} {'[MiB]':>6} {'LaTeX [s]':>9} {'[MiB]':>6} {'check [s]':>9} {'[MiB]':>6}")
+    for label, path in systems:
+        row = f"{label:17}"
+        for arguments in (["derive", str(path)], ["derive", str(path), "--format", "latex"], ["check", str(path)]):
+            wall, peak = our_command(arguments + ["--no-cache"], 600)
+            row += f" {seconds(wall, 600):>8} {peak or float('nan'):6.0f}" if arguments[0] == "derive" and len(
+                arguments) == 2 else f" {seconds(wall, 600):>9} {peak or float('nan'):6.0f}"
+        print(row, flush=True)
+    import os
+    import shutil
+    environment = dict(os.environ, LAGRANGEGEN_CACHE_DIR=str(work / "cache"))
+    executable = shutil.which("lagrangegen") or str(Path(sysconfig.get_path("scripts")) / "lagrangegen")
+    arm = str(SPECS / "two_link_planar.yaml")
+    subprocess.run([executable, "derive", arm], capture_output=True, env=environment, check=False)  # fills the cache
+    runs = 3 if quick else 7
+    interpreter = fastest_start([sys.executable, "-c", "pass"], environment, runs)
+    kane, _ = _measured([sys.executable, __file__, "--reference", "kane", "planar2r"], 60)
+    print("\n   start-up, the planar 2R arm (fastest of", runs, "runs, a new process each)       [s]  above Python's own")
+    for what, command in (("python -c pass", [sys.executable, "-c", "pass"]),
+                          ("lagrangegen --version", [executable, "--version"]),
+                          ("lagrangegen --help", [executable, "--help"]),
+                          ("derive 2R, cached", [executable, "derive", arm]),
+                          ("derive 2R, --no-cache", [executable, "derive", arm, "--no-cache"])):
+        wall = interpreter if what.startswith("python") else fastest_start(command, environment, runs)
+        print(f"   {what:62} {wall:6.3f} {wall - interpreter:7.3f}")
+    print(f"   {'sympy.physics.mechanics KanesMethod, 2R (one run)':62} {kane or float('nan'):6.3f}"
+          f" {(kane or float('nan')) - interpreter:7.3f}")
 
 
 # -- generated and Pinocchio code per call -----------------------------------------------------
@@ -333,13 +389,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="smaller arms, fewer repetitions, no Pinocchio C++")
     parser.add_argument("--no-pinocchio-cpp", action="store_true", help="skip Pinocchio's C++ (minutes to build)")
+    parser.add_argument("--people", action="store_true", help="only section 5 (text, LaTeX, check, start-up)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
         return reference_derivation(*options.reference)
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
     limit = 30 if options.quick else 120  # seconds for each reference derivation
-    cpp = None if options.quick or options.no_pinocchio_cpp else build_pinocchio_timing(work)
+    cpp = None if options.quick or options.no_pinocchio_cpp or options.people else build_pinocchio_timing(work)
 
     systems = []  # (label, description)
     for n in range(2, 5 if options.quick else 9):
@@ -359,6 +416,8 @@ def main() -> None:
         path.write_text(random_chain_description(n, "dh", links=n).replace("name: random_chain", f"name: chain{n}"))
         systems.append((f"chain{n}", path))
 
+    if options.people:
+        return for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
     print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
     print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
           f" {'Kane [s]':>9} {'[MiB]':>6} {'ratio':>6}")
@@ -448,6 +507,7 @@ def main() -> None:
         print(f"{label:17} {one * 1e6:14.1f} {one_dcg * 1e6:8.1f} {batch * 1e6:16.2f} {batch_dcg * 1e6:9.2f}"
               f" {(pin_call or float('nan')) * 1e6:9.1f} {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
     print("(one/pin and batch/pin: the three calls D, C, G; DCG computes the three in one call)")
+    for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
 
 
 if __name__ == "__main__":

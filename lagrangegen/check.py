@@ -16,6 +16,7 @@ from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.equations import coriolis_is_expanded
 from lagrangegen.numeric import Program
+from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
 
 SAMPLES = 20
@@ -56,25 +57,30 @@ def sample_parameters(equations: Equations, rng: np.random.Generator) -> tuple[d
     return values, sampled
 
 
-def check(equations: Equations) -> Report:
+def check(equations: Equations, step=no_progress) -> Report:
     model = equations.model
     n = len(model.coordinates)
     rng = np.random.default_rng(0)
     values, sampled = sample_parameters(equations, rng)
+    step("compiling the equations for numbers")
     states = rng.uniform(-np.pi, np.pi, size=(SAMPLES, 3, n))  # q, q', q'' per sample
     numeric = _Numeric(equations, values)
+    properties = (
+        lambda: _real_values(equations, values, states),
+        lambda: _symmetric(equations, numeric, states),
+        lambda: _positive_definite(numeric, states),
+        lambda: _skew(equations, numeric, states),
+        lambda: _gravity_gradient(equations, numeric, states),
+        lambda: _euler_lagrange(numeric, states),
+    )
+    findings = []
     with np.errstate(all="ignore"):  # a value that is not real is a finding, not a warning
-        findings = (
-            _real_values(equations, values, states),
-            _symmetric(equations, numeric, states),
-            _positive_definite(numeric, states),
-            _skew(equations, numeric, states),
-            _gravity_gradient(equations, numeric, states),
-            _euler_lagrange(numeric, states),
-        )
+        for k, finding in enumerate(properties):
+            step("checking properties", k, len(properties))
+            findings.append(finding())
         rank = _input_rank(numeric, states) if model.inputs else 0
     return Report(n, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
-                  int(rank), tuple(sampled), findings)
+                  int(rank), tuple(sampled), tuple(findings))
 
 
 def _symbolic(equations: Equations) -> bool:

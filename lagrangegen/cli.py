@@ -19,6 +19,7 @@ import typer
 
 from lagrangegen import __version__
 from lagrangegen.errors import SpecError
+from lagrangegen.progress import no_progress
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="Equations of motion D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u "
@@ -34,7 +35,7 @@ class Format(str, Enum):
     c = "c"
 
 
-def _render(equations, format: Format, standalone: bool, digits: int = 6, step=lambda description: None) -> dict[str, str]:
+def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress) -> dict[str, str]:
     """The generated files by name; `--format c` gives two."""
     name = equations.model.name
     if format is Format.text:
@@ -182,8 +183,7 @@ def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool
 
     with progress() as step, _interruptible():
         reads, equations = _equations(spec, step, exact_angles=exact_angles)
-        step("checking properties")
-        report = check_equations(equations)
+        report = check_equations(equations, step)
     n, m = report.degrees_of_freedom, len(report.inputs)
     if m == 0:
         actuation = "unactuated"

@@ -102,3 +102,32 @@ def test_a_rename_failing_midway_restores_what_was_replaced(tmp_path, monkeypatc
         raise AssertionError("the failure was not reported")
     assert first.read_text() == "old a" and not second.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.h"]
+
+
+def test_progress_shows_the_step_and_how_far_after_a_second():
+    import time
+    from io import StringIO
+
+    from rich.console import Console
+
+    from lagrangegen.progress import progress
+
+    shown = StringIO()
+    with progress(enabled=True, delay=0, console=Console(file=shown, force_terminal=True, width=100)) as step:
+        step("checking properties", 3, 6)
+        time.sleep(0.3)
+    assert "checking properties" in shown.getvalue() and "3/6" in shown.getvalue()
+    quiet = StringIO()
+    with progress(enabled=True, delay=5, console=Console(file=quiet, force_terminal=True, width=100)) as step:
+        step("a short run")
+    assert "a short run" not in quiet.getvalue()
+
+
+def test_no_progress_on_a_pipe():
+    """`check` of the PUMA takes more than the second after which a terminal shows progress."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-m", "lagrangegen", "check", str(SPECS / "puma560.yaml"), "--no-cache"],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stderr == "" and "ok" in result.stdout

@@ -28,6 +28,7 @@ from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia
                                         newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.system import Model
+from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
 
 
@@ -86,7 +87,7 @@ class Equations:
         return written_out(self.engine.intermediates)
 
 
-def derive(model: Model, step=lambda description: None, D=None, tape: Tape | None = None) -> Equations:
+def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> Equations:
     """The equations of the model (D, if given, is its inertia matrix, already derived). With a
     tape, the recursions of a chain or tree name their intermediate quantities on it (for code)."""
     keep = tape.keep if tape is not None else as_is

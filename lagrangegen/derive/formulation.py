@@ -16,6 +16,7 @@ from lagrangegen.algebra import Tape, terms, to_engine
 from lagrangegen.derive.equations import Equations, coriolis_is_expanded, derive, inertia_sums, symmetric
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.system import build_model
+from lagrangegen.progress import no_progress
 from lagrangegen.spec.schema import Spec
 from lagrangegen.trig import canonical, expanded_size
 
@@ -30,13 +31,13 @@ EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
 SHOW_EXPANDED_UP_TO_TERMS = 400
 
 
-def derive_for_code(spec: Spec, step=lambda description: None) -> Equations:
+def derive_for_code(spec: Spec, step=no_progress) -> Equations:
     """The recursive equations (their intermediates on a tape), with the expanded ones as their
     `alternative` where expanding is affordable."""
     return _derived(spec, None, step, both=True)
 
 
-def derive_for_people(spec: Spec, step=lambda description: None) -> Equations:
+def derive_for_people(spec: Spec, step=no_progress) -> Equations:
     """The equations that text, LaTeX and `check` read: expanded where that stays readable, else
     recursive (their intermediates on a tape, which the text names)."""
     return _derived(spec, SHOW_EXPANDED_UP_TO_TERMS, step, both=False)

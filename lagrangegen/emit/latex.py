@@ -13,6 +13,7 @@ from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import Block, presented
 from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.templating import render
+from lagrangegen.progress import no_progress
 
 LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
@@ -159,7 +160,7 @@ def _quantity_name(quantity) -> str:
 
 
 def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,
-                 step=lambda description: None) -> str:
+                 step=no_progress) -> str:
     model = equations.model
     shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]

@@ -11,6 +11,7 @@ import sympy as sp
 from lagrangegen.derive import Equations
 from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
+from lagrangegen.progress import no_progress
 
 
 @dataclass(frozen=True)
@@ -35,33 +36,34 @@ class Presentation:
     blocks: tuple[Block, ...]
 
 
-def presented(equations: Equations, digits: int = DIGITS, step=lambda description: None) -> Presentation:
+def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
     model = equations.model
     if equations.formulation == "expanded":
-        quantities, meanings = (), ()
+        named_quantities, meanings = (), ()
         matrices = {"D": equations.D, "C": equations.C, "G": equations.G, "F": equations.F, "B": equations.B}
     else:
         step("naming the intermediate quantities")
         shown = named(equations)
-        quantities = tuple(Quantity(q.symbol, q.kind, q.link, q.component, readable(decimals(q.value, digits)))
-                           for q in shown.quantities)
-        meanings, matrices = shown.meanings, shown.matrices
-    tidy = lambda e: readable(decimals(e, digits), model.masses, model.velocities)
+        named_quantities, meanings, matrices = shown.quantities, shown.meanings, shown.matrices
+    upper = {"D"}  # of D, symmetric, the upper triangle
+    places = {symbol: [(i, j) for i in range(M.shape[0]) for j in range(M.shape[1])
+                       if M[i, j] != 0 and (symbol not in upper or j >= i)] for symbol, M in matrices.items()}
+    total = len(named_quantities) + sum(map(len, places.values()))
+    done = [0]
 
-    def matrix(symbol, title, M, upper=False):
-        entries = tuple(Entry(i + 1, j + 1, tidy(M[i, j])) for i in range(M.shape[0]) for j in range(M.shape[1])
-                        if M[i, j] != 0 and (not upper or j >= i))
-        return Block(symbol, title, entries, M.shape)
+    def tidy(value, masses=(), velocities=()):
+        step("bringing the entries to a readable form", done[0], total)
+        done[0] += 1
+        return readable(decimals(value, digits), masses, velocities)
 
-    def vector(symbol, title, M):
-        return Block(symbol, title, tuple(Entry(i + 1, None, tidy(M[i])) for i in range(M.shape[0]) if M[i] != 0),
-                     M.shape)
-
-    step("bringing the entries to a readable form")
-    return Presentation(quantities, meanings, (
-        matrix("D", "Inertia matrix D(q), symmetric", matrices["D"], upper=True),
-        matrix("C", "Coriolis and centrifugal matrix C(q, q')", matrices["C"]),
-        vector("G", "Gravity and spring forces G(q) = dV/dq", matrices["G"]),
-        vector("F", "Dissipative forces F(q, q') = dR/dq'", matrices["F"]),
-        matrix("B", "Input matrix B(q)", matrices["B"]),
-    ))
+    quantities = tuple(Quantity(q.symbol, q.kind, q.link, q.component, tidy(q.value)) for q in named_quantities)
+    titles = {"D": "Inertia matrix D(q), symmetric", "C": "Coriolis and centrifugal matrix C(q, q')",
+              "G": "Gravity and spring forces G(q) = dV/dq", "F": "Dissipative forces F(q, q') = dR/dq'",
+              "B": "Input matrix B(q)"}
+    blocks = []
+    for symbol, M in matrices.items():
+        vector = symbol in ("G", "F")
+        entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities))
+                        for i, j in places[symbol])
+        blocks.append(Block(symbol, titles[symbol], entries, M.shape))
+    return Presentation(quantities, meanings, tuple(blocks))

@@ -10,6 +10,7 @@ from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import presented
 from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.templating import render
+from lagrangegen.progress import no_progress
 
 LINE_WIDTH = 100  # characters; a longer entry continues on the next lines, indented
 INDENT = 6
@@ -48,7 +49,7 @@ def wrapped(text: str, width: int = LINE_WIDTH, indent: int = INDENT) -> list[st
     return [lines[0]] + [" " * indent + line for line in lines[1:] if line]
 
 
-def render_text(equations: Equations, digits: int = DIGITS, step=lambda description: None) -> str:
+def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) -> str:
     model = equations.model
     compact = len(model.coordinates) < 10 and len(model.inputs) < 10
 
