@@ -51,12 +51,16 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
     total = len(named_quantities) + sum(map(len, places.values()))
     done = [0]
 
-    def tidy(value, masses=(), velocities=()):
+    def tidy(value, masses=(), velocities=(), regroup=True):
         step("bringing the entries to a readable form", done[0], total)
         done[0] += 1
-        return readable(decimals(value, digits), masses, velocities)
+        value = decimals(value, digits)
+        return readable(value, masses, velocities) if regroup else value
 
-    quantities = tuple(Quantity(q.symbol, q.kind, q.link, q.component, tidy(q.value)) for q in named_quantities)
+    # a quantity as its recursion step made it (R^T times the parent's, ...): regrouping thousands
+    # of them would take long (a 12-joint chain's 1,133: 25 s) and show the recursion less
+    quantities = tuple(Quantity(q.symbol, q.kind, q.link, q.component, tidy(q.value, regroup=False))
+                       for q in named_quantities)
     titles = {"D": "Inertia matrix D(q), symmetric", "C": "Coriolis and centrifugal matrix C(q, q')",
               "G": "Gravity and spring forces G(q) = dV/dq", "F": "Dissipative forces F(q, q') = dR/dq'",
               "B": "Input matrix B(q)"}
