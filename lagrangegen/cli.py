@@ -200,6 +200,79 @@ def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool
     return reads, "".join(line + "\n" for line in lines), report.ok
 
 
+@app.command()
+def simulate(
+    spec: Path = typer.Argument(..., help="The system description (YAML) or a URDF robot."),
+    duration: float = typer.Option(10.0, "--duration", help="Seconds to simulate."),
+    initial: str = typer.Option("", "--initial", help="Initial values, e.g. \"q1=0.3, q2'=0\" (others 0)."),
+    inputs: list[str] = typer.Option([], "--input", help="An input as an expression of t, q, dot(q) and the "
+                                                          "parameters, e.g. 'u1=0.5*sin(t)' (others 0)."),
+    parameters: list[str] = typer.Option([], "--param", help="A parameter's value, e.g. 'm1=2' (else its default)."),
+    method: str = typer.Option("DOP853", "--method", help="scipy's solve_ivp method."),
+    rtol: float = typer.Option(1e-11, "--rtol", help="Relative tolerance."),
+    atol: float = typer.Option(1e-12, "--atol", help="Absolute tolerance."),
+    samples: Optional[int] = typer.Option(None, "--samples", min=2, help="Rows of output (100 per second by default)."),
+    output: Optional[str] = typer.Option(None, "--output", "-o", help="The run as CSV (else to standard output)."),
+    plot: Optional[str] = typer.Option(None, "--plot", help="A plot of q, q' and the energy: .png, .svg or .pdf."),
+    animate: Optional[str] = typer.Option(None, "--animate", help="The motion drawn: .gif or .mp4."),
+    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+) -> None:
+    """Simulate the motion from the generated Python (scipy's solve_ivp), with a CSV, a plot and an animation."""
+    from lagrangegen.simulate import Settings
+
+    settings = Settings(duration, initial, tuple(inputs), tuple(parameters), method, rtol, atol, samples)
+    for option, value, suffixes in (("--plot", plot, (".png", ".svg", ".pdf")), ("--animate", animate, (".gif", ".mp4"))):
+        if value is not None and Path(value).suffix.lower() not in suffixes:
+            raise typer.BadParameter(f"a file ending in {', '.join(suffixes)}", param_hint=option)
+    try:
+        from lagrangegen import plots, simulate as simulation
+    except ImportError as error:
+        raise SpecError(None, f"simulate needs scipy and matplotlib ({error.name} is missing): "
+                              "pip install 'lagrangegen[sim]'") from None
+    from lagrangegen.progress import progress
+
+    with progress() as step, _interruptible():
+        _, equations = _equations(spec, step, for_code=True, exact_angles=exact_angles)
+        simulation.prepare(equations, settings)  # every option read before anything runs
+        if animate is not None and not any(b.position is not None for b in equations.model.bodies):
+            raise typer.BadParameter("the system has no bodies with a place to draw (only kinetic terms)",
+                                     param_hint="--animate")
+        run = simulation.simulate(equations, settings, step)
+        pictures = []
+        for value, draw in ((plot, plots.plot), (animate, lambda r, p: plots.animate(r, p, step))):
+            if value is not None:
+                step(f"writing {value}")
+                pictures.append((Path(value), _drawn(draw, run, Path(value))))
+    text = plots.csv_text(run)
+    if output is None:
+        _say(text)
+    else:
+        from lagrangegen.emit.output import destinations, write_files
+
+        write_files(destinations(output, {f"{equations.model.name}.csv": text}), protected=spec)
+    for target, temporary in pictures:
+        os.replace(temporary, target)
+
+
+def _drawn(draw, run, target: Path) -> Path:
+    """The picture drawn into a temporary file beside the target (renamed over it once all is
+    done: an error leaves no file behind)."""
+    import tempfile
+
+    handle, name = tempfile.mkstemp(dir=target.parent if str(target.parent) else ".", prefix=".lagrangegen-",
+                                    suffix=target.suffix)
+    os.close(handle)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(name, 0o666 & ~umask)  # as any file the user makes (mkstemp's are private)
+    try:
+        draw(run, Path(name))
+    except BaseException:
+        os.unlink(name)
+        raise
+    return Path(name)
+
+
 def main() -> None:
     try:
         app()

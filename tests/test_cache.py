@@ -69,6 +69,9 @@ def test_any_change_of_description_options_or_version_is_a_new_entry(write_spec,
     monkeypatch.setattr(lagrangegen, "__version__", "0.0.0-other")
     _, other, _ = run_cli("derive", path)
     assert len(_entries()) == 6 and other
+    monkeypatch.setattr(cache, "_own_files", lambda: "lagrangegen's code changed in place")
+    run_cli("derive", path)
+    assert len(_entries()) == 7
 
 
 def test_a_truncated_or_altered_entry_is_derived_anew(write_spec, run_cli):

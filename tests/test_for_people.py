@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import SPECS, equations_of, require_tool
+from conftest import ALL_SPECS, SPECS, equations_of
+from lagrangegen.examples import robots_folder
 from lagrangegen.check import _Numeric, sample_parameters
 from lagrangegen.derive import derive_for_people
 from lagrangegen.emit import latex, text
@@ -108,3 +109,18 @@ def test_digits_option(run_cli):
     assert status == 0 and "0.00249*cos(q5)" in out
     status, _, err = run_cli("derive", SPECS / "puma560.yaml", "--digits", "0")
     assert status == 2
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_no_text_line_is_longer_than_documented(path):
+    output = text.render_text(derive_for_people(load_spec(path)))
+    assert max(map(len, output.splitlines())) <= text.LINE_WIDTH
+
+
+def test_no_text_line_of_a_urdf_robot_is_longer_than_documented():
+    """Baxter: 17 joints with long names (the q = (...) line), recursive."""
+    robots = robots_folder()
+    if robots is None:
+        pytest.skip("example-robot-data is not installed")
+    output = text.render_text(derive_for_people(load_spec(robots / "baxter_description/urdf/baxter.urdf")))
+    assert max(map(len, output.splitlines())) <= text.LINE_WIDTH and "Quantities:" in output

@@ -215,10 +215,14 @@ def test_names_with_package_modifiers_compile_with_amsmath_alone(write_spec, run
     assert result.returncode == 0, result.stdout[-2000:]
 
 
-def test_ctrl_c_acts_at_once_inside_a_long_derivation():
-    """The Panda's text takes a minute, much of it inside SymEngine, which never returns to
+def test_ctrl_c_acts_at_once_inside_a_long_derivation(tmp_path):
+    """A 30-joint chain's text takes 15 s, much of it inside SymEngine, which never returns to
     Python to notice an interrupt: Ctrl-C must end the process within a second or two anyway."""
-    process = subprocess.Popen([sys.executable, "-m", "lagrangegen", "derive", str(SPECS / "panda.yaml")],
+    from lagrangegen.examples import random_chain_description
+
+    path = tmp_path / "chain30.yaml"
+    path.write_text(random_chain_description(30, "dh", links=30))
+    process = subprocess.Popen([sys.executable, "-m", "lagrangegen", "derive", str(path), "--no-cache"],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     time.sleep(4)
     assert process.poll() is None, "the derivation ended before it could be interrupted"

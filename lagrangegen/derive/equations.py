@@ -32,7 +32,7 @@ from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)  # (a repr would print every entry: deep ones crash the printer)
 class EngineMatrices:
     """The equations as engine matrices: D, C (n x n), G, F (n x 1), B (n x m)."""
 
@@ -53,13 +53,16 @@ def _sympy_view(name: str) -> cached_property:
     return cached_property(lambda self: self._sympy(getattr(self.engine, name)))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Equations:
     model: Model
     engine: EngineMatrices
     # the same equations in the other formulation, for code to take whichever is cheaper per
     # function (derive.formulation); None where only one was derived
     alternative: Equations | None = None
+
+    def __repr__(self) -> str:
+        return f"<Equations of {self.model.name!r}, {self.formulation}, {len(self.model.coordinates)} coordinates>"
 
     @property
     def formulation(self) -> str:

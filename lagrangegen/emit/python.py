@@ -71,9 +71,12 @@ def _function(routine: Routine, n: int, m: int) -> dict:
         statements.append({"targets": " = ".join(targets), "value": printer.doprint(step.value)})
     outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
                for key, shape in routine.shapes.items()]
+    optional_inputs = routine.name == "forward_dynamics" and m == 0  # forward_dynamics(q, qd)
+    arguments = [a + "=None" if a == "u" and optional_inputs else a for a in routine.arguments]
     return {
         "name": routine.name,
-        "signature": ", ".join(routine.arguments) + ", params=None",
+        "signature": ", ".join(arguments) + ", params=None",
+        "optional_inputs": optional_inputs,
         "doc": _DOCS[routine.name].format(n=n, m=m),
         "arguments": list(routine.arguments),
         "inputs": routine.inputs,

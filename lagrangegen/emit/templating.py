@@ -6,8 +6,6 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-import jinja2
-
 from lagrangegen.emit import escape
 
 
@@ -18,7 +16,9 @@ def template_folder() -> Path:
 
 
 @lru_cache(maxsize=1)
-def environment() -> jinja2.Environment:
+def environment():
+    import jinja2  # here: the cache (lagrangegen.cache) reads template_folder without Jinja
+
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(template_folder())),
         undefined=jinja2.StrictUndefined,

@@ -33,20 +33,31 @@ def to_text(expr: sp.Expr, digits: int = DIGITS) -> str:
 
 
 def wrapped(text: str, width: int = LINE_WIDTH, indent: int = INDENT) -> list[str]:
-    """The text in lines of at most `width`, the first `indent` narrower... each continuation
-    indented: broken before a ' + ' or ' - ' where it can, else after a '*'."""
+    """The text in lines of at most `width`, each continuation indented by `indent`: broken
+    before a ' + ' or ' - ', else after a ', ', else after a '*' or at a space, where it can."""
     lines, rest, room = [], text, width
     while len(rest) > room:
         cut = max(rest.rfind(" + ", 0, room), rest.rfind(" - ", 0, room))
-        if cut <= 0:
-            cut = rest.rfind("*", 0, room) + 1
-        if cut <= 0:  # one unbreakable token (a long name or number): as it is
-            cut = len(rest)
+        if cut <= indent:
+            cut = rest.rfind(", ", 0, room - 1) + 2
+        if cut <= indent + 1:
+            cut = max(rest.rfind("*", 0, room), rest.rfind(" ", 0, room)) + 1
+        if cut <= indent + 1:  # one unbreakable token (a long name or number): as it is
+            break
         lines.append(rest[:cut].rstrip())
         rest = rest[cut:].lstrip()
         room = width - indent
     lines.append(rest)
     return [lines[0]] + [" " * indent + line for line in lines[1:] if line]
+
+
+def _fitted(text: str) -> str:
+    """Every line of the text within LINE_WIDTH, continued one level deeper than it starts."""
+    out = []
+    for line in text.split("\n"):
+        depth = len(line) - len(line.lstrip(" "))
+        out.extend(wrapped(line, indent=depth + 4) if len(line) > LINE_WIDTH else [line])
+    return "\n".join(out)
 
 
 def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) -> str:
@@ -59,12 +70,12 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) ->
         return f"{symbol}{entry.row}{entry.column}" if compact else f"{symbol}[{entry.row},{entry.column}]"
 
     def line(name: str, value) -> list[str]:
-        return wrapped(f"  {name} = {to_text(value, digits)}")
+        return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
     blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)]}
               for b in shown.blocks]
-    return render(
+    return _fitted(render(
         "text/equations.txt.j2",
         **header_facts(equations),
         meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
@@ -72,4 +83,4 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) ->
         blocks=blocks,
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
-    )
+    ))

@@ -39,6 +39,9 @@ class Body:
     # where the kinematics computed them; else None (derive differentiates).
     linear_rate: object | None = None
     angular_rate: object | None = None
+    # Where it is, in world axes, as built: its frame's origin (a link's, a body's on a joint or
+    # frame), else its centre of mass (2 or 3 components); None for a motor's rotor. For pictures.
+    position: object | None = None
 
 
 def elementary_rotation(axis: str, angle):
@@ -216,7 +219,7 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
         jacobian = _sequence_jacobian(spec.rotation.sequence, spec.name.text, table)
     elif spec.rotation is not None:
         jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q, table.form)
-    return Body(spec.name.text, mass, linear, jacobian, inertia, potential)
+    return Body(spec.name.text, mass, linear, jacobian, inertia, potential, position=com)
 
 
 def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, inertia) -> Body:
@@ -229,7 +232,8 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
         body_frame = child_frame(frame, rotation, point, table.q, table.qd, table.form)
         angular, angular_rate = body_frame.angular, body_frame.angular_rate
     return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia,
-                -mass * point_height(frame, point, table.form), frame.angular, point_rate(frame, point), angular_rate)
+                -mass * point_height(frame, point, table.form), frame.angular, point_rate(frame, point), angular_rate,
+                frame.origin)
 
 
 def _about_com(inertia, mass, com, spec: BodySpec, table: SymbolTable, what: str):

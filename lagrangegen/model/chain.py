@@ -179,4 +179,4 @@ def _link_body(name: str, link: LinkSpec, com, frame: Frame, table: SymbolTable,
                                  link.inertia_where, f"{what}: inertia")
     return Body(name, mass, point_jacobian(frame, com, table.form), frame.angular if inertia is not None else None,
                 inertia, -mass * point_height(frame, com, table.form), frame.angular, point_rate(frame, com),
-                frame.angular_rate)
+                frame.angular_rate, frame.origin)

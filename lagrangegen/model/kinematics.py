@@ -35,6 +35,7 @@ class Frame:
     angular_rate: object
     linear_rate: object
     rotation: object = None  # 3 x 3 world-from-frame, as built (for forces given in world axes)
+    origin: object = None  # 3 x 1: the frame's origin in world axes, as built (for pictures of the motion)
 
 
 def tidy(matrix, form: Form):
@@ -47,7 +48,8 @@ def skew(r):
 
 
 def world_frame(size: int, gravity) -> Frame:
-    return Frame(E.zeros(3, size), E.zeros(3, size), gravity, E.Integer(0), E.zeros(3, 1), E.zeros(3, 1), E.eye(3))
+    return Frame(E.zeros(3, size), E.zeros(3, size), gravity, E.Integer(0), E.zeros(3, 1), E.zeros(3, 1), E.eye(3),
+                 E.zeros(3, 1))
 
 
 def rate(vector, coordinates, velocities):
@@ -95,6 +97,7 @@ def child_frame(parent: Frame, rotation, offset, coordinates, velocities, form: 
         angular_rate=angular_rate,
         linear_rate=linear_rate,
         rotation=parent.rotation * rotation,
+        origin=parent.origin + parent.rotation * offset,
     )
 
 

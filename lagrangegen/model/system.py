@@ -31,7 +31,7 @@ class Input:
     column: object = None  # else its column of B (n x 1, engine): a force or torque on a body (model.forces)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)  # (a repr would print every expression: deep ones crash the printer)
 class Model:
     """Symbols and energies in sympy; the bodies' kinematics in the algebra engine."""
 

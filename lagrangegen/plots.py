@@ -1,0 +1,112 @@
+"""What `simulate` writes: the run as CSV, a plot of it, an animation of the motion.
+
+matplotlib draws without a display (its Agg backend); an animation is a GIF (Pillow, which
+matplotlib brings) or an MP4 (ffmpeg, where installed).
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from lagrangegen.errors import SpecError
+from lagrangegen.simulate import Run
+
+PLOT_FORMATS = (".png", ".svg", ".pdf")
+ANIMATION_FORMATS = (".gif", ".mp4")
+FRAMES_PER_SECOND = 25
+
+
+def csv_text(run: Run) -> str:
+    """A header row naming the columns (t, each q, each q' as `q1'`, each u, T, V), then one row
+    per sample at full double precision (repr: the shortest text that reads back exactly)."""
+    lines = [",".join(run.names)]
+    lines.extend(",".join(repr(float(x)) for x in row) for row in run.table)
+    return "\n".join(lines) + "\n"
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot(run: Run, path: Path) -> None:
+    """q(t), q'(t), and the energy: its relative drift for a conservative system, else the
+    energy beside its start plus the work of inputs and dissipation (the power balance)."""
+    plt = _pyplot()
+    t = run.column("t")
+    figure, (positions, rates, energy) = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    for name in run.coordinates:
+        positions.plot(t, run.column(name), label=name)
+        rates.plot(t, run.column(name + "'"), label=name + "'")
+    positions.set_ylabel("q")
+    rates.set_ylabel("q'")
+    total = run.column("T") + run.column("V")
+    if run.conservative:
+        scale = max(abs(total[0]), np.abs(run.column("T")).max(), np.abs(run.column("V")).max(), 1e-300)
+        energy.plot(t, (total - total[0]) / scale, label="(E - E(0)) / max |E|")
+        energy.set_ylabel("relative energy drift")
+    else:
+        energy.plot(t, total, label="E = T + V")
+        energy.plot(t, total[0] + run.work, "--", label="E(0) + work of inputs and dissipation")
+        energy.set_ylabel("energy")
+    energy.set_xlabel("t")
+    for axes in (positions, rates, energy):
+        axes.grid(True, alpha=0.3)
+        axes.legend(loc="upper right", fontsize="small")
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def _plane(points: np.ndarray) -> tuple[int, int]:
+    """The two world axes the points move in most (a planar system: x and y)."""
+    spread = points.reshape(-1, 3).max(axis=0) - points.reshape(-1, 3).min(axis=0)
+    first, second = sorted(np.argsort(spread)[-2:])
+    return int(first), int(second)
+
+
+def animate(run: Run, path: Path, step=lambda *args: None) -> None:
+    """The links drawn from the base through each body's point in turn, the last point's trace."""
+    if run.points.shape[1] == 0:
+        raise SpecError(None, "--animate: the system has no bodies to draw")
+    if path.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
+        raise SpecError(None, "--animate: an MP4 needs ffmpeg, which is not installed (a .gif needs nothing)")
+    plt = _pyplot()
+    from matplotlib import animation
+
+    t = run.column("t")
+    frames = np.unique(np.searchsorted(t, np.arange(0.0, t[-1] + 1e-12, 1.0 / FRAMES_PER_SECOND)).clip(0, len(t) - 1))
+    a, b = _plane(run.points)
+    chain = np.concatenate([np.zeros((len(t), 1, 3)), run.points], axis=1)  # from the base (the origin)
+    x, y = chain[:, :, a], chain[:, :, b]
+    reach = max(np.abs(x).max(), np.abs(y).max(), 1e-9) * 1.1
+    figure, axes = plt.subplots(figsize=(6, 6))
+    axes.set_xlim(-reach, reach)
+    axes.set_ylim(-reach, reach)
+    axes.set_aspect("equal")
+    axes.grid(True, alpha=0.3)
+    axes.set_xlabel("xyz"[a])
+    axes.set_ylabel("xyz"[b])
+    links, = axes.plot([], [], "o-", lw=2, color="tab:blue")
+    trace, = axes.plot([], [], "-", lw=1, color="tab:orange", alpha=0.7)
+    clock = axes.text(0.02, 0.95, "", transform=axes.transAxes)
+
+    def draw(k):
+        step("drawing the animation", int(np.searchsorted(frames, k)), len(frames))
+        links.set_data(x[k], y[k])
+        trace.set_data(x[: k + 1, -1], y[: k + 1, -1])
+        clock.set_text(f"t = {t[k]:.2f}")
+        return links, trace, clock
+
+    movie = animation.FuncAnimation(figure, draw, frames=frames, blit=True)
+    writer = animation.PillowWriter(fps=FRAMES_PER_SECOND) if path.suffix.lower() == ".gif" else \
+        animation.FFMpegWriter(fps=FRAMES_PER_SECOND)
+    movie.save(str(path), writer=writer)
+    plt.close(figure)
