@@ -33,10 +33,10 @@ def test_latex_compiles_standalone_and_as_fragment(path, tmp_path):
 
 def test_two_link_arm_reads_like_the_textbook():
     text = render_latex(equations_of(SPECS / "two_link_planar.yaml"))
-    assert (r"d_{11} &= I_{1} + I_{2} + lc_{1}^{2} m_{1} + m_{2} \left(l_{1}^{2} + 2 l_{1} lc_{2} \cos {q_{2}}"
-            r" + lc_{2}^{2}\right)") in text
-    assert r"d_{12} = d_{21} &= I_{2} + m_{2} \left(l_{1} lc_{2} \cos {q_{2}} + lc_{2}^{2}\right)" in text
-    assert r"c_{12} &= - l_{1} lc_{2} m_{2} \left(\dot{q}_{1} + \dot{q}_{2}\right) \sin {q_{2}}" in text
+    assert (r"d_{11} &= I_{1} + I_{2} + l_{c1}^{2} m_{1} + m_{2} \left(l_{1}^{2} + 2 l_{1} l_{c2} \cos {q_{2}}"
+            r" + l_{c2}^{2}\right)") in text
+    assert r"d_{12} = d_{21} &= I_{2} + m_{2} \left(l_{1} l_{c2} \cos {q_{2}} + l_{c2}^{2}\right)" in text
+    assert r"c_{12} &= - l_{1} l_{c2} m_{2} \left(\dot{q}_{1} + \dot{q}_{2}\right) \sin {q_{2}}" in text
     assert r"D(q)\,\ddot{q} + C(q,\dot{q})\,\dot{q} + G(q) + F(q,\dot{q}) = B(q)\,u" in text
     assert r"\begin{document}" not in text
 

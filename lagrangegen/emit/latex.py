@@ -14,6 +14,7 @@ from lagrangegen.emit.presentation import Block, presented
 from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.templating import render
 from lagrangegen.progress import no_progress
+from lagrangegen.spec.typeset import GREEK
 
 LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
@@ -43,27 +44,35 @@ class _Printer(LatexPrinter):
         return mantissa if exponent is None else rf"{mantissa} \cdot 10^{{{exponent}}}"
 
 
-# Commands sympy's name modifiers (xscr, Mfrak) produce that amsmath alone does not define.
-_NEEDS_PACKAGES = (r"\mathscr", r"\mathfrak")
+def _name_parts(name: str) -> tuple[str, str]:
+    r"""(head, subscript) of a declared name in LaTeX: a Greek name is its letter, and what
+    follows the head becomes the subscript: lc1 -> (l, c1), J2yz -> (J, 2yz), Ixx -> (I, xx),
+    theta_m -> (\theta, m), tau_q1 -> (\tau, q1), cz_3 -> (c, z,3), x_elbow -> (x, \mathrm{elbow}),
+    mass1 -> (\mathit{mass}, 1), pivot -> (\mathit{pivot}, "")."""
+    head, _, tail = name.partition("_")
+    letters = len(head) - len(head.lstrip("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"))
+    word, rest = head[:letters], head[letters:]
+    if word in GREEK:
+        base = "\\" + word
+    elif len(word) <= 2 or set(word[1:]) <= set("xyz"):  # lc1, m1, Ix, Ixx, I3xz
+        base, rest = word[:1], word[1:] + rest
+    else:  # a word: mass1, pivot
+        base = r"\mathit{" + word + "}"
+    parts = [p for p in (rest, *tail.split("_")) if p]
+    shown = ["\\" + p if p in GREEK else r"\mathrm{" + p + "}" if len(p) >= 3 and p.isalpha() else p for p in parts]
+    return base, ",".join(shown)
 
 
 def _latex_name(name: str) -> str:
-    r"""A declared name in LaTeX, as sympy typesets it (theta_m -> \theta_{m}), unless that
-    needs a package beyond amsmath: then the name as written, in italics."""
-    printed = sp.latex(sp.Symbol(name))
-    if any(command in printed for command in _NEEDS_PACKAGES):
-        return r"\mathit{" + name.replace("_", r"\_") + "}"
-    return printed
+    base, subscript = _name_parts(name)
+    return f"{base}_{{{subscript}}}" if subscript else base
 
 
 def _dotted(name: str, dots: int) -> str:
     r"""theta_m -> \dot{\theta}_{m}: the dot goes on the symbol's head, not on its subscript."""
-    printed = _latex_name(name)
+    base, subscript = _name_parts(name)
     accent = r"\dot" if dots == 1 else r"\ddot"
-    if printed.startswith(r"\mathit{"):  # one piece: the accent goes over all of it
-        return f"{accent}{{{printed}}}"
-    cut = min((i for i in (printed.find("_"), printed.find("^")) if i > 0), default=len(printed))
-    return f"{accent}{{{printed[:cut]}}}{printed[cut:]}"
+    return f"{accent}{{{base}}}" + (f"_{{{subscript}}}" if subscript else "")
 
 
 def _visible_width(latex: str) -> int:
@@ -164,8 +173,10 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     model = equations.model
     shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
-    names = {s: _latex_name(s.name) for s in declared}
-    names.update({v: _dotted(q.name, 1) for q, v in zip(model.coordinates, model.velocities)})
+    given = dict(model.latex)  # the description's `latex:` key
+    names = {s: given.get(s.name) or _latex_name(s.name) for s in declared}
+    names.update({v: rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
+                  for q, v in zip(model.coordinates, model.velocities)})
     names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
     printer = _Printer(names, digits)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9

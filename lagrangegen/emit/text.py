@@ -73,8 +73,8 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) ->
         return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
-    blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)]}
-              for b in shown.blocks]
+    blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
+               "empty": b.shape[0] * b.shape[1] == 0} for b in shown.blocks]
     return _fitted(render(
         "text/equations.txt.j2",
         **header_facts(equations),

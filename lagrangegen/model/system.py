@@ -62,6 +62,7 @@ class Model:
     # The recursive model's bodies' potential, not in `potential`: an engine expression of nested
     # products, which a conversion to sympy would walk as trees (a 30-joint chain: minutes).
     weights: object = 0
+    latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX) from the description's `latex:` key
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -147,6 +148,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         joints=chain.joints if chain and not spec.bodies else tree,
         moving_values=tuple(table.moving_values.values()),
         chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
+        latex=spec.latex,
     )
 
 

@@ -185,6 +185,7 @@ class Spec:
     chain: ChainSpec | None = None
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
     files: tuple[str, ...] = ()  # the other files the description was read from (a URDF it names)
+    latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX), from the `latex:` key
 
     @property
     def is_tree(self) -> bool:
@@ -217,7 +218,7 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
 
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
-    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain",
+    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex",
 )
 
 
@@ -400,7 +401,19 @@ class _Reader:
         )
         self.check_unique(spec)
         self.check_frames(spec)
-        return spec
+        return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
+
+    def latex(self, node: yaml.Node, spec: Spec) -> tuple[tuple[str, str], ...]:
+        """How declared names are typeset: `name: "l_{c1}"`, each checked (spec.typeset)."""
+        from lagrangegen.spec.typeset import checked_latex
+
+        shown = {name.text for kind, name in spec.declared_names() if kind in ("coordinate", "parameter", "input")}
+        out = []
+        for text, (key, value) in self.entries(node, "latex").items():
+            if text not in shown:
+                self.fail(key, f"latex: {text!r} is not a coordinate, parameter or input of the description")
+            out.append((text, checked_latex(self.text(value, f"latex: {text}"), location(self.path, value), text)))
+        return tuple(out)
 
     def coordinates(self, node: yaml.Node) -> tuple[Name, ...]:
         items = self.sequence(node, "coordinates")
