@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import subprocess
+from pathlib import Path
 
 import pytest
 
-from conftest import SPECS_BUT_PANDA, SPECS, equations_of, require_tool
+from conftest import ALL_SPECS, SPECS, equations_of, require_tool
+from lagrangegen.derive import derive_for_people
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
+from lagrangegen.spec import load_spec
 
 MINIMAL_DOCUMENT = "\\documentclass{{article}}\n\\usepackage{{amsmath}}\n\\begin{{document}}\n\\input{{{name}}}\n\\end{{document}}\n"
 
@@ -20,15 +23,84 @@ def pdflatex(folder, name):
     assert (folder / name).with_suffix(".pdf").exists()
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
-def test_latex_compiles_standalone_and_as_fragment(path, tmp_path):
-    eq = equations_of(path)
-    name = eq.model.name
+def _overfull(folder, name) -> list[str]:
+    log = (folder / name).with_suffix(".log").read_text(errors="replace")
+    return [line for line in log.splitlines() if line.startswith("Overfull \\hbox")]
+
+
+# The systems a new user tried (issue 14), symbolic: their entries are the longest.
+FURUTA = """
+name: furuta
+coordinates: [q1, q2]
+parameters: {m1: null, lc1: null, I1x: null, I1y: null, I1z: null, L1: null, m2: null, lc2: null,
+             Jxx: null, Jyy: null, Jzz: null, g: 9.81}
+gravity: [0, 0, -g]
+inputs: {tau: q1}
+bodies:
+  arm:
+    joint: {type: revolute, coordinate: q1, axis: [0, 0, 1]}
+    mass: m1
+    com: [lc1, 0, 0]
+    inertia: [I1x, I1y, I1z]
+  pendulum:
+    parent: arm
+    joint: {type: continuous, coordinate: q2, axis: [1, 0, 0], origin: {xyz: [L1, 0, 0]}}
+    mass: m2
+    com: [0, 0, -lc2]
+    inertia: [Jxx, Jyy, Jzz]
+"""
+TOP = """
+name: heavy_top
+coordinates: [phi, theta, psi]
+parameters: {m: null, l: null, A: null, Cz: null, g: 9.81}
+gravity: [0, 0, -g]
+bodies:
+  top:
+    mass: m
+    com: [l*sin(theta)*sin(phi), -l*sin(theta)*cos(phi), l*cos(theta)]
+    rotation: [[z, phi], [x, theta], [z, psi]]
+    inertia: [A, A, Cz]
+"""
+ARM_WITH_MOTORS = """
+name: arm3_motors
+parameters: {a1: null, a2: null, a3: null, m1: null, m2: null, m3: null, J1: null, J2: null, J3: null,
+             Jm: null, N1: null, N2: null, N3: null, g: 9.81}
+chain:
+  convention: dh
+  links:
+    - {joint: revolute, coordinate: q1, a: a1, mass: m1, com: [-a1/2, 0, 0], inertia: [J1, J1, J1],
+       motor: {inertia: Jm, ratio: N1}}
+    - {joint: revolute, coordinate: q2, a: a2, mass: m2, com: [-a2/2, 0, 0], inertia: [J2, J2, J2],
+       motor: {inertia: Jm, ratio: N2}}
+    - {joint: revolute, coordinate: q3, a: a3, mass: m3, com: [-a3/2, 0, 0], inertia: [J3, J3, J3],
+       motor: {inertia: Jm, ratio: N3}}
+"""
+ARTIFACTS = Path(__file__).resolve().parent.parent / "artifacts"  # page 1 of some PDFs, kept by CI
+
+
+def _systems():
+    return [(p.stem, p) for p in ALL_SPECS] + [("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS)]
+
+
+@pytest.mark.parametrize("name, source", _systems(), ids=lambda x: x if isinstance(x, str) and "\n" not in x else "")
+def test_latex_compiles_standalone_and_as_fragment_and_fits_the_page(name, source, tmp_path):
+    """pdflatex's log has no overfull line: every entry fits the text width of an article."""
+    path = source if isinstance(source, Path) else tmp_path / f"{name}.yaml"
+    if not isinstance(source, Path):
+        path.write_text(source)
+    eq = derive_for_people(load_spec(path))
     (tmp_path / f"{name}_doc.tex").write_text(render_latex(eq, standalone=True))
     pdflatex(tmp_path, f"{name}_doc.tex")
+    assert _overfull(tmp_path, f"{name}_doc.tex") == []
     (tmp_path / f"{name}.tex").write_text(render_latex(eq))
     (tmp_path / "notes.tex").write_text(MINIMAL_DOCUMENT.format(name=name))
     pdflatex(tmp_path, "notes.tex")
+    assert _overfull(tmp_path, "notes.tex") == []
+    if name in ("two_link_planar", "furuta"):  # to look at: CI keeps artifacts/
+        ARTIFACTS.mkdir(exist_ok=True)
+        subprocess.run([require_tool("pdftoppm"), "-png", "-r", "80", "-f", "1", "-l", "1", "-singlefile",
+                        str(tmp_path / f"{name}_doc.pdf"), str(ARTIFACTS / f"{name}_page1")], check=True, timeout=60)
+        assert (ARTIFACTS / f"{name}_page1.png").stat().st_size > 10_000
 
 
 def test_two_link_arm_reads_like_the_textbook():

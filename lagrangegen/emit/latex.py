@@ -17,6 +17,7 @@ from lagrangegen.progress import no_progress
 from lagrangegen.spec.typeset import GREEK
 
 LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
+EQUATION_WIDTH = 45  # visible characters of D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u, spaces included
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
 
 TITLES = {
@@ -95,7 +96,7 @@ def _lines(printer: _Printer, expr: sp.Expr, width: int = LINE_WIDTH) -> list[st
         if magnitude.is_Add:
             body = rf"\left({body}\right)"
         broken = _broken_product(printer, magnitude, width) if _visible_width(body) > width else None
-        if broken is not None:
+        if broken is not None and len(broken) > 1:
             if current:
                 lines.append(current)
             lines.append((sign if not (lines or current) else sign.lstrip()) + broken[0])
@@ -106,6 +107,24 @@ def _lines(printer: _Printer, expr: sp.Expr, width: int = LINE_WIDTH) -> list[st
             current = sign.lstrip() + body
         else:
             current += sign + body
+    lines.append(current)
+    return lines
+
+
+def _broken_factors(printer: _Printer, term: sp.Expr, width: int) -> list[str] | None:
+    """A product of no sum, too wide for a line, as lines of its factors, each continued with
+    \\cdot (the long names of a URDF's joints make such monomials); None if it has one factor."""
+    factors = term.as_ordered_factors()
+    if len(factors) < 2:
+        return None
+    lines, current = [], ""
+    for factor in factors:
+        piece = printer.doprint(factor)
+        if current and _visible_width(current + " " + piece) > width:
+            lines.append(current)
+            current = r"\cdot " + piece
+        else:
+            current = f"{current} {piece}" if current else piece
     lines.append(current)
     return lines
 
@@ -123,14 +142,18 @@ def _broken_product(printer: _Printer, term: sp.Expr, width: int) -> list[str] |
         return None
     sums = [f for f in term.args if f.is_Add]
     if not sums:
-        return None
+        return _broken_factors(printer, term, width)
     widest = max(sums, key=lambda f: _visible_width(printer.doprint(f)))
     others = sp.Mul(*[f for f in term.args if f is not widest])
     prefix = "" if others == 1 else printer.doprint(others) + r" \,"
-    inner = _lines(printer, widest, width - 4)
+    lines = []
+    if _visible_width(prefix) > width // 2:  # the other factors on lines of their own, the bracket after them
+        lines = _broken_factors(printer, others, width) or [prefix]
+        prefix = r"\cdot "
+    inner = _lines(printer, widest, max(20, width - 4 - _visible_width(prefix)))  # (the first line holds the prefix)
     inner[0] = prefix + r"\bigl(" + inner[0]
     inner[-1] += r"\bigr)"
-    return inner
+    return lines + inner
 
 
 def _entry_label(symbol: str, row: int, column: int | None, wide: bool) -> str:
@@ -181,10 +204,17 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     printer = _Printer(names, digits)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]
+    q, u = symbols(model.coordinates), symbols([i.symbol for i in model.inputs])
+    widest = lambda names: max(map(_visible_width, names), default=0)
+    # q and u beside the equation where they fit, else in a display of their own, or one each
+    room = LINE_WIDTH + LABEL_ALLOWANCE
+    vectors = ("beside" if widest(q) + widest(u) + EQUATION_WIDTH <= room else
+               "apart" if widest(q) + widest(u) + 8 <= room else "each")
     context = dict(
         header_facts(equations),
-        q=symbols(model.coordinates),
-        u=symbols([i.symbol for i in model.inputs]),
+        q=q,
+        u=u,
+        vectors=vectors,
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
         quantities=[{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                     for q in shown.quantities],

@@ -58,7 +58,7 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
     expr = sp.expand(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
-    expr = _shorter_pythagoras(recombine_angle_sums(expr))
+    expr = _shorter_double_angles(_shorter_pythagoras(recombine_angle_sums(expr)))
     candidates = []
     if masses:
         candidates.append(sp.collect(expr, list(masses)))
@@ -87,6 +87,20 @@ def _shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
         alternative = sp.expand(expr.subs(cosine**2, 1 - sine**2))
         if _cost(alternative) < _cost(expr):
             expr = alternative
+    return expr
+
+
+def _shorter_double_angles(expr: sp.Expr) -> sp.Expr:
+    """2 sin(x) cos(x) as sin(2 x), and cos(x)^2, sin(x)^2 through cos(2 x), where that is shorter
+    (J sin(2 theta), not 2 J sin(theta) cos(theta))."""
+    for sine in sorted(expr.atoms(sp.sin), key=sp.default_sort_key):
+        x = sine.args[0]
+        cosine = sp.cos(x)
+        if not expr.has(cosine):
+            continue
+        halved = sp.expand(expr.subs(sine * cosine, sp.sin(2 * x) / 2))
+        doubled = sp.expand(halved.subs({cosine**2: (1 + sp.cos(2 * x)) / 2, sine**2: (1 - sp.cos(2 * x)) / 2}))
+        expr = min((expr, halved, doubled), key=_cost)
     return expr
 
 
