@@ -35,15 +35,16 @@ class Format(str, Enum):
     c = "c"
 
 
-def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress) -> dict[str, str]:
+def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress,
+            steps: bool = False) -> dict[str, str]:
     """The generated files by name; `--format c` gives two."""
     name = equations.model.name
     if format is Format.text:
         from lagrangegen.emit.text import render_text
-        return {f"{name}.txt": render_text(equations, digits, step)}
+        return {f"{name}.txt": render_text(equations, digits, step, steps)}
     if format is Format.latex:
         from lagrangegen.emit.latex import render_latex
-        return {f"{name}.tex": render_latex(equations, standalone, digits, step)}
+        return {f"{name}.tex": render_latex(equations, standalone, digits, step, steps)}
     if format is Format.python:
         from lagrangegen.emit.python import render_python
         return {f"{name}.py": render_python(equations)}
@@ -126,6 +127,8 @@ def derive(
     exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
     digits: int = typer.Option(6, "--digits", min=1, max=17,
                                help="Text and LaTeX: significant digits of a number shown as a decimal."),
+    steps: bool = typer.Option(False, "--steps", help="Text and LaTeX: the derivation step by step, as a lecture "
+                                                      "shows it (systems of up to 4 coordinates)."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
@@ -133,8 +136,11 @@ def derive(
 
     if standalone and format is not Format.latex:
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
+    if steps and format not in (Format.text, Format.latex):
+        raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
     entry = None if no_cache else cache.key(
-        ["derive", format.value, f"standalone={standalone}", f"exact-angles={exact_angles}", f"digits={digits}"], spec)
+        ["derive", format.value, f"standalone={standalone}", f"exact-angles={exact_angles}", f"digits={digits}",
+         f"steps={steps}"], spec)
     found = cache.load(entry)
     if found is not None:
         files = found["files"]
@@ -145,7 +151,7 @@ def derive(
             reads, equations = _equations(spec, step, for_code=format in (Format.python, Format.c),
                                           exact_angles=exact_angles)
             step(f"generating {format.value}")
-            files = _render(equations, format, standalone, digits, step)
+            files = _render(equations, format, standalone, digits, step, steps)
         cache.store(entry, {"files": files}, reads)
     if output is None:
         if len(files) > 1:

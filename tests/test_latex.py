@@ -132,3 +132,40 @@ def test_long_entries_are_broken_between_terms():
 
 def test_description_text_cannot_inject_latex():
     assert latex_text(r"\input{/etc/passwd} $x$ 50% a_b") == r"\textbackslash{}input\{/etc/passwd\} \$x\$ 50\% a\_b"
+
+
+LECTURE_SPECS = ["spring_mass", "belt_drive_rigid", "belt_drive_flexible", "single_link_gearbox", "two_link_planar"]
+
+
+@pytest.mark.parametrize("name", LECTURE_SPECS + ["cart_pole", "double_pendulum", "spherical_pendulum"])
+def test_the_derivation_step_by_step_is_lagranges_and_fits_the_page(name, tmp_path):
+    """--steps derives T, V, R, L and each Euler-Lagrange equation from the bodies, the long way:
+    its equations must be D q'' + C q' + G + F = B u, and its LaTeX must fit the page."""
+    import sympy as sp
+
+    from lagrangegen.emit.steps import derivation_steps
+    from lagrangegen.model.namespace import acceleration_symbol
+
+    eq = derive_for_people(load_spec(SPECS / f"{name}.yaml"))
+    model = eq.model
+    qdd = sp.Matrix([acceleration_symbol(q) for q in model.coordinates])
+    lhs = eq.D * qdd + eq.C * sp.Matrix(model.velocities) + eq.G + eq.F
+    rhs = eq.B * sp.Matrix([u.symbol for u in model.inputs]) if model.inputs else sp.zeros(len(qdd), 1)
+    equations = [row for step in derivation_steps(eq, 17) for row in step.rows if row.kind == "EL"]
+    assert len(equations) == len(qdd)
+    exact = lambda e: sp.nsimplify(e, rational=True)  # (the decimals shown carry 17 digits)
+    for k, row in enumerate(equations):
+        assert sp.simplify(exact(row.value) - exact(lhs[k])) == 0, (name, k)
+        assert sp.simplify(exact(row.right) - exact(rhs[k])) == 0, (name, k)
+    (tmp_path / f"{name}.tex").write_text(render_latex(eq, standalone=True, steps=True))
+    pdflatex(tmp_path, f"{name}.tex")
+    assert _overfull(tmp_path, f"{name}.tex") == []
+
+
+def test_steps_beyond_the_limit_say_so(run_cli):
+    status, _, err = run_cli("derive", SPECS / "panda.yaml", "--steps")
+    assert status == 2 and "at most 4 coordinates" in err
+    status, _, err = run_cli("derive", SPECS / "two_link_planar.yaml", "--steps", "--format", "c", "-o", "/tmp/x/")
+    assert status == 2 and "--steps" in err
+    status, out, _ = run_cli("derive", SPECS / "two_link_planar.yaml", "--steps")
+    assert status == 0 and "  dL/dq1' = " in out and "  tau2 = " in out and "  y_link2' = " in out

@@ -12,7 +12,9 @@ from lagrangegen.derive import Equations
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import Block, presented
 from lagrangegen.emit.readable import DIGITS, decimal_text
+from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.templating import render
+from lagrangegen.model.namespace import acceleration_symbol
 from lagrangegen.progress import no_progress
 from lagrangegen.spec.typeset import GREEK
 
@@ -191,8 +193,35 @@ def _quantity_name(quantity) -> str:
     return f"{_HEADS[quantity.kind]}_{{{quantity.link}{quantity.component}}}"
 
 
+def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: dict) -> list[dict]:
+    """The derivation's steps (emit.steps) as aligned rows."""
+    from lagrangegen.emit.steps import derivation_steps, labelled
+
+    coordinate = {q.name: q for q in equations.model.coordinates}
+    body = lambda name: r"\mathrm{" + latex_text(name) + "}"
+
+    def scalar(row):
+        if row.kind == "EL":
+            return printer.doprint(row.right)
+        if row.kind in ("p", "dp", "dq"):
+            x = coordinate[row.subject]
+            partial = (rf"\frac{{\partial L}}{{\partial {_dotted(x.name, 1)}}}" if row.kind != "dq"
+                       else rf"\frac{{\partial L}}{{\partial {names[x]}}}")
+            return (r"\frac{d}{dt}" + partial) if row.kind == "dp" else partial
+        return f"T_{{{body(row.subject)}}}" if row.kind == "T_body" else row.kind
+
+    def vector(row, axis):
+        head = {"position": axis, "velocity": rf"\dot{{{axis}}}", "velocity_axes": f"v_{{{axis}}}" if axis else "v",
+                "angular": rf"\omega_{{{axis}}}" if axis else r"\omega"}[row.kind]
+        return f"{head}^{{{body(row.subject)}}}" if row.kind in ("velocity_axes", "angular") else f"{head}_{{{body(row.subject)}}}"
+
+    return [{"title": latex_text(s["title"]) + ":",
+             "rows": [{"label": label, "lines": _row_lines(printer, label, value)} for label, value in s["rows"]]}
+            for s in labelled(derivation_steps(equations, digits), scalar, vector)]
+
+
 def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,
-                 step=no_progress) -> str:
+                 step=no_progress, steps: bool = False) -> str:
     model = equations.model
     shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
@@ -201,6 +230,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     names.update({v: rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
                   for q, v in zip(model.coordinates, model.velocities)})
     names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
+    names.update({acceleration_symbol(q): _dotted(q.name, 2) for q in model.coordinates})
     printer = _Printer(names, digits)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]
@@ -219,6 +249,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         quantities=[{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                     for q in shown.quantities],
         blocks=[_block(b, printer, wide) for b in shown.blocks],
+        steps=_latex_steps(equations, digits, printer, names) if steps else [],
         standalone=standalone,
     )
     return render("latex/equations.tex.j2", **context)

@@ -60,7 +60,25 @@ def _fitted(text: str) -> str:
     return "\n".join(out)
 
 
-def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) -> str:
+_TEXT_LABELS = {"T_body": "T_{s}", "T": "T", "V": "V", "R": "R", "L": "L", "p": "dL/d{s}'",
+                "dp": "d/dt dL/d{s}'", "dq": "dL/d{s}"}
+_TEXT_VECTORS = {"position": "{axis}_{s}", "velocity": "{axis}_{s}'", "velocity_axes": "v{axis}_{s} (in its frame's axes)",
+                 "angular": "w{axis}_{s} (in its own axes)"}
+
+
+def _text_steps(equations: Equations, digits: int) -> list[dict]:
+    from lagrangegen.emit.steps import derivation_steps, labelled
+
+    def scalar(row):
+        if row.kind == "EL":
+            return to_text(row.right, digits)
+        return _TEXT_LABELS[row.kind].format(s=row.subject)
+
+    vector = lambda row, axis: _TEXT_VECTORS[row.kind].format(axis=axis or "", s=row.subject)
+    return labelled(derivation_steps(equations, digits), scalar, vector)
+
+
+def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, steps: bool = False) -> str:
     model = equations.model
     compact = len(model.coordinates) < 10 and len(model.inputs) < 10
 
@@ -73,6 +91,8 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) ->
         return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
+    derivation = [{"title": s["title"], "lines": [t for label, value in s["rows"] for t in line(label, value)]}
+                  for s in (_text_steps(equations, digits) if steps else [])]
     blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
                "empty": b.shape[0] * b.shape[1] == 0} for b in shown.blocks]
     return _fitted(render(
@@ -80,6 +100,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress) ->
         **header_facts(equations),
         meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
         quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
+        steps=derivation,
         blocks=blocks,
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
