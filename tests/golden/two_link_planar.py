@@ -14,7 +14,7 @@ Usage (numpy is the only dependency):
     import two_link_planar as model
     qdd = model.forward_dynamics(q, qd, u)          # default PARAMETERS    D = model.D(q, params={"name": value})          # override parameters by name
     D, C, G = model.DCG(q, qd)                      # the three at once, faster than three calls
-    xd = model.state_derivative(time, x, u)         # x = (q, qd): the right-hand side for solve_ivp
+    xd = model.state_derivative(t, x, u)            # x = (q, qd): the right-hand side for solve_ivp
 
 Every function takes a batch: q, qd, u, qdd of shape (..., 2) give one result per state,
 of shape (..., 2, 2) or (..., 2).
@@ -345,16 +345,16 @@ def inverse_dynamics(q, qd, qdd, params=None):
     return tau
 
 
-def state_derivative(time, x, u=None, params=None):
-    """x' = (q', q'') at the time for the state x = (q, q'), shape (..., 4): the right-hand
-    side for scipy.integrate.solve_ivp(state_derivative, (start, end), x0, args=(u, params)).
+def state_derivative(t, x, u=None, params=None):
+    """x' = (q', q'') at time t for the state x = (q, q'), shape (..., 4): the right-hand
+    side for scipy.integrate.solve_ivp(state_derivative, (start, end), x, args=(u, params)).
 
-    u: the inputs, shape (..., 2); a function u(time, q, qd) that returns them; or None (no
+    u: the inputs, shape (..., 2); a function u(t, q, qd) that returns them; or None (no
     input). Raises ValueError where D(q) is not positive definite."""
     x = _states("x", x, 4)
     q, qd = x[..., :2], x[..., 2:]
     if callable(u):
-        u = u(time, q, qd)
+        u = u(t, q, qd)
     elif u is None:
         u = np.zeros(2)
     return np.concatenate([qd, forward_dynamics(q, qd, u, params)], axis=-1)
