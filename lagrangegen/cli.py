@@ -214,9 +214,9 @@ def simulate(
     inputs: list[str] = typer.Option([], "--input", help="An input as an expression of t, q, dot(q) and the "
                                                           "parameters, e.g. 'u1=0.5*sin(t)' (others 0)."),
     parameters: list[str] = typer.Option([], "--param", help="A parameter's value, e.g. 'm1=2' (else its default)."),
-    method: str = typer.Option("DOP853", "--method", help="scipy's solve_ivp method."),
-    rtol: float = typer.Option(1e-11, "--rtol", help="Relative tolerance."),
-    atol: float = typer.Option(1e-12, "--atol", help="Absolute tolerance."),
+    method: Optional[str] = typer.Option(None, "--method", help="scipy's solve_ivp method [default: DOP853]."),
+    rtol: Optional[float] = typer.Option(None, "--rtol", help="Relative tolerance [default: 1e-11]."),
+    atol: Optional[float] = typer.Option(None, "--atol", help="Absolute tolerance [default: 1e-12]."),
     samples: Optional[int] = typer.Option(None, "--samples", min=2, help="Rows of output (100 per second by default)."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="The run as CSV (else to standard output)."),
     plot: Optional[str] = typer.Option(None, "--plot", help="A plot of q, q' and the energy: .png, .svg or .pdf."),
@@ -226,7 +226,9 @@ def simulate(
     """Simulate the motion from the generated Python (scipy's solve_ivp), with a CSV, a plot and an animation."""
     from lagrangegen.simulate import Settings
 
-    settings = Settings(duration, initial, tuple(inputs), tuple(parameters), method, rtol, atol, samples)
+    given = {"method": method, "rtol": rtol, "atol": atol}  # (the defaults are simulate's, documented in --help)
+    settings = Settings(duration, initial, tuple(inputs), tuple(parameters), samples=samples,
+                        **{key: value for key, value in given.items() if value is not None})
     for option, value, suffixes in (("--plot", plot, (".png", ".svg", ".pdf")), ("--animate", animate, (".gif", ".mp4"))):
         if value is not None and Path(value).suffix.lower() not in suffixes:
             raise typer.BadParameter(f"a file ending in {', '.join(suffixes)}", param_hint=option)

@@ -26,6 +26,7 @@ METHOD = "DOP853"
 RTOL = 1e-11
 ATOL = 1e-12
 SAMPLES_PER_SECOND = 100  # rows of the output, evenly spaced
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")  # solve_ivp's
 
 
 @dataclass(frozen=True)
@@ -126,6 +127,11 @@ def prepare(equations, settings: Settings):
     model = equations.model
     if not (settings.duration > 0 and math.isfinite(settings.duration)):
         raise SpecError(Location("--duration", 1, 1), "--duration: must be a positive number of seconds")
+    if settings.method not in METHODS:
+        raise SpecError(Location("--method", 1, 1), f"--method: {settings.method!r} is not one of {', '.join(METHODS)}")
+    for option, value in (("--rtol", settings.rtol), ("--atol", settings.atol)):
+        if not (value > 0 and math.isfinite(value)):
+            raise SpecError(Location(option, 1, 1), f"{option}: must be a positive number")
     values = {p.symbol: p.default for p in model.parameters}
     by_name = {p.symbol.name: p.symbol for p in model.parameters}
     for option_text in settings.parameters:

@@ -115,6 +115,8 @@ def test_every_spec_simulates_with_a_plot_and_an_animation(path, run_cli, tmp_pa
     (["--param", "zz=1"], "is not a parameter"),
     (["--input", "u=1"], "is not an input"),
     (["--duration", "-1"], "--duration"),
+    (["--method", "euler"], "--method:1:1: --method: 'euler' is not one of"),
+    (["--rtol", "0"], "--rtol"),
     (["--plot", "run.txt"], "--plot"),
 ])
 def test_hostile_options_are_located_errors_and_nothing_runs(arguments, message, run_cli, tmp_path, monkeypatch):
