@@ -20,6 +20,8 @@ import re
 import subprocess
 import sys
 from functools import lru_cache
+
+from lagrangegen.emit.functions import FUNCTIONS
 from pathlib import Path
 
 C_HEADERS = """
@@ -38,8 +40,8 @@ CPP_HEADERS = "cmath cstdlib cstdio iostream string vector algorithm complex ato
 # Object-like macros of Windows headers that are ordinary words elsewhere.
 WINDOWS_MACROS = "near far small hyper pascal cdecl interface IN OUT OPTIONAL CONST VOID TRUE FALSE ERROR DELETE".split()
 
-# The functions of the contract, in this order in both backends (emit/code.py).
-ROUTINE_NAMES = ("D", "C", "G", "DCG", "F", "B", "forward_dynamics", "inverse_dynamics")
+# The generated functions, in this order in both backends (emit/functions.py).
+ROUTINE_NAMES = tuple(f.name for f in FUNCTIONS)
 # What the C file declares at file scope besides the routines, after the prefix NAME_.
 C_FILE_SCOPE = ("params", "default_params", "ldlt_solve")
 

@@ -6,27 +6,10 @@ import math
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, coordinate_parents, routines
+from lagrangegen.emit.functions import BY_NAME
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
-
-# The output arguments of each function, in C.
-_RESULTS = {"D": ("D",), "C": ("C",), "G": ("G",), "DCG": ("D", "C", "G"), "F": ("F",), "B": ("B",),
-            "forward_dynamics": ("qdd",), "inverse_dynamics": ("tau",)}
-_DOCS = {
-    "D": "Inertia matrix D(q): D[NQ*NQ], row-major.",
-    "C": "Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major.",
-    "G": "Gravity and spring forces G(q) = dV/dq: G[NQ].",
-    "DCG": "D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in\n"
-           " * less time than the three calls (sin, cos and the kinematics they share are computed once).",
-    "F": "Dissipative forces F(q, qd) = dR/dqd: F[NQ].",
-    "B": "Input matrix B(q): B[NQ*NU], row-major.",
-    "forward_dynamics": "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T\n"
-                        " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
-                        " * (qdd is then left unspecified).",
-    "inverse_dynamics": "Forces tau[NQ] = D qdd + C qd + G + F.",
-}
-
 
 def render_c(equations: Equations) -> dict[str, str]:
     """{"NAME.h": header, "NAME.c": source}."""
@@ -53,12 +36,14 @@ def render_c(equations: Equations) -> dict[str, str]:
 
 
 def _function(routine: Routine) -> dict:
+    declared = BY_NAME[routine.name]
     arguments = list(routine.arguments)
-    target = lambda key: {"rhs": "qdd", "D": "L"}.get(key, key) if routine.name == "forward_dynamics" else key
+    # a solving function's outputs: the right-hand side in its result, D factored in L
+    target = lambda key: {"rhs": declared.results[0], "D": "L"}.get(key, key) if declared.solves else key
     # the entries no expression sets (forward dynamics' L starts zeroed, and only its upper triangle is read)
     written = {(s.key, s.index) for s in routine.steps if isinstance(s, Output)}
     zeros = [f"{target(key)}[{k}]" for key, shape in routine.shapes.items()
-             if not (routine.name == "forward_dynamics" and key == "D")
+             if not (declared.solves and key == "D")
              for k in range(math.prod(shape)) if (key, k) not in written]
     statements = [{"declared": isinstance(s, Assignment), "value": c_code(s.value),
                    "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
@@ -67,8 +52,9 @@ def _function(routine: Routine) -> dict:
     return {
         "name": routine.name,
         "arguments": arguments,
-        "results": _RESULTS[routine.name],
-        "doc": _DOCS[routine.name],
+        "results": declared.results,
+        "doc": declared.c_doc,
+        "solves": declared.solves,
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
         "inputs": routine.inputs,
         "parameters": routine.parameters,

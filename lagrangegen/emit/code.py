@@ -14,6 +14,7 @@ import sympy as sp
 
 from lagrangegen import reserved
 from lagrangegen.algebra import E, cse, needed_intermediates, powers, replaced, to_engine
+from lagrangegen.emit.functions import FUNCTIONS
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
@@ -215,7 +216,8 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
 
 
 def _plan(equations: Equations, names: CodeNames):
-    """(equations, [(routine name, arguments, {output: engine matrix})]) in ROUTINE_NAMES order."""
+    """(equations, [(routine name, arguments, {output: engine matrix})]), one for each generated
+    function (emit/functions.py), in its order."""
     model = equations.model
     D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
                      equations.engine.B)
@@ -229,18 +231,20 @@ def _plan(equations: Equations, names: CodeNames):
     bias = equations.engine.bias_forces  # C q' + G
     rhs = forces - bias - F
     tau = D * qdd + bias + F
-    plan = [  # in the order of ROUTINE_NAMES
-        ("D", ("q",), {"D": D}),
-        ("C", ("q", "qd"), {"C": C}),
-        ("G", ("q",), {"G": G}),
-        ("DCG", ("q", "qd"), {"D": equations.engine.D_with_C, "C": C, "G": G}),  # one CSE: shared kinematics
-        ("F", ("q", "qd"), {"F": F}),
-        ("B", ("q",), {"B": B}),
-        ("forward_dynamics", ("q", "qd", "u"), {"D": upper, "rhs": rhs}),
-        ("inverse_dynamics", ("q", "qd", "qdd"), {"tau": tau}),
-    ]
-    assert tuple(name for name, _, _ in plan) == reserved.ROUTINE_NAMES
-    return equations, plan
+    qd = E.Matrix([to_engine(v) for v in model.velocities])
+    kinetic = (qd.T * D * qd)[0, 0] / 2
+    outputs = {
+        "D": {"D": D},
+        "C": {"C": C},
+        "G": {"G": G},
+        "DCG": {"D": equations.engine.D_with_C, "C": C, "G": G},  # one CSE: shared kinematics
+        "F": {"F": F},
+        "B": {"B": B},
+        "forward_dynamics": {"D": upper, "rhs": rhs},
+        "inverse_dynamics": {"tau": tau},
+        "energy": {"T": E.Matrix([kinetic]), "V": E.Matrix([to_engine(model.potential) + model.weights])},
+    }
+    return equations, [(f.name, f.arguments, outputs[f.name]) for f in FUNCTIONS]
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -301,7 +305,7 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau")
+VECTORS = ("G", "F", "rhs", "tau", "T", "V")
 
 
 def numbers_distributed(expr):

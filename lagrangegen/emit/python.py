@@ -9,22 +9,10 @@ from __future__ import annotations
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
+from lagrangegen.emit.functions import BY_NAME
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
-
-_DOCS = {
-    "D": "Inertia matrix D(q), shape (..., {n}, {n}).",
-    "C": "Coriolis and centrifugal matrix C(q, q'), shape (..., {n}, {n}).",
-    "G": "Gravity and spring forces G(q) = dV/dq, shape (..., {n}).",
-    "DCG": "(D, C, G) in one call: the values of D(q), C(q, q'), G(q), in less time than the three\n"
-           "    calls (sin, cos and the kinematics they share are computed once).",
-    "F": "Dissipative forces F(q, q') = dR/dq', shape (..., {n}).",
-    "B": "Input matrix B(q), shape (..., {n}, {m}).",
-    "forward_dynamics": "Accelerations q'' solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"
-                        "    Raises ValueError where D(q) is not positive definite.",
-    "inverse_dynamics": "Forces D q'' + C q' + G + F, shape (..., {n}).",
-}
 
 # Our function names (lagrangegen.emit.printers.FUNCTIONS) in `math` (one state) and numpy.
 _ONE_STATE = {"asin": "math.asin", "acos": "math.acos", "atan": "math.atan", "atan2": "math.atan2",
@@ -66,18 +54,21 @@ def _function(routine: Routine, n: int, m: int) -> dict:
         else:
             i, j = divmod(step.index, shape[1])
             targets = [f"{step.key}[..., {i}, {j}]"]
-            if routine.name == "forward_dynamics" and i != j:  # only the upper triangle is derived there
+            if BY_NAME[routine.name].solves and i != j:  # only the upper triangle is derived there
                 targets.append(f"{step.key}[..., {j}, {i}]")
         statements.append({"targets": " = ".join(targets), "value": printer.doprint(step.value)})
+    declared = BY_NAME[routine.name]
     outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
                for key, shape in routine.shapes.items()]
-    optional_inputs = routine.name == "forward_dynamics" and m == 0  # forward_dynamics(q, qd)
+    optional_inputs = "u" in routine.arguments and m == 0  # forward_dynamics(q, qd) of an unactuated system
     arguments = [a + "=None" if a == "u" and optional_inputs else a for a in routine.arguments]
     return {
         "name": routine.name,
         "signature": ", ".join(arguments) + ", params=None",
         "optional_inputs": optional_inputs,
-        "doc": _DOCS[routine.name].format(n=n, m=m),
+        "doc": declared.python_doc.format(n=n, m=m),
+        "solves": declared.solves,
+        "scalars": declared.scalars,
         "arguments": list(routine.arguments),
         "inputs": routine.inputs,
         "parameters": routine.parameters,

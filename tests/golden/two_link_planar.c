@@ -233,3 +233,26 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
     tau[0] = t4*(t0 + m1*lc1) + q2_dot*(-t6*q2_dot - 2.0*t7) + (t3 + I1 + 2.0*t2 + l1*l1*m2 + m1*lc1*lc1)*q1_ddot + t5*q2_ddot + t9;
     tau[1] = t5*q1_ddot + t3*q2_ddot + t6*q1_dot*q1_dot + t9;
 }
+
+void two_link_planar_energy(const double *q, const double *qd, const two_link_planar_params *p, double *T, double *V)
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_dot = qd[0];
+    const double q2_dot = qd[1];
+    const double m1 = p->m1;
+    const double m2 = p->m2;
+    const double l1 = p->l1;
+    const double lc1 = p->lc1;
+    const double lc2 = p->lc2;
+    const double I1 = p->I1;
+    const double I2 = p->I2;
+    const double g = p->g;
+    const double cos_q2 = cos(q2);
+    const double t0 = l1*m2*lc2*cos_q2;
+    const double t1 = m2*lc2*lc2 + I2;
+    const double t2 = t0 + t1;
+    T[0] = 0.5*((t1*q2_dot + t2*q1_dot)*q2_dot + q1_dot*(t2*q2_dot + (2.0*t0 + t1 + m1*lc1*lc1 + l1*l1*m2 + I1)*q1_dot));
+    const double sin_q1 = sin(q1);
+    V[0] = g*(m2*(lc2*(cos_q2*sin_q1 + sin(q2)*cos(q1)) + l1*sin_q1) + m1*lc1*sin_q1);
+}

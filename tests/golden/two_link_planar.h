@@ -70,6 +70,10 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
 /* Forces tau[NQ] = D qdd + C qd + G + F. */
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau);
 
+/* The kinetic energy T[0] = qd^T D qd / 2 and the potential energy V[0] (gravity, springs,
+ * potential terms; zero where the description puts it). */
+void two_link_planar_energy(const double *q, const double *qd, const two_link_planar_params *p, double *T, double *V);
+
 #ifdef __cplusplus
 }
 #endif

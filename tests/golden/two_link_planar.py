@@ -345,6 +345,45 @@ def inverse_dynamics(q, qd, qdd, params=None):
     return tau
 
 
+def energy(q, qd, params=None):
+    """(T, V): the kinetic energy q'^T D q' / 2 and the potential energy (gravity, springs,
+    potential terms; zero where the description puts it), each of shape (...)."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    m1 = p['m1']
+    m2 = p['m2']
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    I1 = p['I1']
+    I2 = p['I2']
+    g = p['g']
+    T = np.zeros(shape + (1,))
+    V = np.zeros(shape + (1,))
+    cos_q2 = fn.cos(q2)
+    t0 = l1*m2*lc2*cos_q2
+    t1 = m2*lc2**2 + I2
+    t2 = t0 + t1
+    T[..., 0] = 0.5*((t1*q2_dot + t2*q1_dot)*q2_dot + q1_dot*(t2*q2_dot + (2*t0 + t1 + m1*lc1**2 + l1**2*m2 + I1)*q1_dot))
+    sin_q1 = fn.sin(q1)
+    V[..., 0] = g*(m2*(lc2*(cos_q2*sin_q1 + fn.sin(q2)*fn.cos(q1)) + l1*sin_q1) + m1*lc1*sin_q1)
+    return T[..., 0], V[..., 0]
+
+
 def state_derivative(t, x, u=None, params=None):
     """x' = (q', q'') at time t for the state x = (q, q'), shape (..., 4): the right-hand
     side for scipy.integrate.solve_ivp(state_derivative, (start, end), x, args=(u, params)).

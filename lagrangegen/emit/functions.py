@@ -1,0 +1,54 @@
+"""The generated functions, each declared once: its name, arguments, results and what it
+computes. The Python and C backends (emit/python.py, emit/c.py), their templates, the code
+generator (emit/code.py::routines) and the names generated code keeps for itself
+(lagrangegen/reserved.py) all read this table: a new function is one entry here and its
+expressions in code.py. Pure data: the description's checks import it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class GeneratedFunction:
+    name: str
+    arguments: tuple[str, ...]  # of "q", "qd", "qdd", "u", in order
+    results: tuple[str, ...]  # the outputs' keys (code.py); C's output arguments bear these names
+    python_doc: str  # {n}, {m}: the numbers of coordinates and inputs
+    c_doc: str
+    solves: bool = False  # D x = rhs is solved for its result (forward dynamics): C returns a status
+    scalars: bool = False  # its results are numbers, not vectors or matrices (Python returns floats)
+
+
+FUNCTIONS = (
+    GeneratedFunction("D", ("q",), ("D",), "Inertia matrix D(q), shape (..., {n}, {n}).",
+                      "Inertia matrix D(q): D[NQ*NQ], row-major."),
+    GeneratedFunction("C", ("q", "qd"), ("C",), "Coriolis and centrifugal matrix C(q, q'), shape (..., {n}, {n}).",
+                      "Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major."),
+    GeneratedFunction("G", ("q",), ("G",), "Gravity and spring forces G(q) = dV/dq, shape (..., {n}).",
+                      "Gravity and spring forces G(q) = dV/dq: G[NQ]."),
+    GeneratedFunction("DCG", ("q", "qd"), ("D", "C", "G"),
+                      "(D, C, G) in one call: the values of D(q), C(q, q'), G(q), in less time than the three\n"
+                      "    calls (sin, cos and the kinematics they share are computed once).",
+                      "D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in\n"
+                      " * less time than the three calls (sin, cos and the kinematics they share are computed once)."),
+    GeneratedFunction("F", ("q", "qd"), ("F",), "Dissipative forces F(q, q') = dR/dq', shape (..., {n}).",
+                      "Dissipative forces F(q, qd) = dR/dqd: F[NQ]."),
+    GeneratedFunction("B", ("q",), ("B",), "Input matrix B(q), shape (..., {n}, {m}).",
+                      "Input matrix B(q): B[NQ*NU], row-major."),
+    GeneratedFunction("forward_dynamics", ("q", "qd", "u"), ("qdd",),
+                      "Accelerations q'' solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"
+                      "    Raises ValueError where D(q) is not positive definite.",
+                      "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T\n"
+                      " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
+                      " * (qdd is then left unspecified).", solves=True),
+    GeneratedFunction("inverse_dynamics", ("q", "qd", "qdd"), ("tau",), "Forces D q'' + C q' + G + F, shape (..., {n}).",
+                      "Forces tau[NQ] = D qdd + C qd + G + F."),
+    GeneratedFunction("energy", ("q", "qd"), ("T", "V"),
+                      "(T, V): the kinetic energy q'^T D q' / 2 and the potential energy (gravity, springs,\n"
+                      "    potential terms; zero where the description puts it), each of shape (...).",
+                      "The kinetic energy T[0] = qd^T D qd / 2 and the potential energy V[0] (gravity, springs,\n"
+                      " * potential terms; zero where the description puts it).", scalars=True),
+)
+BY_NAME = {f.name: f for f in FUNCTIONS}

@@ -1,0 +1,74 @@
+"""The generated energy(q, qd) -> (T, V) (issue 15): against Pinocchio's computeKineticEnergy and
+computePotentialEnergy for chains in both DH conventions, and G = dV/dq for every spec, in
+Python and C."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import ALL_SPECS, SPECS, code_equations_of
+from generated import CModel, import_python
+from lagrangegen.derive import derive_for_code
+from lagrangegen.examples import pinocchio_model, random_chain_description
+from lagrangegen.spec import load_spec
+
+pin = pytest.importorskip("pinocchio")
+
+
+def _chains():
+    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
+        (f"random_{convention}_{seed}", (seed, convention)) for seed in (3, 4) for convention in ("dh", "modified_dh")]
+
+
+@pytest.mark.parametrize("name, source", _chains(), ids=lambda x: x if isinstance(x, str) else "")
+def test_energies_equal_pinocchios(name, source, tmp_path):
+    if isinstance(source, tuple):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(random_chain_description(*source))
+    else:
+        path = source
+    equations = derive_for_code(load_spec(path))
+    python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
+    params = c.params()
+    model = pinocchio_model(path)
+    data = model.createData()
+    rng = np.random.default_rng(15)
+    for _ in range(10):
+        q, v = rng.uniform(-np.pi, np.pi, model.nq), rng.uniform(-2, 2, model.nq)
+        T, V = pin.computeKineticEnergy(model, data, q, v), pin.computePotentialEnergy(model, data, q)
+        ours = python.energy(q, v)
+        assert ours == pytest.approx((T, V), rel=1e-9, abs=1e-9)
+        T_c, V_c = np.zeros(1), np.zeros(1)
+        _call_energy(c, q, v, params, T_c, V_c)
+        assert (T_c[0], V_c[0]) == pytest.approx((T, V), rel=1e-9, abs=1e-9)
+    batch = rng.uniform(-1, 1, (4, model.nq))
+    T_batch, V_batch = python.energy(batch, batch)
+    assert T_batch.shape == V_batch.shape == (4,)
+    assert T_batch[2] == pytest.approx(python.energy(batch[2], batch[2])[0], rel=1e-12)
+
+
+def _call_energy(c, q, v, params, T, V):
+    import ctypes
+
+    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    q, v = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
+    getattr(c.lib, f"{c.prefix}_energy")(pointer(q), pointer(v), ctypes.byref(params), pointer(T), pointer(V))
+
+
+@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+def test_the_potential_energy_is_the_one_G_comes_from(path, tmp_path):
+    """G = dV/dq by central differences of the generated V; T = q'^T D q' / 2."""
+    equations = code_equations_of(path)
+    module = import_python(equations, tmp_path)
+    n = len(equations.model.coordinates)
+    missing = {p.symbol.name: 1.3 for p in equations.model.parameters if p.default is None}
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        q, v = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n)
+        T, V = module.energy(q, v, missing)
+        assert T == pytest.approx(v @ module.D(q, missing) @ v / 2, rel=1e-12, abs=1e-12)
+        h = 1e-6
+        gradient = [(module.energy(q + e, v, missing)[1] - module.energy(q - e, v, missing)[1]) / (2 * h)
+                    for e in h * np.eye(n)]
+        assert np.allclose(gradient, module.G(q, missing), rtol=1e-6, atol=1e-6)
