@@ -40,6 +40,7 @@ def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
         a = rng.uniform(-1, 1, n)  # the dynamics' own recursion (C q' + G at once) against D, C, G, F
         tau = ours.D(q) @ a + ours.C(q, v) @ v + ours.G(q) + ours.F(q, v)
         assert close(ours.inverse_dynamics(q, v, a), tau)
+        assert close(ours.inverse_dynamics(q, v, a), pin.rnea(model, data, q, v, a) + ours.F(q, v))  # (Newton-Euler's)
         assert close(ours.forward_dynamics(q, v, tau[:len(ours.INPUTS)] if len(ours.INPUTS) == n else tau), a, 1e-8)
 
 

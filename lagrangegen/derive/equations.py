@@ -27,6 +27,7 @@ from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia_and_christoffel_matrices,
                                         newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross, rate
+from lagrangegen.model.namespace import acceleration_symbol
 from lagrangegen.model.system import Model
 from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
@@ -44,6 +45,9 @@ class EngineMatrices:
     bias_forces: object  # C q' + G (n x 1), computed directly where that is cheaper than from C and G
     D_with_C: object  # D as derived beside C, from C's own intermediate quantities where it has them
     # (for code computing both at once; the same values as D)
+    # D q'' + C q' + G + F (n x 1, in the model's acceleration symbols) by the recursive Newton-Euler
+    # algorithm where the recursions apply (a chain or tree), else None (code takes D q'' + C q' + G + F)
+    inverse_dynamics: object = None
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
     labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
@@ -134,9 +138,17 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         on = to_engine(given.on) if given.on is not None else None
         for k in range(n):
             B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
+    inverse = None
+    if chain is not None:  # the links' D q'' + C q' (+ G) in one pass; motors, kinetic terms, springs beside
+        qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
+        accelerations = E.Matrix(qdd)
+        motors = E.Matrix([sum((j.armature for j in chain if j.index == k), E.Integer(0)) * qdd[k] for k in range(n)])
+        links = newton_euler_forces(chain, qd, n, model.chain_gravity, keep, qdd)
+        inverse = (links + motors + extra_inertia * accelerations + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
+                   + F + (G if model.chain_gravity is None else E.zeros(n, 1)))
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, intermediates, labels))
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, intermediates, labels))
 
 
 def inertia_matrix(model: Model, qd, form=canonical):

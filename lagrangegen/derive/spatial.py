@@ -99,10 +99,12 @@ def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
     return D
 
 
-def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, keep=as_is):
+def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, keep=as_is, qdd=None):
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
-    the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down.
-    (A motor's rotor, turning about a fixed axis at a rate set by one coordinate, adds none.)"""
+    the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down;
+    with `qdd`, the links' part of D q'' too (the recursive Newton-Euler inverse dynamics; the
+    motors' armature is the caller's). (A motor's rotor, turning about a fixed axis at a rate set
+    by one coordinate, adds nothing to C q'.)"""
     parents = tree_parents(joints)
     base = (E.zeros(3, 1), E.zeros(3, 1))
     base_acceleration = (E.zeros(3, 1), -gravity) if gravity is not None else base
@@ -115,6 +117,8 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
         if joint.index is not None:
             relative = _scaled(_subspace(joint), qd[joint.index])
             acceleration = _added(acceleration, _motion_cross(velocity, relative))
+            if qdd is not None:
+                acceleration = _added(acceleration, _scaled(_subspace(joint), qdd[joint.index]))
             velocity = _added(velocity, relative)
         velocities.append(keep(velocity, _labels(VELOCITY, k)))
         accelerations.append(keep(acceleration, _labels(ACCELERATION, k)))

@@ -230,7 +230,9 @@ def _plan(equations: Equations, names: CodeNames):
     forces = B * E.Matrix([to_engine(i.symbol) for i in model.inputs]) if m else E.zeros(n, 1)
     bias = equations.engine.bias_forces  # C q' + G
     rhs = forces - bias - F
-    tau = D * qdd + bias + F
+    # by Newton-Euler where the recursions gave it, else from the matrices (the cheaper is taken
+    # per function anyway, between this formulation and the other)
+    tau = equations.engine.inverse_dynamics if equations.engine.inverse_dynamics is not None else D * qdd + bias + F
     qd = E.Matrix([to_engine(v) for v in model.velocities])
     kinetic = (qd.T * D * qd)[0, 0] / 2
     outputs = {
