@@ -384,6 +384,98 @@ def energy(q, qd, params=None):
     return T[..., 0], V[..., 0]
 
 
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """(dtau/dq, dtau/dq') of the inverse dynamics tau = D q'' + C q' + G + F, each of shape
+    (..., 2, 2), row i the derivatives of tau_i (dtau/dq'' is D)."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    qdd = _states('qdd', qdd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        qdd = qdd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        qdd = np.moveaxis(qdd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    q1_ddot = qdd[0]
+    q2_ddot = qdd[1]
+    m1 = p['m1']
+    m2 = p['m2']
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    g = p['g']
+    dtau_dq = np.zeros(shape + (2, 2))
+    dtau_dqd = np.zeros(shape + (2, 2))
+    t0 = g*fn.sin(q1)
+    t1 = l1*m2
+    t2 = fn.cos(q2)*lc2
+    t3 = fn.sin(q2)*lc2
+    t4 = m2*(-t0*t2 - g*t3*fn.cos(q1))
+    dtau_dq[..., 0, 0] = t4 + t0*(-t1 - m1*lc1)
+    t5 = t1*t3
+    t6 = t1*t2
+    t7 = t6*q1_dot
+    t8 = t5*q1_ddot
+    dtau_dq[..., 0, 1] = q2_dot*(-t6*q2_dot - 2*t7) + t4 - t5*q2_ddot - 2*t8
+    dtau_dq[..., 1, 0] = t4
+    dtau_dq[..., 1, 1] = t6*q1_dot**2 + t4 - t8
+    t9 = 2*t5
+    t10 = -t9*q2_dot
+    dtau_dqd[..., 0, 0] = t10
+    t11 = t9*q1_dot
+    dtau_dqd[..., 0, 1] = t10 - t11
+    dtau_dqd[..., 1, 0] = t11
+    return dtau_dq, dtau_dqd
+
+
+def input_jacobian(q, u, params=None):
+    """d(B(q) u)/dq, shape (..., 2, 2): how the inputs' forces turn with the coordinates (zero
+    for torques on joints)."""
+    q = _states('q', q, 2)
+    u = _states('u', u, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], u.shape[:-1])
+    _parameters(params)
+    if shape == ():  # one state: Python floats
+        q = q.tolist()
+        u = u.tolist()
+    else:  # a batch: arrays of the states' entries
+        q = np.moveaxis(q, -1, 0)
+        u = np.moveaxis(u, -1, 0)
+    dBu_dq = np.zeros(shape + (2, 2))
+    return dBu_dq
+
+
+def linearize(q, qd, u=None, params=None):
+    """(A, B) of x' = f(x, u) linearized at x = (q, q'), u: shapes (..., 4, 4) and
+    (..., 4, 2), A = [[0, I], [dq''/dq, dq''/dq']], B = [[0], [dq''/du]], from
+    -D^-1 times the derivatives of the inverse dynamics at q'' = forward_dynamics(q, qd, u).
+    u: None for no input. Raises ValueError where D(q) is not positive definite."""
+    if u is None:
+        u = np.zeros(2)
+    q, qd, u = _states("q", q, 2), _states("qd", qd, 2), _states("u", u, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], u.shape[:-1])
+    qdd = forward_dynamics(q, qd, u, params)
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)
+    inertia = np.broadcast_to(D(q, params), shape + (2, 2))
+    A = np.zeros(shape + (4, 4))
+    A[..., :2, 2:] = np.eye(2)
+    A[..., 2:, :2] = np.linalg.solve(inertia, input_jacobian(q, u, params) - dtau_dq)
+    A[..., 2:, 2:] = np.linalg.solve(inertia, -dtau_dqd)
+    B_ = np.zeros(shape + (4, 2))
+    B_[..., 2:, :] = np.linalg.solve(inertia, np.broadcast_to(B(q, params), shape + (2, 2)))
+    return A, B_
+
+
 def state_derivative(t, x, u=None, params=None):
     """x' = (q', q'') at time t for the state x = (q, q'), shape (..., 4): the right-hand
     side for scipy.integrate.solve_ivp(state_derivative, (start, end), x, args=(u, params)).
