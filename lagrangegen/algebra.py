@@ -142,8 +142,7 @@ class Tape:
     numbers distribute over, which costs the CSE time growing like n^4 and loses sharing). The
     same value kept twice gets the same name. Names hold '#', which no declared name can."""
 
-    def __init__(self, prefix: str = "tape"):
-        self.prefix = prefix  # of the names: two tapes of one system need two
+    def __init__(self):
         self.entries: list[tuple] = []  # (symbol, value) in order of computation
         self.labels: dict = {}  # symbol -> (kind, link, component) where the recursion said what it is
         self._named: dict = {}
@@ -166,7 +165,7 @@ class Tape:
         if _is_leaf(value):
             return value
         if value not in self._named:
-            symbol = E.Symbol(f"{self.prefix}#{len(self.entries)}")
+            symbol = E.Symbol(f"tape#{len(self.entries)}")
             self.entries.append((symbol, value))
             self._named[value] = symbol
             if label is not None:
@@ -213,36 +212,6 @@ def needed_intermediates(expressions, intermediates, inline=lambda symbol, value
         else:
             kept.append((symbol, value))
     return kept, inlined
-
-
-def derivatives(expressions, variables, intermediates, tape: Tape) -> list[list]:
-    """The Jacobian of the expressions in the variables (rows: expressions), through the
-    intermediates they are written in: forward mode, each intermediate's derivatives made once
-    from its own (small) value and those of the intermediates it uses, and kept on `tape`. Linear
-    in the number of intermediates (the Panda's inverse dynamics in 14 variables: 0.02 s)."""
-    index = {v: j for j, v in enumerate(variables)}
-    known: dict = {}  # intermediate -> {variable's index: its derivative}
-
-    def rates(value) -> dict:
-        found: dict = {}
-        for a in value.free_symbols:
-            parts = {index[a]: E.Integer(1)} if a in index else known.get(a)
-            if parts:
-                partial = value.diff(a)
-                for j, d in parts.items():
-                    found.setdefault(j, []).append(partial * d)
-        return {j: E.Add(*terms) for j, terms in found.items()}
-
-    needed, _ = needed_intermediates(expressions, intermediates, lambda symbol, value: False)
-    for symbol, value in needed:
-        found = rates(value)
-        if found:
-            known[symbol] = {j: tape.named(d) for j, d in found.items()}
-    rows = []
-    for e in expressions:
-        found = rates(e)
-        rows.append([found.get(j, E.Integer(0)) for j in range(len(variables))])
-    return rows
 
 
 def written_out(intermediates) -> dict:

@@ -43,7 +43,7 @@ WINDOWS_MACROS = "near far small hyper pascal cdecl interface IN OUT OPTIONAL CO
 # The generated functions, in this order in both backends (emit/functions.py).
 ROUTINE_NAMES = tuple(f.name for f in FUNCTIONS)
 # What the C file declares at file scope besides the routines, after the prefix NAME_.
-C_FILE_SCOPE = ("params", "default_params", "ldlt_factor", "ldlt_substitute", "linearize")
+C_FILE_SCOPE = ("params", "default_params", "ldlt_solve")
 
 # The functions the generated C calls (emit/printers.py): a local of that name would hide one.
 C_FUNCTIONS_CALLED = "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt fabs pow".split()

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
+from lagrangegen.algebra import E, cse, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.emit.functions import FUNCTIONS
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
@@ -205,10 +205,10 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     chosen = []
     for k, (name, arguments, _) in enumerate(candidates[0][1]):
         options = []  # (operations, not expanded, routine)
-        for formulation, plan, derived in candidates:
+        for formulation, plan in candidates:
             if options and unshared_operations(plan[k][2]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
-            routine = _routine(name, arguments, plan[k][2], formulation, names, derived)
+            routine = _routine(name, arguments, plan[k][2], formulation, names)
             options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
         # at equal cost the expanded form, which reads like the equations
         chosen.append(min(options, key=lambda option: option[:2])[2])
@@ -216,8 +216,8 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
 
 
 def _plan(equations: Equations, names: CodeNames):
-    """(equations, [(routine name, arguments, {output: engine matrix})] one for each generated
-    function (emit/functions.py) in its order, the intermediates of the derivatives)."""
+    """(equations, [(routine name, arguments, {output: engine matrix})]), one for each generated
+    function (emit/functions.py), in its order."""
     model = equations.model
     D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
                      equations.engine.B)
@@ -235,12 +235,6 @@ def _plan(equations: Equations, names: CodeNames):
     tau = equations.engine.inverse_dynamics if equations.engine.inverse_dynamics is not None else D * qdd + bias + F
     qd = E.Matrix([to_engine(v) for v in model.velocities])
     kinetic = (qd.T * D * qd)[0, 0] / 2
-    # derivatives through the intermediates, themselves new intermediates (`derived`)
-    variables = [to_engine(x) for x in model.coordinates] + list(qd)
-    derived = Tape("derived")
-    of_tau = derivatives(list(tau), variables, equations.engine.intermediates, derived)
-    of_forces = derivatives(list(forces), variables[:n], equations.engine.intermediates, derived)
-    square = lambda rows, offset: E.Matrix(n, n, [rows[i][offset + j] for i in range(n) for j in range(n)])
     outputs = {
         "D": {"D": D},
         "C": {"C": C},
@@ -251,10 +245,8 @@ def _plan(equations: Equations, names: CodeNames):
         "forward_dynamics": {"D": upper, "rhs": rhs},
         "inverse_dynamics": {"tau": tau},
         "energy": {"T": E.Matrix([kinetic]), "V": E.Matrix([to_engine(model.potential) + model.weights])},
-        "inverse_dynamics_derivatives": {"dtau_dq": square(of_tau, 0), "dtau_dqd": square(of_tau, n)},
-        "input_jacobian": {"dBu_dq": square(of_forces, 0)},
     }
-    return equations, [(f.name, f.arguments, outputs[f.name]) for f in FUNCTIONS], tuple(derived.entries)
+    return equations, [(f.name, f.arguments, outputs[f.name]) for f in FUNCTIONS]
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -392,13 +384,13 @@ def _in_order_of_need(replacements, outputs: list[Output]) -> list[Assignment | 
     return steps
 
 
-def _routine(name, arguments, outputs, equations: Equations, names: CodeNames, derived=()) -> Routine:
+def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -> Routine:
     model = equations.model
     recursive = equations.formulation == "recursive"
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
-    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates + derived)
+    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates)
     expressions = [replaced(e, inline) for e in expressions]
 
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression

@@ -51,15 +51,4 @@ FUNCTIONS = (
                       "The kinetic energy T[0] = qd^T D qd / 2 and the potential energy V[0] (gravity, springs,\n"
                       " * potential terms; zero where the description puts it).", scalars=True),
 )
-FUNCTIONS += (
-    GeneratedFunction("inverse_dynamics_derivatives", ("q", "qd", "qdd"), ("dtau_dq", "dtau_dqd"),
-                      "(dtau/dq, dtau/dq') of the inverse dynamics tau = D q'' + C q' + G + F, each of shape\n"
-                      "    (..., {n}, {n}), row i the derivatives of tau_i (dtau/dq'' is D).",
-                      "The derivatives of tau = D qdd + C qd + G + F: dtau_dq[NQ*NQ] and dtau_dqd[NQ*NQ],\n"
-                      " * row-major, row i those of tau_i (dtau/dqdd is D)."),
-    GeneratedFunction("input_jacobian", ("q", "u"), ("dBu_dq",),
-                      "d(B(q) u)/dq, shape (..., {n}, {n}): how the inputs' forces turn with the coordinates (zero\n"
-                      "    for torques on joints).",
-                      "d(B(q) u)/dq: dBu_dq[NQ*NQ], row-major (zero for torques on joints)."),
-)
 BY_NAME = {f.name: f for f in FUNCTIONS}

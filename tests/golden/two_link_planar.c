@@ -127,14 +127,14 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
     B[3] = 1.0;
 }
 
-/* Factors a symmetric positive definite A in place, of which only the upper triangle
+/* Solves A x = b in place for symmetric positive definite A, of which only the upper triangle
  * is read: A = L^T diag(d) L with L unit lower triangular overwriting it (no square roots),
  * eliminating from the last coordinate to the first (Featherstone's LTDL). parent[k] is the
  * coordinate before k in the tree of the system's joints (-1 at a root): A's entries between
  * coordinates on different branches are zero and stay zero, so only the pairs on each path are
  * visited; for a chain, and any system that is not a tree, parent[k] = k - 1 (the dense
  * factorization). Returns -1 if A is not positive definite (a NaN counts as not). */
-static int two_link_planar_ldlt_factor(double *A)
+static int two_link_planar_ldlt_solve(double *A, double *x)
 {
     static const int parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
     const int n = TWO_LINK_PLANAR_NQ;
@@ -152,15 +152,6 @@ static int two_link_planar_ldlt_factor(double *A)
             A[i * n + k] = a;
         }
     }
-    return 0;
-}
-
-/* x := A^-1 x for A factored by two_link_planar_ldlt_factor. */
-static void two_link_planar_ldlt_substitute(const double *A, double *x)
-{
-    static const int parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
-    const int n = TWO_LINK_PLANAR_NQ;
-    int i, k;
     for (k = n - 1; k >= 0; --k) {  /* L^T y = b */
         for (i = parent[k]; i >= 0; i = parent[i]) {
             x[i] -= A[i * n + k] * x[k];
@@ -174,6 +165,7 @@ static void two_link_planar_ldlt_substitute(const double *A, double *x)
             x[k] -= A[i * n + k] * x[i];
         }
     }
+    return 0;
 }
 
 int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd)
@@ -207,11 +199,7 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     const double t8 = m2*(t7*t1 - g*t4*sin(q1));
     qdd[0] = tau1 - (t8 + q2_dot*(-t5*q2_dot - t6) + t7*t0 + t7*m1*lc1 - t6*q2_dot);
     qdd[1] = tau2 - (t8 + t5*q1_dot*q1_dot);
-if (two_link_planar_ldlt_factor(L) != 0) {
-        return -1;
-    }
-    two_link_planar_ldlt_substitute(L, qdd);
-    return 0;
+return two_link_planar_ldlt_solve(L, qdd);
 }
 
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau)
@@ -267,97 +255,4 @@ void two_link_planar_energy(const double *q, const double *qd, const two_link_pl
     T[0] = 0.5*((t1*q2_dot + t2*q1_dot)*q2_dot + q1_dot*(t2*q2_dot + (2.0*t0 + t1 + m1*lc1*lc1 + l1*l1*m2 + I1)*q1_dot));
     const double sin_q1 = sin(q1);
     V[0] = g*(m2*(lc2*(cos_q2*sin_q1 + sin(q2)*cos(q1)) + l1*sin_q1) + m1*lc1*sin_q1);
-}
-
-void two_link_planar_inverse_dynamics_derivatives(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *dtau_dq, double *dtau_dqd)
-{
-    const double q1 = q[0];
-    const double q2 = q[1];
-    const double q1_dot = qd[0];
-    const double q2_dot = qd[1];
-    const double q1_ddot = qdd[0];
-    const double q2_ddot = qdd[1];
-    const double m1 = p->m1;
-    const double m2 = p->m2;
-    const double l1 = p->l1;
-    const double lc1 = p->lc1;
-    const double lc2 = p->lc2;
-    const double g = p->g;
-    dtau_dqd[3] = 0.0;
-    const double t0 = g*sin(q1);
-    const double t1 = l1*m2;
-    const double t2 = cos(q2)*lc2;
-    const double t3 = sin(q2)*lc2;
-    const double t4 = m2*(-t0*t2 - g*t3*cos(q1));
-    dtau_dq[0] = t4 + t0*(-t1 - m1*lc1);
-    const double t5 = t1*t3;
-    const double t6 = t1*t2;
-    const double t7 = t6*q1_dot;
-    const double t8 = t5*q1_ddot;
-    dtau_dq[1] = q2_dot*(-t6*q2_dot - 2.0*t7) + t4 - t5*q2_ddot - 2.0*t8;
-    dtau_dq[2] = t4;
-    dtau_dq[3] = t6*q1_dot*q1_dot + t4 - t8;
-    const double t9 = 2.0*t5;
-    const double t10 = -t9*q2_dot;
-    dtau_dqd[0] = t10;
-    const double t11 = t9*q1_dot;
-    dtau_dqd[1] = t10 - t11;
-    dtau_dqd[2] = t11;
-}
-
-void two_link_planar_input_jacobian(const double *q, const double *u, const two_link_planar_params *p, double *dBu_dq)
-{
-    (void)q;
-    (void)u;
-    (void)p;
-    dBu_dq[0] = 0.0;
-    dBu_dq[1] = 0.0;
-    dBu_dq[2] = 0.0;
-    dBu_dq[3] = 0.0;
-}
-
-int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B)
-{
-    enum { N = TWO_LINK_PLANAR_NQ };
-    double qdd[N], dq[N * N], dqd[N * N], dBu[N * N], L[N * N], column[N];
-    double inputs[N * TWO_LINK_PLANAR_NU];
-    int i, j;
-    if (two_link_planar_forward_dynamics(q, qd, u, p, qdd) != 0) {
-        return -1;
-    }
-    two_link_planar_inverse_dynamics_derivatives(q, qd, qdd, p, dq, dqd);
-    two_link_planar_input_jacobian(q, u, p, dBu);
-    two_link_planar_D(q, p, L);
-    if (two_link_planar_ldlt_factor(L) != 0) {
-        return -1;
-    }
-    for (i = 0; i < 4 * N * N; ++i) {
-        A[i] = 0.0;
-    }
-    for (i = 0; i < N; ++i) {
-        A[i * 2 * N + N + i] = 1.0;
-    }
-    for (j = 0; j < 2 * N; ++j) {  /* column j of dqdd/dx = D^-1 (d(B u)/dx - dtau/dx) */
-        for (i = 0; i < N; ++i) {
-            column[i] = j < N ? dBu[i * N + j] - dq[i * N + j] : -dqd[i * N + j - N];
-        }
-        two_link_planar_ldlt_substitute(L, column);
-        for (i = 0; i < N; ++i) {
-            A[(N + i) * 2 * N + j] = column[i];
-        }
-    }
-    two_link_planar_B(q, p, inputs);
-    for (i = 0; i < N * TWO_LINK_PLANAR_NU; ++i) {
-        B[i] = 0.0;
-    }
-    for (j = 0; j < TWO_LINK_PLANAR_NU; ++j) {  /* column j of dqdd/du = D^-1 B e_j */
-        for (i = 0; i < N; ++i) {
-            column[i] = inputs[i * TWO_LINK_PLANAR_NU + j];
-        }
-        two_link_planar_ldlt_substitute(L, column);
-        for (i = 0; i < N; ++i) {
-            B[(N + i) * TWO_LINK_PLANAR_NU + j] = column[i];
-        }
-    }
-    return 0;
 }

@@ -74,18 +74,6 @@ void two_link_planar_inverse_dynamics(const double *q, const double *qd, const d
  * potential terms; zero where the description puts it). */
 void two_link_planar_energy(const double *q, const double *qd, const two_link_planar_params *p, double *T, double *V);
 
-/* The derivatives of tau = D qdd + C qd + G + F: dtau_dq[NQ*NQ] and dtau_dqd[NQ*NQ],
- * row-major, row i those of tau_i (dtau/dqdd is D). */
-void two_link_planar_inverse_dynamics_derivatives(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *dtau_dq, double *dtau_dqd);
-
-/* d(B(q) u)/dq: dBu_dq[NQ*NQ], row-major (zero for torques on joints). */
-void two_link_planar_input_jacobian(const double *q, const double *u, const two_link_planar_params *p, double *dBu_dq);
-
-/* x' = f(x, u) linearized at x = (q, qd), u: A[2NQ*2NQ] = [[0, I], [dqdd/dq, dqdd/dqd]] and
- * B[2NQ*NU] = [[0], [dqdd/du]], row-major, from D^-1 times the derivatives of the inverse
- * dynamics at qdd = forward dynamics. Returns 0, or -1 where D is not positive definite. */
-int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B);
-
 #ifdef __cplusplus
 }
 #endif
