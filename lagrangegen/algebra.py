@@ -87,6 +87,11 @@ def rebuilt(expressions) -> list:
                 continue
             if type(node).__name__ in UNDEFINED_KINDS:
                 raise undefined_error(type(node).__name__)
+            if type(node).__name__ == "Derivative":  # the engine could not differentiate it
+                from lagrangegen.errors import SpecError
+                raise SpecError(None, f"the derived equations hold a derivative the engine cannot take ({node}): a "
+                                      "term of the description is not differentiable in a coordinate (sign or abs "
+                                      "of it, also through atan2(x, x) and alike); rewrite that term")
             pending = [a for a in node.args if a not in done]
             if pending:
                 stack.extend(pending)

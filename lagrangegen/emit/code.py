@@ -26,7 +26,7 @@ from lagrangegen.model.namespace import acceleration_symbol
 # code (m -> m_ stays readable and cannot collide, see CodeNames).
 CODE_NAMES = frozenset("""
 q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d
-""".split())
+""".split()) | {r for f in FUNCTIONS for r in (f.name, *f.results, *f.arguments)}  # (the table's own)
 
 
 @dataclass(frozen=True)
