@@ -53,7 +53,7 @@ def named(equations: Equations) -> Named:
         kept, entries = cse(entries)
     declared = {s.name for s in (*model.coordinates, *model.velocities, *(p.symbol for p in model.parameters),
                                  *(u.symbol for u in model.inputs))}
-    shown, quantities, number = {}, [], 0
+    shown, quantities, number, taken = {}, [], 0, set()
     for symbol, _ in kept:
         if symbol in labels:
             kind, link, component = labels[symbol]
@@ -62,8 +62,9 @@ def named(equations: Equations) -> Named:
             number += 1
             kind, link, component = "t", None, str(number)
             name = f"t{number}"
-        while name in declared:  # a declared name is never shadowed
+        while name in declared or name in taken:  # a declared name is never shadowed, nor a quantity
             name += "@"
+        taken.add(name)
         shown[symbol.name] = sp.Symbol(name, real=True)
         quantities.append((symbol, kind, link, component))
     values = dict(kept)
