@@ -262,6 +262,25 @@ def simulate(
         os.replace(temporary, target)
 
 
+@app.command()
+def linearize(
+    spec: Path = typer.Argument(..., help="The system description (YAML)."),
+    at: str = typer.Option("", "--at", help="The point, e.g. \"theta=pi, x=0\" (coordinates and rates; others 0)."),
+    inputs: str = typer.Option("", "--input", help="The inputs there, e.g. 'force=0' (others 0)."),
+    format: Format = typer.Option(Format.text, "--format", "-f", help="text or latex."),
+) -> None:
+    """A and B of x' = A x + B u about a point, symbolically (systems of up to 4 coordinates)."""
+    from lagrangegen.linearize import linearization_latex, linearization_text, linearized
+    from lagrangegen.progress import progress
+
+    if format not in (Format.text, Format.latex):
+        raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
+    with progress() as step, _interruptible():
+        _, equations = _equations(spec, step)
+        A, B, point = linearized(equations, at, inputs)
+    _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point))
+
+
 def _drawn(draw, run, target: Path) -> Path:
     """The picture drawn into a temporary file beside the target (renamed over it once all is
     done: an error leaves no file behind)."""

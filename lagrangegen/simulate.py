@@ -55,11 +55,12 @@ class Run:
         return self.table[:, self.names.index(name)]
 
 
-class _Names:
+class Names:
     """The namespace of command-line expressions: parameters (at their values), t, the
     coordinates and their rates (`dot(q)`), where `allow_state`."""
 
-    def __init__(self, model, values: dict, allow_state: bool, option: str):
+    def __init__(self, model, values: dict | None, allow_state: bool, option: str):
+        """`values` None: the parameters stay symbols."""
         self.model, self.values, self.allow_state, self.option = model, values, allow_state, option
         self.t = sp.Symbol("t", real=True)
 
@@ -73,6 +74,8 @@ class _Names:
                 raise SpecError(where, f"{self.option}: {name!r} is a coordinate: give a number")
         for p in self.model.parameters:
             if p.symbol.name == name:
+                if self.values is None:
+                    return p.symbol
                 value = self.values.get(p.symbol)
                 if value is None:
                     raise SpecError(where, f"{self.option}: parameter {name!r} has no value: set it with --param")
@@ -87,7 +90,7 @@ class _Names:
         raise SpecError(where, f"{self.option}: dot() takes a coordinate, not {name!r}")
 
 
-def _assignments(text: str, option: str) -> list[tuple[str, str, Location]]:
+def assignments(text: str, option: str) -> list[tuple[str, str, Location]]:
     """'a=1, b=2' as (name, expression text, location of the expression) in the option's text."""
     out, pieces, start, depth = [], [], 0, 0
     for k, character in enumerate(text):
@@ -117,7 +120,7 @@ def _number(expr: sp.Expr, where: Location, option: str) -> float:
     return value.real
 
 
-def _parse(text: str, where: Location, names: _Names) -> sp.Expr:
+def parsed(text: str, where: Location, names: Names) -> sp.Expr:
     return parse_expression(Expr(text.strip(), where.shifted(len(text) - len(text.lstrip()))), names)
 
 
@@ -135,10 +138,10 @@ def prepare(equations, settings: Settings):
     values = {p.symbol: p.default for p in model.parameters}
     by_name = {p.symbol.name: p.symbol for p in model.parameters}
     for option_text in settings.parameters:
-        for name, text, where in _assignments(option_text, "--param"):
+        for name, text, where in assignments(option_text, "--param"):
             if name not in by_name:
                 raise SpecError(where, f"--param: {name!r} is not a parameter (they are: {', '.join(by_name) or 'none'})")
-            values[by_name[name]] = _number(_parse(text, where, _Names(model, values, False, "--param")), where, "--param")
+            values[by_name[name]] = _number(parsed(text, where, Names(model, values, False, "--param")), where, "--param")
     missing = [s.name for s, v in values.items() if v is None]
     if missing:
         raise SpecError(Location("--param", 1, 1), f"--param: parameter {missing[0]!r} has no default: give it a value")
@@ -146,18 +149,18 @@ def prepare(equations, settings: Settings):
     state = np.zeros(2 * n)
     slots = {q.name: k for k, q in enumerate(model.coordinates)}
     slots.update({q.name + "'": n + k for k, q in enumerate(model.coordinates)})
-    for name, text, where in _assignments(settings.initial, "--initial"):
+    for name, text, where in assignments(settings.initial, "--initial"):
         if name not in slots:
             raise SpecError(where, f"--initial: {name!r} is neither a coordinate nor one's rate (q or q')")
-        state[slots[name]] = _number(_parse(text, where, _Names(model, values, False, "--initial")), where, "--initial")
+        state[slots[name]] = _number(parsed(text, where, Names(model, values, False, "--initial")), where, "--initial")
     inputs = {u.symbol.name: k for k, u in enumerate(model.inputs)}
     functions: list = [None] * len(model.inputs)
-    names = _Names(model, values, True, "--input")
+    names = Names(model, values, True, "--input")
     for option_text in settings.inputs:
-        for name, text, where in _assignments(option_text, "--input"):
+        for name, text, where in assignments(option_text, "--input"):
             if name not in inputs:
                 raise SpecError(where, f"--input: {name!r} is not an input (they are: {', '.join(inputs) or 'none'})")
-            expr = _parse(text, where, names)
+            expr = parsed(text, where, names)
             functions[inputs[name]] = sp.lambdify([names.t, model.coordinates, model.velocities], expr, "math")
     return values, state, functions
 
