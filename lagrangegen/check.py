@@ -126,7 +126,6 @@ class _Numeric:
     def __init__(self, equations: Equations, values: dict):
         model, engine = equations.model, equations.engine
         self.n, self.m = len(model.coordinates), len(model.inputs)
-        self.values = values
         potential = to_engine(model.potential) + model.weights
         outputs = ([*engine.D, *engine.C, *engine.G, *engine.F, *engine.B, potential, to_engine(model.dissipation)]
                    + [to_engine(f) for f in model.friction])

@@ -78,8 +78,7 @@ def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
     forces = equations.B * inputs if inputs is not None else sp.zeros(n, 1)
     for i, (x, v) in enumerate(zip(q, qd)):
         momentum = sp.diff(lagrangian, v)
-        derivative = sum((sp.diff(momentum, a) * b for a, b in zip(q, qd)), sp.Integer(0)) + sum(
-            (sp.diff(momentum, a) * b for a, b in zip(qd, qdd)), sp.Integer(0))
+        derivative = rate(momentum) + sum((sp.diff(momentum, a) * b for a, b in zip(qd, qdd)), sp.Integer(0))
         gradient = sp.diff(lagrangian, x)
         left = derivative - gradient + sp.diff(R, v) + model.friction[i]
         steps.append(Step(f"The Euler-Lagrange equation of {x.name}", (
