@@ -8,6 +8,7 @@ need=()
 command -v gcc >/dev/null || need+=(gcc)
 command -v g++ >/dev/null || need+=(g++)
 command -v pdflatex >/dev/null || need+=(texlive-latex-base texlive-latex-recommended)
+command -v pdftoppm >/dev/null || need+=(poppler-utils)  # page 1 of two PDFs as PNG, kept in artifacts/
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
