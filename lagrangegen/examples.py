@@ -107,7 +107,8 @@ def inertia_tensor(values) -> np.ndarray:
 
 def pinocchio_model(path):
     """Pinocchio's model of the chain in `path`, built from its DH table (an independent reference:
-    Pinocchio's own rigid-body algorithms, given the robot as joints and inertias)."""
+    Pinocchio's own rigid-body algorithms, given the robot as joints and inertias), with a frame
+    `linkN` at each link's own frame."""
     import pinocchio as pin
 
     chain = load_spec(path).chain
@@ -133,6 +134,8 @@ def pinocchio_model(path):
         tensor = inertia_tensor(link.inertia) if link.inertia else np.zeros((3, 3))
         body = pin.Inertia(number(link.mass), X.rotation @ com + X.translation, X.rotation @ tensor @ X.rotation.T)
         model.appendBodyToJoint(parent, body, se3())
+        # the link's own frame (standard DH: at the link's far end), as our frames `linkN` place it
+        model.addFrame(pin.Frame(f"link{i + 1}", parent, 0, X, pin.FrameType.OP_FRAME))
         if link.motor is not None:
             model.armature[i] = number(link.motor.ratio, 1.0) ** 2 * number(link.motor.inertia)
         placement = X if chain.convention == "dh" else se3()
@@ -239,3 +242,19 @@ def same_arm_four_ways(seed: int, joints: int = 6, prismatic: float = 0.25) -> d
                  "bodies:\n" + "\n".join(bodies) + "\n")
     return {"dh": ("arm_dh.yaml", chain("dh")), "modified_dh": ("arm_modified.yaml", chain("modified_dh")),
             "bodies_on_joints": ("arm_joints.yaml", on_joints), "urdf": ("arm.urdf", "\n".join(urdf + ["</robot>"]) + "\n")}
+
+
+def pinocchio_frame(model, data, q, v, name: str):
+    """(position, rotation, Jacobian, J' q') of Pinocchio's frame `name` at (q, v): placement
+    (updateFramePlacements), getFrameJacobian and getFrameClassicalAcceleration at zero
+    acceleration, both LOCAL_WORLD_ALIGNED, as the generated frame functions give them."""
+    import pinocchio as pin
+
+    frame = model.getFrameId(name)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    placement = data.oMf[frame]
+    acceleration = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED).vector
+    pin.computeJointJacobians(model, data, q)
+    jacobian = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED).reshape(6, model.nv)  # (6,) where nv = 1
+    return placement.translation.copy(), placement.rotation.copy(), jacobian.copy(), acceleration.copy()

@@ -34,3 +34,6 @@ chain:
     - {joint: revolute, coordinate: q7, a: 0.088, alpha: pi/2, d: 0,
        mass: 7.35522e-01, com: [1.0517e-02, -4.252e-03, 6.1597e-02],
        inertia: [1.2516e-02, 1.0027e-02, 4.8150e-03, -4.2800e-04, -1.1960e-03, -7.4100e-04]}
+
+frames:                        # points of interest; link7 (the last link) has a frame of its own too
+  flange: {body: link7, position: [0, 0, 0.107]}      # the flange, 0.107 m along joint 7's axis

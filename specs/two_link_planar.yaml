@@ -36,3 +36,6 @@ bodies:
     com: [x_elbow + lc2*cos(q1 + q2), y_elbow + lc2*sin(q1 + q2)]
     angle: q1 + q2             # omega_2 = q1' + q2'
     inertia: I2
+
+frames:                        # points of interest: frame_elbow(q), jacobian_elbow(q), ... in the code
+  elbow: {body: link1, position: [l1 - lc1, 0, 0]}   # in link1's frame (at its com, along the link)

@@ -49,9 +49,9 @@ def cheapest_per_function(equations):
     each: dict = {}
     for candidate in [equations, equations.alternative]:
         if candidate is not None:
-            for name, arguments, outputs in _plan(candidate, names)[1]:
-                routine = _routine(name, arguments, outputs, candidate, names)
-                each.setdefault(name, []).append(sum(routine.operation_counts()))
+            for function, outputs in _plan(candidate, names)[1]:
+                routine = _routine(function, outputs, candidate, names)
+                each.setdefault(function.name, []).append(sum(routine.operation_counts()))
     return {name: (made[name], each[name]) for name in made}
 
 

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
-from lagrangegen.examples import robots_folder
+from lagrangegen.examples import pinocchio_frame, robots_folder
 from lagrangegen.spec.urdf import right_angle
 from lagrangegen.spec import load_spec
 
@@ -100,6 +100,20 @@ def compare_with_pinocchio(path, reference, equations, folder):
         assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
         tau = module.inverse_dynamics(q, qd, qdd) - module.F(q, qd)  # Pinocchio's rnea has no friction
         assert np.allclose(tau, pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+        leaf_frames_agree(module, reference, data, q, q_pin, qd)
+
+
+def leaf_frames_agree(module, reference, data, q, q_pin, qd) -> None:
+    """The frames the generated module has by default (one per leaf link, named as the link)
+    against Pinocchio's frames of those links."""
+    links = {re.sub(r"[^A-Za-z0-9_]", "_", f.name): f.name for f in reference.frames if f.type == pin.FrameType.BODY}
+    assert module.FRAMES and set(module.FRAMES) <= set(links)
+    for frame in module.FRAMES:
+        expected = pinocchio_frame(reference, data, q_pin, qd, links[frame])
+        ours = (*getattr(module, f"frame_{frame}")(q), getattr(module, f"jacobian_{frame}")(q),
+                getattr(module, f"jacobian_dot_qd_{frame}")(q, qd))
+        for got, want in zip(ours, expected):
+            assert np.allclose(got, want, rtol=1e-9, atol=1e-9), (frame, np.abs(got - want).max())
 
 
 _ARM = """<?xml version="1.0"?>
@@ -216,6 +230,7 @@ def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
     assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
     assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
     assert np.allclose(module.inverse_dynamics(q, qd, qdd), pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+    leaf_frames_agree(module, reference, data, q, q_pin, qd)
     # each generated function is the cheaper formulation's (the CSE skipped skips no winner)
     from test_formulations import cheapest_per_function
     for function, (made, each) in cheapest_per_function(equations).items():

@@ -6,7 +6,6 @@ import math
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, coordinate_parents, routines
-from lagrangegen.emit.functions import BY_NAME
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
@@ -36,7 +35,7 @@ def render_c(equations: Equations) -> dict[str, str]:
 
 
 def _function(routine: Routine) -> dict:
-    declared = BY_NAME[routine.name]
+    declared = routine.function
     arguments = list(routine.arguments)
     # a solving function's outputs: the right-hand side in its result, D factored in L
     target = lambda key: {"rhs": declared.results[0], "D": "L"}.get(key, key) if declared.solves else key

@@ -14,7 +14,7 @@ import sympy as sp
 
 from lagrangegen import reserved
 from lagrangegen.algebra import E, cse, needed_intermediates, powers, replaced, to_engine
-from lagrangegen.emit.functions import FUNCTIONS
+from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
@@ -26,7 +26,7 @@ from lagrangegen.model.namespace import acceleration_symbol
 # code (m -> m_ stays readable and cannot collide, see CodeNames).
 CODE_NAMES = frozenset("""
 q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d
-""".split()) | {r for f in FUNCTIONS for r in (f.name, *f.results, *f.arguments)}  # (the table's own)
+""".split()) | {f.name for f in FUNCTIONS} | ALL_RESULTS  # (the table's own)
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,7 @@ class Routine:
     the temporaries it needs. All expressions are in the algebra engine, with symbols named as in
     the code."""
 
+    function: GeneratedFunction  # what it is (emit/functions.py)
     name: str
     arguments: tuple[str, ...]  # from q, qd, u, qdd (the parameters are always passed)
     inputs: tuple[tuple[str, str, int], ...]  # (local name, argument, index) for the used entries
@@ -74,7 +75,9 @@ class CodeNames:
         header = reserved.header_macros(model.name)
         self.taken = set(CODE_NAMES | reserved.template_identifiers() | reserved.PYTHON_BUILTINS
                          | reserved.c_macros() | set(reserved.C_FUNCTIONS_CALLED) | set(header)
-                         | {f"{model.name}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE})
+                         | {f"{model.name}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE}
+                         | {f"{model.name}_{f.name}" for f in functions_of(tuple(fr.name for fr in model.frames))}
+                         | {f.name for f in functions_of(tuple(fr.name for fr in model.frames))})
         self.of: dict[sp.Symbol, str] = {}
         fields_taken = set(header)
         self.field_of: dict[sp.Symbol, str] = {}
@@ -203,12 +206,12 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     if equations.alternative is not None:
         candidates.append(_plan(equations.alternative, names))
     chosen = []
-    for k, (name, arguments, _) in enumerate(candidates[0][1]):
+    for k, (function, _) in enumerate(candidates[0][1]):
         options = []  # (operations, not expanded, routine)
         for formulation, plan in candidates:
-            if options and unshared_operations(plan[k][2]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
+            if options and unshared_operations(plan[k][1]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
-            routine = _routine(name, arguments, plan[k][2], formulation, names)
+            routine = _routine(function, plan[k][1], formulation, names)
             options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
         # at equal cost the expanded form, which reads like the equations
         chosen.append(min(options, key=lambda option: option[:2])[2])
@@ -216,7 +219,7 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
 
 
 def _plan(equations: Equations, names: CodeNames):
-    """(equations, [(routine name, arguments, {output: engine matrix})]), one for each generated
+    """(equations, [(generated function, {output: engine matrix})]), one for each generated
     function (emit/functions.py), in its order."""
     model = equations.model
     D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
@@ -246,7 +249,12 @@ def _plan(equations: Equations, names: CodeNames):
         "inverse_dynamics": {"tau": tau},
         "energy": {"T": E.Matrix([kinetic]), "V": E.Matrix([to_engine(model.potential) + model.weights])},
     }
-    return equations, [(f.name, f.arguments, outputs[f.name]) for f in FUNCTIONS]
+    for frame in model.frames:
+        outputs[f"frame_{frame.name}"] = {"pos": frame.position, "R": frame.rotation}
+        outputs[f"jacobian_{frame.name}"] = {"J": frame.jacobian}
+        outputs[f"jacobian_dot_qd_{frame.name}"] = {"a": frame.jacobian_dot_qd}
+    functions = functions_of(tuple(frame.name for frame in model.frames))
+    return equations, [(f, outputs[f.name]) for f in functions]
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -307,7 +315,7 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau", "T", "V")
+VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a")
 
 
 def numbers_distributed(expr):
@@ -384,7 +392,8 @@ def _in_order_of_need(replacements, outputs: list[Output]) -> list[Assignment | 
     return steps
 
 
-def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -> Routine:
+def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames) -> Routine:
+    name, arguments = function.name, function.arguments
     model = equations.model
     recursive = equations.formulation == "recursive"
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
@@ -414,4 +423,4 @@ def _routine(name, arguments, outputs, equations: Equations, names: CodeNames) -
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
-    return Routine(name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation)
+    return Routine(function, name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation)

@@ -51,4 +51,33 @@ FUNCTIONS = (
                       "The kinetic energy T[0] = qd^T D qd / 2 and the potential energy V[0] (gravity, springs,\n"
                       " * potential terms; zero where the description puts it).", scalars=True),
 )
-BY_NAME = {f.name: f for f in FUNCTIONS}
+
+
+def frame_functions(frame: str) -> tuple[GeneratedFunction, ...]:
+    """The three functions of a named frame (model.frames)."""
+    return (
+        GeneratedFunction(f"frame_{frame}", ("q",), ("pos", "R"),
+                          f"(position (..., 3), rotation (..., 3, 3)) of frame {frame!r}: its origin in the world and\n"
+                          "    its world-from-frame rotation.",
+                          f"Placement of frame {frame!r}: its origin pos[3] in the world and its world-from-frame\n"
+                          " * rotation R[9], row-major."),
+        GeneratedFunction(f"jacobian_{frame}", ("q",), ("J",),
+                          f"Jacobian of frame {frame!r}, shape (..., 6, {{n}}): rows 0-2 the linear velocity of its origin,\n"
+                          "    rows 3-5 its angular velocity, both in world axes (Pinocchio's LOCAL_WORLD_ALIGNED).",
+                          f"Jacobian J[6*NQ] of frame {frame!r}, row-major: rows 0-2 the linear velocity of its origin,\n"
+                          " * rows 3-5 its angular velocity, both in world axes (Pinocchio's LOCAL_WORLD_ALIGNED)."),
+        GeneratedFunction(f"jacobian_dot_qd_{frame}", ("q", "qd"), ("a",),
+                          f"J' q' of frame {frame!r}, shape (..., 6): its classical acceleration at q'' = 0 (linear\n"
+                          "    then angular, world axes), so that the acceleration is jacobian(q) @ qdd + this.",
+                          f"J' qd of frame {frame!r}: a[6], its classical acceleration at qdd = 0 (linear, then\n"
+                          " * angular, world axes); the acceleration is J qdd + a."),
+    )
+
+
+def functions_of(frames: tuple[str, ...] = ()) -> tuple[GeneratedFunction, ...]:
+    """The generated functions of a system with these named frames, in order."""
+    return FUNCTIONS + tuple(f for frame in frames for f in frame_functions(frame))
+
+
+# the names every system's code uses, whatever its frames
+ALL_RESULTS = frozenset(r for f in functions_of(("F",)) for r in (*f.results, *f.arguments))

@@ -249,6 +249,8 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         quantities=[{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                     for q in shown.quantities],
         blocks=[_block(b, printer, wide) for b in shown.blocks],
+        frames=[{"label": label, "lines": _row_lines(printer, label, value)} for name, position in shown.frames
+                for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"), position)],
         steps=_latex_steps(equations, digits, printer, names) if steps else [],
         standalone=standalone,
     )

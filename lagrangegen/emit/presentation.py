@@ -34,6 +34,8 @@ class Presentation:
     quantities: tuple[Quantity, ...]  # what the entries are written in (none in the expanded formulation)
     meanings: tuple[tuple[str, str], ...]  # (kind of quantity, what it is)
     blocks: tuple[Block, ...]
+    # (name, (x, y, z)): the named frames' origins in world axes, in the expanded formulation
+    frames: tuple[tuple[str, tuple[sp.Expr, ...]], ...] = ()
 
 
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
@@ -70,4 +72,8 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
         entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities))
                         for i, j in places[symbol])
         blocks.append(Block(symbol, titles[symbol], entries, M.shape))
-    return Presentation(quantities, meanings, tuple(blocks))
+    frames = ()
+    if equations.formulation == "expanded":  # (large systems' frame positions are read in the code)
+        frames = tuple((frame.name, tuple(tidy(model.symbols.to_sympy(e)) for e in frame.position))
+                       for frame in model.frames)
+    return Presentation(quantities, meanings, tuple(blocks), frames)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
-from lagrangegen.emit.functions import BY_NAME
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
@@ -34,6 +33,7 @@ def render_python(equations: Equations) -> str:
                     for p in model.parameters],
         parameter_keys={names.of[p.symbol]: p.symbol.name for p in model.parameters},
         m=m,
+        frames=[frame.name for frame in model.frames],
         functions=functions,
         one_state={f: _ONE_STATE.get(f, f"math.{f}") for f in called},
         batch={f: _BATCH.get(f, f"np.{f}") for f in called},
@@ -54,10 +54,10 @@ def _function(routine: Routine, n: int, m: int) -> dict:
         else:
             i, j = divmod(step.index, shape[1])
             targets = [f"{step.key}[..., {i}, {j}]"]
-            if BY_NAME[routine.name].solves and i != j:  # only the upper triangle is derived there
+            if routine.function.solves and i != j:  # only the upper triangle is derived there
                 targets.append(f"{step.key}[..., {j}, {i}]")
         statements.append({"targets": " = ".join(targets), "value": printer.doprint(step.value)})
-    declared = BY_NAME[routine.name]
+    declared = routine.function
     outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
                for key, shape in routine.shapes.items()]
     optional_inputs = "u" in routine.arguments and m == 0  # forward_dynamics(q, qd) of an unactuated system

@@ -102,6 +102,9 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
         steps=derivation,
         blocks=blocks,
+        frames=[text for name, position in shown.frames
+                for text in [f"  {name}:"] + [t for axis, e in zip("xyz", position) for t in
+                                              wrapped(f"    {axis} = {to_text(e, digits)}", indent=INDENT + 2)]],
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
     ))

@@ -11,6 +11,7 @@ from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column
+from lagrangegen.model.frames import NamedFrame, named_frames
 from lagrangegen.model.chain import Joint, build_chain, coulomb_force
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
@@ -63,6 +64,7 @@ class Model:
     # products, which a conversion to sympy would walk as trees (a 30-joint chain: minutes).
     weights: object = 0
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX) from the description's `latex:` key
+    frames: tuple[NamedFrame, ...] = ()  # named frames on bodies and links (model.frames)
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -149,6 +151,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         moving_values=tuple(table.moving_values.values()),
         chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
         latex=spec.latex,
+        frames=named_frames(spec, table, frames, gravity),
     )
 
 

@@ -28,7 +28,7 @@ from lagrangegen.errors import SpecError
 from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec, location, validate
 
 ROBOT_KEYS = ("name", "description", "urdf", "parameters", "gravity", "root", "tip", "motors", "damping", "coulomb",
-              "symbolic")
+              "symbolic", "frames")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -94,7 +94,7 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
                                 else robot.description),
                    parameters=tuple(parameters.values()), bodies=tuple(bodies), kinetic=tuple(kinetic),
                    dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
-                   files=(str(file),))
+                   files=(str(file),), frames=reader.frames(top["frames"]) if "frames" in top else ())
     return validate(spec)
 
 

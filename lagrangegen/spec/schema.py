@@ -165,6 +165,17 @@ class DamperSpec:
 
 
 @dataclass(frozen=True)
+class FrameSpec:
+    """A named frame fixed on a body or chain link: its origin at `position` and its axes turned
+    by `rotation` (body-from-frame), both in the body's own frame."""
+
+    name: Name
+    body: Name
+    position: tuple[Expr, ...] | None  # 3 entries; default the body frame's origin
+    rotation: RotationSpec | None  # default the body frame's axes
+
+
+@dataclass(frozen=True)
 class Spec:
     path: str
     digest: str  # sha256 of the file: names the description in generated headers
@@ -186,6 +197,7 @@ class Spec:
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
     files: tuple[str, ...] = ()  # the other files the description was read from (a URDF it names)
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX), from the `latex:` key
+    frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
 
     @property
     def is_tree(self) -> bool:
@@ -218,7 +230,7 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
 
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
-    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex",
+    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex", "frames",
 )
 
 
@@ -399,9 +411,25 @@ class _Reader:
             chain=chain,
             default_inputs=bool(chain) and "inputs" not in top,
         )
+        spec = replace(spec, frames=self.frames(top["frames"])) if "frames" in top else spec
         self.check_unique(spec)
         self.check_frames(spec)
         return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
+
+    def frames(self, node: yaml.Node) -> tuple[FrameSpec, ...]:
+        """`frames: {tool: {body: link7, position: [0, 0, 0.1], rotation: ...}}`."""
+        out = []
+        for text, (key, value) in self.entries(node, "frames").items():
+            what = f"frame {text!r}"
+            name = self.name(key, "frame")
+            if text.startswith("dot_qd_"):  # jacobian_dot_qd_F would be jacobian_F of another frame
+                self.fail(key, f"{what}: a frame's name cannot start with 'dot_qd_'")
+            keys = self.mapping(value, what, ("body", "position", "rotation"), required=("body",))
+            out.append(FrameSpec(name, self.name_reference(keys["body"], f"{what}: body"),
+                                 self.exprs(keys["position"], f"{what}: position", (3,)) if "position" in keys else None,
+                                 self.rotation_spec(keys["rotation"], f"{what}: rotation") if "rotation" in keys
+                                 else None))
+        return tuple(out)
 
     def latex(self, node: yaml.Node, spec: Spec) -> tuple[tuple[str, str], ...]:
         """How declared names are typeset: `name: "l_{c1}"`, each checked (spec.typeset)."""
@@ -686,6 +714,16 @@ class _Reader:
             if body.frame is not None and body.com is not None and len(body.com) != 3:
                 raise SpecError(body.frame.where, f"body {body.name.text!r}: a com in a link frame has 3 components")
         self.check_tree(spec, links)
+        carriers = links | {b.name.text for b in spec.bodies}
+        seen = set()
+        for frame in spec.frames:
+            if frame.name.text in seen:
+                raise SpecError(frame.name.where, f"frame {frame.name.text!r} is declared twice")
+            seen.add(frame.name.text)
+            if frame.body.text not in carriers:
+                known = ", ".join(sorted(carriers)) or "none"
+                raise SpecError(frame.body.where, f"frame {frame.name.text!r}: {frame.body.text!r} is not a body or "
+                                                  f"chain link (those of the description: {known})")
 
     def check_tree(self, spec: Spec, links: set[str]) -> None:
         """Bodies on joints: each parent exists and can carry a body, the coordinates are declared,
