@@ -1,6 +1,7 @@
 // Pinocchio's C++ per call, on the model and states benchmarks/run.py writes:
 //   pinocchio_timing MODEL_FILE STATES_FILE REPEAT
-// prints "seconds per crba + computeCoriolisMatrix + computeGeneralizedGravity" and "per aba".
+// prints the seconds per call of crba + computeCoriolisMatrix + computeGeneralizedGravity, of aba,
+// of rnea, of computeJointTorqueRegressor and of computeABADerivatives.
 // MODEL_FILE: one joint per line: "R|P parent  axis(3)  R(9, row-major) p(3)  mass  com(3)  I(9)  armature"
 // (revolute or prismatic about the axis in joint axes, the joint's placement in its parent, the
 // body's inertia about its centre of mass in joint axes); a coordinate axis gets Pinocchio's
@@ -11,6 +12,8 @@
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/compute-all-terms.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -86,8 +89,21 @@ int main(int argc, char **argv) {
     for (int r = 0; r < repeat; ++r)
         for (int s = 0; s < count; ++s) sink += pinocchio::aba(model, data, q[s], v[s], tau)[0];
     auto t2 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s) sink += pinocchio::rnea(model, data, q[s], v[s], v[(s + 1) % count])[0];
+    auto t3 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s)
+            sink += pinocchio::computeJointTorqueRegressor(model, data, q[s], v[s], v[(s + 1) % count])(0, 0);
+    auto t4 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s) {
+            pinocchio::computeABADerivatives(model, data, q[s], v[s], v[(s + 1) % count]);
+            sink += data.ddq_dq(0, 0);
+        }
+    auto t5 = std::chrono::steady_clock::now();
     const double calls = double(repeat) * count;
-    std::printf("%.6e %.6e %g\n", std::chrono::duration<double>(t1 - t0).count() / calls,
-                std::chrono::duration<double>(t2 - t1).count() / calls, sink);
+    auto per = [calls](auto a, auto b) { return std::chrono::duration<double>(b - a).count() / calls; };
+    std::printf("%.6e %.6e %.6e %.6e %.6e %g\n", per(t0, t1), per(t1, t2), per(t2, t3), per(t3, t4), per(t4, t5), sink);
     return 0;
 }

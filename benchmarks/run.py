@@ -1,6 +1,6 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
-    python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people]
+    python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -20,7 +20,12 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
   5. for people (`--people`: this section alone): wall time and peak memory of `derive` (text,
      LaTeX) and `check` for the 2R arm, the PUMA, the Panda and the 12- and 30-joint chains, and
      the start-up of the command (--version, --help, the 2R arm with and without the cache)
-     next to the interpreter's own and KanesMethod's for the 2R arm.
+     next to the interpreter's own and KanesMethod's for the 2R arm;
+  6. identification and derivatives (`--identification`: this section alone): `derive --format c`
+     end to end, the operations of inverse dynamics (Newton-Euler), the regressor and the
+     inverse dynamics' derivatives, and the generated C per call of inverse dynamics, the regressor
+     and linearize next to Pinocchio's C++ rnea, computeJointTorqueRegressor and
+     computeABADerivatives.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -48,6 +53,7 @@ SPECS = ROOT / "specs"
 # URDFs, which it cannot read, or chains it takes longer than the time limit for
 REFERENCE_DERIVATIONS = ("puma560", "puma560_symbolic", "panda")
 PEOPLE = ("planar2r", "puma560", "panda", "chain12", "chain30")  # section 5's systems
+IDENTIFICATION = ("puma560", "puma560_symbolic", "panda", "ur5", "xarm7", "chain12")  # section 6's
 URDF_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("xarm7", "xarm_description/urdf/xarm7.urdf"),
                ("allegro", "allegro_hand_description/urdf/allegro_right_hand.urdf"),
                ("baxter", "baxter_description/urdf/baxter.urdf")]
@@ -271,6 +277,54 @@ int main(int argc, char **argv) {{
 }}
 """
 
+# Section 6: inverse dynamics, the regressor and linearize per call (qdd of a state: the next
+# state's qd, as the Pinocchio timing takes it).
+IDENTIFICATION_HARNESS = """
+#include <stdio.h>
+#include <time.h>
+#include "{name}.h"
+static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
+int main(int argc, char **argv) {{
+    enum {{ MAX = 1024 }};
+    static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NQ], u[{NAME}_NQ + 1];
+    static double tau[{NAME}_NQ], Y[{NAME}_NQ * {NAME}_NPI], A[4 * {NAME}_NQ * {NAME}_NQ], B[2 * {NAME}_NQ * ({NAME}_NU + 1)];
+    double sink = 0.0;
+    int count, nq, repeat = atoi(argv[2]);
+    FILE *f = fopen(argv[1], "r");
+    if (!f || fscanf(f, "%d %d", &count, &nq) != 2 || nq != {NAME}_NQ || count > MAX) return 2;
+    for (int s = 0; s < count; ++s) {{
+        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &q[s][i]) != 1) return 2;
+        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
+    fclose(f);
+    for (int i = 0; i <= {NAME}_NQ; ++i) u[i] = 0.0;
+    {name}_params p;
+    {name}_default_params(&p);
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_inverse_dynamics(q[s], qd[s], qd[(s + 1) % count], &p, tau); sink += tau[0]; }}
+    double t1 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_regressor(q[s], qd[s], qd[(s + 1) % count], &p, Y); sink += Y[0]; }}
+    double t2 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        sink += {name}_linearize(q[s], qd[s], u, &p, A, B) + A[0]; }}
+    double t3 = now(), calls = (double)repeat * count;
+    printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
+    return 0;
+}}
+"""
+
+
+def identification_times(name: str, folder: Path, states: Path, repeat: int) -> tuple[float, float, float]:
+    """Seconds per call of the generated C inverse dynamics, regressor and linearize."""
+    source = folder / "identification.c"
+    source.write_text("#include <stdlib.h>\n" + IDENTIFICATION_HARNESS.format(name=name, NAME=name.upper()))
+    binary = folder / "identification"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
+                    str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True)
+    out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
+    return tuple(float(x) for x in out.stdout.split()[:3])
+
 
 def write_states(path: Path, nq: int, count: int = 64) -> None:
     rng = np.random.default_rng(0)
@@ -390,6 +444,8 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="smaller arms, fewer repetitions, no Pinocchio C++")
     parser.add_argument("--no-pinocchio-cpp", action="store_true", help="skip Pinocchio's C++ (minutes to build)")
     parser.add_argument("--people", action="store_true", help="only section 5 (text, LaTeX, check, start-up)")
+    parser.add_argument("--identification", action="store_true",
+                        help="only section 6 (inverse dynamics, regressor, linearize; builds Pinocchio's C++)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
@@ -418,6 +474,9 @@ def main() -> None:
 
     if options.people:
         return for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
+    if options.identification:
+        return identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, cpp,
+                              options.quick)
     print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
     print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
           f" {'Kane [s]':>9} {'[MiB]':>6} {'ratio':>6}")
@@ -508,6 +567,45 @@ def main() -> None:
               f" {(pin_call or float('nan')) * 1e6:9.1f} {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
     print("(one/pin and batch/pin: the three calls D, C, G; DCG computes the three in one call)")
     for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
+    identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, cpp, options.quick)
+
+
+def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool) -> None:
+    """Section 6: derive + C end to end; the operations of inverse dynamics, the regressor and
+    the derivatives; the C per call next to Pinocchio's rnea, computeJointTorqueRegressor and
+    computeABADerivatives."""
+    from lagrangegen.spec import load_spec
+    print("\n== 6. Inverse dynamics, regressor, linearize: operations, and C per call vs Pinocchio C++ ==")
+    print(f"{'system':17} {'derive C [s]':>12} {'ID ops':>7} {'Y ops':>7} {'dID ops':>8} {'ID [us]':>8} {'Y [us]':>7}"
+          f" {'lin [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8}")
+    built = None
+    if cpp is not None:
+        process, binary = cpp
+        _, error = process.communicate()
+        built = binary if process.returncode == 0 else None
+    for label, path in systems:
+        folder = work / f"{label}_identification"
+        folder.mkdir(exist_ok=True)
+        wall, _ = our_derivation(path, folder, 600)
+        counts = operation_counts(path)
+        name = next(folder.glob("*.h")).stem
+        states = folder / "states.txt"
+        nq = len(load_spec(path).coordinates)
+        write_states(states, nq)
+        repeat = max((100 if quick else 1000) // nq, 10)
+        ours = identification_times(name, folder, states, repeat)
+        reference = (None,) * 3
+        if built is not None:
+            write_pinocchio_model(pinocchio_reference(label, path), folder / "model.txt")
+            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
+                                 capture_output=True, text=True, check=True).stdout.split()
+            reference = tuple(float(x) for x in out[2:5])
+        ops = lambda function: sum(counts[function])
+        print(f"{label:17} {seconds(wall, 600):>12} {ops('inverse_dynamics'):7} {ops('regressor'):7}"
+              f" {ops('inverse_dynamics_derivatives'):8} {ours[0] * 1e6:8.3f} {ours[1] * 1e6:7.3f} {ours[2] * 1e6:8.3f}"
+              + "".join(f" {ratio(a, b):>8}" for a, b in zip(ours, reference)), flush=True)
+    print("(ops: arithmetic operations + function calls after CSE; puma560_symbolic: all ten inertial parameters of"
+          " every link symbolic; ID/rnea etc. ours / Pinocchio's; lin = forward dynamics + derivatives + solves)")
 
 
 if __name__ == "__main__":

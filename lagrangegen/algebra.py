@@ -147,7 +147,8 @@ class Tape:
     numbers distribute over, which costs the CSE time growing like n^4 and loses sharing). The
     same value kept twice gets the same name. Names hold '#', which no declared name can."""
 
-    def __init__(self):
+    def __init__(self, prefix: str = "tape"):
+        self.prefix = prefix  # of the names: two tapes of one system need two
         self.entries: list[tuple] = []  # (symbol, value) in order of computation
         self.labels: dict = {}  # symbol -> (kind, link, component) where the recursion said what it is
         self._named: dict = {}
@@ -170,7 +171,7 @@ class Tape:
         if _is_leaf(value):
             return value
         if value not in self._named:
-            symbol = E.Symbol(f"tape#{len(self.entries)}")
+            symbol = E.Symbol(f"{self.prefix}#{len(self.entries)}")
             self.entries.append((symbol, value))
             self._named[value] = symbol
             if label is not None:
@@ -217,6 +218,64 @@ def needed_intermediates(expressions, intermediates, inline=lambda symbol, value
         else:
             kept.append((symbol, value))
     return kept, inlined
+
+
+def derivatives(expressions, variables, intermediates, tape: Tape) -> list[list]:
+    """The Jacobian of the expressions in the variables (rows: expressions), through the
+    intermediates they are written in: forward mode, each intermediate's derivatives made once
+    from its own (small) value and those of the intermediates it uses, and kept on `tape`.
+    sign and abs are differentiated almost everywhere: d sign(x) = 0, d |x| = sign(x) dx."""
+    index = {v: j for j, v in enumerate(variables)}
+    known: dict = {}  # intermediate -> {variable's index: its derivative}
+
+    def rates(value) -> dict:
+        smooth, restore = _without_sign_and_abs(value)
+        found: dict = {}
+        for a in smooth.free_symbols:
+            parts = {index[a]: E.Integer(1)} if a in index else known.get(a)
+            if parts:
+                partial = smooth.diff(a)
+                for j, d in parts.items():
+                    found.setdefault(j, []).append(partial * d)
+        return {j: replaced(E.Add(*terms), restore) for j, terms in found.items()}
+
+    # the expressions' shared subexpressions first, as intermediates of their own: nested as built
+    # (explicit bodies have no tape), a derivative would walk each shared subtree again
+    pairs, reduced = cse(list(expressions))
+    named: dict = {}
+    start = len(tape.entries)
+    for temporary, value in pairs:
+        named[temporary] = tape.named(replaced(value, named))
+    expressions = [replaced(e, named) for e in reduced]
+    intermediates = tuple(intermediates) + tuple(tape.entries[start:])
+    needed, _ = needed_intermediates(expressions, intermediates, lambda symbol, value: False)
+    for symbol, value in needed:
+        found = rates(value)
+        found = {j: d for j, d in found.items() if d != 0}
+        if found:
+            known[symbol] = {j: tape.named(d) for j, d in found.items()}
+    rows = []
+    for e in expressions:
+        found = rates(e)
+        rows.append([found.get(j, E.Integer(0)) for j in range(len(variables))])
+    return rows
+
+
+def _without_sign_and_abs(value):
+    """(the value with each sign(u) a symbol and each |u| that symbol times u, {symbol: sign(u)}):
+    differentiable, with the derivatives almost everywhere of the original."""
+    restore: dict = {}
+    while True:
+        found = [f for f in value.atoms(E.Function) if type(f).__name__ in ("sign", "Abs")]
+        if not found:
+            return value, restore
+        swap = {}
+        for f in found:
+            argument = f.args[0]
+            symbol = E.Symbol(f"sign#{len(restore)}")
+            restore[symbol] = E.sign(argument)
+            swap[f] = symbol if type(f).__name__ == "sign" else argument * symbol
+        value = value.xreplace(swap)
 
 
 def written_out(intermediates) -> dict:

@@ -129,6 +129,8 @@ def derive(
                                help="Text and LaTeX: significant digits of a number shown as a decimal."),
     steps: bool = typer.Option(False, "--steps", help="Text and LaTeX: the derivation step by step, as a lecture "
                                                       "shows it (systems of up to 4 coordinates)."),
+    regressor: bool = typer.Option(False, "--regressor", help="Text: the regressor's standard parameters and the "
+                                                              "base parameters as combinations of them."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
@@ -138,9 +140,11 @@ def derive(
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
     if steps and format not in (Format.text, Format.latex):
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
+    if regressor and (format is not Format.text or steps):
+        raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"exact-angles={exact_angles}", f"digits={digits}",
-         f"steps={steps}"], spec)
+         f"steps={steps}", f"regressor={regressor}"], spec)
     found = cache.load(entry)
     if found is not None:
         files = found["files"]
@@ -148,10 +152,14 @@ def derive(
         from lagrangegen.progress import progress
 
         with progress() as step, _interruptible():
-            reads, equations = _equations(spec, step, for_code=format in (Format.python, Format.c),
+            reads, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           exact_angles=exact_angles)
             step(f"generating {format.value}")
-            files = _render(equations, format, standalone, digits, step, steps)
+            if regressor:
+                from lagrangegen.emit.text import render_regressor_text
+                files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
+            else:
+                files = _render(equations, format, standalone, digits, step, steps)
         cache.store(entry, {"files": files}, reads)
     if output is None:
         if len(files) > 1:

@@ -84,3 +84,47 @@ class Program:
 
 def _sympy(expr) -> sp.Expr:
     return sp.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
+
+
+_NUMPY = {"sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan,
+          "sinh": np.sinh, "cosh": np.cosh, "tanh": np.tanh, "exp": np.exp, "log": np.log, "Abs": np.abs,
+          "sign": np.sign, "atan2": np.arctan2}
+
+
+def evaluated(expressions, intermediates, values: dict) -> list:
+    """The engine expressions (written in `intermediates`, (symbol, value) in order) evaluated
+    node by node with numpy, `values` giving each symbol a number or an array (of states): no
+    printing, no compiling, each node of each intermediate once. (For many outputs over a few
+    hundred states, where a Program's printing costs seconds.)"""
+    known = {to_engine(k): v for k, v in values.items()}
+    needed, inline = needed_intermediates(list(expressions), list(intermediates), lambda symbol, value: False)
+    with np.errstate(all="ignore"):
+        for symbol, value in needed:
+            known[symbol] = _value(value, known, {})
+        return [_value(e, known, {}) for e in expressions]
+
+
+def _value(expr, known: dict, memo: dict):
+    if expr in memo:
+        return memo[expr]
+    if expr.is_Symbol:
+        result = known[expr]
+    elif not expr.args:  # a number or a constant (pi, E)
+        result = float(expr)
+    else:
+        args = [_value(a, known, memo) for a in expr.args]
+        kind = type(expr).__name__
+        if kind == "Add":
+            result = sum(args[1:], args[0])
+        elif kind == "Mul":
+            result = args[0]
+            for a in args[1:]:
+                result = result * a
+        elif kind == "Pow":
+            result = np.power(args[0], args[1])
+        elif kind in _NUMPY:
+            result = _NUMPY[kind](*args)
+        else:
+            raise ValueError(f"cannot evaluate {kind} numerically")
+    memo[expr] = result
+    return result

@@ -21,7 +21,7 @@ import subprocess
 import sys
 from functools import lru_cache
 
-from lagrangegen.emit.functions import FUNCTIONS
+from lagrangegen.emit.functions import DERIVATIVE_FUNCTIONS, FUNCTIONS, REGRESSOR_FUNCTIONS
 from pathlib import Path
 
 C_HEADERS = """
@@ -41,9 +41,9 @@ CPP_HEADERS = "cmath cstdlib cstdio iostream string vector algorithm complex ato
 WINDOWS_MACROS = "near far small hyper pascal cdecl interface IN OUT OPTIONAL CONST VOID TRUE FALSE ERROR DELETE".split()
 
 # The generated functions, in this order in both backends (emit/functions.py).
-ROUTINE_NAMES = tuple(f.name for f in FUNCTIONS)
+ROUTINE_NAMES = tuple(f.name for f in FUNCTIONS + REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS)  # (and each frame's three)
 # What the C file declares at file scope besides the routines, after the prefix NAME_.
-C_FILE_SCOPE = ("params", "default_params", "ldlt_solve")
+C_FILE_SCOPE = ("params", "default_params", "ldlt_solve", "ldlt_factor", "ldlt_substitute")
 
 # The functions the generated C calls (emit/printers.py): a local of that name would hide one.
 C_FUNCTIONS_CALLED = "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt fabs pow".split()
@@ -91,7 +91,7 @@ def template_identifiers() -> frozenset[str]:
 def header_macros(prefix: str) -> tuple[str, ...]:
     """The macros the generated header defines (tests/test_names_in_code.py keeps this true)."""
     upper = prefix.upper()
-    return (f"{upper}_H", f"{upper}_NQ", f"{upper}_NU")
+    return (f"{upper}_H", f"{upper}_NQ", f"{upper}_NU", f"{upper}_NPI", f"{upper}_NBASE")
 
 
 def _compiler_macros() -> list[str]:

@@ -49,9 +49,11 @@ def cheapest_per_function(equations):
     each: dict = {}
     for candidate in [equations, equations.alternative]:
         if candidate is not None:
-            for function, outputs in _plan(candidate, names)[1]:
-                routine = _routine(function, outputs, candidate, names)
-                each.setdefault(function.name, []).append(sum(routine.operation_counts()))
+            _, plan, derived = _plan(candidate, names, equations.engine.regressor is not None)
+            for function, outputs in plan:
+                if outputs is not None:  # (the regressor and derivatives: the recursive formulation's)
+                    routine = _routine(function, outputs, candidate, names, derived if candidate is equations else ())
+                    each.setdefault(function.name, []).append(sum(routine.operation_counts()))
     return {name: (made[name], each[name]) for name in made}
 
 

@@ -18,16 +18,18 @@ Two formulations give the same equations:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import sympy as sp
 
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
-from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, inertia_and_christoffel_matrices,
-                                        newton_euler_forces)
+from lagrangegen.derive.regressor import regressor, sampled_base_parameters
+from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, frame_kinematics,
+                                        inertia_and_christoffel_matrices, newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross, rate
 from lagrangegen.model.namespace import acceleration_symbol
+from lagrangegen.model.frames import NamedFrame
 from lagrangegen.model.system import Model
 from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
@@ -48,6 +50,9 @@ class EngineMatrices:
     # D q'' + C q' + G + F (n x 1, in the model's acceleration symbols) by the recursive Newton-Euler
     # algorithm where the recursions apply (a chain or tree), else None (code takes D q'' + C q' + G + F)
     inverse_dynamics: object = None
+    # Y(q, q', q'') pi = inverse dynamics (derive.regressor), in the recursive formulation; else None
+    regressor: object = None
+    frames: tuple = ()  # the named frames' kinematics (model.frames.NamedFrame), in these equations' form
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
     labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
@@ -88,6 +93,11 @@ class Equations:
         if not self.engine.intermediates:
             return matrix
         return E.Matrix(*matrix.shape, [replaced(e, self._written_out) for e in matrix])
+
+    @cached_property
+    def base_parameters(self):
+        """The base parameters (derive.regressor.BaseParameters) where there is a regressor, else None."""
+        return sampled_base_parameters(self) if self.engine.regressor is not None else None
 
     @cached_property
     def _written_out(self) -> dict:
@@ -146,9 +156,32 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         links = newton_euler_forces(chain, qd, n, model.chain_gravity, keep, qdd)
         inverse = (links + motors + extra_inertia * accelerations + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
                    + F + (G if model.chain_gravity is None else E.zeros(n, 1)))
+    standard = None
+    if not model.expanded:
+        step("deriving the regressor")
+        qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
+        own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
+        own_potential = to_engine(model.potential)  # springs and the description's terms (bodies: weights)
+        rest = own_kinetic + E.Matrix([own_potential.diff(x) for x in q])
+        standard = regressor(model, qd, qdd, keep, rest)
+    frames = model.frames
+    if chain is not None and frames:  # the links' kinematics of the recursions, on the tape
+        step("deriving the frames' kinematics")
+        frames = tuple(_on_the_tape(frame, chain, model, qd, keep) for frame in frames)
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, intermediates, labels))
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, intermediates,
+                                           labels))
+
+
+def _on_the_tape(frame: NamedFrame, joints, model: Model, qd, keep) -> NamedFrame:
+    """A frame's kinematics from the recursions' own (derive.spatial.frame_kinematics): its body is
+    a link, and its point and axes are given in the link's own frame (model.chain.Joint.body_frame)."""
+    link = next(k for k, joint in enumerate(joints) if joint.name == frame.body)
+    rotation, origin = joints[link].body_frame or (E.eye(3), E.zeros(3, 1))
+    values = frame_kinematics(joints, len(qd), qd, model.joints_base, link, origin + rotation * frame.point,
+                              rotation * frame.turn, keep)
+    return replace(frame, position=values[0], rotation=values[1], jacobian=values[2], jacobian_dot_qd=values[3])
 
 
 def inertia_matrix(model: Model, qd, form=canonical):

@@ -29,13 +29,13 @@ combinations hold for those values.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _link_inertia,
-                                        _pair, _placed, _subspace, _twist_in_link, joint_kinematics, tree_parents)
+                                        _pair, _placed, joint_kinematics, joint_motions, tree_parents)
 from lagrangegen.model.kinematics import cross, rate
 
 STANDARD = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")  # Pinocchio's order
@@ -45,6 +45,8 @@ _ROTATIONAL = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2))  # Ixx, Ixy, Iyy,
 # larger than this, relative to its own size (over the sampled states).
 BASE_TOLERANCE = 1e-8
 SAMPLED_STATES = 30  # at least; and at least three rows of Y per parameter
+ZERO_COLUMN = 1e-11  # a column this small against the largest is zero (what remains is rounding)
+COEFFICIENT_FLOOR = 1e-9  # a combination's coefficient below this (between unit columns) is zero
 
 
 @dataclass(frozen=True, repr=False)
@@ -105,27 +107,13 @@ def _links(model, qd, qdd, keep, columns, names, values) -> None:
     parents = tree_parents(joints)
     gravity = model.joints_gravity if model.joints_gravity is not None else E.zeros(3, 1)
     velocities, accelerations = joint_kinematics(joints, qd, gravity, keep, qdd)
-    carrier = []  # the moving joint each link rides on (-1: the base)
-    motions = []  # per link: [(coordinate, twist of that joint in this link's axes)] of the joints below it
-    for k, joint in enumerate(joints):
-        parent = parents[k]
-        above = motions[parent] if parent >= 0 else []
-        motion = [(index, keep(_twist_in_link(twist, joint))) for index, twist in above]
-        if joint.index is not None:
-            motion.append((joint.index, _subspace(joint)))
-        motions.append(motion)
-        carrier.append(k if joint.index is not None else (carrier[parent] if parent >= 0 else -1))
-    groups = {k: E.Integer(0) for k in range(len(joints)) if joints[k].index is not None}
-    composite = {k: None for k in groups}
-    for c in range(len(joints) - 1, -1, -1):  # each link's inertia, carried to the link it rides on
-        if carrier[c] < 0:
-            continue
-        inertia, at = _link_inertia(joints[c]), c
-        while at != carrier[c]:
-            inertia, at = _inertia_in_parent(inertia, joints[at]), parents[at]
-        total = composite[carrier[c]]
-        composite[carrier[c]] = inertia if total is None else _added(inertia, total)
-    for k in sorted(groups):
+    motions = joint_motions(joints, keep)
+    # each link's inertia carried to the moving link it rides on, one fixed joint at a time
+    composite = [_link_inertia(joint) for joint in joints]
+    for c in range(len(joints) - 1, -1, -1):
+        if joints[c].index is None and parents[c] >= 0:
+            composite[parents[c]] = _added(composite[parents[c]], _inertia_in_parent(composite[c], joints[c]))
+    for k in (k for k, joint in enumerate(joints) if joint.index is not None):
         joint = joints[k]
         rotation, origin = joint.body_frame if joint.body_frame is not None else (E.eye(3), E.zeros(3, 1))
         inverse = (rotation.T, -(rotation.T * origin))
@@ -184,42 +172,83 @@ class BaseParameters:
     kept: tuple[int, ...]  # the columns of Y that make the base regressor
     combination: np.ndarray  # K (kept x p): base parameters = K @ pi (1 on the kept themselves)
     names: tuple[str, ...]  # each base parameter as its combination of the standard ones
+    states: int = 0  # how many random states Y was sampled at
 
 
 def base_parameters(Y_samples: np.ndarray, names: tuple[str, ...]) -> BaseParameters:
     """The base parameters from Y sampled at random states (states x n x p), see the module's text."""
+    if Y_samples.shape[-1] == 0:  # no parameters (massless bodies only)
+        return BaseParameters((), np.zeros((0, 0)), ())
     W = Y_samples.reshape(-1, Y_samples.shape[-1])
+    sizes = np.linalg.norm(W, axis=0)
+    finite = np.isfinite(sizes)
+    largest = sizes[finite].max(initial=0.0)
+    usable = finite & (sizes > ZERO_COLUMN * largest)  # (a column of rounding errors is a zero column)
+    scaled = W / np.where(usable, sizes, 1.0)  # unit columns: rotor inertias times ratio^2 ~ 1e4 meet m cx ~ 1
     kept, basis = [], []
-    for j in range(W.shape[1]):
-        column = W[:, j]
-        size = np.linalg.norm(column)
-        if not np.isfinite(size) or size == 0:
+    for j in _preference(names):
+        if not usable[j]:
             continue
-        residual = column.copy()
+        residual = scaled[:, j].copy()
         for _ in range(2):  # (twice: Gram-Schmidt loses orthogonality once)
             for b in basis:
                 residual -= (b @ residual) * b
-        if np.linalg.norm(residual) > BASE_TOLERANCE * size:
-            kept.append(j)
+        if np.linalg.norm(residual) > BASE_TOLERANCE:
+            kept.append(int(j))
             basis.append(residual / np.linalg.norm(residual))
+    kept.sort()
     combination = np.zeros((len(kept), W.shape[1]))
     if kept:
-        solution, *_ = np.linalg.lstsq(W[:, kept], W, rcond=None)
-        solution[np.abs(solution) < 1e-10] = 0.0
+        solution, *_ = np.linalg.lstsq(scaled[:, kept], np.where(usable, scaled, 0.0), rcond=None)
+        solution[np.abs(solution) < COEFFICIENT_FLOOR] = 0.0  # what the sampling's rounding leaves
+        combination = solution * np.where(usable, sizes, 0.0)[None, :] / sizes[kept][:, None]
+        combination = np.array([[float(f"{k:.11g}") for k in row] for row in combination])  # (0.99999999998 is 1)
         for row, j in enumerate(kept):
-            solution[:, j] = 0.0
-            solution[row, j] = 1.0
-        combination = solution
+            combination[:, j] = 0.0
+            combination[row, j] = 1.0
     return BaseParameters(tuple(kept), combination, tuple(_combination_text(row, names) for row in combination))
 
 
+def _preference(names: tuple[str, ...]) -> list[int]:
+    """The order columns are tried in: body by body as given, within a body its rotational
+    inertia first and its mass last (Izz, Iyz, ..., m cx, m), so that masses and first moments
+    regroup into inertias, as in the classical base parameters (ZZ1 + a2^2 m2 + ...)."""
+    first: dict[str, int] = {}
+    for j, name in enumerate(names):
+        first.setdefault(name.rsplit(".", 1)[0], j)
+    return sorted(range(len(names)), key=lambda j: (first[names[j].rsplit(".", 1)[0]], -j))
+
+
 def _combination_text(row: np.ndarray, names: tuple[str, ...]) -> str:
-    """'link2.Izz + 0.0441*link3.m - ...' (coefficients to 12 significant digits)."""
+    """'link2.Izz + 0.0441*link3.m - ...'."""
     parts = []
     for coefficient, name in zip(row, names):
         if coefficient == 0:
             continue
-        size = f"{abs(coefficient):.12g}"
+        size = f"{abs(coefficient):.11g}"
         term = name if size == "1" else f"{size}*{name}"
         parts.append((" - " if coefficient < 0 else " + ") + term if parts else ("-" if coefficient < 0 else "") + term)
     return "".join(parts)
+
+
+def sampled_base_parameters(equations) -> BaseParameters:
+    """The base parameters of recursive equations (with a regressor), from Y at random states
+    (a fixed seed: the same description gives the same combinations), the parameters at their
+    defaults (1 where there is none)."""
+    from lagrangegen.model.namespace import acceleration_symbol
+    from lagrangegen.numeric import evaluated
+
+    model, found = equations.model, equations.engine.regressor
+    n, p = found.Y.shape
+    arguments = list(model.coordinates) + list(model.velocities) + [acceleration_symbol(x) for x in model.coordinates]
+    values = {parameter.symbol: parameter.default if parameter.default is not None else 1.0
+              for parameter in model.parameters}
+    states = max(SAMPLED_STATES, 3 * p // max(n, 1) + 1)
+    rng = np.random.default_rng(0)
+    points = np.vstack([rng.uniform(-np.pi, np.pi, (n, states)), rng.uniform(-2, 2, (2 * n, states))])
+    values.update(zip(arguments, points))
+    entries = evaluated(list(found.Y), equations.engine.intermediates, values)
+    samples = np.array([np.broadcast_to(np.asarray(e, dtype=float), (states,)) for e in entries]).reshape(n, p, states)
+    samples = samples.transpose(2, 0, 1)
+    with np.errstate(all="ignore"):  # (huge values overflow in the norms: such columns are not used)
+        return replace(base_parameters(samples, found.names), states=states)

@@ -106,11 +106,30 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
     motors' armature is the caller's). (A motor's rotor, turning about a fixed axis at a rate set
     by one coordinate, adds nothing to C q'.)"""
     parents = tree_parents(joints)
+    velocities, accelerations = joint_kinematics(joints, qd, gravity, keep, qdd)
+    forces = []
+    for k, (joint, velocity, acceleration) in enumerate(zip(joints, velocities, accelerations)):
+        inertia = _link_inertia(joint)
+        momentum = keep(_inertia_times(inertia, *velocity), _labels(MOMENTUM, k))
+        forces.append(keep(_added(_inertia_times(inertia, *acceleration), _force_cross(velocity, momentum)),
+                           _labels(FORCE, k)))
+    totals = _composites(forces, joints, parents, _force_in_parent, keep, SUBTREE_FORCE)  # of each subtree, in its link's axes
+    out = E.zeros(n, 1)
+    for joint, total in zip(joints, totals):
+        if joint.index is not None:
+            out[joint.index] += _pair(_subspace(joint), total)
+    return out
+
+
+def joint_kinematics(joints: tuple[Joint, ...], qd, gravity=None, keep=as_is, qdd=None):
+    """(velocities, accelerations) of the links, each an (angular, linear) pair in the link's
+    axes: the accelerations with q'' = `qdd` (None: 0) and the base accelerating upwards at
+    -`gravity` (None: not at all)."""
+    parents = tree_parents(joints)
     base = (E.zeros(3, 1), E.zeros(3, 1))
     base_acceleration = (E.zeros(3, 1), -gravity) if gravity is not None else base
-    velocities, accelerations, forces = [], [], []
+    velocities, accelerations = [], []
     for k, joint in enumerate(joints):
-        inertia = _link_inertia(joint)
         parent = parents[k]
         velocity = keep(_twist_in_link(velocities[parent] if parent >= 0 else base, joint))
         acceleration = _twist_in_link(accelerations[parent] if parent >= 0 else base_acceleration, joint)
@@ -122,15 +141,51 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
             velocity = _added(velocity, relative)
         velocities.append(keep(velocity, _labels(VELOCITY, k)))
         accelerations.append(keep(acceleration, _labels(ACCELERATION, k)))
-        momentum = keep(_inertia_times(inertia, *velocity), _labels(MOMENTUM, k))
-        forces.append(keep(_added(_inertia_times(inertia, *acceleration), _force_cross(velocity, momentum)),
-                           _labels(FORCE, k)))
-    totals = _composites(forces, joints, parents, _force_in_parent, keep, SUBTREE_FORCE)  # of each subtree, in its link's axes
-    out = E.zeros(n, 1)
-    for joint, total in zip(joints, totals):
+    return velocities, accelerations
+
+
+def joint_motions(joints: tuple[Joint, ...], keep=as_is) -> list[list]:
+    """Per link: [(coordinate, the twist of that coordinate's joint per unit rate, in this link's
+    axes)] for the joints from the base to it (the columns of its body Jacobian)."""
+    parents = tree_parents(joints)
+    motions = []
+    for k, joint in enumerate(joints):
+        above = motions[parents[k]] if parents[k] >= 0 else []
+        motion = [(index, keep(_twist_in_link(twist, joint))) for index, twist in above]
         if joint.index is not None:
-            out[joint.index] += _pair(_subspace(joint), total)
-    return out
+            motion.append((joint.index, _subspace(joint)))
+        motions.append(motion)
+    return motions
+
+
+def link_placements(joints: tuple[Joint, ...], base, keep=as_is) -> list[tuple]:
+    """(world-from-link rotation, origin in the world) of each link; `base` the base's."""
+    parents = tree_parents(joints)
+    placements = []
+    for k, joint in enumerate(joints):
+        rotation, origin = placements[parents[k]] if parents[k] >= 0 else base
+        placements.append((keep(rotation * joint.rotation), keep(origin + rotation * joint.offset)))
+    return placements
+
+
+def frame_kinematics(joints: tuple[Joint, ...], n: int, qd, base, link: int, point, turn, keep=as_is):
+    """(position, rotation, J, J' q') in world axes of a frame at `point` turned by `turn` in link
+    `link`'s axes (see model.frames), from the links' placements, body Jacobians and their
+    accelerations at q'' = 0."""
+    placements = link_placements(joints, base, keep)
+    velocities, accelerations = joint_kinematics(joints, qd, keep=keep)
+    rotation, origin = placements[link]
+    jacobian = E.zeros(6, n)
+    for index, (angular, linear) in joint_motions(joints, keep)[link]:
+        moving = rotation * (linear + cross(angular, point))
+        turning = rotation * angular
+        for i in range(3):
+            jacobian[i, index] += moving[i]
+            jacobian[3 + i, index] += turning[i]
+    (w, v), (dw, dv) = velocities[link], accelerations[link]
+    classical = dv + cross(dw, point) + cross(w, v + cross(w, point))
+    return (origin + rotation * point, rotation * turn, jacobian,
+            E.Matrix(list(rotation * classical) + list(rotation * dw)))
 
 
 def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep=as_is):
@@ -213,11 +268,15 @@ def _about_origin(mass, com, about_com):
 
 
 def _inertia_in_parent(inertia, joint: Joint):
-    """A link-axes inertia in the parent's axes about the parent's origin: with R, p the link's
-    rotation and origin there and h' = R h, rotational R J R^T + m ((p.p) 1 - p p^T)
-    + 2 (p.h') 1 - p h'^T - h' p^T, first moment h' + m p."""
+    """A link-axes inertia in the parent's axes about the parent's origin."""
+    return _placed(inertia, joint.rotation, joint.offset)
+
+
+def _placed(inertia, rotation, offset):
+    """An inertia (mass, first moment, rotational about the origin) given in a frame that sits at
+    `offset` turned by `rotation` in another, in that other frame: with h' = R h, rotational
+    R J R^T + m ((p.p) 1 - p p^T) + 2 (p.h') 1 - p h'^T - h' p^T, first moment h' + m p."""
     mass, moment, rotational = inertia
-    rotation, offset = joint.rotation, joint.offset
     turned = rotation * moment
     shifted = (E.eye(3) * _dot(offset, offset) - offset * offset.T) * mass + _moved_rotational(offset, turned)
     return (mass, turned + offset * mass, rotation * rotational * rotation.T + shifted)

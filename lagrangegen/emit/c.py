@@ -6,7 +6,8 @@ import math
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, coordinate_parents, routines
-from lagrangegen.emit.header import header_facts
+from lagrangegen.emit.functions import COMPOSED
+from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
 
@@ -14,6 +15,7 @@ def render_c(equations: Equations) -> dict[str, str]:
     """{"NAME.h": header, "NAME.c": source}."""
     names = CodeNames(equations)
     model = equations.model
+    made = routines(equations, names)
     n, m = len(model.coordinates), len(model.inputs)
     context = dict(
         header_facts(equations),
@@ -25,10 +27,13 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
-        functions=[_function(r) for r in routines(equations, names)],
+        functions=[_function(r) for r in made],
+        linearize=({"doc": COMPOSED["linearize"].c_doc} if any(r.name == "inverse_dynamics_derivatives" for r in made)
+                   else None),
         parents=coordinate_parents(equations),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
+        identification=identification_facts(equations),
     )
     return {f"{model.name}.h": render("c/header.h.j2", **context),
             f"{model.name}.c": render("c/source.c.j2", **context)}

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, cse, needed_intermediates, powers, replaced, to_engine
+from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
@@ -150,7 +150,11 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str, intermedia
         else:
             shown[temporary] = E.Symbol(f"{prefix}{count}")
             count += 1
-    pairs += [(symbol, value) for (symbol, _), value in zip(intermediates, reduced)]
+    for (symbol, _), value in zip(intermediates, reduced):
+        if value.is_Number or value.is_Symbol:  # the CSE found its whole value elsewhere: an alias
+            shown[symbol] = in_code(value)
+        else:
+            pairs.append((symbol, value))
     return [(shown[t], in_code(v)) for t, v in pairs], [in_code(e) for e in reduced[len(intermediates):]]
 
 
@@ -159,8 +163,9 @@ MAX_TERMS = 32  # a longer sum is computed in parts: compilers (Python's too) ne
 
 def _split_long_sums(replacements, reduced, prefix: str):
     """Sums of more than MAX_TERMS terms, wherever they stand (2*(a + b + ...) too), become sums
-    of partial-sum temporaries."""
-    count = len(replacements)
+    of partial-sum temporaries, numbered after the highest temporary (aliases left gaps)."""
+    numbers = [int(str(t)[len(prefix):]) for t, _ in replacements if str(t)[len(prefix):].isdigit()]
+    count = max(numbers, default=-1) + 1
     out = []
     done: dict = {}
 
@@ -202,25 +207,33 @@ def _has_long_sum(expr) -> bool:
 def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     """The functions of the contract, each with its outputs; each made from whichever
     formulation (the equations, or their `alternative`) gives it fewer operations."""
-    candidates = [_plan(equations, names)]
+    identification = equations.engine.regressor is not None  # (the recursive formulation's)
+    candidates = [_plan(equations, names, identification)]
     if equations.alternative is not None:
-        candidates.append(_plan(equations.alternative, names))
+        candidates.append(_plan(equations.alternative, names, identification))
+    derived = candidates[0][2]  # the derivatives' intermediates (of the recursive formulation)
     chosen = []
     for k, (function, _) in enumerate(candidates[0][1]):
+        if function.composed:
+            continue  # written in the templates, from the others
         options = []  # (operations, not expanded, routine)
-        for formulation, plan in candidates:
+        for formulation, plan, _ in candidates:
+            if plan[k][1] is None:
+                continue  # not derived in this formulation (the regressor: in the recursive one)
             if options and unshared_operations(plan[k][1]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
-            routine = _routine(function, plan[k][1], formulation, names)
+            routine = _routine(function, plan[k][1], formulation, names, derived if formulation is equations else ())
             options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
         # at equal cost the expanded form, which reads like the equations
         chosen.append(min(options, key=lambda option: option[:2])[2])
     return tuple(chosen)
 
 
-def _plan(equations: Equations, names: CodeNames):
-    """(equations, [(generated function, {output: engine matrix})]), one for each generated
-    function (emit/functions.py), in its order."""
+def _plan(equations: Equations, names: CodeNames, identification: bool):
+    """(equations, [(generated function, {output: engine matrix} or None)] one for each generated
+    function (emit/functions.py) in its order, None where these equations do not give it; the
+    intermediates of the derivatives). `identification`: with the regressor's and the
+    derivatives' functions."""
     model = equations.model
     D, C, G, F, B = (equations.engine.D, equations.engine.C, equations.engine.G, equations.engine.F,
                      equations.engine.B)
@@ -249,12 +262,33 @@ def _plan(equations: Equations, names: CodeNames):
         "inverse_dynamics": {"tau": tau},
         "energy": {"T": E.Matrix([kinetic]), "V": E.Matrix([to_engine(model.potential) + model.weights])},
     }
-    for frame in model.frames:
+    for frame in equations.engine.frames:
         outputs[f"frame_{frame.name}"] = {"pos": frame.position, "R": frame.rotation}
         outputs[f"jacobian_{frame.name}"] = {"J": frame.jacobian}
         outputs[f"jacobian_dot_qd_{frame.name}"] = {"a": frame.jacobian_dot_qd}
-    functions = functions_of(tuple(frame.name for frame in model.frames))
-    return equations, [(f, outputs[f.name]) for f in functions]
+    found = equations.engine.regressor
+    if found is not None:
+        base = equations.base_parameters
+        Y = found.Y
+        outputs["regressor"] = {"Y": Y}
+        outputs["parameter_vector"] = {"pi": E.Matrix(list(found.values))}
+        outputs["base_regressor"] = {"Yb": E.Matrix(Y.shape[0], len(base.kept),
+                                                    [Y[i, j] for i in range(Y.shape[0]) for j in base.kept])}
+        outputs["base_parameter_vector"] = {"beta": E.Matrix([
+            E.Add(*[E.Float(float(k)) * value if k != 1 else value for k, value in zip(row, found.values) if k != 0])
+            for row in base.combination])}
+    derived = Tape("derived")
+    if found is not None:  # derivatives through the intermediates, themselves new intermediates
+        coordinates = [to_engine(x) for x in model.coordinates]
+        square = lambda rows: E.Matrix(n, n, [rows[i][j] for i in range(n) for j in range(n)])
+        of_tau = square(derivatives(list(tau), coordinates, equations.engine.intermediates, derived))
+        # in q', C q' is quadratic with C(q, x) y = C(q, y) x (Christoffel's C): its derivative is 2 C
+        of_friction = square(derivatives(list(F), list(qd), equations.engine.intermediates, derived))
+        of_forces = square(derivatives(list(forces), coordinates, equations.engine.intermediates, derived))
+        outputs["inverse_dynamics_derivatives"] = {"dtau_dq": of_tau, "dtau_dqd": C * 2 + of_friction}
+        outputs["input_jacobian"] = {"dBu_dq": of_forces}
+    functions = functions_of(tuple(frame.name for frame in model.frames), identification)
+    return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -315,7 +349,7 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a")
+VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta")
 
 
 def numbers_distributed(expr):
@@ -392,14 +426,14 @@ def _in_order_of_need(replacements, outputs: list[Output]) -> list[Assignment | 
     return steps
 
 
-def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames) -> Routine:
+def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames, derived=()) -> Routine:
     name, arguments = function.name, function.arguments
     model = equations.model
     recursive = equations.formulation == "recursive"
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
-    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates)
+    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))
     expressions = [replaced(e, inline) for e in expressions]
 
     # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression

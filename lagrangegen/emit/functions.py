@@ -18,6 +18,8 @@ class GeneratedFunction:
     python_doc: str  # {n}, {m}: the numbers of coordinates and inputs
     c_doc: str
     solves: bool = False  # D x = rhs is solved for its result (forward dynamics): C returns a status
+    # written in the templates from the other functions (linearize), not from expressions of its own
+    composed: bool = False
     scalars: bool = False  # its results are numbers, not vectors or matrices (Python returns floats)
 
 
@@ -74,10 +76,60 @@ def frame_functions(frame: str) -> tuple[GeneratedFunction, ...]:
     )
 
 
-def functions_of(frames: tuple[str, ...] = ()) -> tuple[GeneratedFunction, ...]:
-    """The generated functions of a system with these named frames, in order."""
-    return FUNCTIONS + tuple(f for frame in frames for f in frame_functions(frame))
+# Identification (derive/regressor.py): the regressor in the standard parameters, and in the base ones.
+REGRESSOR_FUNCTIONS = (
+    GeneratedFunction("regressor", ("q", "qd", "qdd"), ("Y",),
+                      "Regressor Y(q, q', q''), shape (..., {n}, NPI): Y @ parameter_vector() = inverse_dynamics(q, qd, qdd),\n"
+                      "    linear in the standard parameters PARAMETER_VECTOR_NAMES.",
+                      "Regressor Y[NQ*NPI], row-major: Y pi = inverse dynamics, pi the standard parameters\n"
+                      " * (NAME_parameter_vector)."),
+    GeneratedFunction("parameter_vector", (), ("pi",),
+                      "The standard parameters pi (PARAMETER_VECTOR_NAMES) of the parameter values, shape (NPI,).",
+                      "The standard parameters pi[NPI] of the parameter values (see the list above)."),
+    GeneratedFunction("base_regressor", ("q", "qd", "qdd"), ("Yb",),
+                      "Base regressor, shape (..., {n}, NBASE): Y's independent columns, so that\n"
+                      "    Yb @ base_parameter_vector() = inverse_dynamics(q, qd, qdd), of full column rank.",
+                      "Base regressor Yb[NQ*NBASE], row-major: Yb beta = inverse dynamics, beta the base\n"
+                      " * parameters (NAME_base_parameter_vector), of full column rank."),
+    GeneratedFunction("base_parameter_vector", (), ("beta",),
+                      "The base parameters (BASE_PARAMETER_NAMES: their combinations of the standard ones),\n"
+                      "    shape (NBASE,).",
+                      "The base parameters beta[NBASE]: the combinations of the standard ones listed above."),
+)
+
+
+# Derivatives, for optimal control and linearization: through the recursions' intermediates
+# (algebra.derivatives), in the recursive formulation.
+DERIVATIVE_FUNCTIONS = (
+    GeneratedFunction("inverse_dynamics_derivatives", ("q", "qd", "qdd"), ("dtau_dq", "dtau_dqd"),
+                      "(dtau_dq, dtau_dqd), each of shape (..., {n}, {n}): the derivatives of inverse_dynamics(q, qd, qdd)\n"
+                      "    in q and q' (in q'' it is D(q)); sign(q') of Coulomb friction counts as constant.",
+                      "The derivatives dtau_dq[NQ*NQ] and dtau_dqd[NQ*NQ] (row-major, row i: tau_i) of the\n"
+                      " * inverse dynamics in q and qd (in qdd it is D); Coulomb friction's sign(qd) counts as constant."),
+    GeneratedFunction("input_jacobian", ("q", "u"), ("dBu_dq",),
+                      "d(B(q) u)/dq, shape (..., {n}, {n}): how the generalized inputs change with q at fixed u.",
+                      "dBu_dq[NQ*NQ], row-major: the derivative of the generalized inputs B(q) u in q."),
+    GeneratedFunction("linearize", ("q", "qd", "u"), ("A", "B"),
+                      "(A, B) of x' = f(x, u) linearized at (q, q', u), x = (q, q'): A = [[0, I], [dq''/dq, dq''/dq']],\n"
+                      "    shape (..., {n2}, {n2}), B = [[0], [D^-1 B(q)]], shape (..., {n2}, {m}); from -D^-1 times the\n"
+                      "    derivatives of inverse dynamics at q'' = forward_dynamics(q, qd, u), as Pinocchio's ABA\n"
+                      "    derivatives. Raises ValueError where D(q) is not positive definite.",
+                      "A[2NQ*2NQ] and B[2NQ*NU] (row-major) of x' = f(x, u) linearized at (q, qd, u), x = (q, qd):\n"
+                      " * A = [0 I; dqdd/dq dqdd/dqd], B = [0; D^-1 B(q)], from D^-1 times the derivatives of the\n"
+                      " * inverse dynamics at qdd = forward dynamics. Returns 0, or -1 where D is not positive definite.",
+                      solves=True, composed=True),
+)
+
+
+COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
+
+
+def functions_of(frames: tuple[str, ...] = (), identification: bool = False) -> tuple[GeneratedFunction, ...]:
+    """The generated functions of a system with these named frames (and, from the recursive
+    formulation, the regressor and derivatives), in order."""
+    return (FUNCTIONS + tuple(f for frame in frames for f in frame_functions(frame))
+            + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ()))
 
 
 # the names every system's code uses, whatever its frames
-ALL_RESULTS = frozenset(r for f in functions_of(("F",)) for r in (*f.results, *f.arguments))
+ALL_RESULTS = frozenset(r for f in functions_of(("F",), True) for r in (f.name, *f.results, *f.arguments))

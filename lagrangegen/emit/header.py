@@ -7,6 +7,7 @@ from pathlib import Path
 from lagrangegen import __version__
 from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION
 from lagrangegen.derive import Equations
+from lagrangegen.derive.regressor import BASE_TOLERANCE
 
 
 def header_facts(equations: Equations) -> dict:
@@ -22,3 +23,12 @@ def header_facts(equations: Equations) -> dict:
         "coordinates": [q.name for q in model.coordinates],
         "inputs": [u.symbol.name for u in model.inputs],
     }
+
+
+def identification_facts(equations: Equations) -> dict | None:
+    """What the generated files say of the regressor's parameters (None: no regressor)."""
+    found, base = equations.engine.regressor, equations.base_parameters
+    if found is None:
+        return None
+    return {"names": found.names, "kept": base.kept, "base_names": base.names, "states": base.states,
+            "tolerance": BASE_TOLERANCE, "combination": [[repr(float(k)) for k in row] for row in base.combination]}

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
-from lagrangegen.emit.header import header_facts
+from lagrangegen.emit.functions import COMPOSED
+from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
 
@@ -23,7 +24,10 @@ def render_python(equations: Equations) -> str:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.coordinates), len(model.inputs)
-    functions = [_function(r, n, m) for r in routines(equations, names)]
+    made = routines(equations, names)
+    functions = [_function(r, n, m) for r in made]
+    linearize = ({"doc": COMPOSED["linearize"].python_doc.format(n=n, m=m, n2=2 * n)}
+                 if any(r.name == "inverse_dynamics_derivatives" for r in made) else None)
     called = sorted(set().union(*(f["called"] for f in functions)))
     return render(
         "python/module.py.j2",
@@ -34,6 +38,8 @@ def render_python(equations: Equations) -> str:
         parameter_keys={names.of[p.symbol]: p.symbol.name for p in model.parameters},
         m=m,
         frames=[frame.name for frame in model.frames],
+        identification=identification_facts(equations),
+        linearize=linearize,
         functions=functions,
         one_state={f: _ONE_STATE.get(f, f"math.{f}") for f in called},
         batch={f: _BATCH.get(f, f"np.{f}") for f in called},
@@ -64,9 +70,9 @@ def _function(routine: Routine, n: int, m: int) -> dict:
     arguments = [a + "=None" if a == "u" and optional_inputs else a for a in routine.arguments]
     return {
         "name": routine.name,
-        "signature": ", ".join(arguments) + ", params=None",
+        "signature": ", ".join(arguments + ["params=None"]),
         "optional_inputs": optional_inputs,
-        "doc": declared.python_doc.format(n=n, m=m),
+        "doc": declared.python_doc.format(n=n, m=m, n2=2 * n),
         "solves": declared.solves,
         "scalars": declared.scalars,
         "arguments": list(routine.arguments),

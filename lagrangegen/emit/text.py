@@ -6,9 +6,10 @@ import sympy as sp
 from sympy.printing.str import StrPrinter
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.header import header_facts
+from lagrangegen.emit.header import header_facts, identification_facts
+from lagrangegen.errors import SpecError
 from lagrangegen.emit.presentation import presented
-from lagrangegen.emit.readable import DIGITS, decimal_text
+from lagrangegen.emit.readable import DIGITS, decimal_text, decimals
 from lagrangegen.emit.templating import render
 from lagrangegen.progress import no_progress
 
@@ -108,3 +109,19 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
     ))
+
+
+def render_regressor_text(equations: Equations, digits: int = DIGITS) -> str:
+    """`derive --regressor`: the standard parameters and the base ones as their combinations."""
+    facts = identification_facts(equations)
+    if facts is None:
+        raise SpecError(None, "the regressor comes from the recursive formulation, which these equations are not in")
+    model = equations.model
+    values = [to_text(decimals(model.symbols.to_sympy(v), digits), digits) for v in equations.engine.regressor.values]
+    standard = [text for k, (name, value) in enumerate(zip(facts["names"], values), start=1)
+                for text in wrapped(f"  pi{k} = {name} = {value}", indent=INDENT)]
+    base = [text for k, name in enumerate(facts["base_names"], start=1)
+            for text in wrapped(f"  beta{k} = {name}", indent=INDENT)]
+    return _fitted(render("text/regressor.txt.j2", **header_facts(equations), standard=standard, base=base,
+                          standard_count=len(facts["names"]), base_count=len(facts["base_names"]), kept=", ".join(str(k + 1) for k in facts["kept"]), states=facts["states"],
+                          tolerance=facts["tolerance"]))

@@ -42,6 +42,8 @@ class Body:
     # Where it is, in world axes, as built: its frame's origin (a link's, a body's on a joint or
     # frame), else its centre of mass (2 or 3 components); None for a motor's rotor. For pictures.
     position: object | None = None
+    # gravity . (its com in the world): its potential energy is -mass * height (None: no weight)
+    height: object | None = None
 
 
 def elementary_rotation(axis: str, angle):
@@ -140,7 +142,7 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             turn = rotation_matrix(spec.rotation, table, f"body {name!r}")
             inertia = turn * inertia * turn.T
         joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, body.mass, com, inertia,
-                                    parent=position.get(placement.parent, -1)))
+                                    parent=position.get(placement.parent, -1), name=name))
     return _offsets_along_axes_moved(joints)
 
 
@@ -164,7 +166,8 @@ def _offsets_along_axes_moved(joints: list) -> tuple:
         offset = E.Matrix(joint.offset)
         offset[unit[0]] = 0
         shift = angular * along  # the link's frame moves back by it: what it holds comes nearer by it
-        joints[k] = replace(joint, offset=offset, com=joint.com + shift)
+        own = joint.body_frame if joint.body_frame is not None else (E.eye(3), E.zeros(3, 1))
+        joints[k] = replace(joint, offset=offset, com=joint.com + shift, body_frame=(own[0], own[1] + shift))
         for c, child in enumerate(joints):
             if child.parent == k:
                 joints[c] = replace(child, offset=child.offset + shift)
@@ -211,7 +214,8 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
             inertia = _about_com(inertia, mass, com, spec, table, what)
         return _body_on_frame(spec, table, frames[spec.name.text], mass, com, inertia)
     linear = com.jacobian(q) if com is not None else None
-    potential = -mass * (gravity.T * com)[0, 0] if com is not None and gravity is not None else E.Integer(0)
+    height = (gravity.T * com)[0, 0] if com is not None and gravity is not None else None
+    potential = -mass * height if height is not None else E.Integer(0)
     jacobian = None
     if spec.angle is not None:
         jacobian = E.Matrix([table.engine_position(spec.angle, f"{what}: angle")]).jacobian(q)
@@ -219,7 +223,7 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
         jacobian = _sequence_jacobian(spec.rotation.sequence, spec.name.text, table)
     elif spec.rotation is not None:
         jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q, table.form)
-    return Body(spec.name.text, mass, linear, jacobian, inertia, potential, position=com)
+    return Body(spec.name.text, mass, linear, jacobian, inertia, potential, position=com, height=height)
 
 
 def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, inertia) -> Body:
@@ -231,9 +235,9 @@ def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, 
         rotation = rotation_matrix(spec.rotation, table, what) if spec.rotation is not None else E.eye(3)
         body_frame = child_frame(frame, rotation, point, table.q, table.qd, table.form)
         angular, angular_rate = body_frame.angular, body_frame.angular_rate
-    return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia,
-                -mass * point_height(frame, point, table.form), frame.angular, point_rate(frame, point), angular_rate,
-                frame.origin)
+    height = point_height(frame, point, table.form)
+    return Body(spec.name.text, mass, point_jacobian(frame, point, table.form), angular, inertia, -mass * height,
+                frame.angular, point_rate(frame, point), angular_rate, frame.origin, height)
 
 
 def _about_com(inertia, mass, com, spec: BodySpec, table: SymbolTable, what: str):

@@ -30,6 +30,9 @@ class NamedFrame:
     rotation: object  # 3 x 3: world-from-frame
     jacobian: object  # 6 x n: (linear velocity of the origin; angular velocity), world axes
     jacobian_dot_qd: object  # 6 x 1: J' q', the classical acceleration at q'' = 0, world axes
+    body: str = ""  # the body or link it is fixed on
+    point: object = None  # 3 x 1: its origin in the body's frame
+    turn: object = None  # 3 x 3: its axes in the body's (body-from-frame)
 
     def __repr__(self) -> str:
         return f"<NamedFrame {self.name!r}>"
@@ -49,7 +52,7 @@ def named_frames(spec: Spec, table: SymbolTable, frames: dict[str, Frame], gravi
     leaves += [b.name.text for b in spec.bodies if b.joint is not None and b.name.text not in parents]
     given += [(leaf, leaf, None) for leaf in leaves if leaf not in named]
     specs = {b.name.text: b for b in spec.bodies}
-    return tuple(_named(name, _body_frame(body, specs, frames, table, gravity), given_frame, table)
+    return tuple(_named(name, body, _body_frame(body, specs, frames, table, gravity), given_frame, table)
                  for name, body, given_frame in given)
 
 
@@ -81,7 +84,7 @@ def _body_frame(name: str, specs: dict[str, BodySpec], frames: dict[str, Frame],
                  rate(angular * qd, table.q, table.qd), rate(linear * qd, table.q, table.qd), rotation, origin)
 
 
-def _named(name: str, frame: Frame, given: FrameSpec | None, table: SymbolTable) -> NamedFrame:
+def _named(name: str, body: str, frame: Frame, given: FrameSpec | None, table: SymbolTable) -> NamedFrame:
     from lagrangegen.model.bodies import rotation_matrix
 
     what = f"frame {name!r}"
@@ -105,4 +108,4 @@ def _named(name: str, frame: Frame, given: FrameSpec | None, table: SymbolTable)
         for i in range(3):
             jacobian[i, j], jacobian[3 + i, j] = form(linear[i, j]), form(angular[i, j])
     return NamedFrame(name, (frame.origin + R * point).applyfunc(form), (R * turn).applyfunc(form), jacobian,
-                      E.Matrix(list(R * acceleration) + list(R * frame.angular_rate)))
+                      E.Matrix(list(R * acceleration) + list(R * frame.angular_rate)), body, point, turn)

@@ -12,7 +12,8 @@ from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column
 from lagrangegen.model.frames import NamedFrame, named_frames
-from lagrangegen.model.chain import Joint, build_chain, coulomb_force
+from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
+from lagrangegen.spec.names import IDENTIFIER
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
 from lagrangegen.spec.schema import Spec
@@ -65,6 +66,11 @@ class Model:
     weights: object = 0
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX) from the description's `latex:` key
     frames: tuple[NamedFrame, ...] = ()  # named frames on bodies and links (model.frames)
+    friction_terms: tuple[FrictionTerm, ...] = ()  # F, coefficient by coefficient (for the regressor)
+    # With joints: gravity in the base's axes (3 x 1; None: no gravity), whatever else the
+    # description has (unlike chain_gravity)
+    joints_gravity: object | None = None
+    joints_base: tuple = (E.eye(3), E.zeros(3, 1))  # with joints: (world-from-base rotation, base origin)
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -109,14 +115,20 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
 
     dissipation = [symbols.to_sympy(chain.dissipation)] if chain else []
     friction = list(chain.friction) if chain else [sp.Integer(0)] * len(table.coordinates)
-    for damper in spec.dampers:
+    friction_terms = list(chain.friction_terms) if chain else []
+    for number, damper in enumerate(spec.dampers, start=1):
         rate = table.total_derivative(table.parse_position(damper.on, "a damper's 'on'"))
+        along = [sp.diff(rate, v) for v in table.velocities]  # the force on the rate, per coordinate
+        name = damper.on.text.strip() if IDENTIFIER.match(damper.on.text.strip()) else f"damper{number}"
         if damper.coefficient is not None:
-            dissipation.append(table.parse_position(damper.coefficient, "a damping coefficient") * rate**2 / 2)
-        if damper.coulomb is not None:  # the force fc sign(rate) along the rate: d(rate)/dq'_k of it per coordinate
-            force = coulomb_force(table, damper.coulomb, damper.coulomb_smoothing, rate, "a damper")
-            for k, v in enumerate(table.velocities):
-                friction[k] += force * sp.diff(rate, v)
+            coefficient = table.parse_position(damper.coefficient, "a damping coefficient")
+            dissipation.append(coefficient * rate**2 / 2)
+            friction_terms.append(FrictionTerm(f"{name}.fv", coefficient, tuple(rate * a for a in along)))
+        if damper.coulomb is not None:  # the force fc sign(rate) along the rate
+            level, shape = coulomb_parts(table, damper.coulomb, damper.coulomb_smoothing, rate, "a damper")
+            for k, a in enumerate(along):
+                friction[k] += level * shape * a
+            friction_terms.append(FrictionTerm(f"{name}.fc", level, tuple(shape * a for a in along)))
 
     extra_kinetic = []
     for term in spec.kinetic:
@@ -152,6 +164,10 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
         latex=spec.latex,
         frames=named_frames(spec, table, frames, gravity),
+        friction_terms=tuple(friction_terms),
+        joints_base=chain.base_placement if chain is not None else (E.eye(3), E.zeros(3, 1)),
+        joints_gravity=(chain.base_gravity if chain is not None and not spec.bodies
+                        else in_space(gravity) if tree is not None and gravity is not None else None),
     )
 
 

@@ -18,6 +18,65 @@ void two_link_planar_default_params(two_link_planar_params *p)
     p->g = 9.81;
 }
 
+/* Factors symmetric positive definite A in place, of which only the upper triangle is read:
+ * A = L^T diag(d) L with L unit lower triangular overwriting it (no square roots), eliminating
+ * from the last coordinate to the first (Featherstone's LTDL). parent[k] is the coordinate before
+ * k in the tree of the system's joints (-1 at a root): A's entries between coordinates on
+ * different branches are zero and stay zero, so only the pairs on each path are visited; for a
+ * chain, and any system that is not a tree, parent[k] = k - 1 (the dense factorization).
+ * Returns -1 if A is not positive definite (a NaN counts as not). */
+static const int two_link_planar_parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
+
+static int two_link_planar_ldlt_factor(double *A)
+{
+    const int n = TWO_LINK_PLANAR_NQ;
+    int i, j, k;
+    for (k = n - 1; k >= 0; --k) {
+        const double dkk = A[k * n + k];
+        if (!(dkk > 0.0)) {
+            return -1;
+        }
+        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
+            const double a = A[i * n + k] / dkk;  /* L[k][i] */
+            for (j = i; j >= 0; j = two_link_planar_parent[j]) {
+                A[j * n + i] -= a * A[j * n + k];
+            }
+            A[i * n + k] = a;
+        }
+    }
+    return 0;
+}
+
+/* Solves A x = b in place (x holds b) with A factored by ldlt_factor. */
+static void two_link_planar_ldlt_substitute(const double *A, double *x)
+{
+    const int n = TWO_LINK_PLANAR_NQ;
+    int i, k;
+    for (k = n - 1; k >= 0; --k) {  /* L^T y = b */
+        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
+            x[i] -= A[i * n + k] * x[k];
+        }
+    }
+    for (k = 0; k < n; ++k) {
+        x[k] /= A[k * n + k];
+    }
+    for (k = 0; k < n; ++k) {  /* L x = y / d */
+        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
+            x[k] -= A[i * n + k] * x[i];
+        }
+    }
+}
+
+/* Solves A x = b in place for A as ldlt_factor takes it. Returns -1 if A is not positive definite. */
+static int two_link_planar_ldlt_solve(double *A, double *x)
+{
+    if (two_link_planar_ldlt_factor(A) != 0) {
+        return -1;
+    }
+    two_link_planar_ldlt_substitute(A, x);
+    return 0;
+}
+
 void two_link_planar_D(const double *q, const two_link_planar_params *p, double *D)
 {
     const double q2 = q[1];
@@ -125,47 +184,6 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
     B[2] = 0.0;
     B[0] = 1.0;
     B[3] = 1.0;
-}
-
-/* Solves A x = b in place for symmetric positive definite A, of which only the upper triangle
- * is read: A = L^T diag(d) L with L unit lower triangular overwriting it (no square roots),
- * eliminating from the last coordinate to the first (Featherstone's LTDL). parent[k] is the
- * coordinate before k in the tree of the system's joints (-1 at a root): A's entries between
- * coordinates on different branches are zero and stay zero, so only the pairs on each path are
- * visited; for a chain, and any system that is not a tree, parent[k] = k - 1 (the dense
- * factorization). Returns -1 if A is not positive definite (a NaN counts as not). */
-static int two_link_planar_ldlt_solve(double *A, double *x)
-{
-    static const int parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
-    const int n = TWO_LINK_PLANAR_NQ;
-    int i, j, k;
-    for (k = n - 1; k >= 0; --k) {
-        const double dkk = A[k * n + k];
-        if (!(dkk > 0.0)) {
-            return -1;
-        }
-        for (i = parent[k]; i >= 0; i = parent[i]) {
-            const double a = A[i * n + k] / dkk;  /* L[k][i] */
-            for (j = i; j >= 0; j = parent[j]) {
-                A[j * n + i] -= a * A[j * n + k];
-            }
-            A[i * n + k] = a;
-        }
-    }
-    for (k = n - 1; k >= 0; --k) {  /* L^T y = b */
-        for (i = parent[k]; i >= 0; i = parent[i]) {
-            x[i] -= A[i * n + k] * x[k];
-        }
-    }
-    for (k = 0; k < n; ++k) {
-        x[k] /= A[k * n + k];
-    }
-    for (k = 0; k < n; ++k) {  /* L x = y / d */
-        for (i = parent[k]; i >= 0; i = parent[i]) {
-            x[k] -= A[i * n + k] * x[i];
-        }
-    }
-    return 0;
 }
 
 int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd)
@@ -307,4 +325,270 @@ void two_link_planar_jacobian_dot_qd_elbow(const double *q, const double *qd, co
     const double t0 = l1*q1_dot*q1_dot;
     a[0] = -t0*cos(q1);
     a[1] = -t0*sin(q1);
+}
+
+void two_link_planar_regressor(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *Y)
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_dot = qd[0];
+    const double q2_dot = qd[1];
+    const double q1_ddot = qdd[0];
+    const double q2_ddot = qdd[1];
+    const double l1 = p->l1;
+    const double lc1 = p->lc1;
+    const double lc2 = p->lc2;
+    const double g = p->g;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    const double t15 = q2_ddot + q1_ddot;
+    Y[7] = t15;
+    const double sin_q1 = sin(q1);
+    const double cos_q1 = cos(q1);
+    const double sin_q2 = sin(q2);
+    const double cos_q2 = cos(q2);
+    const double t3 = (-cos_q2*sin_q1 - cos_q1*sin_q2)*lc2;
+    const double t4 = t3 - l1*sin_q1;
+    const double t5 = cos_q2*cos_q1;
+    const double t6 = sin_q1*sin_q2;
+    const double t7 = (t6 - t5)*lc2;
+    const double t8 = t7*q2_dot;
+    const double t9 = l1*cos_q1;
+    const double t10 = t4*q1_ddot + t3*q2_ddot + q2_dot*(t7*q1_dot + t8) + q1_dot*((t7 - t9)*q1_dot + t8);
+    const double t11 = (t5 - t6)*lc2;
+    const double t12 = t11 + t9;
+    const double t13 = t3*q2_dot;
+    const double t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13);
+    Y[6] = t3*t10 + t11*(t14 + g);
+    Y[3] = t15;
+    Y[2] = t4*t10 + t12*(t14 + g);
+    Y[1] = q1_ddot;
+    const double t0 = lc1*sin_q1;
+    const double t1 = q1_dot*q1_dot;
+    const double t2 = lc1*cos_q1;
+    Y[0] = t2*(g + t2*q1_ddot - t1*t0) - t0*(-t1*t2 - t0*q1_ddot);
+}
+
+void two_link_planar_parameter_vector(const two_link_planar_params *p, double *pi)
+{
+    const double m1 = p->m1;
+    const double m2 = p->m2;
+    const double I1 = p->I1;
+    const double I2 = p->I2;
+    pi[3] = I2;
+    pi[2] = m2;
+    pi[1] = I1;
+    pi[0] = m1;
+}
+
+void two_link_planar_base_regressor(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *Yb)
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_dot = qd[0];
+    const double q2_dot = qd[1];
+    const double q1_ddot = qdd[0];
+    const double q2_ddot = qdd[1];
+    const double l1 = p->l1;
+    const double lc1 = p->lc1;
+    const double lc2 = p->lc2;
+    const double g = p->g;
+    Yb[4] = 0.0;
+    Yb[5] = 0.0;
+    const double t15 = q2_ddot + q1_ddot;
+    Yb[7] = t15;
+    const double sin_q1 = sin(q1);
+    const double cos_q1 = cos(q1);
+    const double sin_q2 = sin(q2);
+    const double cos_q2 = cos(q2);
+    const double t3 = (-cos_q2*sin_q1 - cos_q1*sin_q2)*lc2;
+    const double t4 = t3 - l1*sin_q1;
+    const double t5 = cos_q2*cos_q1;
+    const double t6 = sin_q1*sin_q2;
+    const double t7 = (t6 - t5)*lc2;
+    const double t8 = t7*q2_dot;
+    const double t9 = l1*cos_q1;
+    const double t10 = t4*q1_ddot + t3*q2_ddot + q2_dot*(t7*q1_dot + t8) + q1_dot*((t7 - t9)*q1_dot + t8);
+    const double t11 = (t5 - t6)*lc2;
+    const double t12 = t11 + t9;
+    const double t13 = t3*q2_dot;
+    const double t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13);
+    Yb[6] = t3*t10 + t11*(t14 + g);
+    Yb[3] = t15;
+    Yb[2] = t4*t10 + t12*(t14 + g);
+    Yb[1] = q1_ddot;
+    const double t0 = lc1*sin_q1;
+    const double t1 = q1_dot*q1_dot;
+    const double t2 = lc1*cos_q1;
+    Yb[0] = t2*(g + t2*q1_ddot - t1*t0) - t0*(-t1*t2 - t0*q1_ddot);
+}
+
+void two_link_planar_base_parameter_vector(const two_link_planar_params *p, double *beta)
+{
+    const double m1 = p->m1;
+    const double m2 = p->m2;
+    const double I1 = p->I1;
+    const double I2 = p->I2;
+    beta[3] = I2;
+    beta[2] = m2;
+    beta[1] = I1;
+    beta[0] = m1;
+}
+
+void two_link_planar_inverse_dynamics_derivatives(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *dtau_dq, double *dtau_dqd)
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_dot = qd[0];
+    const double q2_dot = qd[1];
+    const double q1_ddot = qdd[0];
+    const double q2_ddot = qdd[1];
+    const double m1 = p->m1;
+    const double m2 = p->m2;
+    const double l1 = p->l1;
+    const double lc1 = p->lc1;
+    const double lc2 = p->lc2;
+    const double g = p->g;
+    const double sin_q2 = sin(q2);
+    const double cos_q1 = cos(q1);
+    const double t38 = cos_q1*sin_q2;
+    const double t39 = -t38;
+    const double sin_q1 = sin(q1);
+    const double cos_q2 = cos(q2);
+    const double t40 = cos_q2*sin_q1;
+    const double t41 = -t40;
+    const double t42 = t39 + t41;
+    const double t72 = lc2*t42;
+    const double t73 = 2.0*q2_dot;
+    const double t74 = t72*t73;
+    const double t76 = 2.0*q1_dot;
+    const double t84 = t76*t72 + t74;
+    const double t44 = cos_q2*cos_q1;
+    const double t45 = sin_q1*sin_q2;
+    const double t51 = t45 - t44;
+    const double t80 = lc2*t51;
+    const double t81 = t73*t80;
+    const double t85 = t76*t80 + t81;
+    const double t78 = (t44 - t45)*lc2;
+    const double t86 = m2*t78;
+    const double t87 = m2*t72;
+    dtau_dqd[3] = t84*t86 + t85*t87;
+    const double t43 = -l1*sin_q1;
+    const double t75 = t43 + t72;
+    const double t77 = t74 + t76*t75;
+    const double t46 = l1*cos_q1;
+    const double t52 = -t46;
+    const double t82 = t81 + (t80 + t52)*t76;
+    dtau_dqd[2] = t77*t86 + t87*t82;
+    const double t79 = (t46 + t78)*m2;
+    const double t83 = m2*t75;
+    dtau_dqd[1] = t79*t84 + t83*t85;
+    dtau_dqd[0] = t79*t77 + t83*t82;
+    const double t5 = t44 - t45;
+    const double t6 = t5*lc2;
+    const double t50 = t6*m2;
+    const double t23 = t39 - t40;
+    const double t25 = lc2*t23;
+    const double t56 = m2*t25;
+    const double t1 = lc2*t42;
+    const double t48 = t1*q2_dot;
+    const double t2 = t1 + t43;
+    const double t10 = q2_dot*(t48 + t1*q1_dot) + q1_dot*(t48 + t2*q1_dot);
+    const double t64 = g + t10;
+    const double t68 = t56*t64;
+    const double t13 = lc2*lc2;
+    const double t69 = 2.0*m2*t13*q2_ddot;
+    const double t70 = t5*t69;
+    const double t11 = (t45 - t44)*lc2;
+    const double t49 = t11*q2_dot;
+    const double t12 = m2*(q1_dot*(t49 + (t11 - t46)*q1_dot) + q2_dot*(t49 + t11*q1_dot));
+    const double t16 = lc2*t51;
+    const double t71 = t42*t51*t69 + t12*t16;
+    const double t53 = t1*m2;
+    const double t54 = t2*m2;
+    const double t55 = t54*t16;
+    const double t8 = t46 + t6;
+    const double t47 = t8*m2;
+    const double t57 = t47*t25;
+    const double t29 = t57 + t53*t16 + t6*t56 + t55;
+    const double t59 = q1_dot*q1_dot;
+    const double t58 = t16*q2_dot;
+    const double t60 = q1_dot + q2_dot;
+    const double t61 = t58*(q1_dot + t60);
+    const double t33 = t59*t16 + t61;
+    const double t62 = m2*t60*q2_dot;
+    const double t63 = m2*(q2_dot*q1_dot + t59);
+    const double t35 = (t40 - t39)*lc2;
+    const double t37 = (t62 + t63)*t35;
+    dtau_dq[3] = t68 + t50*t33 + t1*t37 + t70*t23 + t29*q1_ddot + t71;
+    const double t65 = m2*t64;
+    const double t22 = t41 - t38;
+    const double t24 = lc2*t22;
+    const double t17 = t52 + t16;
+    const double t27 = t24 + t43;
+    const double t28 = t50*t27 + t55 + t47*t24 + t53*t17;
+    const double t32 = t59*t17 + t61;
+    const double t34 = (t38 - t41)*lc2;
+    const double t36 = (t62 + t63)*t34 - m2*t43*t59;
+    dtau_dq[2] = t1*t36 + t24*t65 + t50*t32 + t28*q1_ddot + t70*t22 + t71;
+    const double t66 = 2.0*q1_ddot;
+    const double t67 = t54*t66 + t12;
+    dtau_dq[1] = t57*t66 + t47*t33 + t2*t37 + t67*t16 + t29*q2_ddot + t68;
+    dtau_dq[0] = t47*(t32 + t27*t66) + t27*t65 + t67*t17 + t28*q2_ddot + t2*t36 - g*m1*lc1*sin_q1;
+}
+
+void two_link_planar_input_jacobian(const double *q, const double *u, const two_link_planar_params *p, double *dBu_dq)
+{
+    (void)q;
+    (void)u;
+    (void)p;
+    dBu_dq[0] = 0.0;
+    dBu_dq[1] = 0.0;
+    dBu_dq[2] = 0.0;
+    dBu_dq[3] = 0.0;
+}
+
+int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B)
+{
+    const int n = TWO_LINK_PLANAR_NQ, m = TWO_LINK_PLANAR_NU;
+    double qdd[TWO_LINK_PLANAR_NQ], dtau_dq[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], dtau_dqd[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ];
+    double dBu_dq[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], L[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], x[TWO_LINK_PLANAR_NQ];
+    double inputs[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NU];
+    int i, j;
+    if (two_link_planar_forward_dynamics(q, qd, u, p, qdd) != 0) {
+        return -1;
+    }
+    two_link_planar_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
+    two_link_planar_input_jacobian(q, u, p, dBu_dq);
+    two_link_planar_D(q, p, L);
+    if (two_link_planar_ldlt_factor(L) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 2 * n * 2 * n; ++i) {
+        A[i] = 0.0;
+    }
+    for (i = 0; i < n; ++i) {
+        A[i * 2 * n + n + i] = 1.0;
+    }
+    for (j = 0; j < 2 * n; ++j) {  /* D dqdd/dx_j = d(B u)/dx_j - dtau/dx_j */
+        for (i = 0; i < n; ++i) {
+            x[i] = j < n ? dBu_dq[i * n + j] - dtau_dq[i * n + j] : -dtau_dqd[i * n + j - n];
+        }
+        two_link_planar_ldlt_substitute(L, x);
+        for (i = 0; i < n; ++i) {
+            A[(n + i) * 2 * n + j] = x[i];
+        }
+    }
+    two_link_planar_B(q, p, inputs);
+    for (j = 0; j < m; ++j) {  /* D dqdd/du_j = B e_j */
+        for (i = 0; i < n; ++i) {
+            B[i * m + j] = 0.0;
+            x[i] = inputs[i * m + j];
+        }
+        two_link_planar_ldlt_substitute(L, x);
+        for (i = 0; i < n; ++i) {
+            B[(n + i) * m + j] = x[i];
+        }
+    }
+    return 0;
 }

@@ -27,6 +27,26 @@ extern "C" {
 
 #define TWO_LINK_PLANAR_NQ 2
 #define TWO_LINK_PLANAR_NU 2
+#define TWO_LINK_PLANAR_NPI 4    /* standard parameters (NAME_regressor) */
+#define TWO_LINK_PLANAR_NBASE 4  /* base parameters (NAME_base_regressor) */
+
+/* Identification: inverse dynamics = Y pi (NAME_regressor, NAME_parameter_vector), linear in the
+ * standard parameters: per link m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz in its own frame
+ * (inertia about the frame's origin); per explicit body its mass and inertia about its com; rotor
+ * inertias; damping (fv) and Coulomb (fc) coefficients; "other": forces of the description's own
+ * terms, times 1. pi, in order:
+ *   pi[0] link1.m
+ *   pi[1] link1.I
+ *   pi[2] link2.m
+ *   pi[3] link2.I
+ * The base regressor Yb is Y's columns 0, 1, 2, 3 (full column rank); the base
+ * parameters beta (NAME_base_parameter_vector), found numerically (30 random states, relative
+ * tolerance 1e-08) at the parameters' default values, combine the standard ones:
+ *   beta[0] = link1.m
+ *   beta[1] = link1.I
+ *   beta[2] = link2.m
+ *   beta[3] = link2.I
+ */
 
 /* The parameters, in declaration order. */
 typedef struct {
@@ -85,6 +105,32 @@ void two_link_planar_jacobian_elbow(const double *q, const two_link_planar_param
 /* J' qd of frame 'elbow': a[6], its classical acceleration at qdd = 0 (linear, then
  * angular, world axes); the acceleration is J qdd + a. */
 void two_link_planar_jacobian_dot_qd_elbow(const double *q, const double *qd, const two_link_planar_params *p, double *a);
+
+/* Regressor Y[NQ*NPI], row-major: Y pi = inverse dynamics, pi the standard parameters
+ * (NAME_parameter_vector). */
+void two_link_planar_regressor(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *Y);
+
+/* The standard parameters pi[NPI] of the parameter values (see the list above). */
+void two_link_planar_parameter_vector(const two_link_planar_params *p, double *pi);
+
+/* Base regressor Yb[NQ*NBASE], row-major: Yb beta = inverse dynamics, beta the base
+ * parameters (NAME_base_parameter_vector), of full column rank. */
+void two_link_planar_base_regressor(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *Yb);
+
+/* The base parameters beta[NBASE]: the combinations of the standard ones listed above. */
+void two_link_planar_base_parameter_vector(const two_link_planar_params *p, double *beta);
+
+/* The derivatives dtau_dq[NQ*NQ] and dtau_dqd[NQ*NQ] (row-major, row i: tau_i) of the
+ * inverse dynamics in q and qd (in qdd it is D); Coulomb friction's sign(qd) counts as constant. */
+void two_link_planar_inverse_dynamics_derivatives(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *dtau_dq, double *dtau_dqd);
+
+/* dBu_dq[NQ*NQ], row-major: the derivative of the generalized inputs B(q) u in q. */
+void two_link_planar_input_jacobian(const double *q, const double *u, const two_link_planar_params *p, double *dBu_dq);
+
+/* A[2NQ*2NQ] and B[2NQ*NU] (row-major) of x' = f(x, u) linearized at (q, qd, u), x = (q, qd):
+ * A = [0 I; dqdd/dq dqdd/dqd], B = [0; D^-1 B(q)], from D^-1 times the derivatives of the
+ * inverse dynamics at qdd = forward dynamics. Returns 0, or -1 where D is not positive definite. */
+int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B);
 
 #ifdef __cplusplus
 }

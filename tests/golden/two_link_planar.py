@@ -40,6 +40,35 @@ PARAMETERS = {
     'g': 9.81,
 }
 
+# Identification: inverse dynamics = regressor(q, qd, qdd) @ parameter_vector(), linear in the
+# standard parameters: per link m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz in its own frame
+# (inertia about the frame's origin); per explicit body its mass and inertia about its com; rotor
+# inertias; damping (fv) and Coulomb (fc) coefficients; "other": forces of the description's own
+# terms, times 1.
+PARAMETER_VECTOR_NAMES = (
+    'link1.m',
+    'link1.I',
+    'link2.m',
+    'link2.I',
+)
+# The base parameters: base_regressor(q, qd, qdd) = regressor(...)[..., BASE_COLUMNS] (full column
+# rank) and base_parameter_vector() = BASE_COMBINATION @ parameter_vector(), each named by its
+# combination; found numerically (Gram-Schmidt over 30 random states, relative tolerance 1e-08)
+# at the parameters' default values.
+BASE_COLUMNS = (0, 1, 2, 3)
+BASE_PARAMETER_NAMES = (
+    'link1.m',
+    'link1.I',
+    'link2.m',
+    'link2.I',
+)
+BASE_COMBINATION = np.array([  # NBASE x NPI: row k, the coefficients of base parameter k
+    [1.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+    [0.0, 0.0, 0.0, 1.0],
+])
+
 
 # The functions the expressions call: from math for one state (Python floats), numpy for a batch.
 _ONE_STATE = SimpleNamespace(cos=math.cos, sin=math.sin)
@@ -457,6 +486,314 @@ def jacobian_dot_qd_elbow(q, qd, params=None):
     a[..., 0] = -t0*fn.cos(q1)
     a[..., 1] = -t0*fn.sin(q1)
     return a
+
+
+def regressor(q, qd, qdd, params=None):
+    """Regressor Y(q, q', q''), shape (..., 2, NPI): Y @ parameter_vector() = inverse_dynamics(q, qd, qdd),
+    linear in the standard parameters PARAMETER_VECTOR_NAMES."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    qdd = _states('qdd', qdd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        qdd = qdd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        qdd = np.moveaxis(qdd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    q1_ddot = qdd[0]
+    q2_ddot = qdd[1]
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    g = p['g']
+    Y = np.zeros(shape + (2, 4))
+    t15 = q2_ddot + q1_ddot
+    Y[..., 1, 3] = t15
+    sin_q1 = fn.sin(q1)
+    cos_q1 = fn.cos(q1)
+    sin_q2 = fn.sin(q2)
+    cos_q2 = fn.cos(q2)
+    t3 = (-cos_q2*sin_q1 - cos_q1*sin_q2)*lc2
+    t4 = t3 - l1*sin_q1
+    t5 = cos_q2*cos_q1
+    t6 = sin_q1*sin_q2
+    t7 = (t6 - t5)*lc2
+    t8 = t7*q2_dot
+    t9 = l1*cos_q1
+    t10 = t4*q1_ddot + t3*q2_ddot + q2_dot*(t7*q1_dot + t8) + q1_dot*((t7 - t9)*q1_dot + t8)
+    t11 = (t5 - t6)*lc2
+    t12 = t11 + t9
+    t13 = t3*q2_dot
+    t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13)
+    Y[..., 1, 2] = t3*t10 + t11*(t14 + g)
+    Y[..., 0, 3] = t15
+    Y[..., 0, 2] = t4*t10 + t12*(t14 + g)
+    Y[..., 0, 1] = q1_ddot
+    t0 = lc1*sin_q1
+    t1 = q1_dot**2
+    t2 = lc1*cos_q1
+    Y[..., 0, 0] = t2*(g + t2*q1_ddot - t1*t0) - t0*(-t1*t2 - t0*q1_ddot)
+    return Y
+
+
+def parameter_vector(params=None):
+    """The standard parameters pi (PARAMETER_VECTOR_NAMES) of the parameter values, shape (NPI,)."""
+    shape = ()
+    p = _parameters(params)
+    m1 = p['m1']
+    m2 = p['m2']
+    I1 = p['I1']
+    I2 = p['I2']
+    pi = np.zeros(shape + (4,))
+    pi[..., 3] = I2
+    pi[..., 2] = m2
+    pi[..., 1] = I1
+    pi[..., 0] = m1
+    return pi
+
+
+def base_regressor(q, qd, qdd, params=None):
+    """Base regressor, shape (..., 2, NBASE): Y's independent columns, so that
+    Yb @ base_parameter_vector() = inverse_dynamics(q, qd, qdd), of full column rank."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    qdd = _states('qdd', qdd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        qdd = qdd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        qdd = np.moveaxis(qdd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    q1_ddot = qdd[0]
+    q2_ddot = qdd[1]
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    g = p['g']
+    Yb = np.zeros(shape + (2, 4))
+    t15 = q2_ddot + q1_ddot
+    Yb[..., 1, 3] = t15
+    sin_q1 = fn.sin(q1)
+    cos_q1 = fn.cos(q1)
+    sin_q2 = fn.sin(q2)
+    cos_q2 = fn.cos(q2)
+    t3 = (-cos_q2*sin_q1 - cos_q1*sin_q2)*lc2
+    t4 = t3 - l1*sin_q1
+    t5 = cos_q2*cos_q1
+    t6 = sin_q1*sin_q2
+    t7 = (t6 - t5)*lc2
+    t8 = t7*q2_dot
+    t9 = l1*cos_q1
+    t10 = t4*q1_ddot + t3*q2_ddot + q2_dot*(t7*q1_dot + t8) + q1_dot*((t7 - t9)*q1_dot + t8)
+    t11 = (t5 - t6)*lc2
+    t12 = t11 + t9
+    t13 = t3*q2_dot
+    t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13)
+    Yb[..., 1, 2] = t3*t10 + t11*(t14 + g)
+    Yb[..., 0, 3] = t15
+    Yb[..., 0, 2] = t4*t10 + t12*(t14 + g)
+    Yb[..., 0, 1] = q1_ddot
+    t0 = lc1*sin_q1
+    t1 = q1_dot**2
+    t2 = lc1*cos_q1
+    Yb[..., 0, 0] = t2*(g + t2*q1_ddot - t1*t0) - t0*(-t1*t2 - t0*q1_ddot)
+    return Yb
+
+
+def base_parameter_vector(params=None):
+    """The base parameters (BASE_PARAMETER_NAMES: their combinations of the standard ones),
+    shape (NBASE,)."""
+    shape = ()
+    p = _parameters(params)
+    m1 = p['m1']
+    m2 = p['m2']
+    I1 = p['I1']
+    I2 = p['I2']
+    beta = np.zeros(shape + (4,))
+    beta[..., 3] = I2
+    beta[..., 2] = m2
+    beta[..., 1] = I1
+    beta[..., 0] = m1
+    return beta
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """(dtau_dq, dtau_dqd), each of shape (..., 2, 2): the derivatives of inverse_dynamics(q, qd, qdd)
+    in q and q' (in q'' it is D(q)); sign(q') of Coulomb friction counts as constant."""
+    q = _states('q', q, 2)
+    qd = _states('qd', qd, 2)
+    qdd = _states('qdd', qdd, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
+    p = _parameters(params)
+    if shape == ():  # one state: Python floats
+        fn = _ONE_STATE
+        q = q.tolist()
+        qd = qd.tolist()
+        qdd = qdd.tolist()
+    else:  # a batch: arrays of the states' entries
+        fn = _BATCH
+        q = np.moveaxis(q, -1, 0)
+        qd = np.moveaxis(qd, -1, 0)
+        qdd = np.moveaxis(qdd, -1, 0)
+    q1 = q[0]
+    q2 = q[1]
+    q1_dot = qd[0]
+    q2_dot = qd[1]
+    q1_ddot = qdd[0]
+    q2_ddot = qdd[1]
+    m1 = p['m1']
+    m2 = p['m2']
+    l1 = p['l1']
+    lc1 = p['lc1']
+    lc2 = p['lc2']
+    g = p['g']
+    dtau_dq = np.zeros(shape + (2, 2))
+    dtau_dqd = np.zeros(shape + (2, 2))
+    sin_q2 = fn.sin(q2)
+    cos_q1 = fn.cos(q1)
+    t38 = cos_q1*sin_q2
+    t39 = -t38
+    sin_q1 = fn.sin(q1)
+    cos_q2 = fn.cos(q2)
+    t40 = cos_q2*sin_q1
+    t41 = -t40
+    t42 = t39 + t41
+    t72 = lc2*t42
+    t73 = 2*q2_dot
+    t74 = t72*t73
+    t76 = 2*q1_dot
+    t84 = t76*t72 + t74
+    t44 = cos_q2*cos_q1
+    t45 = sin_q1*sin_q2
+    t51 = t45 - t44
+    t80 = lc2*t51
+    t81 = t73*t80
+    t85 = t76*t80 + t81
+    t78 = (t44 - t45)*lc2
+    t86 = m2*t78
+    t87 = m2*t72
+    dtau_dqd[..., 1, 1] = t84*t86 + t85*t87
+    t43 = -l1*sin_q1
+    t75 = t43 + t72
+    t77 = t74 + t76*t75
+    t46 = l1*cos_q1
+    t52 = -t46
+    t82 = t81 + (t80 + t52)*t76
+    dtau_dqd[..., 1, 0] = t77*t86 + t87*t82
+    t79 = (t46 + t78)*m2
+    t83 = m2*t75
+    dtau_dqd[..., 0, 1] = t79*t84 + t83*t85
+    dtau_dqd[..., 0, 0] = t79*t77 + t83*t82
+    t5 = t44 - t45
+    t6 = t5*lc2
+    t50 = t6*m2
+    t23 = t39 - t40
+    t25 = lc2*t23
+    t56 = m2*t25
+    t1 = lc2*t42
+    t48 = t1*q2_dot
+    t2 = t1 + t43
+    t10 = q2_dot*(t48 + t1*q1_dot) + q1_dot*(t48 + t2*q1_dot)
+    t64 = g + t10
+    t68 = t56*t64
+    t13 = lc2**2
+    t69 = 2*m2*t13*q2_ddot
+    t70 = t5*t69
+    t11 = (t45 - t44)*lc2
+    t49 = t11*q2_dot
+    t12 = m2*(q1_dot*(t49 + (t11 - t46)*q1_dot) + q2_dot*(t49 + t11*q1_dot))
+    t16 = lc2*t51
+    t71 = t42*t51*t69 + t12*t16
+    t53 = t1*m2
+    t54 = t2*m2
+    t55 = t54*t16
+    t8 = t46 + t6
+    t47 = t8*m2
+    t57 = t47*t25
+    t29 = t57 + t53*t16 + t6*t56 + t55
+    t59 = q1_dot**2
+    t58 = t16*q2_dot
+    t60 = q1_dot + q2_dot
+    t61 = t58*(q1_dot + t60)
+    t33 = t59*t16 + t61
+    t62 = m2*t60*q2_dot
+    t63 = m2*(q2_dot*q1_dot + t59)
+    t35 = (t40 - t39)*lc2
+    t37 = (t62 + t63)*t35
+    dtau_dq[..., 1, 1] = t68 + t50*t33 + t1*t37 + t70*t23 + t29*q1_ddot + t71
+    t65 = m2*t64
+    t22 = t41 - t38
+    t24 = lc2*t22
+    t17 = t52 + t16
+    t27 = t24 + t43
+    t28 = t50*t27 + t55 + t47*t24 + t53*t17
+    t32 = t59*t17 + t61
+    t34 = (t38 - t41)*lc2
+    t36 = (t62 + t63)*t34 - m2*t43*t59
+    dtau_dq[..., 1, 0] = t1*t36 + t24*t65 + t50*t32 + t28*q1_ddot + t70*t22 + t71
+    t66 = 2*q1_ddot
+    t67 = t54*t66 + t12
+    dtau_dq[..., 0, 1] = t57*t66 + t47*t33 + t2*t37 + t67*t16 + t29*q2_ddot + t68
+    dtau_dq[..., 0, 0] = t47*(t32 + t27*t66) + t27*t65 + t67*t17 + t28*q2_ddot + t2*t36 - g*m1*lc1*sin_q1
+    return dtau_dq, dtau_dqd
+
+
+def input_jacobian(q, u, params=None):
+    """d(B(q) u)/dq, shape (..., 2, 2): how the generalized inputs change with q at fixed u."""
+    q = _states('q', q, 2)
+    u = _states('u', u, 2)
+    shape = np.broadcast_shapes(q.shape[:-1], u.shape[:-1])
+    _parameters(params)
+    if shape == ():  # one state: Python floats
+        q = q.tolist()
+        u = u.tolist()
+    else:  # a batch: arrays of the states' entries
+        q = np.moveaxis(q, -1, 0)
+        u = np.moveaxis(u, -1, 0)
+    dBu_dq = np.zeros(shape + (2, 2))
+    return dBu_dq
+
+
+
+def linearize(q, qd, u, params=None):
+    """(A, B) of x' = f(x, u) linearized at (q, q', u), x = (q, q'): A = [[0, I], [dq''/dq, dq''/dq']],
+    shape (..., 4, 4), B = [[0], [D^-1 B(q)]], shape (..., 4, 2); from -D^-1 times the
+    derivatives of inverse dynamics at q'' = forward_dynamics(q, qd, u), as Pinocchio's ABA
+    derivatives. Raises ValueError where D(q) is not positive definite."""
+    q, qd = _states("q", q, 2), _states("qd", qd, 2)
+    u = _states("u", np.zeros(2) if u is None else u, 2)
+    qdd = forward_dynamics(q, qd, u, params)
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)
+    inertia, inputs = D(q, params), B(q, params)
+    inertia, inputs = np.broadcast_to(inertia, qdd.shape[:-1] + inertia.shape[-2:]), np.broadcast_to(inputs, qdd.shape[:-1] + inputs.shape[-2:])
+    # D dq''/dx = d(B u)/dx - dtau/dx, and D dq''/du = B: one solve for all columns
+    rates = np.linalg.solve(inertia, np.concatenate([input_jacobian(q, u, params) - dtau_dq, -dtau_dqd, inputs], axis=-1))
+    A = np.zeros(qdd.shape[:-1] + (4, 4))
+    A[..., :2, 2:] = np.eye(2)
+    A[..., 2:, :] = rates[..., :4]
+    B_ = np.zeros(qdd.shape[:-1] + (4, 2))
+    B_[..., 2:, :] = rates[..., 4:]
+    return A, B_
 
 
 def state_derivative(t, x, u=None, params=None):
