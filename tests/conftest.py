@@ -90,3 +90,21 @@ def run_cli(monkeypatch, capsys):
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: long-running (the Panda); run with -m slow or by default in CI")
+
+
+def pinocchio_chains(seeds: tuple[int, int]) -> list[tuple[str, object]]:
+    """(name, source) of the chains compared with Pinocchio: the PUMA (standard DH), the Panda
+    (modified DH) and random chains of both conventions; a source is a spec or (seed, convention)."""
+    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
+        (f"random_{convention}_{seed}", (seed, convention)) for seed in seeds for convention in ("dh", "modified_dh")]
+
+
+def chain_path(name: str, source, folder: Path, extra: str = "") -> Path:
+    """The description of one of `pinocchio_chains`: a random chain written to `folder` (with
+    `extra` appended), a spec as it is."""
+    if not isinstance(source, tuple):
+        return source
+    from lagrangegen.examples import random_chain_description
+    path = folder / f"{name}.yaml"
+    path.write_text(random_chain_description(*source) + extra)
+    return path

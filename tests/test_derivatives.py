@@ -10,10 +10,10 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import ALL_SPECS, SPECS, code_equations_of
+from conftest import chain_path, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
-from lagrangegen.examples import pinocchio_model, random_chain_description
+from lagrangegen.examples import pinocchio_model
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
@@ -41,18 +41,10 @@ def c_inverse_dynamics_derivatives(c: CModel, q, qd, qdd, params):
     return dq.reshape(n, n), dqd.reshape(n, n)
 
 
-def _chains():
-    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
-        (f"random_{convention}_{seed}", (seed, convention)) for seed in (10, 11) for convention in ("dh", "modified_dh")]
 
-
-@pytest.mark.parametrize("name, source", _chains(), ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize("name, source", pinocchio_chains((10, 11)), ids=lambda x: x if isinstance(x, str) else "")
 def test_derivatives_equal_pinocchios(name, source, tmp_path):
-    if isinstance(source, tuple):
-        path = tmp_path / f"{name}.yaml"
-        path.write_text(random_chain_description(*source))
-    else:
-        path = source
+    path = chain_path(name, source, tmp_path)
     equations = derive_for_code(load_spec(path))
     python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
     params = c.params()

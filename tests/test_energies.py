@@ -7,27 +7,19 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ALL_SPECS, SPECS, code_equations_of
+from conftest import chain_path, pinocchio_chains, ALL_SPECS, code_equations_of
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
-from lagrangegen.examples import pinocchio_model, random_chain_description
+from lagrangegen.examples import pinocchio_model
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
 
 
-def _chains():
-    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
-        (f"random_{convention}_{seed}", (seed, convention)) for seed in (3, 4) for convention in ("dh", "modified_dh")]
 
-
-@pytest.mark.parametrize("name, source", _chains(), ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize("name, source", pinocchio_chains((3, 4)), ids=lambda x: x if isinstance(x, str) else "")
 def test_energies_equal_pinocchios(name, source, tmp_path):
-    if isinstance(source, tuple):
-        path = tmp_path / f"{name}.yaml"
-        path.write_text(random_chain_description(*source))
-    else:
-        path = source
+    path = chain_path(name, source, tmp_path)
     equations = derive_for_code(load_spec(path))
     python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
     params = c.params()

@@ -11,7 +11,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import SPECS
+from conftest import chain_path, pinocchio_chains
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.examples import number, pinocchio_frame, pinocchio_model, random_chain_description, rot, se3
@@ -34,18 +34,10 @@ def c_frame_functions(c: CModel, frame: str, q, qd, params):
     return position, rotation.reshape(3, 3), J.reshape(6, c.n), a
 
 
-def _chains():
-    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
-        (f"random_{convention}_{seed}", (seed, convention)) for seed in (5, 6) for convention in ("dh", "modified_dh")]
 
-
-@pytest.mark.parametrize("name, source", _chains(), ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize("name, source", pinocchio_chains((5, 6)), ids=lambda x: x if isinstance(x, str) else "")
 def test_frames_of_chains_equal_pinocchios(name, source, tmp_path):
-    if isinstance(source, tuple):
-        path = tmp_path / f"{name}.yaml"
-        path.write_text(random_chain_description(*source) + TOOL)
-    else:
-        path = source
+    path = chain_path(name, source, tmp_path, TOOL)
     equations = derive_for_code(load_spec(path))
     frames = [f.name for f in equations.model.frames]
     links = len(load_spec(path).chain.links)

@@ -8,11 +8,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ALL_SPECS, SPECS, code_equations_of
+from conftest import chain_path, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.derive.regressor import STANDARD, base_parameters
-from lagrangegen.examples import pinocchio_model, random_chain_description, robots_folder
+from lagrangegen.examples import pinocchio_model, robots_folder
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
@@ -39,18 +39,10 @@ def pinocchio_in_our_frames(model, data, q, qd, qdd, placements):
     return np.hstack(blocks)
 
 
-def _chains():
-    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
-        (f"random_{convention}_{seed}", (seed, convention)) for seed in (8, 9) for convention in ("dh", "modified_dh")]
 
-
-@pytest.mark.parametrize("name, source", _chains(), ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize("name, source", pinocchio_chains((8, 9)), ids=lambda x: x if isinstance(x, str) else "")
 def test_regressor_of_chains_equals_pinocchios(name, source, tmp_path):
-    if isinstance(source, tuple):
-        path = tmp_path / f"{name}.yaml"
-        path.write_text(random_chain_description(*source))
-    else:
-        path = source
+    path = chain_path(name, source, tmp_path)
     equations = derive_for_code(load_spec(path))
     python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
     model = pinocchio_model(path)
