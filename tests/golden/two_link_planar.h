@@ -17,6 +17,8 @@
  *     double qdd[TWO_LINK_PLANAR_NQ];
  *     if (two_link_planar_forward_dynamics(q, qd, u, &p, qdd) != 0) { D(q) is not positive definite }
  *     two_link_planar_DCG(q, qd, &p, D, C, G);  D, C and G at once, faster than three calls
+ *     two_link_planar_regressor(q, qd, qdd, &p, Y);  Y pi = inverse dynamics, pi from two_link_planar_parameter_vector
+ *     two_link_planar_linearize(q, qd, u, &p, A, B);  x' = A x + B u about (q, qd, u); 0 = ok
  */
 #ifndef TWO_LINK_PLANAR_H
 #define TWO_LINK_PLANAR_H
