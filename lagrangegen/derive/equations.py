@@ -27,8 +27,9 @@ from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.regressor import regressor, sampled_base_parameters
 from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, frame_kinematics,
                                         inertia_and_christoffel_matrices, newton_euler_forces)
-from lagrangegen.model.kinematics import as_built, cross, rate
+from lagrangegen.model.kinematics import as_built, cross
 from lagrangegen.model.namespace import acceleration_symbol
+from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
 from lagrangegen.model.frames import NamedFrame
 from lagrangegen.model.system import Model
 from lagrangegen.progress import no_progress
@@ -148,40 +149,42 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         on = to_engine(given.on) if given.on is not None else None
         for k in range(n):
             B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
+    qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
+    # the forces of the description's own kinetic terms, D_own q'' + C_own q'
+    own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
     inverse = None
     if chain is not None:  # the links' D q'' + C q' (+ G) in one pass; motors, kinetic terms, springs beside
-        qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
-        accelerations = E.Matrix(qdd)
         motors = E.Matrix([sum((j.armature for j in chain if j.index == k), E.Integer(0)) * qdd[k] for k in range(n)])
         links = newton_euler_forces(chain, qd, n, model.chain_gravity, keep, qdd)
-        inverse = (links + motors + extra_inertia * accelerations + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
-                   + F + (G if model.chain_gravity is None else E.zeros(n, 1)))
+        inverse = links + motors + own_kinetic + F + (G if model.chain_gravity is None else E.zeros(n, 1))
     standard = None
     if not model.expanded:
         step("deriving the regressor")
-        qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
-        own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
         own_potential = to_engine(model.potential)  # springs and the description's terms (bodies: weights)
         rest = own_kinetic + E.Matrix([own_potential.diff(x) for x in q])
         standard = regressor(model, qd, qdd, keep, rest)
     frames = model.frames
     if chain is not None and frames:  # the links' kinematics of the recursions, on the tape
         step("deriving the frames' kinematics")
-        frames = tuple(_on_the_tape(frame, chain, model, qd, keep) for frame in frames)
+        frames = _on_the_tape(frames, chain, model, qd, keep)
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, intermediates,
                                            labels))
 
 
-def _on_the_tape(frame: NamedFrame, joints, model: Model, qd, keep) -> NamedFrame:
-    """A frame's kinematics from the recursions' own (derive.spatial.frame_kinematics): its body is
-    a link, and its point and axes are given in the link's own frame (model.chain.Joint.body_frame)."""
-    link = next(k for k, joint in enumerate(joints) if joint.name == frame.body)
-    rotation, origin = joints[link].body_frame or (E.eye(3), E.zeros(3, 1))
-    values = frame_kinematics(joints, len(qd), qd, model.joints_base, link, origin + rotation * frame.point,
-                              rotation * frame.turn, keep)
-    return replace(frame, position=values[0], rotation=values[1], jacobian=values[2], jacobian_dot_qd=values[3])
+def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:
+    """The frames' kinematics from the recursions' own (derive.spatial.frame_kinematics): each
+    body is a link, and each point and axes are given in the link's own frame
+    (model.chain.Joint.body_frame)."""
+    placed = []
+    for frame in frames:
+        link = next(k for k, joint in enumerate(joints) if joint.name == frame.body)
+        rotation, origin = joints[link].body_frame or (E.eye(3), E.zeros(3, 1))
+        placed.append((link, origin + rotation * frame.point, rotation * frame.turn))
+    values = frame_kinematics(joints, len(qd), qd, model.joints_base, placed, keep)
+    return tuple(replace(frame, position=p, rotation=R, jacobian=J, jacobian_dot_qd=a)
+                 for frame, (p, R, J, a) in zip(frames, values))
 
 
 def inertia_matrix(model: Model, qd, form=canonical):
@@ -275,14 +278,10 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
     forces = E.zeros(len(q), 1)
     for body in model.bodies:
         if body.linear_jacobian is not None and body.mass != 0:
-            velocity = body.linear_jacobian * qd_column
-            acceleration = body.linear_rate if body.linear_rate is not None else rate(velocity, q, qd)
-            if body.linear_axes is not None:
-                acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
-            forces += body.linear_jacobian.T * (acceleration * body.mass)
+            forces += body.linear_jacobian.T * (linear_acceleration(body, q, qd) * body.mass)
         if body.inertia is not None:
             angular = body.angular_jacobian * qd_column
-            torque = body.inertia * (body.angular_rate if body.angular_rate is not None else rate(angular, q, qd))
+            torque = body.inertia * angular_acceleration(body, q, qd)
             if angular.shape[0] == 3:
                 torque += cross(angular, body.inertia * angular)
             forces += body.angular_jacobian.T * torque

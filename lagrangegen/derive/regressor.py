@@ -36,7 +36,8 @@ import numpy as np
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _link_inertia,
                                         _pair, _placed, joint_kinematics, joint_motions, tree_parents)
-from lagrangegen.model.kinematics import cross, rate
+from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
+from lagrangegen.model.kinematics import cross
 
 STANDARD = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")  # Pinocchio's order
 _ROTATIONAL = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2))  # Ixx, Ixy, Iyy, Ixz, Iyz, Izz
@@ -137,12 +138,7 @@ def _body(body, model, qd, qdd, columns, names, values) -> None:
     qd_column, qdd_column = E.Matrix(qd), E.Matrix(qdd)
     if body.linear_jacobian is not None and body.mass != 0:
         jacobian = body.linear_jacobian
-        velocity = jacobian * qd_column
-        acceleration = jacobian * qdd_column + (body.linear_rate if body.linear_rate is not None
-                                                else rate(velocity, q, qd))
-        if body.linear_axes is not None:
-            acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
-        column = jacobian.T * acceleration
+        column = jacobian.T * (jacobian * qdd_column + linear_acceleration(body, q, qd))
         if body.height is not None:
             column = column - E.Matrix([body.height.diff(x) for x in q])
         columns.append(column)
@@ -152,8 +148,7 @@ def _body(body, model, qd, qdd, columns, names, values) -> None:
         return
     jacobian = body.angular_jacobian
     angular = jacobian * qd_column
-    acceleration = jacobian * qdd_column + (body.angular_rate if body.angular_rate is not None
-                                            else rate(angular, q, qd))
+    acceleration = jacobian * qdd_column + angular_acceleration(body, q, qd)
     if body.inertia.shape == (1, 1):
         columns.append(jacobian.T * acceleration)
         names.append(f"{body.name}.{'J' if body.linear_jacobian is None else 'I'}")  # a rotor: J

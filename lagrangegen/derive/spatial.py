@@ -168,24 +168,28 @@ def link_placements(joints: tuple[Joint, ...], base, keep=as_is) -> list[tuple]:
     return placements
 
 
-def frame_kinematics(joints: tuple[Joint, ...], n: int, qd, base, link: int, point, turn, keep=as_is):
-    """(position, rotation, J, J' q') in world axes of a frame at `point` turned by `turn` in link
-    `link`'s axes (see model.frames), from the links' placements, body Jacobians and their
-    accelerations at q'' = 0."""
+def frame_kinematics(joints: tuple[Joint, ...], n: int, qd, base, frames, keep=as_is) -> list[tuple]:
+    """(position, rotation, J, J' q') in world axes of each frame (link, point, turn): at `point`
+    turned by `turn` in link `link`'s axes (see model.frames), from the links' placements, body
+    Jacobians and their accelerations at q'' = 0, each computed once for all the frames."""
     placements = link_placements(joints, base, keep)
     velocities, accelerations = joint_kinematics(joints, qd, keep=keep)
-    rotation, origin = placements[link]
-    jacobian = E.zeros(6, n)
-    for index, (angular, linear) in joint_motions(joints, keep)[link]:
-        moving = rotation * (linear + cross(angular, point))
-        turning = rotation * angular
-        for i in range(3):
-            jacobian[i, index] += moving[i]
-            jacobian[3 + i, index] += turning[i]
-    (w, v), (dw, dv) = velocities[link], accelerations[link]
-    classical = dv + cross(dw, point) + cross(w, v + cross(w, point))
-    return (origin + rotation * point, rotation * turn, jacobian,
-            E.Matrix(list(rotation * classical) + list(rotation * dw)))
+    motions = joint_motions(joints, keep)
+    out = []
+    for link, point, turn in frames:
+        rotation, origin = placements[link]
+        jacobian = E.zeros(6, n)
+        for index, (angular, linear) in motions[link]:
+            moving = rotation * (linear + cross(angular, point))
+            turning = rotation * angular
+            for i in range(3):
+                jacobian[i, index] += moving[i]
+                jacobian[3 + i, index] += turning[i]
+        (w, v), (dw, dv) = velocities[link], accelerations[link]
+        classical = dv + cross(dw, point) + cross(w, v + cross(w, point))
+        out.append((origin + rotation * point, rotation * turn, jacobian,
+                    E.Matrix(list(rotation * classical) + list(rotation * dw))))
+    return out
 
 
 def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep=as_is):

@@ -76,8 +76,8 @@ class CodeNames:
         self.taken = set(CODE_NAMES | reserved.template_identifiers() | reserved.PYTHON_BUILTINS
                          | reserved.c_macros() | set(reserved.C_FUNCTIONS_CALLED) | set(header)
                          | {f"{model.name}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE}
-                         | {f"{model.name}_{f.name}" for f in functions_of(tuple(fr.name for fr in model.frames))}
-                         | {f.name for f in functions_of(tuple(fr.name for fr in model.frames))})
+                         | {name for f in functions_of(tuple(fr.name for fr in model.frames))
+                            for name in (f.name, f"{model.name}_{f.name}")})
         self.of: dict[sp.Symbol, str] = {}
         fields_taken = set(header)
         self.field_of: dict[sp.Symbol, str] = {}

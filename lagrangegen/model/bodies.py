@@ -14,8 +14,8 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
-from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
-                                          point_rate, tidy, world_frame)
+from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, cross, point_height, point_jacobian,
+                                          point_rate, rate, tidy, world_frame)
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import BodySpec, JointSpec, RotationSpec
 
@@ -44,6 +44,25 @@ class Body:
     position: object | None = None
     # gravity . (its com in the world): its potential energy is -mass * height (None: no weight)
     height: object | None = None
+
+
+def linear_acceleration(body: Body, q, qd):
+    """d/dt of the com velocity J_v q' where q'' = 0, in the axes J_v is in (turning with
+    linear_axes, whose turning it includes): as the kinematics computed it, else differentiated."""
+    qd_column = E.Matrix(qd)
+    velocity = body.linear_jacobian * qd_column
+    acceleration = body.linear_rate if body.linear_rate is not None else rate(velocity, q, qd)
+    if body.linear_axes is not None:
+        acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
+    return acceleration
+
+
+def angular_acceleration(body: Body, q, qd):
+    """The rate of the angular velocity J_w q' where q'' = 0 (in body axes): as the kinematics
+    computed it, else differentiated."""
+    if body.angular_rate is not None:
+        return body.angular_rate
+    return rate(body.angular_jacobian * E.Matrix(qd), q, qd)
 
 
 def elementary_rotation(axis: str, angle):
