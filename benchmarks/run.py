@@ -242,16 +242,19 @@ def for_people(systems: list[tuple[str, Path]], work: Path, quick: bool) -> None
 
 # -- generated and Pinocchio code per call -----------------------------------------------------
 
-HARNESS = """
+# The start of every C harness: the generated header, a clock, the states read from a file
+# (count, nq, then q and qd of each), zero inputs and the default parameters.
+HARNESS_START = """
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 #include "{name}.h"
 static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
 int main(int argc, char **argv) {{
     enum {{ MAX = 1024 }};
     static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NQ], u[{NAME}_NU + 1];
-    double D[{NAME}_NQ * {NAME}_NQ], C[{NAME}_NQ * {NAME}_NQ], G[{NAME}_NQ], qdd[{NAME}_NQ], sink = 0.0;
-    int count, nq, repeat = atoi(argv[2]);
+    double sink = 0.0;
+    int count, nq, repeat = argc > 2 ? atoi(argv[2]) : 0;
     FILE *f = fopen(argv[1], "r");
     if (!f || fscanf(f, "%d %d", &count, &nq) != 2 || nq != {NAME}_NQ || count > MAX) return 2;
     for (int s = 0; s < count; ++s) {{
@@ -261,6 +264,11 @@ int main(int argc, char **argv) {{
     for (int i = 0; i <= {NAME}_NU; ++i) u[i] = 0.0;
     {name}_params p;
     {name}_default_params(&p);
+"""
+
+# Section 3: D + C + G as three calls, forward dynamics, and DCG, per call.
+HARNESS = HARNESS_START + """
+    double D[{NAME}_NQ * {NAME}_NQ], C[{NAME}_NQ * {NAME}_NQ], G[{NAME}_NQ], qdd[{NAME}_NQ];
     double t0 = now();
     for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
         {name}_D(q[s], &p, D); {name}_C(q[s], qd[s], &p, C); {name}_G(q[s], &p, G);
@@ -277,28 +285,11 @@ int main(int argc, char **argv) {{
 }}
 """
 
-# Section 6: inverse dynamics, the regressor and linearize per call (qdd of a state: the next
+# Section 6: inverse dynamics, the regressor and linearize, per call (qdd of a state: the next
 # state's qd, as the Pinocchio timing takes it).
-IDENTIFICATION_HARNESS = """
-#include <stdio.h>
-#include <time.h>
-#include "{name}.h"
-static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
-int main(int argc, char **argv) {{
-    enum {{ MAX = 1024 }};
-    static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NQ], u[{NAME}_NQ + 1];
-    static double tau[{NAME}_NQ], Y[{NAME}_NQ * {NAME}_NPI], A[4 * {NAME}_NQ * {NAME}_NQ], B[2 * {NAME}_NQ * ({NAME}_NU + 1)];
-    double sink = 0.0;
-    int count, nq, repeat = atoi(argv[2]);
-    FILE *f = fopen(argv[1], "r");
-    if (!f || fscanf(f, "%d %d", &count, &nq) != 2 || nq != {NAME}_NQ || count > MAX) return 2;
-    for (int s = 0; s < count; ++s) {{
-        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &q[s][i]) != 1) return 2;
-        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
-    fclose(f);
-    for (int i = 0; i <= {NAME}_NQ; ++i) u[i] = 0.0;
-    {name}_params p;
-    {name}_default_params(&p);
+IDENTIFICATION_HARNESS = HARNESS_START + """
+    static double tau[{NAME}_NQ], Y[{NAME}_NQ * {NAME}_NPI], A[4 * {NAME}_NQ * {NAME}_NQ];
+    static double B[2 * {NAME}_NQ * ({NAME}_NU + 1)];
     double t0 = now();
     for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
         {name}_inverse_dynamics(q[s], qd[s], qd[(s + 1) % count], &p, tau); sink += tau[0]; }}
@@ -315,15 +306,26 @@ int main(int argc, char **argv) {{
 """
 
 
+def harness_times(harness: str, name: str, folder: Path, states: Path, repeat: int, timeout: float):
+    """(the three times per call the harness printed, the seconds gcc took); None if gcc takes
+    over `timeout`."""
+    source = folder / "harness.c"
+    source.write_text(harness.format(name=name, NAME=name.upper()))
+    binary = folder / "harness"
+    start = time.perf_counter()
+    try:
+        subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
+                        str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None
+    compiled = time.perf_counter() - start
+    out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
+    return [float(x) for x in out.stdout.split()[:3]], compiled
+
+
 def identification_times(name: str, folder: Path, states: Path, repeat: int) -> tuple[float, float, float]:
     """Seconds per call of the generated C inverse dynamics, regressor and linearize."""
-    source = folder / "identification.c"
-    source.write_text("#include <stdlib.h>\n" + IDENTIFICATION_HARNESS.format(name=name, NAME=name.upper()))
-    binary = folder / "identification"
-    subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
-                    str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True)
-    out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
-    return tuple(float(x) for x in out.stdout.split()[:3])
+    return tuple(harness_times(IDENTIFICATION_HARNESS, name, folder, states, repeat, 600)[0])
 
 
 def write_states(path: Path, nq: int, count: int = 64) -> None:
@@ -338,18 +340,8 @@ def write_states(path: Path, nq: int, count: int = 64) -> None:
 def c_call_times(name: str, folder: Path, states: Path, repeat: int, timeout: float):
     """Seconds per call of D + C + G (three calls), of forward dynamics and of DCG (D, C, G in one
     call), and the seconds gcc took; None if gcc takes over `timeout`."""
-    source = folder / "bench.c"
-    source.write_text("#include <stdlib.h>\n" + HARNESS.format(name=name, NAME=name.upper()))
-    binary = folder / "bench"
-    start = time.perf_counter()
-    try:
-        subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
-                        str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None
-    compiled = time.perf_counter() - start
-    out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
-    return (*(float(x) for x in out.stdout.split()[:3]), compiled)
+    measured = harness_times(HARNESS, name, folder, states, repeat, timeout)
+    return None if measured is None else (*measured[0], measured[1])
 
 
 PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
