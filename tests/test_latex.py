@@ -169,3 +169,9 @@ def test_steps_beyond_the_limit_say_so(run_cli):
     assert status == 2 and "--steps" in err
     status, out, _ = run_cli("derive", SPECS / "two_link_planar.yaml", "--steps")
     assert status == 0 and "  dL/dq1' = " in out and "  tau2 = " in out and "  y_link2' = " in out
+
+
+def test_every_kind_of_named_quantity_has_a_latex_head():
+    from lagrangegen.derive.spatial import MEANINGS
+    from lagrangegen.emit.latex import _HEADS
+    assert set(MEANINGS) <= set(_HEADS)

@@ -34,9 +34,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _link_inertia,
-                                        _pair, _placed, joint_kinematics, joint_motions, tree_parents)
+from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _pair,
+                                        joint_kinematics, joint_motions, tree_parents)
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
+from lagrangegen.model.inertia import placed
 from lagrangegen.model.kinematics import cross
 
 STANDARD = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")  # Pinocchio's order
@@ -110,7 +111,7 @@ def _links(model, qd, qdd, keep, columns, names, values) -> None:
     velocities, accelerations = joint_kinematics(joints, qd, gravity, keep, qdd)
     motions = joint_motions(joints, keep)
     # each link's inertia carried to the moving link it rides on, one fixed joint at a time
-    composite = [_link_inertia(joint) for joint in joints]
+    composite = [joint.inertia for joint in joints]
     for c in range(len(joints) - 1, -1, -1):
         if joints[c].index is None and parents[c] >= 0:
             composite[parents[c]] = _added(composite[parents[c]], _inertia_in_parent(composite[c], joints[c]))
@@ -118,10 +119,10 @@ def _links(model, qd, qdd, keep, columns, names, values) -> None:
         joint = joints[k]
         rotation, origin = joint.body_frame if joint.body_frame is not None else (E.eye(3), E.zeros(3, 1))
         inverse = (rotation.T, -(rotation.T * origin))
-        own = _placed(composite[k], *inverse)  # in the link's own frame
+        own = placed(composite[k], *inverse)  # in the link's own frame
         velocity, acceleration = velocities[k], accelerations[k]
         for label, unit, value in zip(STANDARD, _unit_inertias(), _standard_vector(own)):
-            inertia = _placed(unit, rotation, origin)  # the unit parameter, in the recursion's frame
+            inertia = placed(unit, rotation, origin)  # the unit parameter, in the recursion's frame
             force = _added(_inertia_times(inertia, *acceleration), _force_cross(velocity, _inertia_times(inertia, *velocity)))
             force = keep(force)
             column = E.zeros(n, 1)

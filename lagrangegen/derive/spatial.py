@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from lagrangegen.algebra import E
 from lagrangegen.model.chain import Joint
+from lagrangegen.model.inertia import dot, moved_rotational, placed
 from lagrangegen.model.kinematics import cross, skew
 
 
@@ -32,6 +33,7 @@ def as_is(quantity, label=None):
 # inertia) triples, each of link k in its own axes.
 VELOCITY = ("w", "v")  # the link's angular and linear velocity
 ACCELERATION = ("dw", "dv")  # their rates at q'' = 0 (with gravity: the base accelerating up)
+CLASSICAL = ("w", "dw", "a")  # angular velocity and acceleration, the origin's acceleration
 MOMENTUM = ("L", "p")  # angular and linear momentum
 FORCE = ("n", "f")  # the torque and force that move the link alone
 SUBTREE_FORCE = ("nc", "fc")  # the same for the link and all it carries
@@ -40,6 +42,8 @@ COMPOSITE = ("mc", "hc", "Ic")  # the same of the link and all it carries
 MEANINGS = {
     "w": "angular velocity", "v": "linear velocity of the origin",
     "dw": "angular acceleration at zero joint accelerations", "dv": "linear acceleration at zero joint accelerations (gravity: the base accelerating up)",
+    "a": "acceleration of the origin (gravity: the base accelerating up)",
+    "U": "acceleration of a point per its position from the origin, [dw]x + [w]x [w]x",
     "L": "angular momentum about the origin", "p": "linear momentum",
     "n": "torque on the link alone", "f": "force on the link alone",
     "nc": "torque on the link and all it carries", "fc": "force on the link and all it carries",
@@ -81,7 +85,7 @@ def _labels(kinds, k: int):
 def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
     """D (n x n) of the tree's links and motors."""
     parents = tree_parents(joints)
-    composites = _composites([keep(_link_inertia(joint), _labels(INERTIA, k)) for k, joint in enumerate(joints)],
+    composites = _composites([keep(joint.inertia, _labels(INERTIA, k)) for k, joint in enumerate(joints)],
                              joints, parents, _inertia_in_parent, keep, COMPOSITE)
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
@@ -104,21 +108,55 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down;
     with `qdd`, the links' part of D q'' too (the recursive Newton-Euler inverse dynamics; the
     motors' armature is the caller's). (A motor's rotor, turning about a fixed axis at a rate set
-    by one coordinate, adds nothing to C q'.)"""
+    by one coordinate, adds nothing to C q'.)
+
+    In the classical form of Khalil and Kleinfinger (as SYMORO generates it) rather than the
+    spatial one: each link's angular velocity w and acceleration w', and its origin's
+    acceleration a, in its own axes; then F = m a + w' x h + w x (w x h) and
+    N = J w' + w x (J w) + h x a with the standard parameters (m, h = m c, J about the origin).
+    The origins' velocities are never needed: the PUMA's inverse dynamics with general inertial
+    parameters 849 operations in the spatial form, XXX in this one."""
     parents = tree_parents(joints)
-    velocities, accelerations = joint_kinematics(joints, qd, gravity, keep, qdd)
-    forces = []
-    for k, (joint, velocity, acceleration) in enumerate(zip(joints, velocities, accelerations)):
-        inertia = _link_inertia(joint)
-        momentum = keep(_inertia_times(inertia, *velocity), _labels(MOMENTUM, k))
-        forces.append(keep(_added(_inertia_times(inertia, *acceleration), _force_cross(velocity, momentum)),
-                           _labels(FORCE, k)))
+    zero = E.zeros(3, 1)
+    base = (zero, zero, -gravity if gravity is not None else zero, E.zeros(3, 3))
+    motions, forces = [], []
+    for k, joint in enumerate(joints):
+        angular, turning, linear = _classical_motion(motions[parents[k]] if parents[k] >= 0 else base, joint,
+                                                     qd, qdd)
+        angular, turning, linear = keep((angular, turning, linear), _labels(CLASSICAL, k))
+        # U = [w']x + [w]x [w]x: a point fixed at r accelerates at a + U r (its products shared by
+        # the force and every child's origin: SYMORO's form)
+        rates = keep(skew(turning) + skew(angular) * skew(angular), ("U", k + 1))
+        motions.append((angular, turning, linear, rates))
+        mass, moment, rotational = joint.inertia
+        forces.append(keep((rotational * turning + cross(angular, rotational * angular) + cross(moment, linear),
+                            linear * mass + rates * moment), _labels(FORCE, k)))
     totals = _composites(forces, joints, parents, _force_in_parent, keep, SUBTREE_FORCE)  # of each subtree, in its link's axes
     out = E.zeros(n, 1)
     for joint, total in zip(joints, totals):
         if joint.index is not None:
             out[joint.index] += _pair(_subspace(joint), total)
     return out
+
+
+def _classical_motion(parent, joint: Joint, qd, qdd):
+    """(w, w', a) of a link in its axes from its parent's (w, w', a, U): a the classical
+    acceleration of its origin. The joint's relative twist (s, t) per unit rate moves the origin
+    at R t q' in the parent's axes, which adds 2 w x t q' + (s q') x (t q') + t q'' to a."""
+    angular, turning, linear, rates = parent
+    transpose = joint.rotation.T
+    linear = transpose * (linear + rates * joint.offset)
+    angular, turning = transpose * angular, transpose * turning
+    if joint.index is None:
+        return angular, turning, linear
+    axis, slide = _subspace(joint)
+    spin, push = axis * qd[joint.index], slide * qd[joint.index]
+    turning = turning + cross(angular, spin)
+    linear = linear + cross(angular, push) * 2 + cross(spin, push)
+    if qdd is not None:
+        turning = turning + axis * qdd[joint.index]
+        linear = linear + slide * qdd[joint.index]
+    return angular + spin, turning, linear
 
 
 def joint_kinematics(joints: tuple[Joint, ...], qd, gravity=None, keep=as_is, qdd=None):
@@ -216,16 +254,16 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep
         velocity = keep(velocity, _labels(VELOCITY, k))
         velocities.append(velocity)
         angular, linear = velocity
-        com, half_mass = joint.com, joint.mass / 2
-        com_rate = linear + cross(angular, com)
-        turning = skew(angular) * (joint.inertia / 2)
-        rotational_rate = turning + turning.T + _moved_rotational(com, com_rate * half_mass)
-        inertia = keep(_link_inertia(joint), _labels(INERTIA, k))
+        inertia = keep(joint.inertia, _labels(INERTIA, k))
         inertias.append(inertia)
-        com_rate = keep(com_rate * half_mass)
-        inertia_rates.append(keep((E.Integer(0), com_rate, rotational_rate)))
-        # I v = (rot w + m c x v, m c'): the linear part is the first moment's rate, already made
-        momenta.append(keep(((inertia[2] / 2) * angular + cross(com, linear) * half_mass, com_rate)))
+        mass, moment, rotational = inertia
+        # the rate of the first moment m c' = m v + w x h, and of the rotational inertia about
+        # the origin [w] J + ([w] J)^T + 2 (v.h) 1 - v h^T - h v^T, each halved as Bc takes them
+        moment_rate = keep((linear * mass + cross(angular, moment)) / 2)
+        turning = skew(angular) * (rotational / 2)
+        inertia_rates.append(keep((E.Integer(0), moment_rate, turning + turning.T + moved_rotational(linear, moment / 2))))
+        # I v = (J w + h x v, m v + w x h): the linear part is the first moment's rate, already made
+        momenta.append(keep(((rotational / 2) * angular + cross(moment, linear) / 2, moment_rate)))
     # composites of each subtree, in its link's axes
     inertias = _composites(inertias, joints, parents, _inertia_in_parent, keep, COMPOSITE)
     inertia_rates = _composites(inertia_rates, joints, parents, _inertia_in_parent, keep)
@@ -261,35 +299,9 @@ def _subspace(joint: Joint):
     return joint.subspace[:3, 0], joint.subspace[3:, 0]
 
 
-def _link_inertia(joint: Joint):
-    return _about_origin(joint.mass, joint.com, joint.inertia)
-
-
-def _about_origin(mass, com, about_com):
-    """(mass, first moment m c, rotational inertia about the origin) of a body with its centre of
-    mass at `com` and the rotational inertia `about_com` about it (the parallel-axis theorem)."""
-    return mass, com * mass, about_com + (E.eye(3) * _dot(com, com) - com * com.T) * mass
-
-
 def _inertia_in_parent(inertia, joint: Joint):
     """A link-axes inertia in the parent's axes about the parent's origin."""
-    return _placed(inertia, joint.rotation, joint.offset)
-
-
-def _placed(inertia, rotation, offset):
-    """An inertia (mass, first moment, rotational about the origin) given in a frame that sits at
-    `offset` turned by `rotation` in another, in that other frame: with h' = R h, rotational
-    R J R^T + m ((p.p) 1 - p p^T) + 2 (p.h') 1 - p h'^T - h' p^T, first moment h' + m p."""
-    mass, moment, rotational = inertia
-    turned = rotation * moment
-    shifted = (E.eye(3) * _dot(offset, offset) - offset * offset.T) * mass + _moved_rotational(offset, turned)
-    return (mass, turned + offset * mass, rotation * rotational * rotation.T + shifted)
-
-
-def _moved_rotational(a, b):
-    """2 (a.b) 1 - a b^T - b a^T: the part of (c.c) 1 - c c^T bilinear in a and b where c = a + b
-    (the cross term of the parallel-axis theorem), and its rate at c = a moving with c' = b."""
-    return E.eye(3) * (2 * _dot(a, b)) - a * b.T - b * a.T
+    return placed(inertia, joint.rotation, joint.offset)
 
 
 def _twist_in_link(twist, joint: Joint):
@@ -322,7 +334,7 @@ def _force_cross(twist, force):
 
 def _pair(twist, force) -> object:
     """The power s . f of a twist (w, v) and a force (n, f): w . n + v . f."""
-    return _dot(twist[0], force[0]) + _dot(twist[1], force[1])
+    return dot(twist[0], force[0]) + dot(twist[1], force[1])
 
 
 def _added(a, b):
@@ -333,5 +345,3 @@ def _scaled(a, factor):
     return a[0] * factor, a[1] * factor
 
 
-def _dot(a, b):
-    return E.Add(*[x * y for x, y in zip(a, b)])

@@ -14,6 +14,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
+from lagrangegen.model.inertia import about_origin, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, cross, point_height, point_jacobian,
                                           point_rate, rate, tidy, world_frame)
 from lagrangegen.model.namespace import SymbolTable
@@ -156,12 +157,15 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             coordinate, index = moving[0], table.q.index(moving[0])
         com = (E.Matrix([table.engine_position(e, f"body {name!r}: com") for e in spec.com]) if spec.com
                else E.zeros(3, 1))
-        inertia = body.inertia
-        if inertia is not None and spec.rotation is not None:  # in the frame's axes, not the inertia's own
-            turn = rotation_matrix(spec.rotation, table, f"body {name!r}")
-            inertia = turn * inertia * turn.T
-        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, body.mass, com, inertia,
-                                    parent=position.get(placement.parent, -1), name=name))
+        turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
+        given = None
+        if spec.inertia is not None and spec.inertia_about == "origin":  # as given (in the frame's axes)
+            inertia = (body.mass, com * body.mass, turn * _inertia_matrix(spec, table) * turn.T)
+        else:
+            given = (com, turn * body.inertia * turn.T if body.inertia is not None else E.zeros(3, 3))
+            inertia = about_origin(body.mass, *given)
+        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, inertia,
+                                    parent=position.get(placement.parent, -1), name=name, com_form=given))
     return _offsets_along_axes_moved(joints)
 
 
@@ -186,7 +190,8 @@ def _offsets_along_axes_moved(joints: list) -> tuple:
         offset[unit[0]] = 0
         shift = angular * along  # the link's frame moves back by it: what it holds comes nearer by it
         own = joint.body_frame if joint.body_frame is not None else (E.eye(3), E.zeros(3, 1))
-        joints[k] = replace(joint, offset=offset, com=joint.com + shift, body_frame=(own[0], own[1] + shift))
+        inertia, given = moved(joint.inertia, joint.com_form, E.eye(3), shift)
+        joints[k] = replace(joint, offset=offset, inertia=inertia, com_form=given, body_frame=(own[0], own[1] + shift))
         for c, child in enumerate(joints):
             if child.parent == k:
                 joints[c] = replace(child, offset=child.offset + shift)

@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
+from lagrangegen.errors import SpecError
 from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
+from lagrangegen.model.inertia import about_origin, com_form, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
                                           point_rate, world_frame)
 from lagrangegen.model.namespace import SymbolTable
@@ -29,15 +31,14 @@ class Joint:
     rotation: object  # 3 x 3: link-to-parent
     offset: object  # 3 x 1: the link's origin in parent axes
     subspace: object  # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes
-    mass: object
-    com: object  # 3 x 1, link axes
-    inertia: object  # 3 x 3 about the centre of mass, link axes
+    inertia: tuple  # (mass, first moment m c, rotational inertia about the origin), link axes (model.inertia)
     armature: object  # the motor's ratio^2 * inertia (0 without a motor)
     parent: int = -2  # the position of its parent among the joints, -1 for the base; -2: the one before
     name: str = ""  # of its link (chain link k: "linkk"; a body on a joint: the body's)
     # (rotation, origin) of the link's own frame, the one the description gives its com and
     # inertia in, in the frame the recursions place the link in (at its joint); None: the same
     body_frame: tuple | None = None
+    com_form: tuple | None = None  # (com, inertia about it) in link axes where given so (model.inertia.moved)
 
 
 @dataclass(frozen=True)
@@ -92,21 +93,24 @@ def build_chain(spec: ChainSpec, table: SymbolTable, gravity) -> Chain:
         rotation, offset = _dh_transform(spec.convention, link, to_engine(coordinate), table, what)
         frame = child_frame(frame, rotation, offset, q, table.qd, table.form)
         frames[f"link{number}"] = frame
-        com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
-        body = _link_body(f"link{number}", link, com, frame, table, what)
+        inertia, given = link_inertia(link, table, what)
+        com, about_com = given if given is not None else com_form(inertia)
+        rotates = link.inertia is not None or link.first_moment is not None  # else a point mass
+        body = _link_body(f"link{number}", inertia[0], com, about_com if rotates else None, frame, table)
         links.append(body)
         armature = E.Integer(0)
         if link.motor is not None:
             ratio = table.engine_position(link.motor.ratio, f"{what}: motor ratio")
             rotor = E.zeros(1, n)
             rotor[0, index] = ratio
-            inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
-            motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, inertia, E.Integer(0)))
-            armature = ratio**2 * inertia[0, 0]
-        joint_rotation, joint_offset, joint_com, joint_inertia, previous, body_frame = _at_the_joint(
-            spec.convention, link, to_engine(coordinate), previous, com, body.inertia, table, what)
-        joints.append(spatial_joint(index, to_engine(coordinate), joint_rotation, joint_offset, body.mass, joint_com,
-                                    joint_inertia, armature, name=f"link{number}", body_frame=body_frame))
+            rotor_inertia = E.Matrix([[table.engine_position(link.motor.inertia, f"{what}: motor inertia")]])
+            motors.append(Body(f"motor{number}", E.Integer(0), None, rotor, rotor_inertia, E.Integer(0)))
+            armature = ratio**2 * rotor_inertia[0, 0]
+        joint_rotation, joint_offset, previous, body_frame = _at_the_joint(
+            spec.convention, link, to_engine(coordinate), previous, _numbers(inertia), table, what)
+        joint_inertia, joint_given = moved(inertia, given, *body_frame)
+        joints.append(spatial_joint(index, to_engine(coordinate), joint_rotation, joint_offset, joint_inertia, armature,
+                                    name=f"link{number}", body_frame=body_frame, com_form=joint_given))
         if link.damping is not None:
             dissipation += table.engine_position(link.damping, f"{what}: damping") * table.qd[index]**2 / 2
             terms.append(FrictionTerm(f"link{number}.fv", table.parse_position(link.damping, f"{what}: damping"),
@@ -131,47 +135,53 @@ def coulomb_parts(table: SymbolTable, level: Expr, smoothing: Expr | None, rate,
     return force, sp.tanh(rate / width)
 
 
-def spatial_joint(index: int | None, coordinate, rotation, offset, mass, com, inertia, armature=E.Integer(0),
-                  parent: int = -2, name: str = "", body_frame: tuple | None = None) -> Joint:
+def spatial_joint(index: int | None, coordinate, rotation, offset, inertia, armature=E.Integer(0),
+                  parent: int = -2, name: str = "", body_frame: tuple | None = None,
+                  com_form: tuple | None = None) -> Joint:
     """A link in spatial form; `coordinate` is the symbol it moves with (None for a fixed joint),
     its motion subspace the derivative of its placement by it (constant for a DH row or a joint
-    about a fixed axis); `inertia` about the com in link axes (None: none)."""
+    about a fixed axis); `inertia` the standard triple in link axes, `com_form` (com, inertia
+    about it) where it was given so (model.inertia)."""
     subspace = E.zeros(6, 1)
     if coordinate is not None:
         angular = angular_jacobian(rotation, [coordinate], canonical)
         linear = (rotation.T * offset.diff(coordinate)).applyfunc(canonical)
         subspace = E.Matrix([angular[0, 0], angular[1, 0], angular[2, 0], linear[0], linear[1], linear[2]])
-    return Joint(index, rotation, offset, subspace, mass, com, inertia if inertia is not None else E.zeros(3, 3),
-                 armature, parent, name, body_frame)
+    return Joint(index, rotation, offset, subspace, inertia, armature, parent, name, body_frame, com_form)
 
 
-def _at_the_joint(convention: str, link: LinkSpec, coordinate, previous, com, inertia, table: SymbolTable,
+def _at_the_joint(convention: str, link: LinkSpec, coordinate, previous, numbers: bool, table: SymbolTable,
                   what: str):
     """A DH link as the recursions take it: in the frame at its joint's axis, turned by the joint,
     with the link's fixed offset along a revolute axis (d) moved to the link's side. Returns
-    (rotation and origin in the previous such frame, com and inertia there, what the next row
-    needs: (a, alpha, d) to place it, and (rotation, origin) of the link's own frame there).
+    (rotation and origin in the previous such frame, what the next row needs: (a, alpha, d) to
+    place it, and (rotation, origin) of the link's own frame there).
 
     Standard DH puts link i's frame at the far end, Tz(d) Tx(a) Rx(alpha) after the joint's own
     rotation; carried through those constants, each link's quantities cost the recursions about
     a quarter more operations than the same arm in modified DH (a random 6-joint arm: forward
     dynamics 982 against 760), so they move to the next joint's placement. In either convention a
     revolute joint's fixed d then sits with the link it moves with, as a URDF places it (5 % fewer
-    operations than with the joint); a prismatic joint's d is its coordinate and stays."""
+    operations than with the joint: the Panda's inverse dynamics 764 against 801), where
+    `numbers`, the link's inertial parameters are numbers, whose move folds into constants; symbolic
+    ones it would cost products (the PUMA's inverse dynamics in general standard parameters 718
+    against 694). A prismatic joint's d is its coordinate and stays."""
     a, alpha, theta, d = _dh_parameters(link, coordinate, table, what)
     previous_a, previous_alpha, previous_d = previous
     placed_a, placed_alpha = (previous_a, previous_alpha) if convention == "dh" else (a, alpha)
-    slide = d if link.joint == "prismatic" else E.Integer(0)
+    moves = link.joint == "revolute" and numbers  # the fixed d to the link's side
+    slide = E.Integer(0) if moves else d
     rotation = elementary_rotation("x", placed_alpha) * elementary_rotation("z", theta)
     origin = E.Matrix([placed_a, -E.sin(placed_alpha) * slide, previous_d + E.cos(placed_alpha) * slide])
-    along = d if link.joint == "revolute" else E.Integer(0)
+    along = d if moves else E.Integer(0)
     if convention == "dh":  # the link's frame is Tz(d) Tx(a) Rx(alpha) from the joint's
-        turn = elementary_rotation("x", alpha)
-        return (rotation, origin, turn * com + E.Matrix([a, 0, along]),
-                turn * inertia * turn.T if inertia is not None else None, (a, alpha, along),
-                (turn, E.Matrix([a, 0, along])))
-    return (rotation, origin, com + E.Matrix([0, 0, along]), inertia, (E.Integer(0), E.Integer(0), along),
-            (E.eye(3), E.Matrix([0, 0, along])))
+        return rotation, origin, (a, alpha, along), (elementary_rotation("x", alpha), E.Matrix([a, 0, along]))
+    return rotation, origin, (E.Integer(0), E.Integer(0), along), (E.eye(3), E.Matrix([0, 0, along]))
+
+
+def _numbers(inertia: tuple) -> bool:
+    mass, moment, rotational = inertia
+    return all(e.is_Number for e in [mass, *moment, *rotational])
 
 
 def _dh_parameters(link: LinkSpec, coordinate, table: SymbolTable, what: str):
@@ -195,12 +205,29 @@ def _dh_transform(convention: str, link: LinkSpec, coordinate, table: SymbolTabl
     return rotation, origin
 
 
-def _link_body(name: str, link: LinkSpec, com, frame: Frame, table: SymbolTable, what: str) -> Body:
+def link_inertia(link: LinkSpec, table: SymbolTable, what: str) -> tuple:
+    """(the link's standard triple in its own frame, its com form (com, inertia about it) where
+    given so, else None) (model.inertia): from mass, com and inertia about the com, or from the
+    standard form as given, the first moment (or com) and the inertia about the origin."""
     mass = table.engine_position(link.mass, f"{what}: mass") if link.mass is not None else E.Integer(0)
-    inertia = None
+    rotational = E.zeros(3, 3)
     if link.inertia is not None:
-        inertia = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
-                                 link.inertia_where, f"{what}: inertia")
+        rotational = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
+                                    link.inertia_where, f"{what}: inertia")
+    if link.first_moment is not None:
+        moment = E.Matrix([table.engine_position(e, f"{what}: first_moment") for e in link.first_moment])
+        if mass == 0 and any(e != 0 for e in moment):
+            raise SpecError(link.first_moment[0].where, f"{what}: a first moment m c needs a mass (the link has none)")
+        return (mass, moment, rotational), None
+    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
+    if link.inertia_about == "origin":
+        return (mass, com * mass, rotational), None
+    return about_origin(mass, com, rotational), (com, rotational)
+
+
+def _link_body(name: str, mass, com, about_com, frame: Frame, table: SymbolTable) -> Body:
+    """The link as a body of the expanded formulation (`about_com` None: a point mass)."""
     height = point_height(frame, com, table.form)
-    return Body(name, mass, point_jacobian(frame, com, table.form), frame.angular if inertia is not None else None,
-                inertia, -mass * height, frame.angular, point_rate(frame, com), frame.angular_rate, frame.origin, height)
+    return Body(name, mass, point_jacobian(frame, com, table.form), frame.angular if about_com is not None else None,
+                about_com, -mass * height, frame.angular, point_rate(frame, com), frame.angular_rate, frame.origin,
+                height)

@@ -125,12 +125,16 @@ class LinkSpec:
     offset: Expr | None
     mass: Expr | None
     com: tuple[Expr, ...] | None  # in the link's own frame
-    inertia: tuple[Expr, ...] | None  # 3, 6 or 9 entries, about the com, link axes
+    inertia: tuple[Expr, ...] | None  # 3, 6 or 9 entries, about the com (or origin), link axes
     inertia_where: Location | None
     motor: MotorSpec | None
     damping: Expr | None  # viscous, b q'
     coulomb: Expr | None  # fc sign(q'), or fc tanh(q'/eps) with coulomb_smoothing eps
     coulomb_smoothing: Expr | None
+    # The standard form instead of com: the first moment m c, with the inertia about the link
+    # frame's origin (inertia_about: origin, the default with first_moment).
+    first_moment: tuple[Expr, ...] | None = None
+    inertia_about: str = "com"
 
 
 @dataclass(frozen=True)
@@ -672,8 +676,8 @@ class _Reader:
                          position, rotation)
 
     def link(self, node: yaml.Node, what: str) -> LinkSpec:
-        allowed = ("joint", "coordinate", "a", "alpha", "d", "theta", "offset", "mass", "com", "inertia",
-                   "motor", "damping", "coulomb", "coulomb_smoothing")
+        allowed = ("joint", "coordinate", "a", "alpha", "d", "theta", "offset", "mass", "com", "first_moment",
+                   "inertia", "inertia_about", "motor", "damping", "coulomb", "coulomb_smoothing")
         keys = self.mapping(node, what, allowed, required=("joint", "coordinate"))
         joint = self.text(keys["joint"], f"{what}: joint")
         if joint not in ("revolute", "prismatic"):
@@ -690,6 +694,17 @@ class _Reader:
             motor = MotorSpec(self.expr(parts["inertia"], f"{what}: motor inertia"),
                               self.expr(parts["ratio"], f"{what}: motor ratio") if "ratio" in parts
                               else Expr("1", location(self.path, parts["inertia"])))
+        if "com" in keys and "first_moment" in keys:
+            self.fail(keys["first_moment"], f"{what}: give 'com' or 'first_moment' (m c), not both")
+        about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else (
+            "origin" if "first_moment" in keys else "com")
+        if about not in ("com", "origin"):
+            self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
+        if about == "com" and "first_moment" in keys:
+            self.fail(keys["inertia_about"], f"{what}: with 'first_moment' (the standard form) the inertia is about "
+                                             "the link frame's origin: inertia_about: origin, or give 'com'")
+        if "first_moment" in keys and "mass" not in keys:
+            self.fail(keys["first_moment"], f"{what}: a first moment m c needs a mass")
         optional = lambda key: self.expr(keys[key], f"{what}: {key}") if key in keys else None
         return LinkSpec(
             where=location(self.path, node),
@@ -702,6 +717,9 @@ class _Reader:
             inertia_where=location(self.path, keys["inertia"]) if "inertia" in keys else None,
             motor=motor, damping=optional("damping"), coulomb=optional("coulomb"),
             coulomb_smoothing=optional("coulomb_smoothing"),
+            first_moment=self.exprs(keys["first_moment"], f"{what}: first_moment", (3,)) if "first_moment" in keys
+            else None,
+            inertia_about=about,
         )
 
     def check_frames(self, spec: Spec) -> None:
