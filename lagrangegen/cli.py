@@ -104,14 +104,14 @@ EXACT_ANGLES_HELP = ("URDF: take rpy angles literally (by default a right angle 
 
 
 def _equations(spec_path: Path, step, for_code: bool = False, exact_angles: bool = False):
-    """(the description's files, the equations in the formulation derive.formulation chooses
-    for code or for people)."""
+    """(the description, the equations in the formulation derive.formulation chooses for code or
+    for people)."""
     from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
     spec = load_spec(spec_path, exact_angles)
-    return spec.files, (derive_for_code if for_code else derive_for_people)(spec, step)
+    return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
 
 
 NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
@@ -152,7 +152,7 @@ def derive(
         from lagrangegen.progress import progress
 
         with progress() as step, _interruptible():
-            reads, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
+            read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           exact_angles=exact_angles)
             step(f"generating {format.value}")
             if regressor:
@@ -160,7 +160,7 @@ def derive(
                 files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
             else:
                 files = _render(equations, format, standalone, digits, step, steps)
-        cache.store(entry, {"files": files}, reads)
+        cache.store(entry, {"files": files}, read.files)
     if output is None:
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
@@ -196,7 +196,7 @@ def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        reads, equations = _equations(spec, step, exact_angles=exact_angles)
+        read, equations = _equations(spec, step, exact_angles=exact_angles)
         report = check_equations(equations, step)
     n, m = report.degrees_of_freedom, len(report.inputs)
     if m == 0:
@@ -211,7 +211,7 @@ def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool
         lines.append(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
     for finding in report.findings:
         lines.append(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
-    return reads, "".join(line + "\n" for line in lines), report.ok
+    return read.files, "".join(line + "\n" for line in lines), report.ok
 
 
 @app.command()
@@ -248,7 +248,8 @@ def simulate(
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        _, equations = _equations(spec, step, for_code=True, exact_angles=exact_angles)
+        read, equations = _equations(spec, step, for_code=True, exact_angles=exact_angles)
+        simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):
             raise typer.BadParameter("the system has no bodies with a place to draw (only kinetic terms)",

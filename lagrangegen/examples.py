@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import sympy as sp
 
 from lagrangegen.spec import load_spec
 from lagrangegen.spec.expressions import parse_expression
@@ -73,16 +74,22 @@ def random_chain_description(seed: int, convention: str, links: int = 5) -> str:
 
 
 class _Constants:
-    """Reads the numbers of a DH table (expressions of numbers and pi only)."""
+    """Reads the numbers of a DH table: expressions of numbers, pi and parameters with defaults."""
+
+    def __init__(self, defaults: dict[str, float] | None = None):
+        self.defaults = defaults or {}
 
     def value(self, name, where):
-        raise AssertionError(f"a robot for Pinocchio has numbers only, not {name}")
+        if name not in self.defaults:
+            raise AssertionError(f"a robot for Pinocchio has numbers only, not {name}")
+        return sp.Float(self.defaults[name])
 
-    time_derivative = value
+    def time_derivative(self, name, where):
+        raise AssertionError(f"a robot for Pinocchio has numbers only, not dot({name})")
 
 
-def number(expr, default=0.0) -> float:
-    return default if expr is None else float(parse_expression(expr, _Constants()))
+def number(expr, default=0.0, defaults: dict[str, float] | None = None) -> float:
+    return default if expr is None else float(parse_expression(expr, _Constants(defaults)))
 
 
 def rot(axis: str, angle: float) -> np.ndarray:
@@ -95,8 +102,8 @@ def se3(rotation=np.eye(3), translation=(0, 0, 0)):
     return pin.SE3(np.asarray(rotation, dtype=float), np.asarray(translation, dtype=float))
 
 
-def inertia_tensor(values) -> np.ndarray:
-    v = [number(e) for e in values]
+def inertia_tensor(values, value=number) -> np.ndarray:
+    v = [value(e) for e in values]
     if len(v) == 3:
         return np.diag(v)
     if len(v) == 6:
@@ -111,13 +118,16 @@ def pinocchio_model(path):
     `linkN` at each link's own frame."""
     import pinocchio as pin
 
-    chain = load_spec(path).chain
+    spec = load_spec(path)
+    chain = spec.chain
+    defaults = {p.name.text: p.default for p in spec.parameters if p.default is not None}
+    value = lambda expr, default=0.0: number(expr, default, defaults)
     model = pin.Model()
     parent, placement = 0, se3()
     for i, link in enumerate(chain.links):
-        a, alpha, offset = number(link.a), number(link.alpha), number(link.offset)
+        a, alpha, offset = value(link.a), value(link.alpha), value(link.offset)
         revolute = link.joint == "revolute"
-        fixed = number(link.d) if revolute else number(link.theta)  # d of a revolute, theta of a prismatic
+        fixed = value(link.d) if revolute else value(link.theta)  # d of a revolute, theta of a prismatic
         rz = offset if revolute else fixed
         tz = fixed if revolute else offset
         # The motion of joint i (about or along z) and X, the constant rest of its DH row.
@@ -130,14 +140,20 @@ def pinocchio_model(path):
             X = se3()
         joint = pin.JointModelRZ() if revolute else pin.JointModelPZ()
         parent = model.addJoint(parent, joint, joint_placement, f"joint{i + 1}")
-        com = np.array([number(e) for e in link.com]) if link.com else np.zeros(3)
-        tensor = inertia_tensor(link.inertia) if link.inertia else np.zeros((3, 3))
-        body = pin.Inertia(number(link.mass), X.rotation @ com + X.translation, X.rotation @ tensor @ X.rotation.T)
+        mass = value(link.mass)
+        tensor = inertia_tensor(link.inertia, value) if link.inertia else np.zeros((3, 3))
+        if link.first_moment is not None:
+            com = np.array([value(e) for e in link.first_moment]) / mass if mass else np.zeros(3)
+        else:
+            com = np.array([value(e) for e in link.com]) if link.com else np.zeros(3)
+        if link.inertia_about == "origin":  # to the com, as Pinocchio takes it
+            tensor = tensor - mass * (com @ com * np.eye(3) - np.outer(com, com))
+        body = pin.Inertia(mass, X.rotation @ com + X.translation, X.rotation @ tensor @ X.rotation.T)
         model.appendBodyToJoint(parent, body, se3())
         # the link's own frame (standard DH: at the link's far end), as our frames `linkN` place it
         model.addFrame(pin.Frame(f"link{i + 1}", parent, 0, X, pin.FrameType.OP_FRAME))
         if link.motor is not None:
-            model.armature[i] = number(link.motor.ratio, 1.0) ** 2 * number(link.motor.inertia)
+            model.armature[i] = value(link.motor.ratio, 1.0) ** 2 * value(link.motor.inertia)
         placement = X if chain.convention == "dh" else se3()
     model.gravity.linear = np.array([0.0, 0.0, -9.81])
     return model

@@ -124,6 +124,21 @@ def parsed(text: str, where: Location, names: Names) -> sp.Expr:
     return parse_expression(Expr(text.strip(), where.shifted(len(text) - len(text.lstrip()))), names)
 
 
+def require_continuous_friction(spec) -> None:
+    """Coulomb friction fc sign(q') jumps at q' = 0, where an adaptive integrator shrinks its
+    step without end (the RX-90 from rest: not 0.4 s simulated in a minute): refused, located,
+    before anything runs; its smoothed form (coulomb_smoothing) simulates."""
+    links = spec.chain.links if spec.chain is not None else ()
+    for what, coulomb, smoothing in [(f"chain link {k + 1}", link.coulomb, link.coulomb_smoothing)
+                                     for k, link in enumerate(links)] + [
+                                        (f"damper {k + 1}", d.coulomb, d.coulomb_smoothing)
+                                        for k, d in enumerate(spec.dampers)]:
+        if coulomb is not None and smoothing is None:
+            raise SpecError(coulomb.where, f"{what}: Coulomb friction fc sign(q') jumps at rest, where the integrator "
+                                           "stalls: give coulomb_smoothing (such as 0.01, for fc tanh(q'/0.01)) to "
+                                           "simulate it")
+
+
 def prepare(equations, settings: Settings):
     """(parameter values, initial state, input functions) from the settings, every mistake a
     located error: nothing runs before all of them are read."""

@@ -16,9 +16,10 @@ from lagrangegen.spec import load_spec
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 ALL_SPECS = sorted(SPECS.glob("*.yaml"))
-# The Panda's expanded equations take minutes to print and lambdify: it is left out of the per-spec
-# loops; its generated code (seconds to derive) has its own tests in test_chains and test_formulations.
-SPECS_BUT_PANDA = [p for p in ALL_SPECS if p.stem != "panda"]
+# The expanded equations of the Panda and of the RX-90 (78 symbolic parameters) take minutes to
+# print and lambdify: they are left out of the per-spec loops that need them; their generated code
+# (seconds to derive) has its own tests in test_chains and test_formulations.
+EXPANDABLE_SPECS = [p for p in ALL_SPECS if p.stem not in ("panda", "rx90")]
 # Described by explicit bodies, small enough for sympy's simplify in an independent check.
 EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
 

@@ -16,6 +16,10 @@ coordinates: [x]
 parameters: {m: 1.0, k: 2.0}
 """
 
+# a one-link chain with the link's last keys to fill in
+_LINK = ("name: broken\nparameters: {{g: 9.81}}\nchain:\n  convention: dh\n"
+         "  links: [{{joint: revolute, coordinate: q1, {}}}]\n")
+
 # (description, line, column, a fragment of the message); column None = not asserted
 CASES = {
     "undefined name": (GOOD_HEAD + "bodies:\n  b: {mass: m, com: [x + lenght, 0]}\n", 5, 26, "undefined name 'lenght'"),
@@ -54,6 +58,14 @@ CASES = {
                                  "  links: [{coordinate: q1}]\n", 5, 11, "needs the key 'joint'"),
     "revolute link with theta": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
                                  "  links: [{joint: revolute, coordinate: q1, theta: 1}]\n", 5, 52, "give a constant part as 'offset'"),
+    "first moment and com": (_LINK.format("first_moment: [1, 0, 0], com: [0, 0, 0], mass: 1"), 5, 59,
+                             "give 'com' or 'first_moment' (m c), not both"),
+    "first moment without a mass": (_LINK.format("first_moment: [1, 0, 0]"), 5, 59, "a first moment m c needs a mass"),
+    "first moment of no mass": (_LINK.format("mass: 0, first_moment: [1, 0, 0]"), 5, 69, "the link has none"),
+    "first moment with the inertia about the com": (
+        _LINK.format("mass: 1, first_moment: [1, 0, 0], inertia_about: com"), 5, 94, "inertia_about: origin"),
+    "inertia about an unknown point": (_LINK.format("mass: 1, com: [0, 0, 0], inertia_about: middle"), 5, 85,
+                                       "inertia_about must be com or origin, not 'middle'"),
     "chain without gravity": ("name: broken\nchain:\n  convention: dh\n  links: [{joint: revolute, coordinate: q1}]\n",
                               3, 3, "a chain needs 'gravity'"),
     "chain coordinate not listed": ("name: broken\ncoordinates: [x]\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"

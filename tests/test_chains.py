@@ -44,12 +44,12 @@ def compare_with_pinocchio(path, tmp_path, states=20, equations=None):
         assert close(ours.forward_dynamics(q, v, tau[:len(ours.INPUTS)] if len(ours.INPUTS) == n else tau), a, 1e-8)
 
 
-@pytest.mark.parametrize("name", ["puma560", "scara"])
+@pytest.mark.parametrize("name", ["puma560", "scara", "rx90"])
 def test_robot_agrees_with_pinocchio(name, tmp_path):
     compare_with_pinocchio(SPECS / f"{name}.yaml", tmp_path)
 
 
-@pytest.mark.parametrize("name", ["puma560", "scara"])
+@pytest.mark.parametrize("name", ["puma560", "scara", "rx90"])
 def test_recursive_formulation_of_a_robot_agrees_with_pinocchio(name, tmp_path):
     """The code of the PUMA comes from the expanded formulation: here the recursive one."""
     path = SPECS / f"{name}.yaml"
@@ -168,3 +168,49 @@ def test_panda_c_compiles_and_agrees_with_python(tmp_path):
         status, qdd_c = c.call("forward_dynamics", [q, qd, u], 7, p)
         assert status == 0 and close(qdd_c, py.forward_dynamics(q, qd, u), 1e-9)
         assert close(c.call("inverse_dynamics", [q, qd, qdd], 7, p)[1], py.inverse_dynamics(q, qd, qdd))
+
+
+def standard_form(description: str) -> str:
+    """The chain of `description` with each link's inertial parameters in the standard form:
+    first moment m c and inertia about the link frame's origin instead of com and inertia about it."""
+    import yaml
+    spec = yaml.safe_load(description)
+    for link in spec["chain"]["links"]:
+        mass, com = float(link["mass"]), np.array(link.pop("com"), dtype=float)
+        xx, yy, zz, xy, xz, yz = link["inertia"]
+        tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]) + mass * (com @ com * np.eye(3) - np.outer(com, com))
+        link["first_moment"] = [float(x) for x in mass * com]
+        link["inertia"] = [float(tensor[i, j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
+    return yaml.safe_dump(spec, sort_keys=False)
+
+
+@pytest.mark.parametrize("convention", ["dh", "modified_dh"])
+def test_standard_inertial_parameters_give_the_same_dynamics(convention, write_spec, tmp_path):
+    """A chain given by first moments and inertias about the link origins: the same D, C, G,
+    inverse dynamics as given by coms and inertias about them, and Pinocchio's."""
+    description = random_chain_description(7, convention)
+    (tmp_path / "com").mkdir()
+    (tmp_path / "standard").mkdir()
+    given = import_python(code_equations_of(write_spec(description, f"com_{convention}.yaml")), tmp_path / "com")
+    path = write_spec(standard_form(description), f"standard_{convention}.yaml")
+    assert "first_moment" in path.read_text()
+    standard = import_python(code_equations_of(path), tmp_path / "standard")
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        q, v, a = rng.uniform(-np.pi, np.pi, 5), rng.uniform(-2, 2, 5), rng.uniform(-1, 1, 5)
+        assert close(standard.D(q), given.D(q)) and close(standard.C(q, v), given.C(q, v))
+        assert close(standard.G(q), given.G(q))
+        assert close(standard.inverse_dynamics(q, v, a), given.inverse_dynamics(q, v, a))
+        assert close(standard.parameter_vector(), given.parameter_vector())
+    compare_with_pinocchio(path, tmp_path, states=5)
+
+
+def test_a_six_joint_arm_in_general_standard_parameters_takes_at_most_700_operations():
+    """The Staubli RX-90 with all 60 inertial parameters, 6 rotor inertias and 12 friction
+    coefficients symbolic: SYMORO's inverse dynamics takes 707 operations (378 multiplications,
+    329 additions); ours counted as the generated code performs them, after CSE."""
+    from lagrangegen.emit.code import CodeNames, routines
+    equations = code_equations_of(SPECS / "rx90.yaml")
+    counts = {r.name: r.operation_counts() for r in routines(equations, CodeNames(equations))}
+    operations, calls = counts["inverse_dynamics"]
+    assert operations <= 700 and calls == 16  # sin and cos of q2..q6, sign of each rate

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import SPECS, SPECS_BUT_PANDA, equations_of
+from conftest import SPECS, EXPANDABLE_SPECS, equations_of
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import derive, derive_for_code
 from lagrangegen.model import build_model
@@ -15,7 +15,7 @@ from lagrangegen.spec import load_spec
 from lagrangegen.trig import canonical
 
 # The PUMA's recursive C expands to thousands of terms: it is compared numerically (test_chains).
-SMALL = [p for p in SPECS_BUT_PANDA if p.stem != "puma560"]
+SMALL = [p for p in EXPANDABLE_SPECS if p.stem != "puma560"]
 
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
@@ -57,7 +57,7 @@ def cheapest_per_function(equations):
     return {name: (made[name], each[name]) for name in made}
 
 
-@pytest.mark.parametrize("path", [*SPECS_BUT_PANDA, "random5"], ids=lambda p: getattr(p, "stem", p))
+@pytest.mark.parametrize("path", [*EXPANDABLE_SPECS, "random5"], ids=lambda p: getattr(p, "stem", p))
 def test_code_takes_the_cheaper_formulation_function_by_function(path, write_spec):
     """Both formulations are derived where expanding is affordable, and each function's code is
     the cheaper one's: the CSE skipped for a formulation that cannot win never skips the winner."""

@@ -8,14 +8,15 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import SPECS_BUT_PANDA, SPECS, code_equations_of, equations_of, require_tool
+from conftest import EXPANDABLE_SPECS, SPECS, code_equations_of, equations_of, require_tool
 from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", [*EXPANDABLE_SPECS, SPECS / "rx90.yaml"], ids=lambda p: p.stem)
 def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
+    """The C that `derive --format c` writes (the Panda's: test_chains)."""
     require_tool("gcc"), require_tool("g++")
-    header, source = write_c(equations_of(path), tmp_path)
+    header, source = write_c(code_equations_of(path), tmp_path)
     for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
         result = subprocess.run([*command, "-c", str(source), "-o", str(tmp_path / "x.o")],
                                 capture_output=True, text=True)
@@ -23,12 +24,12 @@ def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
         assert result.stderr == ""
     # the header alone, included from C++, names only what the contract says
     user = tmp_path / "user.cpp"
-    user.write_text(f'#include "{header.name}"\nint main() {{ return {equations_of(path).model.name.upper()}_NQ > 0 ? 0 : 1; }}\n')
+    user.write_text(f'#include "{header.name}"\nint main() {{ return {code_equations_of(path).model.name.upper()}_NQ > 0 ? 0 : 1; }}\n')
     subprocess.run(["g++", *CXX_FLAGS[2:], "-I", str(tmp_path), "-c", str(user), "-o", str(tmp_path / "u.o")],
                    check=True, capture_output=True)
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXPANDABLE_SPECS, ids=lambda p: p.stem)
 def test_c_agrees_with_python(path, tmp_path):
     require_tool("gcc")
     eq = code_equations_of(path)

@@ -10,11 +10,11 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import SPECS_BUT_PANDA, SPECS, code_equations_of, equations_of
+from conftest import EXPANDABLE_SPECS, SPECS, code_equations_of, equations_of
 from generated import close, import_python, random_parameters, reference_functions
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXPANDABLE_SPECS, ids=lambda p: p.stem)
 def test_generated_python_matches_symbolic_result(path, tmp_path):
     eq = equations_of(path)  # the reference: expanded, lambdified by sympy
     module = import_python(code_equations_of(path), tmp_path)
@@ -43,7 +43,7 @@ def test_generated_python_matches_symbolic_result(path, tmp_path):
         assert close(module.forward_dynamics(q, qd, u, params), np.linalg.solve(D, B @ u - C @ qd - G - F), 1e-9)
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXPANDABLE_SPECS, ids=lambda p: p.stem)
 def test_generated_python_takes_batches(path, tmp_path):
     eq = code_equations_of(path)
     module = import_python(eq, tmp_path)
@@ -115,7 +115,7 @@ def test_generated_python_imports_without_sympy(tmp_path):
 def test_generated_python_is_clean_for_pyflakes(tmp_path):
     pyflakes = pytest.importorskip("pyflakes.api")
     from pyflakes.reporter import Reporter
-    for path in SPECS_BUT_PANDA:
+    for path in EXPANDABLE_SPECS:
         import_python(equations_of(path), tmp_path)
     messages = io.StringIO()
     count = sum(pyflakes.checkPath(str(p), Reporter(messages, messages)) for p in tmp_path.glob("*.py"))

@@ -47,7 +47,7 @@ def test_the_inverted_double_pendulum():
 
 
 @pytest.mark.parametrize("path", [p for p in ALL_SPECS if p.stem not in ("puma560", "panda", "scara", "arm3_symbolic",
-                                                                   "two_link_planar")],  # (slow: see the note)
+                                                                   "two_link_planar", "rx90")],  # (slow: see the note)
                          ids=lambda p: p.stem)
 def test_linearize_equals_central_differences_of_forward_dynamics(path, tmp_path):
     eq = derive_for_people(load_spec(path))

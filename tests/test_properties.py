@@ -10,7 +10,7 @@ import sympy as sp
 
 import numpy as np
 
-from conftest import EXPLICIT_SPECS, SPECS, SPECS_BUT_PANDA, equations_of
+from conftest import EXPLICIT_SPECS, SPECS, EXPANDABLE_SPECS, equations_of
 from generated import import_python, random_parameters
 from lagrangegen.algebra import E, Tape, to_engine
 from lagrangegen.check import check
@@ -34,7 +34,7 @@ def test_skew_symmetry_of_dD_dt_minus_2C(path):
     assert eq.D == eq.D.T
 
 
-@pytest.mark.parametrize("path", [p for p in SPECS_BUT_PANDA if p not in EXPLICIT_SPECS], ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", [p for p in EXPANDABLE_SPECS if p not in EXPLICIT_SPECS], ids=lambda p: p.stem)
 def test_skew_symmetry_of_chains_numerically(path, tmp_path):
     """dD/dt by central differences of the generated D; N = dD/dt - 2C must satisfy N + N^T = 0."""
     eq = equations_of(path)
@@ -51,7 +51,7 @@ def test_skew_symmetry_of_chains_numerically(path, tmp_path):
         assert np.abs(N + N.T).max() < 1e-6 * max(1.0, np.abs(D_dot).max())
 
 
-@pytest.mark.parametrize("path", SPECS_BUT_PANDA, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXPANDABLE_SPECS, ids=lambda p: p.stem)
 def test_check_passes_for_every_example(path):
     report = check(equations_of(path))
     assert report.ok, [f for f in report.findings if not f.ok]

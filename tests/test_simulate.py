@@ -90,6 +90,10 @@ def test_the_csv_names_its_columns_and_keeps_full_precision(run_cli, tmp_path):
 def test_every_spec_simulates_with_a_plot_and_an_animation(path, run_cli, tmp_path):
     missing = [p.name.text for p in load_spec(path).parameters if p.default is None]  # (arm3_symbolic's)
     values = ["--param", ", ".join(f"{name}=1" for name in missing)] if missing else []
+    if "coulomb:" in path.read_text() and "coulomb_smoothing:" not in path.read_text():  # (the RX-90's)
+        status, _, err = run_cli("simulate", path, "--duration", "0.4", *values)
+        assert status == 2 and ":16: chain link 1: Coulomb friction fc sign(q') jumps at rest" in err
+        return
     drawn = any(b.position is not None for b in derive_for_code(load_spec(path)).model.bodies)
     if not drawn:  # only kinetic terms (the belt drives): nothing to draw, said before anything runs
         status, _, err = run_cli("simulate", path, "--animate", tmp_path / "run.gif", *values)

@@ -115,7 +115,7 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
     acceleration a, in its own axes; then F = m a + w' x h + w x (w x h) and
     N = J w' + w x (J w) + h x a with the standard parameters (m, h = m c, J about the origin).
     The origins' velocities are never needed: the PUMA's inverse dynamics with general inertial
-    parameters 849 operations in the spatial form, XXX in this one."""
+    parameters (modified DH) 849 operations in the spatial form, 680 in this one."""
     parents = tree_parents(joints)
     zero = E.zeros(3, 1)
     base = (zero, zero, -gravity if gravity is not None else zero, E.zeros(3, 3))
