@@ -53,7 +53,7 @@ SPECS = ROOT / "specs"
 # URDFs, which it cannot read, or chains it takes longer than the time limit for
 REFERENCE_DERIVATIONS = ("puma560", "puma560_symbolic", "panda")
 PEOPLE = ("planar2r", "puma560", "panda", "chain12", "chain30")  # section 5's systems
-IDENTIFICATION = ("puma560", "puma560_symbolic", "panda", "ur5", "xarm7", "chain12")  # section 6's
+IDENTIFICATION = ("puma560", "puma560_symbolic", "rx90", "panda", "ur5", "xarm7", "chain12")  # section 6's
 URDF_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("xarm7", "xarm_description/urdf/xarm7.urdf"),
                ("allegro", "allegro_hand_description/urdf/allegro_right_hand.urdf"),
                ("baxter", "baxter_description/urdf/baxter.urdf")]
@@ -396,13 +396,13 @@ def right_angles_written_out(urdf: str) -> str:
     return re.sub(r'rpy="([^"]*)"', rewritten, urdf)
 
 
-def pinocchio_reference(label: str, path: Path):
+def pinocchio_reference(path: Path):
     """Pinocchio's model of a benchmark system: its own URDF parser for a URDF, else built from
-    the DH table (the symbolic PUMA: the numeric one, its defaults)."""
+    the DH table (symbolic parameters at their defaults)."""
     import pinocchio as pin
     if path.suffix == ".urdf":
         return pin.buildModelFromUrdf(str(path))
-    return pinocchio_model(path if label != "puma560_symbolic" else SPECS / "puma560.yaml")
+    return pinocchio_model(path)
 
 
 def per_call(function, repeat: int) -> float:
@@ -454,6 +454,8 @@ def main() -> None:
     symbolic = work / "puma560_symbolic.yaml"
     symbolic.write_text(symbolic_puma(SPECS / "puma560.yaml"))
     systems += [("puma560", SPECS / "puma560.yaml"), ("puma560_symbolic", symbolic), ("panda", SPECS / "panda.yaml")]
+    if options.identification:  # the RX-90 in its 78 symbolic standard parameters: SYMORO's benchmark
+        systems.append(("rx90", SPECS / "rx90.yaml"))
     robots = robots_folder()
     for label, robot in ([] if robots is None else URDF_ROBOTS):
         path = work / f"{label}.urdf"  # mimic joints as joints of their own: Pinocchio's C++ model reads no mimic
@@ -519,7 +521,7 @@ def main() -> None:
             continue
         pin_times = (None, None)
         if built is not None and not label.startswith("planar"):
-            write_pinocchio_model(pinocchio_reference(label, path), folder / "model.txt")
+            write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
             out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(max(repeat // nq, 20))],
                                  capture_output=True, text=True, check=True).stdout.split()
             pin_times = (float(out[0]), float(out[1]))
@@ -551,7 +553,7 @@ def main() -> None:
         batch_dcg = per_call(lambda: module.DCG(Q, V), 2 if options.quick else 5) / 10000
         pin_call = None
         if not label.startswith("planar"):
-            model = pinocchio_reference(label, path)
+            model = pinocchio_reference(path)
             data = model.createData()
             pin_call = per_call(lambda: (pin.crba(model, data, q), pin.computeCoriolisMatrix(model, data, q, v),
                                          pin.computeGeneralizedGravity(model, data, q)), 20000)
@@ -588,7 +590,7 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
         ours = identification_times(name, folder, states, repeat)
         reference = (None,) * 3
         if built is not None:
-            write_pinocchio_model(pinocchio_reference(label, path), folder / "model.txt")
+            write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
             out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
                                  capture_output=True, text=True, check=True).stdout.split()
             reference = tuple(float(x) for x in out[2:5])

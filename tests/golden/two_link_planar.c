@@ -47,22 +47,32 @@ static int two_link_planar_ldlt_factor(double *A)
     return 0;
 }
 
-/* Solves A x = b in place (x holds b) with A factored by ldlt_factor. */
-static void two_link_planar_ldlt_substitute(const double *A, double *x)
+/* Solves A X = B in place (X holds B, NQ x k row-major) with A factored by ldlt_factor: the k
+ * columns side by side in the innermost loops, each diagonal entry inverted once. */
+static void two_link_planar_ldlt_substitute(const double *A, double *X, int k)
 {
     const int n = TWO_LINK_PLANAR_NQ;
-    int i, k;
-    for (k = n - 1; k >= 0; --k) {  /* L^T y = b */
-        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
-            x[i] -= A[i * n + k] * x[k];
+    int i, j, c;
+    for (j = n - 1; j >= 0; --j) {  /* L^T Y = B */
+        for (i = two_link_planar_parent[j]; i >= 0; i = two_link_planar_parent[i]) {
+            const double a = A[i * n + j];
+            for (c = 0; c < k; ++c) {
+                X[i * k + c] -= a * X[j * k + c];
+            }
         }
     }
-    for (k = 0; k < n; ++k) {
-        x[k] /= A[k * n + k];
+    for (j = 0; j < n; ++j) {
+        const double inverse = 1.0 / A[j * n + j];
+        for (c = 0; c < k; ++c) {
+            X[j * k + c] *= inverse;
+        }
     }
-    for (k = 0; k < n; ++k) {  /* L x = y / d */
-        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
-            x[k] -= A[i * n + k] * x[i];
+    for (j = 0; j < n; ++j) {  /* L X = Y / d */
+        for (i = two_link_planar_parent[j]; i >= 0; i = two_link_planar_parent[i]) {
+            const double a = A[i * n + j];
+            for (c = 0; c < k; ++c) {
+                X[j * k + c] -= a * X[i * k + c];
+            }
         }
     }
 }
@@ -73,7 +83,7 @@ static int two_link_planar_ldlt_solve(double *A, double *x)
     if (two_link_planar_ldlt_factor(A) != 0) {
         return -1;
     }
-    two_link_planar_ldlt_substitute(A, x);
+    two_link_planar_ldlt_substitute(A, x, 1);
     return 0;
 }
 
@@ -186,9 +196,9 @@ void two_link_planar_B(const double *q, const two_link_planar_params *p, double 
     B[3] = 1.0;
 }
 
-int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd)
+/* As two_link_planar_forward_dynamics, leaving D's LDL^T factor in L (zeroed by the caller): linearize reuses it. */
+static int two_link_planar_forward_dynamics_factored(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd, double *L)
 {
-    double L[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ] = {0.0};  /* D; only its upper triangle is set and read */
     const double q1 = q[0];
     const double q2 = q[1];
     const double q1_dot = qd[0];
@@ -218,6 +228,12 @@ int two_link_planar_forward_dynamics(const double *q, const double *qd, const do
     qdd[0] = tau1 - (t8 + q2_dot*(-t5*q2_dot - t6) + t7*t0 + t7*m1*lc1 - t6*q2_dot);
     qdd[1] = tau2 - (t8 + t5*q1_dot*q1_dot);
 return two_link_planar_ldlt_solve(L, qdd);
+}
+
+int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd)
+{
+    double L[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ] = {0.0};  /* D; only its upper triangle is set and read */
+    return two_link_planar_forward_dynamics_factored(q, qd, u, p, qdd, L);
 }
 
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau)
@@ -550,44 +566,35 @@ void two_link_planar_input_jacobian(const double *q, const double *u, const two_
 
 int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B)
 {
-    const int n = TWO_LINK_PLANAR_NQ, m = TWO_LINK_PLANAR_NU;
-    double qdd[TWO_LINK_PLANAR_NQ], dtau_dq[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], dtau_dqd[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ];
-    double dBu_dq[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], L[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ], x[TWO_LINK_PLANAR_NQ];
-    double inputs[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NU];
+    enum { n = TWO_LINK_PLANAR_NQ, m = TWO_LINK_PLANAR_NU, k = 2 * TWO_LINK_PLANAR_NQ + TWO_LINK_PLANAR_NU };
+    double qdd[n], dtau_dq[n * n], dtau_dqd[n * n], dBu_dq[n * n], L[n * n] = {0.0};
+    double X[n * k];  /* D X = [d(B u)/dq - dtau/dq, -dtau/dqd, B]: the columns of dqdd/dx and dqdd/du */
+    double inputs[n * m];
     int i, j;
-    if (two_link_planar_forward_dynamics(q, qd, u, p, qdd) != 0) {
+    if (two_link_planar_forward_dynamics_factored(q, qd, u, p, qdd, L) != 0) {  /* L: D factored */
         return -1;
     }
     two_link_planar_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
     two_link_planar_input_jacobian(q, u, p, dBu_dq);
-    two_link_planar_D(q, p, L);
-    if (two_link_planar_ldlt_factor(L) != 0) {
-        return -1;
-    }
-    for (i = 0; i < 2 * n * 2 * n; ++i) {
-        A[i] = 0.0;
-    }
-    for (i = 0; i < n; ++i) {
-        A[i * 2 * n + n + i] = 1.0;
-    }
-    for (j = 0; j < 2 * n; ++j) {  /* D dqdd/dx_j = d(B u)/dx_j - dtau/dx_j */
-        for (i = 0; i < n; ++i) {
-            x[i] = j < n ? dBu_dq[i * n + j] - dtau_dq[i * n + j] : -dtau_dqd[i * n + j - n];
-        }
-        two_link_planar_ldlt_substitute(L, x);
-        for (i = 0; i < n; ++i) {
-            A[(n + i) * 2 * n + j] = x[i];
-        }
-    }
     two_link_planar_B(q, p, inputs);
-    for (j = 0; j < m; ++j) {  /* D dqdd/du_j = B e_j */
-        for (i = 0; i < n; ++i) {
-            B[i * m + j] = 0.0;
-            x[i] = inputs[i * m + j];
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            X[i * k + j] = dBu_dq[i * n + j] - dtau_dq[i * n + j];
+            X[i * k + n + j] = -dtau_dqd[i * n + j];
         }
-        two_link_planar_ldlt_substitute(L, x);
-        for (i = 0; i < n; ++i) {
-            B[(n + i) * m + j] = x[i];
+        for (j = 0; j < m; ++j) {
+            X[i * k + 2 * n + j] = inputs[i * m + j];
+        }
+    }
+    two_link_planar_ldlt_substitute(L, X, k);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < 2 * n; ++j) {
+            A[i * 2 * n + j] = j == n + i ? 1.0 : 0.0;
+            A[(n + i) * 2 * n + j] = X[i * k + j];
+        }
+        for (j = 0; j < m; ++j) {
+            B[i * m + j] = 0.0;
+            B[(n + i) * m + j] = X[i * k + 2 * n + j];
         }
     }
     return 0;
