@@ -214,3 +214,13 @@ def test_a_six_joint_arm_in_general_standard_parameters_takes_at_most_700_operat
     counts = {r.name: r.operation_counts() for r in routines(equations, CodeNames(equations))}
     operations, calls = counts["inverse_dynamics"]
     assert operations <= 700 and calls == 16  # sin and cos of q2..q6, sign of each rate
+
+
+def test_symbolic_inertial_parameters_agree_with_pinocchio(tmp_path):
+    """The PUMA (standard DH) with every link's mass, com and inertia symbolic: the recursions then
+    keep each revolute joint's d at the joint (model.chain._at_the_joint), checked here at the
+    parameters' defaults."""
+    from lagrangegen.examples import symbolic_puma
+    path = tmp_path / "puma560_symbolic.yaml"
+    path.write_text(symbolic_puma(SPECS / "puma560.yaml"))
+    compare_with_pinocchio(path, tmp_path, states=5)
