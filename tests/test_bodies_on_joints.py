@@ -120,6 +120,24 @@ def test_inertia_about_the_origin_is_moved_to_the_com(write_spec):
     assert all(canonical(sp.expand(a - b)) == 0 for a, b in zip(one.D, other.D))
 
 
+def test_a_motor_on_a_joint_adds_its_reflected_rotor_inertia(write_spec, tmp_path):
+    """A rotor of inertia Jm on the arm's joint through a gear of ratio n: D gains n^2 Jm at
+    (q1, q1), in both formulations, and the regressor gets the rotor's own column."""
+    geared = FURUTA.replace("{type: revolute, coordinate: q1, axis: [0, 0, 1]}",
+                            "{type: revolute, coordinate: q1, axis: [0, 0, 1], motor: {inertia: Jm, ratio: n}}")
+    geared = geared.replace("g: 9.81}", "g: 9.81, Jm: 0.00002, n: 30}")
+    plain = derive(build_model(load_spec(write_spec(FURUTA, "plain.yaml"))))
+    path = write_spec(geared, "geared.yaml")
+    Jm, n = sp.symbols("Jm n")
+    for equations in (derive(build_model(load_spec(path))), derive(build_model(load_spec(path), expanded=False))):
+        rotor = sp.Matrix([[n**2 * Jm, 0], [0, 0]])
+        assert all(canonical(sp.expand(e)) == 0 for e in equations.D - plain.D - rotor)
+    module = import_python(derive_for_code(load_spec(path)), tmp_path)
+    assert "motor_q1.J" in module.PARAMETER_VECTOR_NAMES and "other" not in module.PARAMETER_VECTOR_NAMES
+    q, qd, qdd = np.array([0.3, -0.4]), np.array([1.0, 2.0]), np.array([-0.5, 0.7])
+    assert np.allclose(module.regressor(q, qd, qdd) @ module.parameter_vector(), module.inverse_dynamics(q, qd, qdd))
+
+
 @pytest.mark.parametrize("change, message", [
     (("parent: arm", "parent: nothing"), "parent 'nothing' is not 'world'"),
     (("coordinate: q2, axis: [1, 0, 0]", "coordinate: q3, axis: [1, 0, 0]"), "'q3' is not among the coordinates"),
@@ -127,6 +145,13 @@ def test_inertia_about_the_origin_is_moved_to_the_com(write_spec):
     (("type: continuous", "type: floating"), "type must be revolute"),
     (("coordinate: q2, axis: [1, 0, 0], ", ""), "needs the key 'coordinate'"),
     (("    parent: arm\n", "    parent: pendulum\n"), "cycle"),
+    (("type: continuous, coordinate: q2, axis: [1, 0, 0]", "type: fixed, motor: {inertia: 1}"),
+     "a fixed joint has no motor"),
+    (("axis: [0, 0, 1]}\n    mass: m1\n    com: [lc1, 0, 0]\n    inertia: [I1x, I1y, I1z]\n  pendulum:",
+      "axis: [0, 0, 1], motor: {inertia: 1}}\n    mass: m1\n    com: [lc1, 0, 0]\n    inertia: [I1x, I1y, I1z]\n"
+      "  motor_q1:"), "'motor_q1' has the name of a body"),
+    (("coordinate: q1, axis: [0, 0, 1]}", "coordinate: q1, axis: [0, 0, 1], motor: {ratio: 2}}"),
+     "needs the key 'inertia'"),
 ])
 def test_malformed_joints_are_located(change, message, write_spec, run_cli):
     path = write_spec(FURUTA.replace(*change))

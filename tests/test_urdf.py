@@ -317,6 +317,11 @@ def test_a_description_from_a_urdf_with_a_sub_tree_motors_friction_and_symbolic_
         assert np.allclose(module.G(q, heavier), pin.computeGeneralizedGravity(reference, data, q), atol=1e-10)
         friction = np.array([0.5 * qd[0], 0, 0.1 * np.sign(qd[2]), 0, 0])
         assert np.allclose(module.F(q, qd), friction, atol=1e-12)
+        qdd = rng.uniform(-1, 1, 5)  # the rotor's inertia a parameter of its own in the regressor
+        tau = module.inverse_dynamics(q, qd, qdd, heavier)
+        assert np.allclose(tau, pin.rnea(reference, data, q, qd, qdd) + friction, atol=1e-10)
+        assert np.allclose(module.regressor(q, qd, qdd) @ module.parameter_vector(heavier), tau, atol=1e-10)
+    assert "motor_shoulder_pan_joint.J" in module.PARAMETER_VECTOR_NAMES and "other" not in module.PARAMETER_VECTOR_NAMES
 
 
 @pytest.mark.parametrize("line, message", [

@@ -18,7 +18,7 @@ from lagrangegen.model.inertia import about_origin, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, cross, point_height, point_jacobian,
                                           point_rate, rate, tidy, world_frame)
 from lagrangegen.model.namespace import SymbolTable
-from lagrangegen.spec.schema import BodySpec, JointSpec, RotationSpec
+from lagrangegen.spec.schema import BodySpec, Expr, JointSpec, RotationSpec
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -111,7 +111,27 @@ def build_bodies(specs, table: SymbolTable, gravity, frames: dict[str, Frame]):
 
     for name in on_joints:
         frame_of(name)
-    return tuple(build_body(b, table, gravity, frames) for b in specs), placements, frames
+    bodies = [build_body(b, table, gravity, frames) for b in specs]
+    names = {b.name.text for b in specs}
+    for spec in specs:
+        if spec.joint is not None and spec.joint.motor is not None:
+            bodies.append(rotor(spec, table))
+            if bodies[-1].name in names:
+                raise SpecError(spec.joint.motor.inertia.where, f"body {spec.name.text!r}: its motor's rotor "
+                                                                f"{bodies[-1].name!r} has the name of a body")
+    return tuple(bodies), placements, frames
+
+
+def rotor(spec: BodySpec, table: SymbolTable) -> Body:
+    """The rotor of the motor on a body's joint, `motor_<coordinate>`: turning about a fixed axis
+    at ratio times the joint's rate (as a chain link's motor), its kinetic energy J/2 (ratio q')^2."""
+    what = f"body {spec.name.text!r}: joint: motor"
+    motor, coordinate = spec.joint.motor, spec.joint.coordinate
+    rate = table.total_derivative(table.parse_position(Expr(coordinate.text, coordinate.where), what))
+    ratio = table.parse_position(motor.ratio, f"{what} ratio")
+    jacobian = E.Matrix([[to_engine(sp.diff(rate, v) * ratio) for v in table.velocities]])
+    inertia = E.Matrix([[table.engine_position(motor.inertia, f"{what} inertia")]])
+    return Body(f"motor_{coordinate.text}", E.Integer(0), None, jacobian, inertia, E.Integer(0))
 
 
 def in_space(gravity):
@@ -164,7 +184,11 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
         else:
             given = (com, turn * body.inertia * turn.T if body.inertia is not None else E.zeros(3, 3))
             inertia = about_origin(body.mass, *given)
-        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, inertia,
+        armature = E.Integer(0)
+        if spec.joint.motor is not None and index is not None:  # J (d rotor angle / dq)^2
+            rotor_body = by_name[f"motor_{spec.joint.coordinate.text}"]
+            armature = rotor_body.inertia[0, 0] * rotor_body.angular_jacobian[0, index]**2
+        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, inertia, armature,
                                     parent=position.get(placement.parent, -1), name=name, com_form=given))
     return _offsets_along_axes_moved(joints)
 

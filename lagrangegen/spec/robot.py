@@ -71,13 +71,10 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
             for parameter in new:
                 parameters.setdefault(parameter.name.text, parameter)
 
-    kinetic = list(robot.kinetic)
-    for text, (_, value) in per_joint("motors").items():
-        motor = reader.mapping(value, f"motor of {text!r}", ("inertia", "ratio"), required=("inertia",))
-        inertia = reader.expr(motor["inertia"], f"motor of {text!r}: inertia")
-        ratio = reader.expr(motor["ratio"], f"motor of {text!r}: ratio") if "ratio" in motor else None
-        reflected = f"({inertia.text})" + (f"*({ratio.text})**2" if ratio else "")
-        kinetic.append(Expr(f"{reflected}/2*dot({text})**2", inertia.where))  # the rotor turns at ratio q'
+    on_joint = {b.joint.coordinate.text: k for k, b in enumerate(bodies) if b.joint.coordinate is not None}
+    for text, (_, value) in per_joint("motors").items():  # a rotor on the joint, turning at ratio q'
+        k = on_joint[text]
+        bodies[k] = replace(bodies[k], joint=replace(bodies[k].joint, motor=reader.motor(value, f"motors: {text!r}")))
 
     dampers = {d.on.text: d for d in robot.dampers}
     for key, field in (("damping", "coefficient"), ("coulomb", "coulomb")):
@@ -92,7 +89,7 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
                    name=reader.system_name(top["name"]) if "name" in top else robot.name,
                    description=(reader.text(top["description"], "description") if "description" in top
                                 else robot.description),
-                   parameters=tuple(parameters.values()), bodies=tuple(bodies), kinetic=tuple(kinetic),
+                   parameters=tuple(parameters.values()), bodies=tuple(bodies),
                    dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
                    files=(str(file),), frames=reader.frames(top["frames"]) if "frames" in top else ())
     return validate(spec)

@@ -87,6 +87,7 @@ class JointSpec:
     # A planar joint, written in 2-D (origin xy and angle, a prismatic axis [x, y]) and embedded
     # here in 3-D: turning about z, its plane z = 0.
     planar: bool = False
+    motor: MotorSpec | None = None  # a rotor turning at ratio times the coordinate's rate
 
 
 @dataclass(frozen=True)
@@ -554,13 +555,13 @@ class _Reader:
 
     def joint(self, node: yaml.Node, what: str) -> JointSpec:
         what = f"{what}: joint"
-        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin"), required=("type",))
+        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin", "motor"), required=("type",))
         kind = self.text(keys["type"], f"{what} type")
         if kind not in ("revolute", "continuous", "prismatic", "fixed"):
             self.fail(keys["type"], f"{what}: type must be revolute, continuous, prismatic or fixed, not {kind!r}")
         kind = "revolute" if kind == "continuous" else kind
         if kind == "fixed":
-            for key in ("coordinate", "axis"):
+            for key in ("coordinate", "axis", "motor"):
                 if key in keys:
                     self.fail(keys[key], f"{what}: a fixed joint has no {key}")
         elif "coordinate" not in keys:
@@ -591,7 +592,8 @@ class _Reader:
         return JointSpec(
             where=location(self.path, node), type=kind,
             coordinate=self.name_reference(keys["coordinate"], f"{what} coordinate") if "coordinate" in keys else None,
-            axis=axis, xyz=xyz, rpy=rpy, planar=planar)
+            axis=axis, xyz=xyz, rpy=rpy, planar=planar,
+            motor=self.motor(keys["motor"], what) if "motor" in keys else None)
 
     def planar_on_joint(self, body: BodySpec, node: yaml.Node, keys: dict, what: str) -> BodySpec:
         """A body on a joint given in 2-D (its com [x, y], inertia a scalar, or a planar joint),
@@ -688,12 +690,7 @@ class _Reader:
                                     f"give a constant part as 'offset'")
         if "coulomb_smoothing" in keys and "coulomb" not in keys:
             self.fail(keys["coulomb_smoothing"], f"{what}: coulomb_smoothing goes with coulomb")
-        motor = None
-        if "motor" in keys:
-            parts = self.mapping(keys["motor"], f"{what}: motor", ("inertia", "ratio"), required=("inertia",))
-            motor = MotorSpec(self.expr(parts["inertia"], f"{what}: motor inertia"),
-                              self.expr(parts["ratio"], f"{what}: motor ratio") if "ratio" in parts
-                              else Expr("1", location(self.path, parts["inertia"])))
+        motor = self.motor(keys["motor"], what) if "motor" in keys else None
         if "com" in keys and "first_moment" in keys:
             self.fail(keys["first_moment"], f"{what}: give 'com' or 'first_moment' (m c), not both")
         about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else (
@@ -721,6 +718,12 @@ class _Reader:
             else None,
             inertia_about=about,
         )
+
+    def motor(self, node: yaml.Node, what: str) -> MotorSpec:
+        parts = self.mapping(node, f"{what}: motor", ("inertia", "ratio"), required=("inertia",))
+        return MotorSpec(self.expr(parts["inertia"], f"{what}: motor inertia"),
+                         self.expr(parts["ratio"], f"{what}: motor ratio") if "ratio" in parts
+                         else Expr("1", location(self.path, parts["inertia"])))
 
     def check_frames(self, spec: Spec) -> None:
         links = {f"link{i + 1}" for i in range(len(spec.chain.links))} if spec.chain else set()
