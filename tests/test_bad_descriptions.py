@@ -58,6 +58,8 @@ CASES = {
                                  "  links: [{coordinate: q1}]\n", 5, 11, "needs the key 'joint'"),
     "revolute link with theta": ("name: broken\nparameters: {g: 9.81}\nchain:\n  convention: dh\n"
                                  "  links: [{joint: revolute, coordinate: q1, theta: 1}]\n", 5, 52, "give a constant part as 'offset'"),
+    "com moving within its link": (_LINK.format("mass: 1, com: [q1, 0, 0]"), 5, 60,
+                                   "com must not depend on the coordinates"),
     "first moment and com": (_LINK.format("first_moment: [1, 0, 0], com: [0, 0, 0], mass: 1"), 5, 59,
                              "give 'com' or 'first_moment' (m c), not both"),
     "first moment without a mass": (_LINK.format("first_moment: [1, 0, 0]"), 5, 59, "a first moment m c needs a mass"),

@@ -145,6 +145,7 @@ def test_a_motor_on_a_joint_adds_its_reflected_rotor_inertia(write_spec, tmp_pat
     (("type: continuous", "type: floating"), "type must be revolute"),
     (("coordinate: q2, axis: [1, 0, 0], ", ""), "needs the key 'coordinate'"),
     (("    parent: arm\n", "    parent: pendulum\n"), "cycle"),
+    (("com: [0, 0, -lc2]", "com: [0, 0, -lc2*cos(q1)]"), "com must not depend on the coordinates"),
     (("type: continuous, coordinate: q2, axis: [1, 0, 0]", "type: fixed, motor: {inertia: 1}"),
      "a fixed joint has no motor"),
     (("axis: [0, 0, 1]}\n    mass: m1\n    com: [lc1, 0, 0]\n    inertia: [I1x, I1y, I1z]\n  pendulum:",

@@ -175,7 +175,9 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             if len(moving) != 1:
                 return None
             coordinate, index = moving[0], table.q.index(moving[0])
-        com = (E.Matrix([table.engine_position(e, f"body {name!r}: com") for e in spec.com]) if spec.com
+        for e in (*([spec.mass] if spec.mass else []), *(spec.inertia or ())):  # a rigid link's (see engine_constant)
+            table.engine_constant(e, f"body {name!r}: {'mass' if e is spec.mass else 'inertia'}")
+        com = (E.Matrix([table.engine_constant(e, f"body {name!r}: com") for e in spec.com]) if spec.com
                else E.zeros(3, 1))
         turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
         given = None

@@ -209,17 +209,17 @@ def link_inertia(link: LinkSpec, table: SymbolTable, what: str) -> tuple:
     """(the link's standard triple in its own frame, its com form (com, inertia about it) where
     given so, else None) (model.inertia): from mass, com and inertia about the com, or from the
     standard form as given, the first moment (or com) and the inertia about the origin."""
-    mass = table.engine_position(link.mass, f"{what}: mass") if link.mass is not None else E.Integer(0)
+    mass = table.engine_constant(link.mass, f"{what}: mass") if link.mass is not None else E.Integer(0)
     rotational = E.zeros(3, 3)
     if link.inertia is not None:
-        rotational = inertia_matrix([table.engine_position(e, f"{what}: inertia") for e in link.inertia],
+        rotational = inertia_matrix([table.engine_constant(e, f"{what}: inertia") for e in link.inertia],
                                     link.inertia_where, f"{what}: inertia")
     if link.first_moment is not None:
-        moment = E.Matrix([table.engine_position(e, f"{what}: first_moment") for e in link.first_moment])
+        moment = E.Matrix([table.engine_constant(e, f"{what}: first_moment") for e in link.first_moment])
         if mass == 0 and any(e != 0 for e in moment):
             raise SpecError(link.first_moment[0].where, f"{what}: a first moment m c needs a mass (the link has none)")
         return (mass, moment, rotational), None
-    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
+    com = E.Matrix([table.engine_constant(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
     if link.inertia_about == "origin":
         return (mass, com * mass, rotational), None
     return about_origin(mass, com, rotational), (com, rotational)

@@ -129,6 +129,15 @@ class SymbolTable:
     def engine_position(self, expr: Expr, what: str):
         return to_engine(self.parse_position(expr, what))
 
+    def engine_constant(self, expr: Expr, what: str):
+        """A quantity of a link given in the link's own frame (mass, com, inertia): one that
+        changed with the coordinates would move within the link, which the recursions (a link
+        is rigid) do not see."""
+        value = self.parse_position(expr, what)
+        if value.free_symbols & set(self.coordinates):
+            raise SpecError(expr.where, f"{what} must not depend on the coordinates: it is fixed in its own frame")
+        return to_engine(value)
+
     # -- Namespace protocol -------------------------------------------------------------------
 
     def value(self, name: str, where: Location) -> sp.Expr:
