@@ -359,6 +359,7 @@ void two_link_planar_regressor(const double *q, const double *qd, const double *
     Y[5] = 0.0;
     const double t15 = q2_ddot + q1_ddot;
     Y[7] = t15;
+    Y[3] = t15;
     const double sin_q1 = sin(q1);
     const double cos_q1 = cos(q1);
     const double sin_q2 = sin(q2);
@@ -376,7 +377,6 @@ void two_link_planar_regressor(const double *q, const double *qd, const double *
     const double t13 = t3*q2_dot;
     const double t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13);
     Y[6] = t3*t10 + t11*(t14 + g);
-    Y[3] = t15;
     Y[2] = t4*t10 + t12*(t14 + g);
     Y[1] = q1_ddot;
     const double t0 = lc1*sin_q1;
@@ -413,6 +413,7 @@ void two_link_planar_base_regressor(const double *q, const double *qd, const dou
     Yb[5] = 0.0;
     const double t15 = q2_ddot + q1_ddot;
     Yb[7] = t15;
+    Yb[3] = t15;
     const double sin_q1 = sin(q1);
     const double cos_q1 = cos(q1);
     const double sin_q2 = sin(q2);
@@ -430,7 +431,6 @@ void two_link_planar_base_regressor(const double *q, const double *qd, const dou
     const double t13 = t3*q2_dot;
     const double t14 = t12*q1_ddot + q2_dot*(t3*q1_dot + t13) + t11*q2_ddot + q1_dot*(t4*q1_dot + t13);
     Yb[6] = t3*t10 + t11*(t14 + g);
-    Yb[3] = t15;
     Yb[2] = t4*t10 + t12*(t14 + g);
     Yb[1] = q1_ddot;
     const double t0 = lc1*sin_q1;
@@ -489,16 +489,16 @@ void two_link_planar_inverse_dynamics_derivatives(const double *q, const double 
     const double t86 = m2*t78;
     const double t87 = m2*t72;
     dtau_dqd[3] = t84*t86 + t85*t87;
+    const double t46 = l1*cos_q1;
+    const double t79 = (t46 + t78)*m2;
     const double t43 = -l1*sin_q1;
     const double t75 = t43 + t72;
+    const double t83 = m2*t75;
+    dtau_dqd[1] = t79*t84 + t83*t85;
     const double t77 = t74 + t76*t75;
-    const double t46 = l1*cos_q1;
     const double t52 = -t46;
     const double t82 = t81 + (t80 + t52)*t76;
     dtau_dqd[2] = t77*t86 + t87*t82;
-    const double t79 = (t46 + t78)*m2;
-    const double t83 = m2*t75;
-    dtau_dqd[1] = t79*t84 + t83*t85;
     dtau_dqd[0] = t79*t77 + t83*t82;
     const double t5 = t44 - t45;
     const double t6 = t5*lc2;
@@ -537,6 +537,9 @@ void two_link_planar_inverse_dynamics_derivatives(const double *q, const double 
     const double t35 = (t40 - t39)*lc2;
     const double t37 = (t62 + t63)*t35;
     dtau_dq[3] = t68 + t50*t33 + t1*t37 + t70*t23 + t29*q1_ddot + t71;
+    const double t66 = 2.0*q1_ddot;
+    const double t67 = t54*t66 + t12;
+    dtau_dq[1] = t57*t66 + t47*t33 + t2*t37 + t67*t16 + t29*q2_ddot + t68;
     const double t65 = m2*t64;
     const double t22 = t41 - t38;
     const double t24 = lc2*t22;
@@ -547,9 +550,6 @@ void two_link_planar_inverse_dynamics_derivatives(const double *q, const double 
     const double t34 = (t38 - t41)*lc2;
     const double t36 = (t62 + t63)*t34 - m2*t43*t59;
     dtau_dq[2] = t1*t36 + t24*t65 + t50*t32 + t28*q1_ddot + t70*t22 + t71;
-    const double t66 = 2.0*q1_ddot;
-    const double t67 = t54*t66 + t12;
-    dtau_dq[1] = t57*t66 + t47*t33 + t2*t37 + t67*t16 + t29*q2_ddot + t68;
     dtau_dq[0] = t47*(t32 + t27*t66) + t27*t65 + t67*t17 + t28*q2_ddot + t2*t36 - g*m1*lc1*sin_q1;
 }
 
