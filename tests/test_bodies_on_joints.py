@@ -138,6 +138,25 @@ def test_a_motor_on_a_joint_adds_its_reflected_rotor_inertia(write_spec, tmp_pat
     assert np.allclose(module.regressor(q, qd, qdd) @ module.parameter_vector(), module.inverse_dynamics(q, qd, qdd))
 
 
+def test_standard_inertial_parameters_of_a_body_on_a_joint(write_spec, tmp_path):
+    """The pendulum given by its first moment m c and its inertia about its frame's origin: the
+    same D, C, G in both formulations, and the same generated inverse dynamics and parameter vector."""
+    standard = FURUTA.replace("    com: [0, 0, -lc2]\n    inertia: [Jxx, Jyy, Jzz]\n",
+                              "    first_moment: [0, 0, -m2*lc2]\n    inertia: [Jxx + m2*lc2**2, Jyy + m2*lc2**2, Jzz]\n")
+    assert standard != FURUTA
+    given, path = write_spec(FURUTA, "given.yaml"), write_spec(standard, "standard.yaml")
+    for expanded in (True, False):
+        one, other = (derive(build_model(load_spec(p), expanded=expanded)) for p in (given, path))
+        for name in ("D", "C", "G"):
+            assert all(canonical(sp.expand(a - b)) == 0 for a, b in zip(getattr(one, name), getattr(other, name)))
+    (tmp_path / "a").mkdir(), (tmp_path / "b").mkdir()
+    a = import_python(derive_for_code(load_spec(given)), tmp_path / "a")
+    b = import_python(derive_for_code(load_spec(path)), tmp_path / "b")
+    q, qd, qdd = np.array([0.3, -0.4]), np.array([1.0, 2.0]), np.array([-0.5, 0.7])
+    assert np.allclose(a.inverse_dynamics(q, qd, qdd), b.inverse_dynamics(q, qd, qdd), atol=1e-13)
+    assert np.allclose(a.parameter_vector(), b.parameter_vector(), atol=1e-13)
+
+
 @pytest.mark.parametrize("change, message", [
     (("parent: arm", "parent: nothing"), "parent 'nothing' is not 'world'"),
     (("coordinate: q2, axis: [1, 0, 0]", "coordinate: q3, axis: [1, 0, 0]"), "'q3' is not among the coordinates"),
@@ -146,6 +165,9 @@ def test_a_motor_on_a_joint_adds_its_reflected_rotor_inertia(write_spec, tmp_pat
     (("coordinate: q2, axis: [1, 0, 0], ", ""), "needs the key 'coordinate'"),
     (("    parent: arm\n", "    parent: pendulum\n"), "cycle"),
     (("com: [0, 0, -lc2]", "com: [0, 0, -lc2*cos(q1)]"), "com must not depend on the coordinates"),
+    (("com: [0, 0, -lc2]", "first_moment: [0, 0, -lc2]\n    com: [0, 0, 0]"), "give 'com' or 'first_moment'"),
+    (("com: [0, 0, -lc2]", "first_moment: [0, 0, -m2*lc2]\n    inertia_about: com"), "inertia_about: origin"),
+    (("com: [0, 0, -lc2]", "first_moment: [0, 0, q1]"), "first_moment must not depend on the coordinates"),
     (("type: continuous, coordinate: q2, axis: [1, 0, 0]", "type: fixed, motor: {inertia: 1}"),
      "a fixed joint has no motor"),
     (("axis: [0, 0, 1]}\n    mass: m1\n    com: [lc1, 0, 0]\n    inertia: [I1x, I1y, I1z]\n  pendulum:",

@@ -14,7 +14,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
-from lagrangegen.model.inertia import about_origin, moved
+from lagrangegen.model.inertia import about_origin, com_form, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, cross, point_height, point_jacobian,
                                           point_rate, rate, tidy, world_frame)
 from lagrangegen.model.namespace import SymbolTable
@@ -181,7 +181,11 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
                else E.zeros(3, 1))
         turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
         given = None
-        if spec.inertia is not None and spec.inertia_about == "origin":  # as given (in the frame's axes)
+        if spec.first_moment is not None:  # the standard form, as given (the inertia in the frame's axes)
+            moment = E.Matrix([table.engine_constant(e, f"body {name!r}: first_moment") for e in spec.first_moment])
+            rotational = turn * _inertia_matrix(spec, table) * turn.T if spec.inertia is not None else E.zeros(3, 3)
+            inertia = (body.mass, moment, rotational)
+        elif spec.inertia is not None and spec.inertia_about == "origin":  # as given (in the frame's axes)
             inertia = (body.mass, com * body.mass, turn * _inertia_matrix(spec, table) * turn.T)
         else:
             given = (com, turn * body.inertia * turn.T if body.inertia is not None else E.zeros(3, 3))
@@ -260,6 +264,11 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
     if spec.frame is not None:
         return _body_on_frame(spec, table, frames[spec.frame.text], mass, com, inertia)
     if spec.joint is not None:
+        if spec.first_moment is not None:  # the standard form: the com is m c / m
+            moment = E.Matrix([table.engine_constant(e, f"{what}: first_moment") for e in spec.first_moment])
+            if mass == 0 and any(e != 0 for e in moment):
+                raise SpecError(spec.first_moment[0].where, f"{what}: a first moment m c needs a mass (it has none)")
+            com = com_form((mass, moment, E.zeros(3, 3)))[0]
         if inertia is not None and spec.inertia_about == "origin":
             inertia = _about_com(inertia, mass, com, spec, table, what)
         return _body_on_frame(spec, table, frames[spec.name.text], mass, com, inertia)

@@ -106,6 +106,7 @@ class BodySpec:
     parent: Name | None = None
     joint: JointSpec | None = None
     inertia_about: str = "com"
+    first_moment: tuple[Expr, ...] | None = None  # m c instead of com (a spatial body on a joint)
 
 
 @dataclass(frozen=True)
@@ -507,7 +508,7 @@ class _Reader:
     def body(self, name: Name, node: yaml.Node) -> BodySpec:
         what = f"body {name.text!r}"
         keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia", "frame", "parent", "joint",
-                                         "inertia_about"))
+                                         "inertia_about", "first_moment"))
         if "frame" in keys and "angle" in keys:
             self.fail(keys["angle"], f"{what}: a body on a chain link's frame is spatial: give 'rotation', not 'angle'")
         if "angle" in keys and "rotation" in keys:
@@ -520,9 +521,9 @@ class _Reader:
                                      "frame) or nothing, not 'angle'")
         if "inertia_about" in keys and not on_joint:
             self.fail(keys["inertia_about"], f"{what}: inertia_about goes with a body on a joint")
-        about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else "com"
-        if about not in ("com", "origin"):
-            self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
+        if "first_moment" in keys and not on_joint:
+            self.fail(keys["first_moment"], f"{what}: first_moment goes with a body on a joint (or a chain link)")
+        about = self.inertia_about(keys, what)
         inertia = None
         joint = self.joint(keys["joint"], what) if "joint" in keys else None
         com_size = len(self.sequence(keys["com"], f"{what}: com")) if "com" in keys else None
@@ -533,6 +534,8 @@ class _Reader:
                                    spatial="rotation" in keys or (on_joint and not planar))
             if "angle" not in keys and "rotation" not in keys and not on_joint:
                 self.fail(keys["inertia"], f"{what}: an inertia needs an 'angle' (planar) or a 'rotation' (spatial)")
+        if planar and "first_moment" in keys:
+            self.fail(keys["first_moment"], f"{what}: first_moment goes with a spatial body on a joint")
         if on_joint and com_size is not None and com_size != (2 if planar else 3):
             self.fail(keys["com"], f"{what}: the com of a body on a {'planar' if planar else 'spatial'} joint has "
                                    f"{2 if planar else 3} components, in its own frame")
@@ -550,6 +553,8 @@ class _Reader:
             joint=joint if joint is not None else (
                 JointSpec(location(self.path, node), "fixed", None, None, None, None) if on_joint else None),
             inertia_about=about,
+            first_moment=self.exprs(keys["first_moment"], f"{what}: first_moment", (3,)) if "first_moment" in keys
+            else None,
         )
         return self.planar_on_joint(body, node, keys, what) if planar else body
 
@@ -691,17 +696,7 @@ class _Reader:
         if "coulomb_smoothing" in keys and "coulomb" not in keys:
             self.fail(keys["coulomb_smoothing"], f"{what}: coulomb_smoothing goes with coulomb")
         motor = self.motor(keys["motor"], what) if "motor" in keys else None
-        if "com" in keys and "first_moment" in keys:
-            self.fail(keys["first_moment"], f"{what}: give 'com' or 'first_moment' (m c), not both")
-        about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else (
-            "origin" if "first_moment" in keys else "com")
-        if about not in ("com", "origin"):
-            self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
-        if about == "com" and "first_moment" in keys:
-            self.fail(keys["inertia_about"], f"{what}: with 'first_moment' (the standard form) the inertia is about "
-                                             "the link frame's origin: inertia_about: origin, or give 'com'")
-        if "first_moment" in keys and "mass" not in keys:
-            self.fail(keys["first_moment"], f"{what}: a first moment m c needs a mass")
+        about = self.inertia_about(keys, what)
         optional = lambda key: self.expr(keys[key], f"{what}: {key}") if key in keys else None
         return LinkSpec(
             where=location(self.path, node),
@@ -718,6 +713,22 @@ class _Reader:
             else None,
             inertia_about=about,
         )
+
+    def inertia_about(self, keys: dict, what: str) -> str:
+        """Where a link's or a body's inertia is taken about: com, or origin (the default with
+        first_moment, the standard form); with the checks that go with first_moment."""
+        if "com" in keys and "first_moment" in keys:
+            self.fail(keys["first_moment"], f"{what}: give 'com' or 'first_moment' (m c), not both")
+        about = self.text(keys["inertia_about"], f"{what}: inertia_about") if "inertia_about" in keys else (
+            "origin" if "first_moment" in keys else "com")
+        if about not in ("com", "origin"):
+            self.fail(keys["inertia_about"], f"{what}: inertia_about must be com or origin, not {about!r}")
+        if about == "com" and "first_moment" in keys:
+            self.fail(keys["inertia_about"], f"{what}: with 'first_moment' (the standard form) the inertia is about "
+                                             "the frame's origin: inertia_about: origin, or give 'com'")
+        if "first_moment" in keys and "mass" not in keys:
+            self.fail(keys["first_moment"], f"{what}: a first moment m c needs a mass")
+        return about
 
     def motor(self, node: yaml.Node, what: str) -> MotorSpec:
         parts = self.mapping(node, f"{what}: motor", ("inertia", "ratio"), required=("inertia",))
