@@ -348,6 +348,19 @@ PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR
                      "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DNDEBUG"]
 
 
+def built_pinocchio_timing(cpp: tuple[subprocess.Popen, Path] | None) -> Path | None:
+    """The binary of build_pinocchio_timing once g++ has finished, or None (not started, or it
+    failed: then said so)."""
+    if cpp is None:
+        return None
+    process, binary = cpp
+    _, error = process.communicate()
+    if process.returncode == 0:
+        return binary
+    print("(Pinocchio C++ did not build: " + error.strip().splitlines()[-1] + ")" if error else "")
+    return None
+
+
 def build_pinocchio_timing(folder: Path) -> tuple[subprocess.Popen, Path] | None:
     """Start g++ -O2 on benchmarks/pinocchio_timing.cpp (header-only Pinocchio takes minutes)."""
     prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include"
@@ -501,13 +514,7 @@ def main() -> None:
     from lagrangegen.spec import load_spec
     print(f"{'system':17} {'D+C+G [us]':>10} {'DCG [us]':>9} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8}"
           f" {'D+C+G/pin':>9} {'DCG/pin':>8} {'fwd/aba':>8} {'gcc [s]':>8}")
-    built = None
-    if cpp is not None:
-        process, binary = cpp
-        _, error = process.communicate()
-        built = binary if process.returncode == 0 else None
-        if built is None:
-            print("(Pinocchio C++ did not build: " + error.strip().splitlines()[-1] + ")" if error else "")
+    built = built_pinocchio_timing(cpp)
     repeat = 200 if options.quick else 2000
     for label, path in systems:
         folder = work / label
@@ -572,11 +579,7 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
     print("\n== 6. Inverse dynamics, regressor, linearize: operations, and C per call vs Pinocchio C++ ==")
     print(f"{'system':17} {'derive C [s]':>12} {'ID ops':>7} {'Y ops':>7} {'dID ops':>8} {'ID [us]':>8} {'Y [us]':>7}"
           f" {'lin [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8}")
-    built = None
-    if cpp is not None:
-        process, binary = cpp
-        _, error = process.communicate()
-        built = binary if process.returncode == 0 else None
+    built = built_pinocchio_timing(cpp)
     for label, path in systems:
         folder = work / f"{label}_identification"
         folder.mkdir(exist_ok=True)

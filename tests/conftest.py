@@ -100,6 +100,17 @@ def pinocchio_chains(seeds: tuple[int, int]) -> list[tuple[str, object]]:
         (f"random_{convention}_{seed}", (seed, convention)) for seed in seeds for convention in ("dh", "modified_dh")]
 
 
+def generated_and_pinocchio(name: str, source, folder: Path):
+    """For one of `pinocchio_chains`: (the generated Python module, the compiled C (CModel), and
+    Pinocchio's model of it with its data)."""
+    from generated import CModel, import_python
+    from lagrangegen.examples import pinocchio_model
+    path = chain_path(name, source, folder)
+    equations = derive_for_code(load_spec(path))
+    model = pinocchio_model(path)
+    return import_python(equations, folder), CModel(equations, folder), model, model.createData()
+
+
 def chain_path(name: str, source, folder: Path, extra: str = "") -> Path:
     """The description of one of `pinocchio_chains`: a random chain written to `folder` (with
     `extra` appended), a spec as it is."""

@@ -10,11 +10,8 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import chain_path, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
+from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
-from lagrangegen.examples import pinocchio_model
-from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
 
@@ -44,12 +41,8 @@ def c_inverse_dynamics_derivatives(c: CModel, q, qd, qdd, params):
 
 @pytest.mark.parametrize("name, source", pinocchio_chains((10, 11)), ids=lambda x: x if isinstance(x, str) else "")
 def test_derivatives_equal_pinocchios(name, source, tmp_path):
-    path = chain_path(name, source, tmp_path)
-    equations = derive_for_code(load_spec(path))
-    python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
+    python, c, model, data = generated_and_pinocchio(name, source, tmp_path)
     params = c.params()
-    model = pinocchio_model(path)
-    data = model.createData()
     n = model.nq
     rng = np.random.default_rng(12)
     for _ in range(4):

@@ -7,11 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import chain_path, pinocchio_chains, ALL_SPECS, code_equations_of
-from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
-from lagrangegen.examples import pinocchio_model
-from lagrangegen.spec import load_spec
+from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, code_equations_of
+from generated import import_python
 
 pin = pytest.importorskip("pinocchio")
 
@@ -19,12 +16,8 @@ pin = pytest.importorskip("pinocchio")
 
 @pytest.mark.parametrize("name, source", pinocchio_chains((3, 4)), ids=lambda x: x if isinstance(x, str) else "")
 def test_energies_equal_pinocchios(name, source, tmp_path):
-    path = chain_path(name, source, tmp_path)
-    equations = derive_for_code(load_spec(path))
-    python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
+    python, c, model, data = generated_and_pinocchio(name, source, tmp_path)
     params = c.params()
-    model = pinocchio_model(path)
-    data = model.createData()
     rng = np.random.default_rng(15)
     for _ in range(10):
         q, v = rng.uniform(-np.pi, np.pi, model.nq), rng.uniform(-2, 2, model.nq)

@@ -8,11 +8,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import chain_path, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
+from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.derive.regressor import STANDARD, base_parameters
-from lagrangegen.examples import pinocchio_model, robots_folder
+from lagrangegen.examples import robots_folder
 from lagrangegen.spec import load_spec
 
 pin = pytest.importorskip("pinocchio")
@@ -42,11 +42,7 @@ def pinocchio_in_our_frames(model, data, q, qd, qdd, placements):
 
 @pytest.mark.parametrize("name, source", pinocchio_chains((8, 9)), ids=lambda x: x if isinstance(x, str) else "")
 def test_regressor_of_chains_equals_pinocchios(name, source, tmp_path):
-    path = chain_path(name, source, tmp_path)
-    equations = derive_for_code(load_spec(path))
-    python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)
-    model = pinocchio_model(path)
-    data = model.createData()
+    python, c, model, data = generated_and_pinocchio(name, source, tmp_path)
     # the link frames (frames linkN of pinocchio_model): standard DH's far-end ones, else the joints'
     placements = {model.frames[model.getFrameId(f"link{j}")].parentJoint: model.frames[model.getFrameId(f"link{j}")].placement
                   for j in range(1, model.njoints)}

@@ -34,7 +34,6 @@ def as_is(quantity, label=None):
 VELOCITY = ("w", "v")  # the link's angular and linear velocity
 ACCELERATION = ("dw", "dv")  # their rates at q'' = 0 (with gravity: the base accelerating up)
 CLASSICAL = ("w", "dw", "a")  # angular velocity and acceleration, the origin's acceleration
-MOMENTUM = ("L", "p")  # angular and linear momentum
 FORCE = ("n", "f")  # the torque and force that move the link alone
 SUBTREE_FORCE = ("nc", "fc")  # the same for the link and all it carries
 INERTIA = ("m", "h", "I")  # mass, first moment m c, rotational inertia about the origin
@@ -44,7 +43,6 @@ MEANINGS = {
     "dw": "angular acceleration at zero joint accelerations", "dv": "linear acceleration at zero joint accelerations (gravity: the base accelerating up)",
     "a": "acceleration of the origin (gravity: the base accelerating up)",
     "U": "acceleration of a point per its position from the origin, [dw]x + [w]x [w]x",
-    "L": "angular momentum about the origin", "p": "linear momentum",
     "n": "torque on the link alone", "f": "force on the link alone",
     "nc": "torque on the link and all it carries", "fc": "force on the link and all it carries",
     "m": "mass", "h": "first moment of mass m c", "I": "inertia about the origin",

@@ -181,8 +181,8 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
 
 
 # How the kinds of named quantities (emit.named) are typeset: the head, before link and component.
-_HEADS = {"w": r"\omega", "v": "v", "dw": r"\dot{\omega}", "dv": r"\dot{v}", "a": "a", "U": "U", "L": "L", "p": "p",
-          "n": "n", "f": "f", "nc": "n^{c}", "fc": "f^{c}", "m": "m", "h": "h", "I": "I", "mc": "m^{c}", "hc": "h^{c}",
+_HEADS = {"w": r"\omega", "v": "v", "dw": r"\dot{\omega}", "dv": r"\dot{v}", "a": "a", "U": "U", "n": "n",
+          "f": "f", "nc": "n^{c}", "fc": "f^{c}", "m": "m", "h": "h", "I": "I", "mc": "m^{c}", "hc": "h^{c}",
           "Ic": "I^{c}", "t": "t"}
 
 

@@ -175,8 +175,6 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             if len(moving) != 1:
                 return None
             coordinate, index = moving[0], table.q.index(moving[0])
-        for e in (*([spec.mass] if spec.mass else []), *(spec.inertia or ())):  # a rigid link's (see engine_constant)
-            table.engine_constant(e, f"body {name!r}: {'mass' if e is spec.mass else 'inertia'}")
         com = (E.Matrix([table.engine_constant(e, f"body {name!r}: com") for e in spec.com]) if spec.com
                else E.zeros(3, 1))
         turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
@@ -258,9 +256,10 @@ def axis_rotation(axis, angle):
 def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Frame]) -> Body:
     what = f"body {spec.name.text!r}"
     q = E.Matrix(table.q)
-    mass = table.engine_position(spec.mass, f"{what}: mass") if spec.mass else E.Integer(0)
+    value = _reader_of(spec, table)
+    mass = value(spec.mass, f"{what}: mass") if spec.mass else E.Integer(0)
     inertia = _inertia_matrix(spec, table) if spec.inertia is not None else None
-    com = E.Matrix([table.engine_position(e, f"{what}: com") for e in spec.com]) if spec.com else None
+    com = E.Matrix([value(e, f"{what}: com") for e in spec.com]) if spec.com else None
     if spec.frame is not None:
         return _body_on_frame(spec, table, frames[spec.frame.text], mass, com, inertia)
     if spec.joint is not None:
@@ -365,4 +364,10 @@ def inertia_matrix(values: list, where, what: str):
 
 def _inertia_matrix(spec: BodySpec, table: SymbolTable):
     what = f"body {spec.name.text!r}: inertia"
-    return inertia_matrix([table.engine_position(e, what) for e in spec.inertia], spec.inertia_where, what)
+    return inertia_matrix([_reader_of(spec, table)(e, what) for e in spec.inertia], spec.inertia_where, what)
+
+
+def _reader_of(spec: BodySpec, table: SymbolTable):
+    """How a body's mass, com and inertia are read: those of a body on a joint are fixed in its
+    own frame (SymbolTable.engine_constant); a body in the world or on a link's frame may move."""
+    return table.engine_constant if spec.joint is not None else table.engine_position
