@@ -68,7 +68,7 @@ def check(equations: Equations, step=no_progress) -> Report:
     properties = (
         lambda: _real_values(equations, values, states),
         lambda: _symmetric(equations, numeric, states),
-        lambda: _positive_definite(numeric, states),
+        lambda: _positive_definite(numeric, states, [str(c) for c in equations.model.coordinates]),
         lambda: _skew(equations, numeric, states),
         lambda: _gravity_gradient(equations, numeric, states),
         lambda: _euler_lagrange(numeric, states),
@@ -202,14 +202,20 @@ def _symmetric(equations: Equations, numeric: _Numeric, states) -> Finding:
     return Finding(name, not bad, f"asymmetric entries {bad}" if bad else "")
 
 
-def _positive_definite(numeric: _Numeric, states) -> Finding:
+def _positive_definite(numeric: _Numeric, states, coordinates: list[str]) -> Finding:
     name = f"D positive definite at {len(states)} sampled states"
     for q, D in zip(states[:, 0], numeric.at(states[:, 0]).D):
         if not np.all(np.isfinite(D)):
             return Finding(name, False, f"at q = {np.round(q, 4).tolist()} D is not finite")
-        eigenvalues = np.linalg.eigvalsh(D)
-        if eigenvalues.min() <= 1e-12 * max(1.0, abs(eigenvalues).max()):
-            return Finding(name, False, f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {eigenvalues.min():.6g}")
+        eigenvalues, vectors = np.linalg.eigh(D)
+        largest = max(1.0, abs(eigenvalues).max())
+        if eigenvalues[0] <= 1e-12 * largest:
+            where = f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {eigenvalues[0]:.6g}"
+            if eigenvalues[0] >= -1e-12 * largest:  # semi-definite: say which motion carries no inertia
+                moving = [c for c, v in zip(coordinates, vectors[:, 0]) if abs(v) > 0.1]
+                where += (f": D is singular, moving {' with '.join(moving)} in that proportion moves no mass"
+                          if len(moving) > 1 else f": D is singular, {moving[0]} moves no mass or inertia")
+            return Finding(name, False, where)
     return Finding(name, True)
 
 

@@ -143,6 +143,22 @@ def test_check_command_exits_1_for_an_indefinite_inertia(write_spec, run_cli):
     assert "FAIL  D positive definite" in out
 
 
+def test_check_names_the_coordinate_that_moves_no_mass(write_spec, run_cli):
+    """Romeo's URDF turns its hands' finger joints on massless links: D is singular there (its
+    smallest eigenvalue -2e-19, rounding), which `check` says in those words."""
+    path = write_spec("""
+        name: massless_wrist
+        coordinates: [theta, phi]
+        parameters: {m: 1.0, l: 0.5, g: 9.81}
+        bodies:
+          arm: {mass: m, com: [l*sin(theta), -l*cos(theta)]}
+          wrist: {mass: 0, inertia: 0, com: [2*l*sin(theta), -2*l*cos(theta)], angle: phi}
+    """)
+    status, out, _ = run_cli("check", path)
+    assert status == 1
+    assert "FAIL  D positive definite" in out and "D is singular, phi moves no mass or inertia" in out
+
+
 def test_check_command_reports_actuation(run_cli):
     status, out, _ = run_cli("check", SPECS / "cart_pole.yaml")
     assert status == 0

@@ -33,6 +33,7 @@ def _robots_folder() -> str:
 ROBOTS = ["ur_description/urdf/ur5_robot.urdf", "ur_description/urdf/ur3_robot.urdf",
           "double_pendulum_description/urdf/double_pendulum.urdf", "xarm_description/urdf/xarm7.urdf",
           "z1_description/urdf/z1.urdf", "panda_description/urdf/panda.urdf",  # a mimic joint
+          "so_arm_description/urdf/so100.urdf",  # a joint and a link both named "gripper"
           "allegro_hand_description/urdf/allegro_right_hand.urdf", "baxter_description/urdf/baxter.urdf"]  # trees
 
 
@@ -150,6 +151,53 @@ def test_a_small_urdf_of_every_joint_type(tmp_path):
     assert np.allclose(module.F(q, qd), [0.3 * 0.7 + 0.05, 0.0])  # the joint's <dynamics damping friction>
 
 
+# joint c mimics b, which mimics a; f is fixed
+_MIMICS = """<robot name="r">
+  <link name="l0"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/>
+  <joint name="a" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-9" upper="9"/></joint>
+  <joint name="b" type="revolute"><parent link="l1"/><child link="l2"/><axis xyz="0 1 0"/><limit effort="1" velocity="1" lower="-9" upper="9"/>
+    <mimic joint="a" multiplier="2" offset="0.1"/></joint>
+  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/><axis xyz="1 0 0"/><limit effort="1" velocity="1" lower="-9" upper="9"/>
+    <mimic joint="b" multiplier="-3" offset="0.5"/></joint>
+  <joint name="f" type="fixed"><parent link="l3"/><child link="l4"/></joint>
+</robot>
+"""
+
+
+def test_a_mimic_joint_may_follow_a_mimic_joint(tmp_path):
+    """c = -3 b + 0.5 with b = 2 a + 0.1: c turns by -6 a + 0.2, as if it followed a directly
+    (Pinocchio's parser takes only the direct form, so it is the reference)."""
+    heavy = _MIMICS
+    for i in (1, 2, 3):
+        heavy = heavy.replace(f'<link name="l{i}"/>', f'<link name="l{i}"><inertial><origin xyz="0.1 0.2 0.3"/>'
+                              f'<mass value="{i}"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.3"/>'
+                              '</inertial></link>')
+    chained, direct = tmp_path / "chained.urdf", tmp_path / "direct.urdf"
+    chained.write_text(heavy)
+    direct.write_text(heavy.replace('<mimic joint="b" multiplier="-3" offset="0.5"/>',
+                                    '<mimic joint="a" multiplier="-6" offset="0.2"/>'))
+    module = import_python(derive_for_code(load_spec(chained)), tmp_path)
+    reference = pin.buildModelFromUrdf(str(direct), mimic=True)
+    data = reference.createData()
+    q, qd, qdd = np.array([0.7]), np.array([-1.3]), np.array([0.4])
+    q_pin = pin.integrate(reference, pin.neutral(reference), q)
+    assert list(module.COORDINATES) == ["a"]
+    assert np.allclose(module.inverse_dynamics(q, qd, qdd), pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-12)
+
+
+def test_coordinates_keep_their_joints_names_when_a_link_has_the_same_name(tmp_path):
+    """The SO-100 arm's joint and link are both "gripper": the coordinate (what users index
+    states and inputs by) stays "gripper", the link's body and default frame become "gripper_"."""
+    path = tmp_path / "arm.urdf"
+    path.write_text(_ARM.replace('"tool"', '"shoulder"').replace('"lower"', '"slide"'))
+    spec = load_spec(path)
+    assert [c.text for c in spec.coordinates] == ["shoulder", "slide"]
+    assert [i.name.text for i in spec.inputs] == ["tau_shoulder", "tau_slide"]
+    assert {b.name.text for b in spec.bodies} == {"base", "upper", "slide_", "shoulder_"}
+    module = import_python(derive_for_code(spec), tmp_path)
+    assert list(module.FRAMES) == ["shoulder_"]
+
+
 @pytest.mark.parametrize("text, line, message", [
     ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">]>\n<robot name="r">&a;</robot>\n', 2, "not allowed"),
     ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a SYSTEM "file:///etc/passwd">]>\n<robot name="r">&a;</robot>\n', 2,
@@ -168,6 +216,12 @@ def test_a_small_urdf_of_every_joint_type(tmp_path):
     ('<robot name="r">\n  <link name="a"/><link name="b"/>\n  <joint name="j" type="floating"><parent link="a"/>'
      '<child link="b"/></joint>\n</robot>\n', 3, "floating joints are not supported"),
     ('<robot name="r">\n  <link name="a">\n</robot>\n', 3, "XML syntax error"),
+    ('<?xml version="1.0"?>\n<robot name="r">\n  <!-- ur3.urdf of example-robot-data, all of it -->\n</robot>\n', 2,
+     "the robot has no <link>"),
+    *[(_MIMICS.replace(before, after), line, message) for before, after, line, message in [
+        ('"b" mult', '"index_q1" mult', 7, "'c' mimics 'index_q1', which is not a joint of the robot"),
+        ('"b" mult', '"f" mult', 7, "'c' mimics 'f', which is a fixed joint"),  # (alex_psyonic_hands.urdf has one)
+        ('"a" mult', '"c" mult', 7, "the mimic joints b -> c -> b follow each other in a cycle")]],
 ])
 def test_hostile_and_malformed_urdf_is_located(text, line, message, tmp_path, run_cli):
     path = tmp_path / "bad.urdf"

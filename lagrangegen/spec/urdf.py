@@ -176,6 +176,28 @@ class _Robot:
             self.fail(element, f"{attribute} must have {count} numbers, not {text!r}")
         return tuple(Expr(p, self.at(element) if element is not None else Location(self.shown, 1, 1)) for p in parts)
 
+    def mimicked(self, joint, joints: dict, coordinate_of: dict[str, str]) -> str:
+        """A mimic joint's angle as multiplier * q + offset of the coordinate it follows, through
+        a chain of mimic joints if it follows one."""
+        steps, seen = [], [joint.get("name")]
+        while joint.find("mimic") is not None:
+            mimic = joint.find("mimic")
+            followed = mimic.get("joint")
+            if followed not in coordinate_of:
+                self.fail(mimic, f"joint {seen[-1]!r} mimics {followed!r}, which is " + (
+                    "not a joint of the robot" if followed not in joints else "a fixed joint"
+                    if joints[followed].get("type") == "fixed" else "outside the part of the robot described"))
+            if followed in seen:
+                self.fail(mimic, f"joint {seen[-1]!r} mimics {followed!r}: the mimic joints "
+                                 f"{' -> '.join(seen + [followed])} follow each other in a cycle")
+            steps.append((mimic.get("multiplier", "1"), mimic.get("offset", "0")))
+            joint = joints[followed]
+            seen.append(followed)
+        value = coordinate_of[joint.get("name")]
+        for multiplier, offset in reversed(steps):
+            value = f"{multiplier}*({value}) + {offset}"
+        return value
+
     def spec(self, root, digest: str, root_link=None, tips=()) -> Spec:
         if root.tag != "robot":
             self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
@@ -219,6 +241,8 @@ class _Robot:
                 self.fail(joint, f"link {child!r} is the child of two joints ({child_of[child].get('name')!r} too)")
             child_of[child] = joint
             joints[joint_name] = joint
+        if not links:
+            self.fail(root, "the robot has no <link>: nothing to derive")
         roots = [n for n in links if n not in child_of]
         if len(roots) != 1:
             self.fail(root, f"the robot must have one root link, not {len(roots)}" + (f" ({', '.join(roots)})" if roots else
@@ -241,26 +265,21 @@ class _Robot:
             child_of[link] = _held(joint)
             self.where[child_of[link]] = self.where.get(joint, (1, 1))
 
+        # the joints name their coordinates (and mimic angles) first: users index states by joint
+        # names, so a link of the same name is the one to get a trailing '_'
+        moving = [child_of[n] for n in order[1:] if child_of[n].get("type") != "fixed"]
+        coordinate_of = {j.get("name"): identifier(j.get("name"), taken) for j in moving}
+        coordinates = [Name(coordinate_of[j.get("name")], self.at(j)) for j in moving if j.find("mimic") is None]
         body_names = {n: identifier(n, taken) for n in order}
-        coordinate_of: dict[str, str] = {}
-        coordinates, definitions, dampers = [], [], []
-        for link_name in order[1:]:
-            joint = child_of[link_name]
-            if joint.get("type") != "fixed" and joint.find("mimic") is None:
-                coordinate_of[joint.get("name")] = identifier(joint.get("name"), taken)
-                coordinates.append(Name(coordinate_of[joint.get("name")], self.at(joint)))
+        definitions, dampers = [], []
         if not coordinates:
             self.fail(root, "the robot has no moving joint (every joint is fixed): nothing to derive")
         for link_name in order[1:]:
             joint = child_of[link_name]
             mimic = joint.find("mimic")
             if joint.get("type") != "fixed" and mimic is not None:
-                followed = mimic.get("joint")
-                if followed not in coordinate_of:
-                    self.fail(mimic, f"joint {joint.get('name')!r} mimics {followed!r}, which is not a moving joint")
-                angle = identifier(joint.get("name"), taken)
-                coordinate_of[joint.get("name")] = angle
-                value = f"{mimic.get('multiplier', '1')}*{coordinate_of[followed]} + {mimic.get('offset', '0')}"
+                angle = coordinate_of[joint.get("name")]
+                value = self.mimicked(joint, joints, coordinate_of)
                 definitions.append(DefinitionSpec(Name(angle, self.at(mimic)), Expr(value, self.at(mimic))))
             dynamics = joint.find("dynamics")
             if dynamics is not None and joint.get("name") in coordinate_of:
