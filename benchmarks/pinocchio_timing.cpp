@@ -1,7 +1,7 @@
 // Pinocchio's C++ per call, on the model and states benchmarks/run.py writes:
 //   pinocchio_timing MODEL_FILE STATES_FILE REPEAT
 // prints the seconds per call of crba + computeCoriolisMatrix + computeGeneralizedGravity, of aba,
-// of rnea, of computeJointTorqueRegressor and of computeABADerivatives.
+// of rnea, of computeJointTorqueRegressor, of computeABADerivatives and of computeRNEADerivatives.
 // MODEL_FILE: one joint per line: "R|P parent  axis(3)  R(9, row-major) p(3)  mass  com(3)  I(9)  armature"
 // (revolute or prismatic about the axis in joint axes, the joint's placement in its parent, the
 // body's inertia about its centre of mass in joint axes); a coordinate axis gets Pinocchio's
@@ -14,6 +14,7 @@
 #include <pinocchio/algorithm/compute-all-terms.hpp>
 #include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/aba-derivatives.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -102,8 +103,15 @@ int main(int argc, char **argv) {
             sink += data.ddq_dq(0, 0);
         }
     auto t5 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s) {
+            pinocchio::computeRNEADerivatives(model, data, q[s], v[s], v[(s + 1) % count]);
+            sink += data.dtau_dq(0, 0);
+        }
+    auto t6 = std::chrono::steady_clock::now();
     const double calls = double(repeat) * count;
     auto per = [calls](auto a, auto b) { return std::chrono::duration<double>(b - a).count() / calls; };
-    std::printf("%.6e %.6e %.6e %.6e %.6e %g\n", per(t0, t1), per(t1, t2), per(t2, t3), per(t3, t4), per(t4, t5), sink);
+    std::printf("%.6e %.6e %.6e %.6e %.6e %.6e %g\n", per(t0, t1), per(t1, t2), per(t2, t3), per(t3, t4), per(t4, t5),
+                per(t5, t6), sink);
     return 0;
 }

@@ -299,8 +299,12 @@ IDENTIFICATION_HARNESS = HARNESS_START + """
     double t2 = now();
     for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
         sink += {name}_linearize(q[s], qd[s], u, &p, A, B) + A[0]; }}
-    double t3 = now(), calls = (double)repeat * count;
-    printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
+    double t3 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_inverse_dynamics_derivatives(q[s], qd[s], qd[(s + 1) % count], &p, A, A + {NAME}_NQ * {NAME}_NQ);
+        sink += A[1]; }}
+    double t4 = now(), calls = (double)repeat * count;
+    printf("%.6e %.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, (t4 - t3) / calls, sink);
     return 0;
 }}
 """
@@ -320,11 +324,12 @@ def harness_times(harness: str, name: str, folder: Path, states: Path, repeat: i
         return None
     compiled = time.perf_counter() - start
     out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
-    return [float(x) for x in out.stdout.split()[:3]], compiled
+    return [float(x) for x in out.stdout.split()[:-1]], compiled
 
 
-def identification_times(name: str, folder: Path, states: Path, repeat: int) -> tuple[float, float, float]:
-    """Seconds per call of the generated C inverse dynamics, regressor and linearize."""
+def identification_times(name: str, folder: Path, states: Path, repeat: int) -> tuple[float, ...]:
+    """Seconds per call of the generated C inverse dynamics, regressor, linearize and inverse
+    dynamics derivatives."""
     return tuple(harness_times(IDENTIFICATION_HARNESS, name, folder, states, repeat, 600)[0])
 
 
@@ -578,7 +583,7 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
     from lagrangegen.spec import load_spec
     print("\n== 6. Inverse dynamics, regressor, linearize: operations, and C per call vs Pinocchio C++ ==")
     print(f"{'system':17} {'derive C [s]':>12} {'ID ops':>7} {'Y ops':>7} {'dID ops':>8} {'ID [us]':>8} {'Y [us]':>7}"
-          f" {'lin [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8}")
+          f" {'lin [us]':>8} {'dID [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8} {'dID/rneaD':>9}")
     built = built_pinocchio_timing(cpp)
     for label, path in systems:
         folder = work / f"{label}_identification"
@@ -591,18 +596,20 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
         write_states(states, nq)
         repeat = max((100 if quick else 1000) // nq, 10)
         ours = identification_times(name, folder, states, repeat)
-        reference = (None,) * 3
+        reference = (None,) * 4
         if built is not None:
             write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
             out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
                                  capture_output=True, text=True, check=True).stdout.split()
-            reference = tuple(float(x) for x in out[2:5])
+            reference = tuple(float(x) for x in out[2:6])  # rnea, regressor, ABA and RNEA derivatives
         ops = lambda function: sum(counts[function])
         print(f"{label:17} {seconds(wall, 600):>12} {ops('inverse_dynamics'):7} {ops('regressor'):7}"
               f" {ops('inverse_dynamics_derivatives'):8} {ours[0] * 1e6:8.3f} {ours[1] * 1e6:7.3f} {ours[2] * 1e6:8.3f}"
-              + "".join(f" {ratio(a, b):>8}" for a, b in zip(ours, reference)), flush=True)
+              f" {ours[3] * 1e6:8.3f}" + "".join(f" {ratio(a, b):>{w}}" for a, b, w in zip(ours, reference, (8, 7, 8, 9))),
+              flush=True)
     print("(ops: arithmetic operations + function calls after CSE; puma560_symbolic: all ten inertial parameters of"
-          " every link symbolic; ID/rnea etc. ours / Pinocchio's; lin = forward dynamics + derivatives + solves)")
+          " every link symbolic; ID/rnea etc. ours / Pinocchio's; lin = forward dynamics + derivatives + solves;"
+          " dID: inverse dynamics derivatives alone, vs computeRNEADerivatives)")
 
 
 if __name__ == "__main__":

@@ -103,6 +103,31 @@ def test_latex_compiles_standalone_and_as_fragment_and_fits_the_page(name, sourc
         assert (ARTIFACTS / f"{name}_page1.png").stat().st_size > 10_000
 
 
+def test_long_equations_come_in_displays_that_pdflatex_can_hold(monkeypatch, tmp_path):
+    """TeX reads a whole align* before it typesets it: the 101 joints of example-robot-data's
+    TIAGo dual (30,000 lines of quantities) overflowed pdflatex's memory in one. Split at
+    DISPLAY_LINES lines (here 9), the PUMA's displays hold at most 9 lines each (and the line
+    saying the other entries are zero), an entry
+    broken across two goes on without its label, nothing is lost, and it compiles."""
+    import lagrangegen.emit.latex as latex
+
+    equations = equations_of(SPECS / "puma560.yaml")
+    whole = render_latex(equations, standalone=True)
+    monkeypatch.setattr(latex, "DISPLAY_LINES", 9)
+    split = render_latex(equations, standalone=True)
+    bodies = split.split("\\begin{align*}\n")[1:]
+    assert len(bodies) > 2 * whole.count("\\begin{align*}")
+    held = [body[:body.index("\\end{align*}")].replace("\\text{otherwise}\n", "") for body in bodies]
+    assert max(body.count("\n") for body in held) == 9  # (the line "= 0 otherwise" after them)
+    continued = [body for body in bodies if body.startswith("&\\quad ")]
+    assert continued  # an entry split between displays
+    lines = lambda text: [line.rstrip(" \\") for line in text.splitlines() if "align*" not in line]
+    assert lines(split) == lines(whole)
+    (tmp_path / "puma.tex").write_text(split)
+    pdflatex(tmp_path, "puma.tex")
+    assert _overfull(tmp_path, "puma.tex") == []
+
+
 def test_two_link_arm_reads_like_the_textbook():
     text = render_latex(equations_of(SPECS / "two_link_planar.yaml"))
     assert (r"d_{11} &= I_{1} + I_{2} + l_{c1}^{2} m_{1} + m_{2} \left(l_{1}^{2} + 2 l_{1} l_{c2} \cos {q_{2}}"

@@ -19,6 +19,7 @@ from lagrangegen.progress import no_progress
 from lagrangegen.spec.typeset import GREEK
 
 LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
+DISPLAY_LINES = 1000  # lines of one align* display at most (pdflatex held 4,700, not 30,000)
 EQUATION_WIDTH = 45  # visible characters of D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u, spaces included
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
 
@@ -165,6 +166,24 @@ def _entry_label(symbol: str, row: int, column: int | None, wide: bool) -> str:
     return f"{letter}_{{{row},{column}}}" if wide else f"{letter}_{{{row}{column}}}"
 
 
+def _in_displays(rows: list[dict]) -> list[list[dict]]:
+    """Aligned rows ({"label", "lines"}) in displays of at most DISPLAY_LINES lines each, one align*
+    environment a display: TeX holds an environment's whole body in memory, and a 101-joint
+    robot's 30,000 lines of quantities overflow pdflatex's. A row split across two displays
+    goes on in the second without its label (None)."""
+    displays, current, limit = [], [], DISPLAY_LINES
+    for row in rows:
+        label, lines = row["label"], row["lines"]
+        while lines:
+            if sum(len(r["lines"]) for r in current) == limit:
+                displays.append(current)
+                current = []
+            room = limit - sum(len(r["lines"]) for r in current)
+            current.append({"label": label, "lines": lines[:room]})
+            label, lines = None, lines[room:]
+    return displays + [current] if current else displays
+
+
 def _block(block: Block, printer: _Printer, wide: bool) -> dict:
     rows = []
     for entry in block.entries:
@@ -176,7 +195,7 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
     shown = sum(2 if block.symbol == "D" and e.row != e.column else 1 for e in block.entries)
     letter = block.symbol.lower()
     others = f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in "DCB" else f"{letter}_{{i}}"
-    return {"symbol": block.symbol, "title": TITLES[block.symbol], "rows": rows, "others": others,
+    return {"symbol": block.symbol, "title": TITLES[block.symbol], "displays": _in_displays(rows), "others": others,
             "others_zero": 0 < shown < count, "all_zero": not block.entries, "empty": count == 0}
 
 
@@ -216,7 +235,8 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
         return f"{head}^{{{body(row.subject)}}}" if row.kind in ("velocity_axes", "angular") else f"{head}_{{{body(row.subject)}}}"
 
     return [{"title": latex_text(s["title"]) + ":",
-             "rows": [{"label": label, "lines": _row_lines(printer, label, value)} for label, value in s["rows"]]}
+             "displays": _in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
+                                       for label, value in s["rows"]])}
             for s in labelled(derivation_steps(equations, digits), scalar, vector)]
 
 
@@ -246,11 +266,12 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         u=u,
         vectors=vectors,
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
-        quantities=[{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
-                    for q in shown.quantities],
+        quantities=_in_displays([{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
+                                 for q in shown.quantities]),
         blocks=[_block(b, printer, wide) for b in shown.blocks],
-        frames=[{"label": label, "lines": _row_lines(printer, label, value)} for name, position in shown.frames
-                for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"), position)],
+        frames=_in_displays([{"label": label, "lines": _row_lines(printer, label, value)} for name, position in shown.frames
+                             for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"),
+                                                     position)]),
         steps=_latex_steps(equations, digits, printer, names) if steps else [],
         standalone=standalone,
     )
