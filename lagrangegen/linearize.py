@@ -25,7 +25,8 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matr
     n = len(model.coordinates)
     if equations.formulation != "expanded" or n > MAX_COORDINATES:
         raise SpecError(None, f"linearize shows A and B of systems of at most {MAX_COORDINATES} coordinates in "
-                              f"the expanded form; {model.name} has {n} coordinates")
+                              f"the expanded form; {model.name} has {n} coordinates (its generated Python and C "
+                              "give them as numbers at any state: linearize(q, qd, u))")
     names = Names(model, None, False, "--at")
     point = {s: sp.Integer(0) for s in (*model.coordinates, *model.velocities)}
     slots = {q.name: q for q in model.coordinates} | {q.name + "'": v for q, v in zip(model.coordinates, model.velocities)}
