@@ -45,7 +45,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lagrangegen.examples import pinocchio_model, planar_arm, random_chain_description, robots_folder, symbolic_puma
+from lagrangegen.examples import (frictionless, pinocchio_model, planar_arm, random_chain_description, robots_folder,
+                                  symbolic_puma)
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
@@ -53,7 +54,7 @@ SPECS = ROOT / "specs"
 # URDFs, which it cannot read, or chains it takes longer than the time limit for
 REFERENCE_DERIVATIONS = ("puma560", "puma560_symbolic", "panda")
 PEOPLE = ("planar2r", "puma560", "panda", "chain12", "chain30")  # section 5's systems
-IDENTIFICATION = ("puma560", "puma560_symbolic", "rx90", "panda", "ur5", "xarm7", "chain12")  # section 6's
+IDENTIFICATION = ("puma560", "puma560_nofric", "puma560_symbolic", "rx90", "panda", "ur5", "xarm7", "chain12")  # section 6's
 URDF_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("xarm7", "xarm_description/urdf/xarm7.urdf"),
                ("allegro", "allegro_hand_description/urdf/allegro_right_hand.urdf"),
                ("baxter", "baxter_description/urdf/baxter.urdf")]
@@ -474,6 +475,9 @@ def main() -> None:
     systems += [("puma560", SPECS / "puma560.yaml"), ("puma560_symbolic", symbolic), ("panda", SPECS / "panda.yaml")]
     if options.identification:  # the RX-90 in its 78 symbolic standard parameters: SYMORO's benchmark
         systems.append(("rx90", SPECS / "rx90.yaml"))
+        frictionless_puma = work / "puma560_frictionless.yaml"  # rnea computes no friction
+        frictionless_puma.write_text(frictionless(SPECS / "puma560.yaml"))
+        systems.append(("puma560_nofric", frictionless_puma))
     robots = robots_folder()
     for label, robot in ([] if robots is None else URDF_ROBOTS):
         path = work / f"{label}.urdf"  # mimic joints as joints of their own: Pinocchio's C++ model reads no mimic
@@ -607,7 +611,8 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
               f" {ops('inverse_dynamics_derivatives'):8} {ours[0] * 1e6:8.3f} {ours[1] * 1e6:7.3f} {ours[2] * 1e6:8.3f}"
               f" {ours[3] * 1e6:8.3f}" + "".join(f" {ratio(a, b):>{w}}" for a, b, w in zip(ours, reference, (8, 7, 8, 9))),
               flush=True)
-    print("(ops: arithmetic operations + function calls after CSE; puma560_symbolic: all ten inertial parameters of"
+    print("(ops: arithmetic operations + function calls after CSE; puma560_nofric: the PUMA without its joints'"
+          " friction, which rnea does not compute; puma560_symbolic: all ten inertial parameters of"
           " every link symbolic; ID/rnea etc. ours / Pinocchio's; lin = forward dynamics + derivatives + solves;"
           " dID: inverse dynamics derivatives alone, vs computeRNEADerivatives)")
 

@@ -48,6 +48,18 @@ def symbolic_puma(numeric: Path) -> str:
     return yaml.safe_dump(spec, sort_keys=False)
 
 
+def frictionless(description: Path) -> str:
+    """The chain of the description `description` without its joints' friction (what Pinocchio's
+    rnea computes: the like-for-like comparison), named `<name>_frictionless`."""
+    import yaml
+    spec = yaml.safe_load(Path(description).read_text())
+    spec["name"] += "_frictionless"
+    for link in spec["chain"]["links"]:
+        for key in ("damping", "coulomb", "coulomb_smoothing"):
+            link.pop(key, None)
+    return yaml.safe_dump(spec, sort_keys=False)
+
+
 def random_chain_description(seed: int, convention: str, links: int = 5) -> str:
     """`links` links (five by default), revolute or prismatic at random, with random lengths, twists of 0 or +-90
     degrees, random masses, centres of mass and full (positive definite) inertia tensors. The

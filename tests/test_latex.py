@@ -128,6 +128,28 @@ def test_long_equations_come_in_displays_that_pdflatex_can_hold(monkeypatch, tmp
     assert _overfull(tmp_path, "puma.tex") == []
 
 
+def test_q_and_u_of_many_coordinates_are_rows_that_fit_the_page(tmp_path):
+    """A column of 101 entries (the TIAGo dual's q) is taller than a page: past MATRIX_ROWS
+    entries q and u are written as transposed rows broken between entries."""
+    from lagrangegen.emit.latex import MATRIX_ROWS
+
+    n = MATRIX_ROWS + 2
+    path = tmp_path / "springs.yaml"
+    path.write_text("name: springs\n"
+                    f"coordinates: [{', '.join(f'x{i}' for i in range(1, n + 1))}]\n"
+                    "parameters: {m: 1.0, k: 2.0}\n"
+                    f"kinetic: [{', '.join(f'm/2*dot(x{i})**2' for i in range(1, n + 1))}]\n"
+                    f"potential: [{', '.join(f'k/2*(x{i} - x{i - 1})**2' for i in range(2, n + 1))}]\n"
+                    f"inputs: {{{', '.join(f'force{i}: x{i}' for i in range(1, n + 1))}}}\n")
+    text = render_latex(derive_for_people(load_spec(path)), standalone=True)
+    assert "pmatrix" not in text and text.count("\\bigr)^{T}") == 2
+    assert "x_{1},\\ x_{2}," in text and f"x_{{{n}}}\\bigr)^{{T}}," in text
+    (tmp_path / "springs.tex").write_text(text)
+    pdflatex(tmp_path, "springs.tex")
+    log = (tmp_path / "springs.log").read_text(errors="replace")
+    assert "Overfull" not in log
+
+
 def test_two_link_arm_reads_like_the_textbook():
     text = render_latex(equations_of(SPECS / "two_link_planar.yaml"))
     assert (r"d_{11} &= I_{1} + I_{2} + l_{c1}^{2} m_{1} + m_{2} \left(l_{1}^{2} + 2 l_{1} l_{c2} \cos {q_{2}}"

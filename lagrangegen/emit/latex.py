@@ -22,6 +22,7 @@ LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
 DISPLAY_LINES = 1000  # lines of one align* display at most (pdflatex held 4,700, not 30,000)
 EQUATION_WIDTH = 45  # visible characters of D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u, spaces included
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
+MATRIX_ROWS = 30  # entries of q or u that a column vector may have (an 11pt article's page holds about 35)
 
 TITLES = {
     "D": r"Inertia matrix $D(q)$, symmetric:",
@@ -184,6 +185,19 @@ def _in_displays(rows: list[dict]) -> list[list[dict]]:
     return displays + [current] if current else displays
 
 
+def _listed(names: list[str], end: str) -> list[str]:
+    """A long vector as its transposed row, broken between entries into lines: a column of more
+    than MATRIX_ROWS entries is taller than the page."""
+    lines, current = [], r"\bigl("
+    for index, name in enumerate(names):
+        entry = name + (r"\bigr)^{T}" + end if index == len(names) - 1 else ",\\ ")
+        if current.strip() and _visible_width(current + entry) > LINE_WIDTH - LABEL_ALLOWANCE:
+            lines.append(current.rstrip("\\ ").rstrip())
+            current = ""
+        current += entry
+    return lines + [current]
+
+
 def _block(block: Block, printer: _Printer, wide: bool) -> dict:
     rows = []
     for entry in block.entries:
@@ -258,13 +272,16 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     widest = lambda names: max(map(_visible_width, names), default=0)
     # q and u beside the equation where they fit, else in a display of their own, or one each
     room = LINE_WIDTH + LABEL_ALLOWANCE
-    vectors = ("beside" if widest(q) + widest(u) + EQUATION_WIDTH <= room else
+    vectors = ("listed" if max(len(q), len(u)) > MATRIX_ROWS else
+               "beside" if widest(q) + widest(u) + EQUATION_WIDTH <= room else
                "apart" if widest(q) + widest(u) + 8 <= room else "each")
     context = dict(
         header_facts(equations),
         q=q,
         u=u,
         vectors=vectors,
+        listed=_in_displays([{"label": label, "lines": _listed(names, end)}
+                             for label, names, end in (("q", q, "," if u else "."), ("u", u, ".")) if names]),
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
         quantities=_in_displays([{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                                  for q in shown.quantities]),
