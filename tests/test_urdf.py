@@ -13,7 +13,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.check import check
+from lagrangegen.derive import derive_for_code, derive_for_people
+from lagrangegen.errors import SpecError
 from lagrangegen.examples import pinocchio_frame, robots_folder
 from lagrangegen.spec.urdf import right_angle
 from lagrangegen.spec import load_spec
@@ -54,6 +56,36 @@ def test_urdf_robot_against_pinocchio(robot, tmp_path):
     path = os.path.join(_robots_folder(), robot)
     compare_with_pinocchio(path, pin.buildModelFromUrdf(right_angled(path, tmp_path), mimic=True),
                            derive_for_code(load_spec(path)), tmp_path)
+
+
+def _every_robot() -> list[str]:
+    folder = robots_folder()
+    return [] if folder is None else sorted(str(p.relative_to(folder)) for p in folder.rglob("*.urdf"))
+
+
+@pytest.mark.skipif(not os.environ.get("LAGRANGEGEN_EVERY_ROBOT"),
+                    reason="every URDF of example-robot-data (69, up to 101 joints: five minutes): "
+                           "LAGRANGEGEN_EVERY_ROBOT=1 runs them")
+@pytest.mark.parametrize("robot", _every_robot())
+def test_every_robot_of_example_robot_data(robot, tmp_path):
+    """What Pinocchio reads, we read and agree with; what we refuse, Pinocchio cannot build or
+    finds no moving joint in (Romeo's and the Talos's mimic joints follow joints Pinocchio's
+    parser has not reached yet: it refuses them, we derive them, and check finds them sound)."""
+    path = os.path.join(_robots_folder(), robot)
+    try:
+        reference = pin.buildModelFromUrdf(right_angled(path, tmp_path), mimic=True)
+    except ValueError:
+        reference = None
+    try:
+        spec = load_spec(path)
+    except SpecError as error:
+        assert reference is None or reference.nv == 0, error
+        return
+    if reference is None:  # D singular is allowed: Romeo's hands turn massless fingers (check says so)
+        failed = [f for f in check(derive_for_people(spec)).findings if not f.ok]
+        assert all(f.name.startswith("D positive definite") and "D is singular" in f.detail for f in failed), failed
+        return
+    compare_with_pinocchio(path, reference, derive_for_code(spec), tmp_path)
 
 
 def test_urdf_angles_taken_literally_agree_with_pinocchio_on_the_file_itself(tmp_path):
