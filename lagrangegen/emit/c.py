@@ -30,13 +30,27 @@ def render_c(equations: Equations) -> dict[str, str]:
         functions=[_function(r) for r in made],
         linearize=({"doc": COMPOSED["linearize"].c_doc} if any(r.name == "inverse_dynamics_derivatives" for r in made)
                    else None),
-        parents=coordinate_parents(equations),
+        **_elimination(coordinate_parents(equations)),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
         identification=identification_facts(equations),
     )
     return {f"{model.name}.h": render("c/header.h.j2", **context),
             f"{model.name}.c": render("c/source.c.j2", **context)}
+
+
+def _elimination(parents: list[int]) -> dict:
+    """The steps of the LDL^T factorization of D and of its substitutions, written out for the
+    tree of joints `parents` (code.coordinate_parents): D is zero between coordinates on
+    different branches, and stays so, so only the pairs (ancestor, descendant) appear.
+    factor: per coordinate k, last first, its ancestors i, each with i and i's ancestors j
+    (A[j][i] -= L[k][i] A[j][k]); pairs: (i, j) for each ancestor i of j, j from the last."""
+    ancestors = []
+    for k, parent in enumerate(parents):
+        ancestors.append([] if parent < 0 else [parent] + ancestors[parent])
+    factor = [(k, [(i, [i] + ancestors[i]) for i in ancestors[k]]) for k in reversed(range(len(parents)))]
+    pairs = [(i, j) for j in reversed(range(len(parents))) for i in ancestors[j]]
+    return {"factor": factor, "pairs": pairs}
 
 
 def _function(routine: Routine) -> dict:

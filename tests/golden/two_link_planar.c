@@ -20,60 +20,46 @@ void two_link_planar_default_params(two_link_planar_params *p)
 
 /* Factors symmetric positive definite A in place, of which only the upper triangle is read:
  * A = L^T diag(d) L with L unit lower triangular overwriting it (no square roots), eliminating
- * from the last coordinate to the first (Featherstone's LTDL). parent[k] is the coordinate before
- * k in the tree of the system's joints (-1 at a root): A's entries between coordinates on
- * different branches are zero and stay zero, so only the pairs on each path are visited; for a
- * chain, and any system that is not a tree, parent[k] = k - 1 (the dense factorization).
+ * from the last coordinate to the first (Featherstone's LTDL), written out for this system's
+ * tree of joints: A's entries between coordinates on different branches are zero and stay zero,
+ * so only the pairs on each path appear (for a chain, and any system that is not a tree, all).
  * Returns -1 if A is not positive definite (a NaN counts as not). */
-static const int two_link_planar_parent[TWO_LINK_PLANAR_NQ] = { -1, 0 };
-
 static int two_link_planar_ldlt_factor(double *A)
 {
-    const int n = TWO_LINK_PLANAR_NQ;
-    int i, j, k;
-    for (k = n - 1; k >= 0; --k) {
-        const double dkk = A[k * n + k];
-        if (!(dkk > 0.0)) {
-            return -1;
-        }
-        for (i = two_link_planar_parent[k]; i >= 0; i = two_link_planar_parent[i]) {
-            const double a = A[i * n + k] / dkk;  /* L[k][i] */
-            for (j = i; j >= 0; j = two_link_planar_parent[j]) {
-                A[j * n + i] -= a * A[j * n + k];
-            }
-            A[i * n + k] = a;
-        }
+    if (!(A[3] > 0.0)) {
+        return -1;
+    }
+    {
+        const double inverse = 1.0 / A[3];
+        const double a0 = A[1] * inverse;  /* L[1][0] */
+        A[0] -= a0 * A[1];
+        A[1] = a0;
+    }
+    if (!(A[0] > 0.0)) {
+        return -1;
     }
     return 0;
 }
 
-/* Solves A X = B in place (X holds B, NQ x k row-major) with A factored by ldlt_factor: the k
- * columns side by side in the innermost loops, each diagonal entry inverted once. */
+/* Solves A X = B in place (X holds B, NQ x k row-major) with A factored by ldlt_factor: a column
+ * at a time, its entries in locals, each diagonal entry inverted once. */
 static void two_link_planar_ldlt_substitute(const double *A, double *X, int k)
 {
-    const int n = TWO_LINK_PLANAR_NQ;
-    int i, j, c;
-    for (j = n - 1; j >= 0; --j) {  /* L^T Y = B */
-        for (i = two_link_planar_parent[j]; i >= 0; i = two_link_planar_parent[i]) {
-            const double a = A[i * n + j];
-            for (c = 0; c < k; ++c) {
-                X[i * k + c] -= a * X[j * k + c];
-            }
-        }
+    double inverse[TWO_LINK_PLANAR_NQ];
+    int c;
+    for (c = 0; c < TWO_LINK_PLANAR_NQ; ++c) {
+        inverse[c] = 1.0 / A[c * TWO_LINK_PLANAR_NQ + c];
     }
-    for (j = 0; j < n; ++j) {
-        const double inverse = 1.0 / A[j * n + j];
-        for (c = 0; c < k; ++c) {
-            X[j * k + c] *= inverse;
-        }
-    }
-    for (j = 0; j < n; ++j) {  /* L X = Y / d */
-        for (i = two_link_planar_parent[j]; i >= 0; i = two_link_planar_parent[i]) {
-            const double a = A[i * n + j];
-            for (c = 0; c < k; ++c) {
-                X[j * k + c] -= a * X[i * k + c];
-            }
-        }
+    for (c = 0; c < k; ++c) {
+        double x0 = X[0 * k + c];
+        double x1 = X[1 * k + c];
+        /* L^T Y = B, then L X = Y / d */
+        x0 -= A[1] * x1;
+        x0 *= inverse[0];
+        x1 *= inverse[1];
+        x1 -= A[1] * x0;
+        X[0 * k + c] = x0;
+        X[1 * k + c] = x1;
     }
 }
 
