@@ -72,7 +72,7 @@ class CModel:
         return p
 
     def call(self, function: str, arguments, size: int, params):
-        out = np.zeros(size)
+        out = np.full(size, np.nan)  # an entry the function leaves unset stays NaN: no test passes it
         pointer = lambda a: np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
         arrays = [np.ascontiguousarray(a, dtype=float) for a in arguments]
         routine = getattr(self.lib, f"{self.prefix}_{function}")
@@ -83,7 +83,7 @@ class CModel:
     def DCG(self, q, qd, params):
         """D (n x n), C (n x n), G (n) from the one call NAME_DCG."""
         n = len(q)
-        D, C, G = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+        D, C, G = np.full((n, n), np.nan), np.full((n, n), np.nan), np.full(n, np.nan)  # (unset stays NaN)
         pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
         q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
         getattr(self.lib, f"{self.prefix}_DCG")(pointer(q), pointer(qd), ctypes.byref(params), pointer(D), pointer(C),

@@ -22,7 +22,7 @@ def c_linearize(c: CModel, q, qd, u, params):
     pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
     u = np.ascontiguousarray(u if m else np.zeros(1), dtype=float)
-    A, B = np.zeros(4 * n * n), np.zeros(2 * n * max(m, 1))
+    A, B = np.full(4 * n * n, np.nan), np.full(2 * n * max(m, 1), np.nan)  # (unset stays NaN)
     status = getattr(c.lib, f"{c.prefix}_linearize")(pointer(q), pointer(qd), pointer(u), ctypes.byref(params),
                                                       pointer(A), pointer(B))
     return status, A.reshape(2 * n, 2 * n), B[:2 * n * m].reshape(2 * n, m)
@@ -32,7 +32,7 @@ def c_inverse_dynamics_derivatives(c: CModel, q, qd, qdd, params):
     n = c.n
     pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     arrays = [np.ascontiguousarray(a, dtype=float) for a in (q, qd, qdd)]
-    dq, dqd = np.zeros(n * n), np.zeros(n * n)
+    dq, dqd = np.full(n * n, np.nan), np.full(n * n, np.nan)  # (unset stays NaN)
     getattr(c.lib, f"{c.prefix}_inverse_dynamics_derivatives")(*map(pointer, arrays), ctypes.byref(params),
                                                                 pointer(dq), pointer(dqd))
     return dq.reshape(n, n), dqd.reshape(n, n)

@@ -24,7 +24,7 @@ def test_energies_equal_pinocchios(name, source, tmp_path):
         T, V = pin.computeKineticEnergy(model, data, q, v), pin.computePotentialEnergy(model, data, q)
         ours = python.energy(q, v)
         assert ours == pytest.approx((T, V), rel=1e-9, abs=1e-9)
-        T_c, V_c = np.zeros(1), np.zeros(1)
+        T_c, V_c = np.full(1, np.nan), np.full(1, np.nan)
         _call_energy(c, q, v, params, T_c, V_c)
         assert (T_c[0], V_c[0]) == pytest.approx((T, V), rel=1e-9, abs=1e-9)
     batch = rng.uniform(-1, 1, (4, model.nq))

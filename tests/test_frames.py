@@ -27,7 +27,7 @@ def c_frame_functions(c: CModel, frame: str, q, qd, params):
     """(position, rotation, J, J' q') from the generated C."""
     pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
-    position, rotation, J, a = np.zeros(3), np.zeros(9), np.zeros(6 * c.n), np.zeros(6)
+    position, rotation, J, a = (np.full(size, np.nan) for size in (3, 9, 6 * c.n, 6))  # (unset stays NaN)
     getattr(c.lib, f"{c.prefix}_frame_{frame}")(pointer(q), ctypes.byref(params), pointer(position), pointer(rotation))
     getattr(c.lib, f"{c.prefix}_jacobian_{frame}")(pointer(q), ctypes.byref(params), pointer(J))
     getattr(c.lib, f"{c.prefix}_jacobian_dot_qd_{frame}")(pointer(q), pointer(qd), ctypes.byref(params), pointer(a))

@@ -39,6 +39,12 @@ def render_c(equations: Equations) -> dict[str, str]:
             f"{model.name}.c": render("c/source.c.j2", **context)}
 
 
+# A result with more entries that no expression sets has them zeroed by a loop over a table of
+# their indices, not one line each: the code stays small (a 101-joint robot's B had 10,000 lines
+# of zeros).
+ZEROS_WRITTEN_OUT = 16
+
+
 def _elimination(parents: list[int]) -> dict:
     """The steps of the LDL^T factorization of D and of its substitutions, written out for the
     tree of joints `parents` (code.coordinate_parents): D is zero between coordinates on
@@ -60,9 +66,16 @@ def _function(routine: Routine) -> dict:
     target = lambda key: {"rhs": declared.results[0], "D": "L"}.get(key, key) if declared.solves else key
     # the entries no expression sets (forward dynamics' L starts zeroed, and only its upper triangle is read)
     written = {(s.key, s.index) for s in routine.steps if isinstance(s, Output)}
-    zeros = [f"{target(key)}[{k}]" for key, shape in routine.shapes.items()
-             if not (declared.solves and key == "D")
-             for k in range(math.prod(shape)) if (key, k) not in written]
+    zeros, cleared = [], []  # entries set to zero one by one, or by a loop over a table of them
+    for key, shape in routine.shapes.items():
+        unset = [k for k in range(math.prod(shape)) if (key, k) not in written]
+        if declared.solves and key == "D":
+            continue
+        if len(unset) > ZEROS_WRITTEN_OUT:  # (a fully actuated robot's B: n^2 - n zeros)
+            rows = [", ".join(map(str, unset[k:k + 16])) for k in range(0, len(unset), 16)]
+            cleared.append({"target": target(key), "rows": rows, "count": len(unset)})
+        else:
+            zeros += [f"{target(key)}[{k}]" for k in unset]
     statements = [{"declared": isinstance(s, Assignment), "value": c_code(s.value),
                    "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
                   for s in routine.steps]
@@ -77,6 +90,7 @@ def _function(routine: Routine) -> dict:
         "inputs": routine.inputs,
         "parameters": routine.parameters,
         "zeros": zeros,
+        "cleared": cleared,
         "statements": statements,
         "unused_results": [key for key in routine.shapes if math.prod(routine.shapes[key]) == 0],
     }
