@@ -212,9 +212,12 @@ def _positive_definite(numeric: _Numeric, states, coordinates: list[str]) -> Fin
         if eigenvalues[0] <= 1e-12 * largest:
             where = f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {eigenvalues[0]:.6g}"
             if eigenvalues[0] >= -1e-12 * largest:  # semi-definite: say which motion carries no inertia
-                moving = [c for c, v in zip(coordinates, vectors[:, 0]) if abs(v) > 0.1]
-                where += (f": D is singular, moving {' with '.join(moving)} in that proportion moves no mass"
-                          if len(moving) > 1 else f": D is singular, {moving[0]} moves no mass or inertia")
+                moving = [(c, v) for c, v in zip(coordinates, vectors[:, 0]) if abs(v) > 0.1]
+                first = np.sign(moving[0][1])  # (an eigenvector's sign is arbitrary: the first term positive)
+                motion = f"{abs(moving[0][1]):.3g} {moving[0][0]}'" + "".join(
+                    f" {'-' if v * first < 0 else '+'} {abs(v):.3g} {c}'" for c, v in moving[1:])
+                where += (f": D is singular, {moving[0][0]} moves no mass or inertia" if len(moving) == 1 else
+                          f": D is singular, the motion {motion} moves no mass or inertia")
             return Finding(name, False, where)
     return Finding(name, True)
 

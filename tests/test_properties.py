@@ -157,6 +157,15 @@ def test_check_names_the_coordinate_that_moves_no_mass(write_spec, run_cli):
     status, out, _ = run_cli("check", path)
     assert status == 1
     assert "FAIL  D positive definite" in out and "D is singular, phi moves no mass or inertia" in out
+    path = write_spec("""
+        name: only_the_sum_moves
+        coordinates: [theta, phi]
+        parameters: {m: 1.0, l: 0.5}
+        bodies:
+          bob: {mass: m, com: [l*sin(theta + phi), -l*cos(theta + phi)]}
+    """)
+    status, out, _ = run_cli("check", path)
+    assert status == 1 and "the motion 0.707 theta' - 0.707 phi' moves no mass or inertia" in out, out
 
 
 def test_check_command_reports_actuation(run_cli):

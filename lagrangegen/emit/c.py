@@ -68,9 +68,9 @@ def _function(routine: Routine) -> dict:
     written = {(s.key, s.index) for s in routine.steps if isinstance(s, Output)}
     zeros, cleared = [], []  # entries set to zero one by one, or by a loop over a table of them
     for key, shape in routine.shapes.items():
-        unset = [k for k in range(math.prod(shape)) if (key, k) not in written]
         if declared.solves and key == "D":
             continue
+        unset = [k for k in range(math.prod(shape)) if (key, k) not in written]
         if len(unset) > ZEROS_WRITTEN_OUT:  # (a fully actuated robot's B: n^2 - n zeros)
             rows = [", ".join(map(str, unset[k:k + 16])) for k in range(0, len(unset), 16)]
             cleared.append({"target": target(key), "rows": rows, "count": len(unset)})
