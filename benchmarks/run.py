@@ -311,15 +311,17 @@ IDENTIFICATION_HARNESS = HARNESS_START + """
 """
 
 
-def harness_times(harness: str, name: str, folder: Path, states: Path, repeat: int, timeout: float):
-    """(the three times per call the harness printed, the seconds gcc took); None if gcc takes
-    over `timeout`."""
+def harness_times(harness: str, name: str, folder: Path, states: Path, repeat: int, timeout: float,
+                  native: bool = False):
+    """(the times per call the harness printed, the seconds gcc took); None if gcc takes over
+    `timeout`. `native`: compiled for this machine's processor (-march=native)."""
     source = folder / "harness.c"
     source.write_text(harness.format(name=name, NAME=name.upper()))
-    binary = folder / "harness"
+    binary = folder / ("harness_native" if native else "harness")
     start = time.perf_counter()
     try:
-        subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(source),
+        subprocess.run(["gcc", "-std=c99", "-O2", *(["-march=native"] if native else []), "-D_POSIX_C_SOURCE=199309L",
+                        "-I", str(folder), str(source),
                         str(folder / f"{name}.c"), "-o", str(binary), "-lm"], check=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return None
@@ -328,10 +330,10 @@ def harness_times(harness: str, name: str, folder: Path, states: Path, repeat: i
     return [float(x) for x in out.stdout.split()[:-1]], compiled
 
 
-def identification_times(name: str, folder: Path, states: Path, repeat: int) -> tuple[float, ...]:
+def identification_times(name: str, folder: Path, states: Path, repeat: int, native: bool = False) -> tuple[float, ...]:
     """Seconds per call of the generated C inverse dynamics, regressor, linearize and inverse
     dynamics derivatives."""
-    return tuple(harness_times(IDENTIFICATION_HARNESS, name, folder, states, repeat, 600)[0])
+    return tuple(harness_times(IDENTIFICATION_HARNESS, name, folder, states, repeat, 600, native)[0])
 
 
 def write_states(path: Path, nq: int, count: int = 64) -> None:
@@ -367,13 +369,15 @@ def built_pinocchio_timing(cpp: tuple[subprocess.Popen, Path] | None) -> Path | 
     return None
 
 
-def build_pinocchio_timing(folder: Path) -> tuple[subprocess.Popen, Path] | None:
-    """Start g++ -O2 on benchmarks/pinocchio_timing.cpp (header-only Pinocchio takes minutes)."""
+def build_pinocchio_timing(folder: Path, native: bool = False) -> tuple[subprocess.Popen, Path] | None:
+    """Start g++ -O2 on benchmarks/pinocchio_timing.cpp (header-only Pinocchio takes minutes);
+    `native`: with -march=native, as section 6 compiles our C a second time."""
     prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include"
     if not (prefix / "pinocchio").is_dir() or not (prefix / "eigen3").is_dir():
         return None
-    binary = folder / "pinocchio_timing"
-    command = ["g++", "-O2", "-std=c++17", *PINOCCHIO_DEFINES, "-I", str(prefix), "-I", str(prefix / "eigen3"),
+    binary = folder / ("pinocchio_timing_native" if native else "pinocchio_timing")
+    command = ["g++", "-O2", *(["-march=native"] if native else []), "-std=c++17", *PINOCCHIO_DEFINES,
+               "-I", str(prefix), "-I", str(prefix / "eigen3"),
                str(ROOT / "benchmarks" / "pinocchio_timing.cpp"), "-o", str(binary)]
     return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True), binary
 
@@ -464,6 +468,7 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
     limit = 30 if options.quick else 120  # seconds for each reference derivation
     cpp = None if options.quick or options.no_pinocchio_cpp or options.people else build_pinocchio_timing(work)
+    cpp_native = None if cpp is None else build_pinocchio_timing(work, native=True)  # (section 6)
 
     systems = []  # (label, description)
     for n in range(2, 5 if options.quick else 9):
@@ -491,7 +496,7 @@ def main() -> None:
     if options.people:
         return for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
     if options.identification:
-        return identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, cpp,
+        return identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, (cpp, cpp_native),
                               options.quick)
     print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
     print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
@@ -577,18 +582,21 @@ def main() -> None:
               f" {(pin_call or float('nan')) * 1e6:9.1f} {ratio(one, pin_call):>8} {ratio(batch, pin_call):>9}")
     print("(one/pin and batch/pin: the three calls D, C, G; DCG computes the three in one call)")
     for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
-    identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, cpp, options.quick)
+    identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, (cpp, cpp_native),
+                   options.quick)
 
 
-def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool) -> None:
+def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: bool) -> None:
     """Section 6: derive + C end to end; the operations of inverse dynamics, the regressor and
-    the derivatives; the C per call next to Pinocchio's rnea, computeJointTorqueRegressor and
-    computeABADerivatives."""
+    the derivatives; the C per call next to Pinocchio's rnea, computeJointTorqueRegressor,
+    computeABADerivatives and computeRNEADerivatives, both compiled with -O2 and then both with
+    -O2 -march=native (`builds`: the two Pinocchio builds started)."""
     from lagrangegen.spec import load_spec
     print("\n== 6. Inverse dynamics, regressor, linearize: operations, and C per call vs Pinocchio C++ ==")
     print(f"{'system':17} {'derive C [s]':>12} {'ID ops':>7} {'Y ops':>7} {'dID ops':>8} {'ID [us]':>8} {'Y [us]':>7}"
-          f" {'lin [us]':>8} {'dID [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8} {'dID/rneaD':>9}")
-    built = built_pinocchio_timing(cpp)
+          f" {'lin [us]':>8} {'dID [us]':>8} {'ID/rnea':>8} {'Y/pinY':>7} {'lin/abaD':>8} {'dID/rneaD':>9}"
+          f" {'lin [us]*':>9} {'ID/rnea*':>8} {'lin/abaD*':>9} {'dID/rneaD*':>10}")
+    built, built_native = (built_pinocchio_timing(cpp) for cpp in builds)
     for label, path in systems:
         folder = work / f"{label}_identification"
         folder.mkdir(exist_ok=True)
@@ -599,22 +607,32 @@ def identification(systems: list[tuple[str, Path]], work: Path, cpp, quick: bool
         nq = len(load_spec(path).coordinates)
         write_states(states, nq)
         repeat = max((100 if quick else 1000) // nq, 10)
-        ours = identification_times(name, folder, states, repeat)
-        reference = (None,) * 4
-        if built is not None:
+        ours, ours_native = (identification_times(name, folder, states, repeat, native) for native in (False, True))
+        if built is not None or built_native is not None:
             write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
-            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(repeat)],
-                                 capture_output=True, text=True, check=True).stdout.split()
-            reference = tuple(float(x) for x in out[2:6])  # rnea, regressor, ABA and RNEA derivatives
+        reference, reference_native = (_pinocchio_times(binary, folder / "model.txt", states, repeat)
+                                       for binary in (built, built_native))
         ops = lambda function: sum(counts[function])
         print(f"{label:17} {seconds(wall, 600):>12} {ops('inverse_dynamics'):7} {ops('regressor'):7}"
               f" {ops('inverse_dynamics_derivatives'):8} {ours[0] * 1e6:8.3f} {ours[1] * 1e6:7.3f} {ours[2] * 1e6:8.3f}"
-              f" {ours[3] * 1e6:8.3f}" + "".join(f" {ratio(a, b):>{w}}" for a, b, w in zip(ours, reference, (8, 7, 8, 9))),
+              f" {ours[3] * 1e6:8.3f}" + "".join(f" {ratio(a, b):>{w}}" for a, b, w in zip(ours, reference, (8, 7, 8, 9)))
+              + f" {ours_native[2] * 1e6:9.3f}" + "".join(
+                  f" {ratio(ours_native[k], reference_native[k]):>{w}}" for k, w in ((0, 8), (2, 9), (3, 10))),
               flush=True)
     print("(ops: arithmetic operations + function calls after CSE; puma560_nofric: the PUMA without its joints'"
           " friction, which rnea does not compute; puma560_symbolic: all ten inertial parameters of"
           " every link symbolic; ID/rnea etc. ours / Pinocchio's; lin = forward dynamics + derivatives + solves;"
-          " dID: inverse dynamics derivatives alone, vs computeRNEADerivatives)")
+          " dID: inverse dynamics derivatives alone, vs computeRNEADerivatives; *: ours and Pinocchio both compiled"
+          " with -O2 -march=native)")
+
+
+def _pinocchio_times(binary: Path | None, model: Path, states: Path, repeat: int) -> tuple:
+    """Seconds per call of Pinocchio's rnea, regressor, ABA and RNEA derivatives (None if not built)."""
+    if binary is None:
+        return (None,) * 4
+    out = subprocess.run([str(binary), str(model), str(states), str(repeat)], capture_output=True, text=True,
+                         check=True).stdout.split()
+    return tuple(float(x) for x in out[2:6])
 
 
 if __name__ == "__main__":
