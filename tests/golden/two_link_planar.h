@@ -19,6 +19,9 @@
  *     two_link_planar_DCG(q, qd, &p, D, C, G);  D, C and G at once, faster than three calls
  *     two_link_planar_regressor(q, qd, qdd, &p, Y);  Y pi = inverse dynamics, pi from two_link_planar_parameter_vector
  *     two_link_planar_linearize(q, qd, u, &p, A, B);  x' = A x + B u about (q, qd, u); 0 = ok
+ *
+ * Compile for the processor it runs on (-O2 -march=native, or the target's -march): the
+ * derivatives are long straight-line code, which runs up to twice as fast so (7-joint arms).
  */
 #ifndef TWO_LINK_PLANAR_H
 #define TWO_LINK_PLANAR_H
