@@ -177,6 +177,19 @@ def test_long_entries_are_broken_between_terms():
     assert " ".join(lines).count("+") == 29
 
 
+def test_a_sum_broken_off_a_product_keeps_its_brackets():
+    """(a + b) (c + ...) too wide for a line: the sum that is not broken stays in brackets. The
+    TIAGo dual's LaTeX had `+ - 0.258819 sin(q) + 0.965926 cos(q) \\, \\cdot \\bigl(...`, which reads
+    as a sum, not a product."""
+    import sympy as sp
+    q, t1, t2, t3 = sp.symbols("hand_right_ring_abd_joint t1 t2 t3")
+    short = -0.258819 * sp.sin(q) + 0.965926 * sp.cos(q)
+    long_sum = t1 * sp.sin(q) + t2 * sp.cos(q) + t3 * sp.sin(q) * sp.cos(q) + t1 * t2 * t3
+    for term in (short * long_sum, t1 * t2 * short * long_sum):
+        text = " ".join(_lines(_Printer({}), term, 40))
+        assert "\\bigl(" in text and "\\left(- 0.258819" in text, text
+
+
 def test_description_text_cannot_inject_latex():
     assert latex_text(r"\input{/etc/passwd} $x$ 50% a_b") == r"\textbackslash{}input\{/etc/passwd\} \$x\$ 50\% a\_b"
 

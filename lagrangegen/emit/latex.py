@@ -123,7 +123,7 @@ def _broken_factors(printer: _Printer, term: sp.Expr, width: int) -> list[str] |
         return None
     lines, current = [], ""
     for factor in factors:
-        piece = printer.doprint(factor)
+        piece = _factor(printer, factor)
         if current and _visible_width(current + " " + piece) > width:
             lines.append(current)
             current = r"\cdot " + piece
@@ -131,6 +131,12 @@ def _broken_factors(printer: _Printer, term: sp.Expr, width: int) -> list[str] |
             current = f"{current} {piece}" if current else piece
     lines.append(current)
     return lines
+
+
+def _factor(printer: _Printer, factor: sp.Expr) -> str:
+    """A factor printed on its own: a sum in brackets (printed alone it would have none, and
+    (a + b) c would read a + b c)."""
+    return rf"\left({printer.doprint(factor)}\right)" if factor.is_Add else printer.doprint(factor)
 
 
 def _row_lines(printer: _Printer, label: str, expr: sp.Expr) -> list[str]:
@@ -149,7 +155,7 @@ def _broken_product(printer: _Printer, term: sp.Expr, width: int) -> list[str] |
         return _broken_factors(printer, term, width)
     widest = max(sums, key=lambda f: _visible_width(printer.doprint(f)))
     others = sp.Mul(*[f for f in term.args if f is not widest])
-    prefix = "" if others == 1 else printer.doprint(others) + r" \,"
+    prefix = "" if others == 1 else _factor(printer, others) + r" \,"
     lines = []
     if _visible_width(prefix) > width // 2:  # the other factors on lines of their own, the bracket after them
         lines = _broken_factors(printer, others, width) or [prefix]
