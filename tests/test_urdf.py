@@ -186,10 +186,13 @@ def test_a_small_urdf_of_every_joint_type(tmp_path):
 # joint c mimics b, which mimics a; f is fixed
 _MIMICS = """<robot name="r">
   <link name="l0"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/>
-  <joint name="a" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-9" upper="9"/></joint>
-  <joint name="b" type="revolute"><parent link="l1"/><child link="l2"/><axis xyz="0 1 0"/><limit effort="1" velocity="1" lower="-9" upper="9"/>
+  <joint name="a" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit effort="1" velocity="1" lower="-9" upper="9"/></joint>
+  <joint name="b" type="revolute"><parent link="l1"/><child link="l2"/><axis xyz="0 1 0"/>
+    <limit effort="1" velocity="1" lower="-9" upper="9"/>
     <mimic joint="a" multiplier="2" offset="0.1"/></joint>
-  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/><axis xyz="1 0 0"/><limit effort="1" velocity="1" lower="-9" upper="9"/>
+  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/><axis xyz="1 0 0"/>
+    <limit effort="1" velocity="1" lower="-9" upper="9"/>
     <mimic joint="b" multiplier="-3" offset="0.5"/></joint>
   <joint name="f" type="fixed"><parent link="l3"/><child link="l4"/></joint>
 </robot>
@@ -251,9 +254,10 @@ def test_coordinates_keep_their_joints_names_when_a_link_has_the_same_name(tmp_p
     ('<?xml version="1.0"?>\n<robot name="r">\n  <!-- ur3.urdf of example-robot-data, all of it -->\n</robot>\n', 2,
      "the robot has no <link>"),
     *[(_MIMICS.replace(before, after), line, message) for before, after, line, message in [
-        ('"b" mult', '"index_q1" mult', 7, "'c' mimics 'index_q1', which is not a joint of the robot"),
-        ('"b" mult', '"f" mult', 7, "'c' mimics 'f', which is a fixed joint"),  # (alex_psyonic_hands.urdf has one)
-        ('"a" mult', '"c" mult', 7, "the mimic joints b -> c -> b follow each other in a cycle")]],
+        ('"b" mult', '"index_q1" mult', 10, "'c' mimics 'index_q1', which is not a joint of the robot"),  # (as in
+        # alex_psyonic_hands.urdf)
+        ('"b" mult', '"f" mult', 10, "'c' mimics 'f', which is a fixed joint"),
+        ('"a" mult', '"c" mult', 10, "the mimic joints b -> c -> b follow each other in a cycle")]],
 ])
 def test_hostile_and_malformed_urdf_is_located(text, line, message, tmp_path, run_cli):
     path = tmp_path / "bad.urdf"

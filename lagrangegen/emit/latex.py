@@ -292,7 +292,8 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         quantities=_in_displays([{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                                  for q in shown.quantities]),
         blocks=[_block(b, printer, wide) for b in shown.blocks],
-        frames=_in_displays([{"label": label, "lines": _row_lines(printer, label, value)} for name, position in shown.frames
+        frames=_in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
+                             for name, position in shown.frames
                              for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"),
                                                      position)]),
         steps=_latex_steps(equations, digits, printer, names) if steps else [],
