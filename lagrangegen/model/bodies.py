@@ -180,7 +180,7 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
         turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
         given = None
         if spec.first_moment is not None:  # the standard form, as given (the inertia in the frame's axes)
-            moment = E.Matrix([table.engine_constant(e, f"body {name!r}: first_moment") for e in spec.first_moment])
+            moment = first_moment(spec.first_moment, body.mass, table, f"body {name!r}")
             rotational = turn * _inertia_matrix(spec, table) * turn.T if spec.inertia is not None else E.zeros(3, 3)
             inertia = (body.mass, moment, rotational)
         elif spec.inertia is not None and spec.inertia_about == "origin":  # as given (in the frame's axes)
@@ -264,10 +264,7 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
         return _body_on_frame(spec, table, frames[spec.frame.text], mass, com, inertia)
     if spec.joint is not None:
         if spec.first_moment is not None:  # the standard form: the com is m c / m
-            moment = E.Matrix([table.engine_constant(e, f"{what}: first_moment") for e in spec.first_moment])
-            if mass == 0 and any(e != 0 for e in moment):
-                raise SpecError(spec.first_moment[0].where, f"{what}: a first moment m c needs a mass (it has none)")
-            com = com_form((mass, moment, E.zeros(3, 3)))[0]
+            com = com_form((mass, first_moment(spec.first_moment, mass, table, what), E.zeros(3, 3)))[0]
         if inertia is not None and spec.inertia_about == "origin":
             inertia = _about_com(inertia, mass, com, spec, table, what)
         return _body_on_frame(spec, table, frames[spec.name.text], mass, com, inertia)
@@ -360,6 +357,15 @@ def inertia_matrix(values: list, where, what: str):
     if any(E.expand(matrix[i, j] - matrix[j, i]) != 0 for i in range(3) for j in range(i)):
         raise SpecError(where, f"{what}: the inertia matrix must be symmetric")
     return matrix
+
+
+def first_moment(values, mass, table: SymbolTable, what: str, holder: str = "it"):
+    """The first moment m c of the standard form, fixed in its own frame, as a column; a nonzero
+    one needs a mass (the description holds none for `holder`)."""
+    moment = E.Matrix([table.engine_constant(e, f"{what}: first_moment") for e in values])
+    if mass == 0 and any(e != 0 for e in moment):
+        raise SpecError(values[0].where, f"{what}: a first moment m c needs a mass ({holder} has none)")
+    return moment
 
 
 def _inertia_matrix(spec: BodySpec, table: SymbolTable):

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.errors import SpecError
-from lagrangegen.model.bodies import Body, elementary_rotation, inertia_matrix, rotation_matrix
+from lagrangegen.model.bodies import Body, elementary_rotation, first_moment, inertia_matrix, rotation_matrix
 from lagrangegen.model.inertia import about_origin, com_form, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
                                           point_rate, world_frame)
@@ -215,10 +214,7 @@ def link_inertia(link: LinkSpec, table: SymbolTable, what: str) -> tuple:
         rotational = inertia_matrix([table.engine_constant(e, f"{what}: inertia") for e in link.inertia],
                                     link.inertia_where, f"{what}: inertia")
     if link.first_moment is not None:
-        moment = E.Matrix([table.engine_constant(e, f"{what}: first_moment") for e in link.first_moment])
-        if mass == 0 and any(e != 0 for e in moment):
-            raise SpecError(link.first_moment[0].where, f"{what}: a first moment m c needs a mass (the link has none)")
-        return (mass, moment, rotational), None
+        return (mass, first_moment(link.first_moment, mass, table, what, "the link"), rotational), None
     com = E.Matrix([table.engine_constant(e, f"{what}: com") for e in link.com]) if link.com else E.zeros(3, 1)
     if link.inertia_about == "origin":
         return (mass, com * mass, rotational), None
