@@ -496,8 +496,8 @@ def main() -> None:
     if options.people:
         return for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
     if options.identification:
-        return identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, (cpp, cpp_native),
-                              options.quick)
+        return identification([(label, path) for label, path in systems if label in IDENTIFICATION], work,
+                               (cpp, cpp_native), options.quick)
     print("== 1. Derivation + C code, end to end, each in a new process (2 cores) ==")
     print(f"{'system':17} {'ours [s]':>8} {'[MiB]':>6} {'Lagrange [s]':>12} {'[MiB]':>6} {'ratio':>6}"
           f" {'Kane [s]':>9} {'[MiB]':>6} {'ratio':>6}")
@@ -543,9 +543,7 @@ def main() -> None:
         pin_times = (None, None)
         if built is not None and not label.startswith("planar"):
             write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
-            out = subprocess.run([str(built), str(folder / "model.txt"), str(states), str(max(repeat // nq, 20))],
-                                 capture_output=True, text=True, check=True).stdout.split()
-            pin_times = (float(out[0]), float(out[1]))
+            pin_times = _pinocchio_times(built, folder / "model.txt", states, max(repeat // nq, 20))[:2]
         print(f"{label:17} {times[0] * 1e6:10.3f} {times[2] * 1e6:9.3f} {times[1] * 1e6:9.3f} "
               f"{(pin_times[0] or float('nan')) * 1e6:10.3f} {(pin_times[1] or float('nan')) * 1e6:8.3f} "
               f"{ratio(times[0], pin_times[0]):>9} {ratio(times[2], pin_times[0]):>8} {ratio(times[1], pin_times[1]):>8}"
@@ -610,7 +608,8 @@ def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: b
         ours, ours_native = (identification_times(name, folder, states, repeat, native) for native in (False, True))
         if built is not None or built_native is not None:
             write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
-        reference, reference_native = (_pinocchio_times(binary, folder / "model.txt", states, repeat)
+        # rnea, the regressor, the ABA and RNEA derivatives
+        reference, reference_native = (_pinocchio_times(binary, folder / "model.txt", states, repeat)[2:]
                                        for binary in (built, built_native))
         ops = lambda function: sum(counts[function])
         print(f"{label:17} {seconds(wall, 600):>12} {ops('inverse_dynamics'):7} {ops('regressor'):7}"
@@ -627,12 +626,13 @@ def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: b
 
 
 def _pinocchio_times(binary: Path | None, model: Path, states: Path, repeat: int) -> tuple:
-    """Seconds per call of Pinocchio's rnea, regressor, ABA and RNEA derivatives (None if not built)."""
+    """Seconds per call of Pinocchio's crba + Coriolis + gravity, aba, rnea, regressor, ABA and
+    RNEA derivatives, as benchmarks/pinocchio_timing.cpp prints them (None each if not built)."""
     if binary is None:
-        return (None,) * 4
+        return (None,) * 6
     out = subprocess.run([str(binary), str(model), str(states), str(repeat)], capture_output=True, text=True,
                          check=True).stdout.split()
-    return tuple(float(x) for x in out[2:6])
+    return tuple(float(x) for x in out[:6])
 
 
 if __name__ == "__main__":
