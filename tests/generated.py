@@ -71,24 +71,26 @@ class CModel:
             setattr(p, key, value)
         return p
 
-    def call(self, function: str, arguments, size: int, params):
-        out = np.full(size, np.nan)  # an entry the function leaves unset stays NaN: no test passes it
-        pointer = lambda a: np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-        arrays = [np.ascontiguousarray(a, dtype=float) for a in arguments]
-        routine = getattr(self.lib, f"{self.prefix}_{function}")
-        status = routine(*[pointer(a) for a in arrays], ctypes.byref(params), pointer(out) if size else None)
-        return status, out
+    def outputs(self, function: str, arguments, sizes, params) -> tuple[int, list[np.ndarray]]:
+        """(status, outputs) of NAME_function(arguments..., &params, outputs...): each output an
+        array of its size (NULL for 0), NaN before the call, so an entry the function leaves unset
+        fails a test."""
+        pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+        inputs = [np.ascontiguousarray(a, dtype=float) for a in arguments]
+        results = [np.full(size, np.nan) for size in sizes]
+        status = getattr(self.lib, f"{self.prefix}_{function}")(*map(pointer, inputs), ctypes.byref(params),
+                                                               *[pointer(r) if r.size else None for r in results])
+        return status, results
 
+    def call(self, function: str, arguments, size: int, params):
+        status, (out,) = self.outputs(function, arguments, (size,), params)
+        return status, out
 
     def DCG(self, q, qd, params):
         """D (n x n), C (n x n), G (n) from the one call NAME_DCG."""
         n = len(q)
-        D, C, G = np.full((n, n), np.nan), np.full((n, n), np.nan), np.full(n, np.nan)  # (unset stays NaN)
-        pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-        q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
-        getattr(self.lib, f"{self.prefix}_DCG")(pointer(q), pointer(qd), ctypes.byref(params), pointer(D), pointer(C),
-                                                pointer(G))
-        return D, C, G
+        _, (D, C, G) = self.outputs("DCG", [q, qd], (n * n, n * n, n), params)
+        return D.reshape(n, n), C.reshape(n, n), G
 
 
 def reference_functions(equations, values: dict):

@@ -5,8 +5,6 @@ every spec (explicit bodies, friction, springs, position-dependent inputs)."""
 
 from __future__ import annotations
 
-import ctypes
-
 import numpy as np
 import pytest
 
@@ -19,24 +17,14 @@ pin = pytest.importorskip("pinocchio")
 def c_linearize(c: CModel, q, qd, u, params):
     """(status, A, B) from the generated C."""
     n, m = c.n, c.m
-    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-    q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
-    u = np.ascontiguousarray(u if m else np.zeros(1), dtype=float)
-    A, B = np.full(4 * n * n, np.nan), np.full(2 * n * max(m, 1), np.nan)  # (unset stays NaN)
-    status = getattr(c.lib, f"{c.prefix}_linearize")(pointer(q), pointer(qd), pointer(u), ctypes.byref(params),
-                                                      pointer(A), pointer(B))
+    status, (A, B) = c.outputs("linearize", [q, qd, u if m else np.zeros(1)], (4 * n * n, 2 * n * max(m, 1)), params)
     return status, A.reshape(2 * n, 2 * n), B[:2 * n * m].reshape(2 * n, m)
 
 
 def c_inverse_dynamics_derivatives(c: CModel, q, qd, qdd, params):
     n = c.n
-    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-    arrays = [np.ascontiguousarray(a, dtype=float) for a in (q, qd, qdd)]
-    dq, dqd = np.full(n * n, np.nan), np.full(n * n, np.nan)  # (unset stays NaN)
-    getattr(c.lib, f"{c.prefix}_inverse_dynamics_derivatives")(*map(pointer, arrays), ctypes.byref(params),
-                                                                pointer(dq), pointer(dqd))
+    _, (dq, dqd) = c.outputs("inverse_dynamics_derivatives", [q, qd, qdd], (n * n, n * n), params)
     return dq.reshape(n, n), dqd.reshape(n, n)
-
 
 
 @pytest.mark.parametrize("name, source", pinocchio_chains((10, 11)), ids=lambda x: x if isinstance(x, str) else "")

@@ -24,21 +24,12 @@ def test_energies_equal_pinocchios(name, source, tmp_path):
         T, V = pin.computeKineticEnergy(model, data, q, v), pin.computePotentialEnergy(model, data, q)
         ours = python.energy(q, v)
         assert ours == pytest.approx((T, V), rel=1e-9, abs=1e-9)
-        T_c, V_c = np.full(1, np.nan), np.full(1, np.nan)
-        _call_energy(c, q, v, params, T_c, V_c)
+        _, (T_c, V_c) = c.outputs("energy", [q, v], (1, 1), params)
         assert (T_c[0], V_c[0]) == pytest.approx((T, V), rel=1e-9, abs=1e-9)
     batch = rng.uniform(-1, 1, (4, model.nq))
     T_batch, V_batch = python.energy(batch, batch)
     assert T_batch.shape == V_batch.shape == (4,)
     assert T_batch[2] == pytest.approx(python.energy(batch[2], batch[2])[0], rel=1e-12)
-
-
-def _call_energy(c, q, v, params, T, V):
-    import ctypes
-
-    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-    q, v = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
-    getattr(c.lib, f"{c.prefix}_energy")(pointer(q), pointer(v), ctypes.byref(params), pointer(T), pointer(V))
 
 
 @pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)

@@ -6,8 +6,6 @@ generated placement."""
 
 from __future__ import annotations
 
-import ctypes
-
 import numpy as np
 import pytest
 
@@ -25,12 +23,9 @@ TOOL = "frames:\n  tool: {body: link3, position: [0.1, -0.2, 0.05], rotation: [[
 
 def c_frame_functions(c: CModel, frame: str, q, qd, params):
     """(position, rotation, J, J' q') from the generated C."""
-    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-    q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
-    position, rotation, J, a = (np.full(size, np.nan) for size in (3, 9, 6 * c.n, 6))  # (unset stays NaN)
-    getattr(c.lib, f"{c.prefix}_frame_{frame}")(pointer(q), ctypes.byref(params), pointer(position), pointer(rotation))
-    getattr(c.lib, f"{c.prefix}_jacobian_{frame}")(pointer(q), ctypes.byref(params), pointer(J))
-    getattr(c.lib, f"{c.prefix}_jacobian_dot_qd_{frame}")(pointer(q), pointer(qd), ctypes.byref(params), pointer(a))
+    _, (position, rotation) = c.outputs(f"frame_{frame}", [q], (3, 9), params)
+    _, (J,) = c.outputs(f"jacobian_{frame}", [q], (6 * c.n,), params)
+    _, (a,) = c.outputs(f"jacobian_dot_qd_{frame}", [q, qd], (6,), params)
     return position, rotation.reshape(3, 3), J.reshape(6, c.n), a
 
 
