@@ -178,16 +178,17 @@ def _in_displays(rows: list[dict]) -> list[list[dict]]:
     environment a display: TeX holds an environment's whole body in memory, and a 101-joint
     robot's 30,000 lines of quantities overflow pdflatex's. A row split across two displays
     goes on in the second without its label (None)."""
-    displays, current, limit = [], [], DISPLAY_LINES
+    displays, current, held = [], [], 0  # held: the lines in `current`
     for row in rows:
         label, lines = row["label"], row["lines"]
         while lines:
-            if sum(len(r["lines"]) for r in current) == limit:
+            if held == DISPLAY_LINES:
                 displays.append(current)
-                current = []
-            room = limit - sum(len(r["lines"]) for r in current)
-            current.append({"label": label, "lines": lines[:room]})
-            label, lines = None, lines[room:]
+                current, held = [], 0
+            piece = lines[:DISPLAY_LINES - held]
+            current.append({"label": label, "lines": piece})
+            held += len(piece)
+            label, lines = None, lines[len(piece):]
     return displays + [current] if current else displays
 
 
