@@ -2,11 +2,20 @@
 description answers at once (a new process spends most of a small derivation importing sympy).
 
 An entry's key is the hash of everything the output depends on: the command and its options,
-the description's bytes and the path it was given by, the versions of lagrangegen, Python and
-the algebra engines, and lagrangegen's own files (its code and templates). A file the description reads (a URDF it names) is recorded in the
-entry with its hash, and checked on every hit. Entries are written to a temporary file and
-renamed into place (concurrent runs never see half an entry), and carry the hash of their
-content: a truncated or altered entry is a miss, and is written anew.
+the description's bytes (the very bytes that are parsed: the file is read once) and where it is
+(its path as given, made absolute, and with links resolved: a description names its URDF relative
+to itself), the versions of lagrangegen, Python and the algebra engines, and lagrangegen's own
+files (its code and templates). Every other file the description reads (a URDF it names) is
+recorded in the entry as it was read: its path as named, the path that named it resolved to and
+the sha256 of the bytes parsed; a hit requires all three to hold again.
+
+An entry is trusted for no more than it is: the folder must be the user's own and writable by no
+one else (as ssh treats ~/.ssh), otherwise the cache is not used and a note says why. Entries are
+signed with HMAC-SHA256 under a secret key that only the user can read (`key` in the folder, made
+on first use): an entry anyone else wrote or edited is a miss. A hit's file names must be the ones
+the command itself would write (`NAME.txt`, `NAME.h` + `NAME.c`, ...): an entry can never direct
+a write outside --output. Only regular files are opened (never a FIFO, a device or a link at an
+entry's name), and at most MAX_ENTRY_BYTES of them.
 
 The folder: $LAGRANGEGEN_CACHE_DIR, else $XDG_CACHE_HOME/lagrangegen, else ~/.cache/lagrangegen
 (%LOCALAPPDATA%\\lagrangegen on Windows). Nothing here imports sympy, numpy or Jinja.
@@ -15,15 +24,22 @@ The folder: $LAGRANGEGEN_CACHE_DIR, else $XDG_CACHE_HOME/lagrangegen, else ~/.ca
 from __future__ import annotations
 
 import hashlib
+import hmac
 import json
 import os
+import re
+import secrets
 import stat
 import sys
 import tempfile
 from pathlib import Path
+from typing import Callable
 
-FORMAT = "lagrangegen-cache 1"
-MAX_BYTES = 1 << 24  # of a description (or a file it reads) whose results are cached
+FORMAT = "lagrangegen-cache 2"
+MAX_ENTRY_BYTES = 1 << 29  # the TIAGo dual's C is 30 MB; a larger "entry" is not ours
+KEY_FILE = "key"
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+_noted: set[str] = set()  # the reasons already said in this process
 
 
 def folder() -> Path:
@@ -33,6 +49,88 @@ def folder() -> Path:
         return Path(os.environ["LOCALAPPDATA"]) / "lagrangegen"
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "lagrangegen"
+
+
+def _note(reason: str) -> None:
+    """Say once why the cache is not used (on standard error: the output stays the same)."""
+    if reason not in _noted:
+        _noted.add(reason)
+        sys.stderr.write(f"note: the cache is not used: {reason}\n")
+
+
+def _untrusted(status: os.stat_result, what: str) -> str | None:
+    """Why a folder or file with this status is not the user's own, or None."""
+    if not hasattr(os, "geteuid"):  # Windows: a user's profile folder is private by its ACLs
+        return None
+    if status.st_uid != os.geteuid():
+        return f"{what} belongs to another user (uid {status.st_uid})"
+    if status.st_mode & 0o022:
+        return f"{what} is writable by others (mode {stat.S_IMODE(status.st_mode):04o}; chmod go-w fixes it)"
+    return None
+
+
+def _safe_ancestors(where: Path) -> str | None:
+    """Why a folder above the cache lets someone else replace it, or None: each must belong to
+    the user or to root, and be writable by no one else unless sticky (/tmp)."""
+    if not hasattr(os, "geteuid"):
+        return None
+    for parent in where.resolve().parents:
+        try:
+            status = os.stat(parent)
+        except OSError:
+            return f"{parent} cannot be read"
+        if status.st_uid not in (0, os.geteuid()):
+            return f"{parent}, a folder above it, belongs to another user (uid {status.st_uid})"
+        if status.st_mode & 0o022 and not status.st_mode & stat.S_ISVTX:
+            return f"{parent}, a folder above it, is writable by others"
+    return None
+
+
+def _trusted_folder(create: bool) -> Path | None:
+    """The cache folder where it is the user's own (made, private, where `create` and missing);
+    None, with a note where it exists but others could write to it."""
+    where = folder()
+    try:
+        status = os.stat(where)
+    except FileNotFoundError:
+        if not create:
+            return None
+        try:
+            where.mkdir(parents=True, mode=0o700)
+            status = os.stat(where)
+        except OSError:
+            return None  # a cache that cannot be written is no error
+    except OSError:
+        return None
+    if not stat.S_ISDIR(status.st_mode):
+        return None
+    reason = _untrusted(status, f"the folder {where}") or _safe_ancestors(where)
+    if reason:
+        _note(reason)
+        return None
+    return where
+
+
+def _secret(where: Path, create: bool) -> bytes | None:
+    """The user's signing key in the folder (32 random bytes, mode 0600), made where `create`."""
+    path = where / KEY_FILE
+    if create and not os.path.lexists(path):
+        try:
+            handle = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o600)
+            with os.fdopen(handle, "wb") as file:
+                file.write(secrets.token_bytes(32))
+        except FileExistsError:
+            pass  # another run made it just now
+        except OSError:
+            return None
+    content = _regular_file(path, 64)
+    if content is None:
+        return None
+    data, status = content
+    if hasattr(os, "geteuid") and (status.st_uid != os.geteuid() or status.st_mode & 0o077):
+        _note(f"its key {path} is readable or writable by others (chmod 600 fixes it)")
+        return None
+    return data if len(data) == 32 else None
 
 
 def _versions() -> list[str]:
@@ -64,73 +162,117 @@ def _own_files() -> str:
     return digest.hexdigest()
 
 
-def key(command: list[str], source: str | Path) -> str | None:
-    """The entry's key for `command` (its name and options) on the description `source`; None
-    where the description cannot be read (the command then says why)."""
-    content = _regular_file(source)
-    if content is None:
-        return None
+def key(command: list[str], source: str | Path, content: bytes) -> str:
+    """The entry's key for `command` (its name and options) on the description `source` whose
+    bytes, as read for parsing, are `content`."""
     digest = hashlib.sha256()
-    for part in [FORMAT, *_versions(), _own_files(), *command, str(source)]:
+    where = [str(source), os.path.abspath(source), os.path.realpath(source)]
+    for part in [FORMAT, *_versions(), _own_files(), *command, *where]:
         digest.update(part.encode("utf-8", "surrogateescape") + b"\0")
     digest.update(content)
     return digest.hexdigest()
 
 
-def _regular_file(path: str | Path) -> bytes | None:
-    """The bytes of a regular file of at most MAX_BYTES; None for anything else (a FIFO or a
-    device is never read here: that is the description reader's, with its limits)."""
+def _regular_file(path: str | Path, limit: int) -> tuple[bytes, os.stat_result] | None:
+    """The bytes and status of a regular file of at most `limit` bytes, not a link; None for
+    anything else (a FIFO or a device is never read: opening does not wait for a writer, and
+    nothing is read from it)."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NOCTTY", 0)
     try:
-        descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        descriptor = os.open(path, flags)
     except (OSError, ValueError):
         return None
     try:
         status = os.fstat(descriptor)
-        if not stat.S_ISREG(status.st_mode) or status.st_size > MAX_BYTES:
+        if not stat.S_ISREG(status.st_mode) or status.st_size > limit:
             return None
         with os.fdopen(os.dup(descriptor), "rb") as file:
-            return file.read(MAX_BYTES + 1)
-    except OSError:
+            data = file.read(limit + 1)
+        return (data, status) if len(data) <= limit else None
+    except (OSError, MemoryError):
         return None
     finally:
         os.close(descriptor)
 
 
-def _hash_of(path: str) -> str | None:
-    content = _regular_file(path)
-    return None if content is None else hashlib.sha256(content).hexdigest()
+def _read_again(record) -> bool:
+    """Whether a file the description read is still what it was: the name it was read by
+    resolves to the same file, whose bytes have the same hash."""
+    if not (isinstance(record, list) and len(record) == 3 and all(isinstance(r, str) for r in record)):
+        return False
+    named, resolved, digest = record
+    if os.path.realpath(named) != resolved:
+        return False
+    content = _regular_file(resolved, MAX_ENTRY_BYTES)
+    return content is not None and hashlib.sha256(content[0]).hexdigest() == digest
 
 
-def load(entry_key: str | None) -> dict | None:
-    """The stored result, or None: missing, unreadable, corrupt, or a file it read has changed."""
+def _signed(secret: bytes, payload: bytes) -> bytes:
+    return f"{FORMAT} {hmac.new(secret, payload, hashlib.sha256).hexdigest()}\n".encode()
+
+
+def load(entry_key: str | None, valid: Callable[[dict], bool]) -> dict | None:
+    """The stored result, or None: missing, unsigned, corrupt, of a shape `valid` refuses, or a
+    file it read has changed."""
     if entry_key is None:
         return None
+    where = _trusted_folder(create=False)
+    secret = _secret(where, create=False) if where is not None else None
+    if secret is None:
+        return None
+    content = _regular_file(where / entry_key, MAX_ENTRY_BYTES)
+    if content is None:
+        return None
+    data, status = content
+    if _untrusted(status, "an entry"):
+        return None
+    header, _, payload = data.partition(b"\n")
+    if not hmac.compare_digest(header + b"\n", _signed(secret, payload)):
+        return None
     try:
-        data = (folder() / entry_key).read_bytes()
-        header, _, payload = data.partition(b"\n")
-        if header != f"{FORMAT} {hashlib.sha256(payload).hexdigest()}".encode():
-            return None
         entry = json.loads(payload)
-    except (OSError, ValueError):
+    except (ValueError, RecursionError, MemoryError):
         return None
-    if not isinstance(entry, dict) or not isinstance(entry.get("files"), dict):
+    if not isinstance(entry, dict) or not isinstance(entry.get("reads"), list) or not valid(entry):
         return None
-    if any(_hash_of(path) != digest for path, digest in entry.get("reads", [])):
+    if not all(_read_again(record) for record in entry["reads"]):
         return None
     return entry
 
 
-def store(entry_key: str | None, result: dict, reads: tuple[str, ...] = ()) -> None:
+def outputs_named(suffixes: tuple[str, ...]) -> Callable[[dict], bool]:
+    """A check of an entry's files: exactly one `NAME<suffix>` per suffix, NAME an identifier
+    (the names `derive` writes), each with text."""
+
+    def valid(entry: dict) -> bool:
+        files = entry.get("files")
+        if not isinstance(files, dict) or len(files) != len(suffixes):
+            return False
+        stems = set()
+        for suffix in suffixes:
+            found = [name for name in files if isinstance(name, str) and name.endswith(suffix)]
+            if len(found) != 1 or not isinstance(files[found[0]], str):
+                return False
+            stems.add(found[0][: -len(suffix)])
+        return len(stems) == 1 and _IDENTIFIER.fullmatch(stems.pop()) is not None
+
+    return valid
+
+
+def store(entry_key: str | None, result: dict, reads=()) -> None:
     """Keep `result` (JSON: the outputs by name, ...) under the key; `reads`: the other files it
-    depends on. A cache that cannot be written is no error: the next run derives again."""
+    depends on, as read (spec.source.FileRead). A cache that cannot be written is no error: the
+    next run derives again."""
     if entry_key is None:
         return
-    entry = dict(result, reads=[(str(Path(p).resolve()), _hash_of(p)) for p in reads])
+    where = _trusted_folder(create=True)
+    secret = _secret(where, create=True) if where is not None else None
+    if secret is None:
+        return
+    entry = dict(result, reads=[[r.path, r.resolved, r.digest] for r in reads])
     payload = json.dumps(entry, sort_keys=True).encode()
-    data = f"{FORMAT} {hashlib.sha256(payload).hexdigest()}\n".encode() + payload
+    data = _signed(secret, payload) + payload
     try:
-        where = folder()
-        where.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=where, prefix=".part-")
         try:
             with os.fdopen(handle, "wb") as file:

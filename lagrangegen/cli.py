@@ -99,22 +99,47 @@ def options(
     _debug = debug
 
 
-EXACT_ANGLES_HELP = ("URDF: take rpy angles literally (by default a right angle written to 4 or more decimals, "
-                     "1.5708, is exactly pi/2).")
+RIGHT_ANGLES_HELP = ("URDF: read rpy angles written as rounded right angles (1.5708) as exact multiples of pi/2 "
+                     "(smaller code, equations that differ from the file's by that rounding; said on standard "
+                     "error). By default a URDF is read as written.")
+# --exact-angles was the way to read a URDF as written; that is the default now: kept, hidden, so
+# that scripts that pass it go on working.
+EXACT_ANGLES_HELP = "URDF: read the angles as written (the default)."
 
 
-def _equations(spec_path: Path, step, for_code: bool = False, exact_angles: bool = False):
+def _note(spec) -> list[str]:
+    """Say what the reading did that the user should know (spec.notes) on standard error; the
+    notes, to be said again when the result comes from the cache."""
+    for note in spec.notes:
+        typer.echo(f"note: {note}", err=True)
+    return list(spec.notes)
+
+
+def _read_description(spec_path: Path):
+    """The description's bytes, read once: the bytes the cache key hashes are the bytes parsed."""
+    from lagrangegen.spec.source import read_file
+
+    return read_file(spec_path, str(spec_path))[0]
+
+
+def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None):
     """(the description, the equations in the formulation derive.formulation chooses for code or
     for people)."""
     from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
-    spec = load_spec(spec_path, exact_angles)
+    spec = load_spec(spec_path, right_angles, data)
     return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
 
 
+def _inputs_of(spec_path: Path, read) -> list:
+    """The files a run read (no output may be one of them)."""
+    return [spec_path, *(r.path for r in read.files)]
+
+
 NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
+SUFFIXES = {"text": (".txt",), "latex": (".tex",), "python": (".py",), "c": (".h", ".c")}  # the files each writes
 
 
 @app.command()
@@ -124,7 +149,8 @@ def derive(
     output: Optional[str] = typer.Option(None, "--output", "-o",
                                           help="A folder for the generated files, or a file path for one-file formats."),
     standalone: bool = typer.Option(False, "--standalone", help="LaTeX: a whole document instead of a fragment."),
-    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+    right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
+    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP, hidden=True),
     digits: int = typer.Option(6, "--digits", min=1, max=17,
                                help="Text and LaTeX: significant digits of a number shown as a decimal."),
     steps: bool = typer.Option(False, "--steps", help="Text and LaTeX: the derivation step by step, as a lecture "
@@ -142,25 +168,34 @@ def derive(
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
     if regressor and (format is not Format.text or steps):
         raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
+    if right_angles and exact_angles:
+        raise typer.BadParameter("--exact-angles (as written) and --right-angles contradict each other",
+                                 param_hint="--right-angles")
+    data = _read_description(spec)
     entry = None if no_cache else cache.key(
-        ["derive", format.value, f"standalone={standalone}", f"exact-angles={exact_angles}", f"digits={digits}",
-         f"steps={steps}", f"regressor={regressor}"], spec)
-    found = cache.load(entry)
+        ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
+         f"steps={steps}", f"regressor={regressor}"], spec, data)
+    found = cache.load(entry, _valid_entry(SUFFIXES[format.value]))
     if found is not None:
-        files = found["files"]
+        files, notes = found["files"], found["notes"]
+        for note in notes:
+            typer.echo(f"note: {note}", err=True)
+        inputs = [spec, *(named for named, _, _ in found["reads"])]
     else:
         from lagrangegen.progress import progress
 
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
-                                          exact_angles=exact_angles)
+                                          right_angles=right_angles, data=data)
             step(f"generating {format.value}")
             if regressor:
                 from lagrangegen.emit.text import render_regressor_text
                 files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
             else:
                 files = _render(equations, format, standalone, digits, step, steps)
-        cache.store(entry, {"files": files}, read.files)
+        notes = _note(read)
+        inputs = _inputs_of(spec, read)
+        cache.store(entry, {"files": files, "notes": notes}, read.files)
     if output is None:
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
@@ -169,35 +204,56 @@ def derive(
     else:
         from lagrangegen.emit.output import destinations, write_files
 
-        write_files(destinations(output, files), protected=spec)
+        write_files(destinations(output, files), protected=inputs)
+
+
+def _valid_entry(suffixes: tuple[str, ...]):
+    """What a cache entry of `derive` must hold: the files derive writes, and its notes."""
+    from lagrangegen import cache
+
+    named = cache.outputs_named(suffixes)
+    return lambda entry: (named(entry) and isinstance(entry.get("notes"), list)
+                          and all(isinstance(n, str) for n in entry["notes"]))
+
+
+def _valid_report(entry: dict) -> bool:
+    """What a cache entry of `check` must hold."""
+    return (entry.get("files") == {} and isinstance(entry.get("report"), str) and isinstance(entry.get("ok"), bool)
+            and isinstance(entry.get("notes"), list) and all(isinstance(n, str) for n in entry["notes"]))
 
 
 @app.command()
 def check(spec: Path = typer.Argument(..., help="The system description (YAML)."),
-          exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+          right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
+          exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP, hidden=True),
           no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP)) -> None:
     """Validate a description and verify the properties of its equations."""
     from lagrangegen import cache
 
-    entry = None if no_cache else cache.key(["check", f"exact-angles={exact_angles}"], spec)
-    found = cache.load(entry)
+    data = _read_description(spec)
+    entry = None if no_cache else cache.key(["check", f"right-angles={right_angles}"], spec, data)
+    found = cache.load(entry, _valid_report)
     if found is None:
-        reads, report_text, ok = _checked(spec, exact_angles)
-        found = {"files": {}, "report": report_text, "ok": ok}
+        reads, notes, report_text, ok = _checked(spec, right_angles, data)
+        found = {"files": {}, "report": report_text, "ok": ok, "notes": notes}
         cache.store(entry, found, reads)
+    else:
+        for note in found["notes"]:
+            typer.echo(f"note: {note}", err=True)
     _say(found["report"])
     if not found["ok"]:
         raise typer.Exit(1)
 
 
-def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool]:
-    """(the description's files, the report of `check`, whether every property holds)."""
+def _checked(spec: Path, right_angles: bool, data: bytes):
+    """(the description's files, its notes, the report of `check`, whether every property holds)."""
     from lagrangegen.check import check as check_equations
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        read, equations = _equations(spec, step, exact_angles=exact_angles)
+        read, equations = _equations(spec, step, right_angles=right_angles, data=data)
         report = check_equations(equations, step)
+    notes = _note(read)
     n, m = report.degrees_of_freedom, len(report.inputs)
     if m == 0:
         actuation = "unactuated"
@@ -211,7 +267,7 @@ def _checked(spec: Path, exact_angles: bool) -> tuple[tuple[str, ...], str, bool
         lines.append(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")
     for finding in report.findings:
         lines.append(f"  {'ok  ' if finding.ok else 'FAIL'}  {finding.name}" + (f": {finding.detail}" if finding.detail else ""))
-    return read.files, "".join(line + "\n" for line in lines), report.ok
+    return read.files, notes, "".join(line + "\n" for line in lines), report.ok
 
 
 @app.command()
@@ -222,19 +278,24 @@ def simulate(
     inputs: list[str] = typer.Option([], "--input", help="An input as an expression of t, q, dot(q) and the "
                                                           "parameters, e.g. 'u1=0.5*sin(t)' (others 0)."),
     parameters: list[str] = typer.Option([], "--param", help="A parameter's value, e.g. 'm1=2' (else its default)."),
-    method: Optional[str] = typer.Option(None, "--method", help="scipy's solve_ivp method [default: DOP853]."),
+    method: Optional[str] = typer.Option(None, "--method", help="scipy's solve_ivp method [default: DOP853, or "
+                                                                 "Radau where the system is stiff]."),
     rtol: Optional[float] = typer.Option(None, "--rtol", help="Relative tolerance [default: 1e-11]."),
     atol: Optional[float] = typer.Option(None, "--atol", help="Absolute tolerance [default: 1e-12]."),
-    samples: Optional[int] = typer.Option(None, "--samples", min=2, help="Rows of output (100 per second by default)."),
+    samples: Optional[int] = typer.Option(None, "--samples", help="Rows of output (100 per second by default; "
+                                                                   "at most 1,000,000)."),
+    time_limit: Optional[float] = typer.Option(None, "--time-limit", help="Seconds the integration may take "
+                                                                           "[default: 600]."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="The run as CSV (else to standard output)."),
     plot: Optional[str] = typer.Option(None, "--plot", help="A plot of q, q' and the energy: .png, .svg or .pdf."),
     animate: Optional[str] = typer.Option(None, "--animate", help="The motion drawn: .gif or .mp4."),
-    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP),
+    right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
+    exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP, hidden=True),
 ) -> None:
     """Simulate the motion from the generated Python (scipy's solve_ivp), with a CSV, a plot and an animation."""
     from lagrangegen.simulate import Settings
 
-    given = {"method": method, "rtol": rtol, "atol": atol}  # (the defaults are simulate's, documented in --help)
+    given = {"method": method, "rtol": rtol, "atol": atol, "time_limit": time_limit}  # (defaults: simulate's)
     settings = Settings(duration, initial, tuple(inputs), tuple(parameters), samples=samples,
                         **{key: value for key, value in given.items() if value is not None})
     for option, value, suffixes in (("--plot", plot, (".png", ".svg", ".pdf")), ("--animate", animate, (".gif", ".mp4"))):
@@ -245,30 +306,32 @@ def simulate(
     except ImportError as error:
         raise SpecError(None, f"simulate needs scipy and matplotlib ({error.name} is missing): "
                               "pip install 'lagrangegen[sim]'") from None
+    from lagrangegen.emit.output import destinations, write_files
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        read, equations = _equations(spec, step, for_code=True, exact_angles=exact_angles)
+        read, equations = _equations(spec, step, for_code=True, right_angles=right_angles)
         simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):
             raise typer.BadParameter("the system has no bodies with a place to draw (only kinetic terms)",
                                      param_hint="--animate")
+        _note(read)
         run = simulation.simulate(equations, settings, step)
-        pictures = []
+    # Drawn in a private temporary folder (removed whatever happens, Ctrl-C included: Python's
+    # handler is back), then written with the CSV, all or nothing, as derive writes its files.
+    outputs: dict[Path, str | bytes] = {}
+    with progress() as step:
         for value, draw in ((plot, plots.plot), (animate, lambda r, p: plots.animate(r, p, step))):
             if value is not None:
-                step(f"writing {value}")
-                pictures.append((Path(value), _drawn(draw, run, Path(value))))
+                step(f"drawing {value}")
+                outputs[Path(value)] = _drawn(draw, run, Path(value).suffix)
     text = plots.csv_text(run)
+    if output is not None:
+        outputs.update(destinations(output, {f"{equations.model.name}.csv": text}))
+    write_files(outputs, protected=_inputs_of(spec, read))
     if output is None:
         _say(text)
-    else:
-        from lagrangegen.emit.output import destinations, write_files
-
-        write_files(destinations(output, {f"{equations.model.name}.csv": text}), protected=spec)
-    for target, temporary in pictures:
-        os.replace(temporary, target)
 
 
 @app.command()
@@ -277,6 +340,7 @@ def linearize(
     at: str = typer.Option("", "--at", help="The point, e.g. \"theta=pi, x=0\" (coordinates and rates; others 0)."),
     inputs: str = typer.Option("", "--input", help="The inputs there, e.g. 'force=0' (others 0)."),
     format: Format = typer.Option(Format.text, "--format", "-f", help="text or latex."),
+    right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
 ) -> None:
     """A and B of x' = A x + B u about a point, symbolically (systems of up to 4 coordinates)."""
     from lagrangegen.linearize import linearization_latex, linearization_text, linearized
@@ -285,28 +349,21 @@ def linearize(
     if format not in (Format.text, Format.latex):
         raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
     with progress() as step, _interruptible():
-        _, equations = _equations(spec, step)
-        A, B, point = linearized(equations, at, inputs)
-    _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point))
+        read, equations = _equations(spec, step, right_angles=right_angles)
+        A, B, point, drift = linearized(equations, at, inputs)
+    _note(read)
+    _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point, drift))
 
 
-def _drawn(draw, run, target: Path) -> Path:
-    """The picture drawn into a temporary file beside the target (renamed over it once all is
-    done: an error leaves no file behind)."""
+def _drawn(draw, run, suffix: str) -> bytes:
+    """The picture's bytes, drawn into a file of a private temporary folder (matplotlib's
+    animations write only to files)."""
     import tempfile
 
-    handle, name = tempfile.mkstemp(dir=target.parent if str(target.parent) else ".", prefix=".lagrangegen-",
-                                    suffix=target.suffix)
-    os.close(handle)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(name, 0o666 & ~umask)  # as any file the user makes (mkstemp's are private)
-    try:
-        draw(run, Path(name))
-    except BaseException:
-        os.unlink(name)
-        raise
-    return Path(name)
+    with tempfile.TemporaryDirectory(prefix="lagrangegen-") as folder:
+        path = Path(folder) / f"picture{suffix}"
+        draw(run, path)
+        return path.read_bytes()
 
 
 def main() -> None:

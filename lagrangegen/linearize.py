@@ -3,7 +3,8 @@ symbolically in the parameters, for systems small enough to read (the expanded f
 most steps.MAX_COORDINATES coordinates): the cart-pole about upright as a textbook has it.
 
 f = (q', D^-1 (B u - C q' - G - F)); at the point the entries are rational in the parameters,
-brought to lowest terms entry by entry (`cancel`, `factor`), never `simplify`.
+brought to lowest terms entry by entry (`cancel`, `factor`), never `simplify`. A point that is not
+an equilibrium has a drift f(x0, u0) != 0: it is said, and the affine model printed with it.
 """
 
 from __future__ import annotations
@@ -18,9 +19,9 @@ from lagrangegen.simulate import Names, assignments, parsed
 TIDY_UP_TO_OPERATIONS = 400
 
 
-def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matrix, sp.Matrix, dict]:
-    """(A, B, the point) about `at` ("theta=pi, x=0": coordinates and rates, others 0) and the
-    inputs `inputs` ("force=0", others 0)."""
+def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matrix, sp.Matrix, dict, sp.Matrix]:
+    """(A, B, the point, the drift f(x0, u0)) about `at` ("theta=pi, x=0": coordinates and rates,
+    others 0) and the inputs `inputs` ("force=0", others 0)."""
     model = equations.model
     n = len(model.coordinates)
     if equations.formulation != "expanded" or n > MAX_COORDINATES:
@@ -46,6 +47,10 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matr
     rates = forces - equations.C * qd - equations.G - equations.F
     x = sp.Matrix([*model.coordinates, *model.velocities])
     D0 = equations.D.xreplace(point)
+    if D0.det() == 0:
+        shown = ", ".join(f"{s.name} = {v}" for s, v in point.items() if s in model.coordinates)
+        raise SpecError(None, f"linearize: D is singular at the point ({shown}): the accelerations there are not "
+                              "determined (a coordinate that moves no mass at this configuration); choose another point")
     # d(D^-1 r)/dx = D^-1 (dr/dx - dD/dx D^-1 r): at the point D^-1 r is the acceleration there
     acceleration = D0.LUsolve(rates.xreplace(point))
     columns = []
@@ -59,28 +64,37 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matr
     # lowest terms where that is quick (a point of simple angles: 0, pi/2, pi); at a generic point
     # the entries are left as solved (sin(3/10) is no number cancel can reduce by)
     tidy = lambda e: sp.factor(sp.cancel(e)) if sp.count_ops(e) <= TIDY_UP_TO_OPERATIONS else e
-    return A.applyfunc(tidy), B.applyfunc(tidy), point
+    drift = sp.Matrix.vstack(qd.xreplace(point), acceleration)
+    return A.applyfunc(tidy), B.applyfunc(tidy), point, drift.applyfunc(tidy)
 
 
 def _entries(M: sp.Matrix):
     return [(i + 1, j + 1, M[i, j]) for i in range(M.shape[0]) for j in range(M.shape[1]) if M[i, j] != 0]
 
 
-def linearization_text(equations: Equations, A, B, point: dict) -> str:
+def linearization_text(equations: Equations, A, B, point: dict, drift: sp.Matrix) -> str:
     from lagrangegen.emit.text import to_text, wrapped
 
     model = equations.model
     state = [*(q.name for q in model.coordinates), *(q.name + "'" for q in model.coordinates)]
     at = ", ".join(f"{s.name} = {to_text(v)}" for s, v in point.items())
-    lines = [f"{model.name} linearized at {at}:", "",
-             f"  dx/dt = A x + B u,  x = ({', '.join(state)}), u = ({', '.join(u.symbol.name for u in model.inputs)})"]
+    inputs = ", ".join(u.symbol.name for u in model.inputs)
+    lines = [f"{model.name} linearized at {at}:", ""]
+    if any(e != 0 for e in drift):
+        lines += ["  The point is not an equilibrium: there f(x0, u0) = f0 is not zero (the residual below), and",
+                  "  the model is affine, about the point x0, u0:", "",
+                  f"  dx/dt = f0 + A (x - x0) + B (u - u0),  x = ({', '.join(state)}), u = ({inputs})", "",
+                  f"f0 ({len(drift)}), its nonzero entries:"]
+        lines += [t for i, _, e in _entries(drift) for t in wrapped(f"  f0_{i} = {to_text(e)}")]
+    else:
+        lines += [f"  dx/dt = A x + B u,  x = ({', '.join(state)}), u = ({inputs})"]
     for symbol, M in (("A", A), ("B", B)):
         lines += ["", f"{symbol} ({M.shape[0]} x {M.shape[1]}), its nonzero entries:"]
         lines += [t for i, j, e in _entries(M) for t in wrapped(f"  {symbol}{i},{j} = {to_text(e)}")] or ["  all zero"]
     return "\n".join(lines) + "\n"
 
 
-def linearization_latex(equations: Equations, A, B, point: dict) -> str:
+def linearization_latex(equations: Equations, A, B, point: dict, drift: sp.Matrix) -> str:
     from lagrangegen.emit.latex import _latex_name, _Printer, _row_lines
 
     model = equations.model
@@ -91,8 +105,13 @@ def linearization_latex(equations: Equations, A, B, point: dict) -> str:
                    if s in names)
     out = [f"% {model.name}: x' = A x + B u linearized at the point below (lagrangegen linearize).",
            rf"\noindent Linearized at ${at}$, $x = (q, \dot{{q}})$:"]
-    for symbol, M in (("A", A), ("B", B)):
-        rows = [(rf"{symbol.lower()}_{{{i},{j}}}", e) for i, j, e in _entries(M)]
+    matrices = [("A", A), ("B", B)]
+    if any(e != 0 for e in drift):
+        out.append(r"The point is not an equilibrium: $\dot{x} = f_0 + A\,(x - x_0) + B\,(u - u_0)$ with the "
+                   r"residual $f_0 = f(x_0, u_0) \neq 0$:")
+        matrices.insert(0, ("F_0", drift))
+    for symbol, M in matrices:
+        rows = [(rf"f_{{0,{i}}}" if symbol == "F_0" else rf"{symbol.lower()}_{{{i},{j}}}", e) for i, j, e in _entries(M)]
         out.append(r"\begin{align*}")
         body = []
         for label, e in rows:

@@ -9,8 +9,10 @@ parser (no Python is evaluated); anything wrong is a located error before anythi
 from __future__ import annotations
 
 import math
+import sys
+import time
 import types
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
@@ -26,7 +28,12 @@ METHOD = "DOP853"
 RTOL = 1e-11
 ATOL = 1e-12
 SAMPLES_PER_SECOND = 100  # rows of the output, evenly spaced
+MAX_SAMPLES = 1_000_000  # rows: the table, its energies and the CSV stay within a few hundred MB
+TIME_LIMIT = 600.0  # seconds of integration before a run is stopped (--time-limit)
+FORECAST_AFTER = 5.0  # seconds: from then on, a run whose pace would exceed the limit stops at once
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")  # solve_ivp's
+EXPLICIT = ("RK45", "RK23", "DOP853")
+STIFF_STEPS = 100_000  # an explicit method that needs more steps than this for stability alone: stiff
 
 
 @dataclass(frozen=True)
@@ -35,10 +42,19 @@ class Settings:
     initial: str = ""  # "q1=0.3, q2'=0"
     inputs: tuple[str, ...] = ()  # "u1=0.5*sin(t)", one per input
     parameters: tuple[str, ...] = ()  # "m1=2", overrides of the defaults
-    method: str = METHOD
+    method: str | None = None  # None: METHOD, or Radau where the system is stiff at the start
     rtol: float = RTOL
     atol: float = ATOL
     samples: int | None = None  # output rows; SAMPLES_PER_SECOND * duration + 1 by default
+    time_limit: float = TIME_LIMIT  # seconds of integration at most
+
+    @property
+    def rows(self) -> int:
+        return self.samples or int(round(SAMPLES_PER_SECOND * self.duration)) + 1
+
+
+class Stopped(Exception):
+    """The integration cannot go on (a value not finite, the time limit): why, and where."""
 
 
 @dataclass(frozen=True)
@@ -90,8 +106,10 @@ class Names:
         raise SpecError(where, f"{self.option}: dot() takes a coordinate, not {name!r}")
 
 
-def assignments(text: str, option: str) -> list[tuple[str, str, Location]]:
-    """'a=1, b=2' as (name, expression text, location of the expression) in the option's text."""
+def assignments(text: str, option: str, seen: dict | None = None) -> list[tuple[str, str, Location]]:
+    """'a=1, b=2' as (name, expression text, location of the expression) in the option's text; a
+    name given twice (here or in `seen`, the names an option repeated before gave) is an error."""
+    seen = {} if seen is None else seen
     out, pieces, start, depth = [], [], 0, 0
     for k, character in enumerate(text):
         if character in "([":
@@ -109,12 +127,18 @@ def assignments(text: str, option: str) -> list[tuple[str, str, Location]]:
         where = Location(option, 1, offset + 1 + len(piece) - len(piece.lstrip()))
         if not equals or not name.strip() or not value.strip():
             raise SpecError(where, f"{option}: expected NAME=VALUE, not {piece.strip()!r}")
+        if name.strip() in seen:
+            raise SpecError(where, f"{option}: {name.strip()!r} is given twice (first as {seen[name.strip()]!r})")
+        seen[name.strip()] = piece.strip()
         out.append((name.strip(), value, Location(option, 1, offset + len(name) + 2)))
     return out
 
 
 def _number(expr: sp.Expr, where: Location, option: str) -> float:
-    value = complex(sp.N(expr, 17))
+    try:
+        value = complex(sp.N(expr, 17))
+    except (TypeError, ValueError, OverflowError):
+        value = complex(math.nan)
     if value.imag != 0 or not math.isfinite(value.real):
         raise SpecError(where, f"{option}: {expr} is not a finite real number")
     return value.real
@@ -129,14 +153,20 @@ def require_continuous_friction(spec) -> None:
     step without end (the RX-90 from rest: not 0.4 s simulated in a minute): refused, located,
     before anything runs; its smoothed form (coulomb_smoothing) simulates."""
     links = spec.chain.links if spec.chain is not None else ()
-    for what, coulomb, smoothing in [(f"chain link {k + 1}", link.coulomb, link.coulomb_smoothing)
-                                     for k, link in enumerate(links)] + [
-                                        (f"damper {k + 1}", d.coulomb, d.coulomb_smoothing)
-                                        for k, d in enumerate(spec.dampers)]:
-        if coulomb is not None and smoothing is None:
-            raise SpecError(coulomb.where, f"{what}: Coulomb friction fc sign(q') jumps at rest, where the integrator "
-                                           "stalls: give coulomb_smoothing (such as 0.01, for fc tanh(q'/0.01)) to "
-                                           "simulate it")
+    frictions = [(f"chain link {k + 1}", link.coulomb, link.coulomb_smoothing, None) for k, link in enumerate(links)]
+    frictions += [(f"damper {k + 1}", d.coulomb, d.coulomb_smoothing, d.on.text) for k, d in enumerate(spec.dampers)]
+    direct_urdf, robot = str(spec.path).lower().endswith(".urdf"), bool(spec.files)
+    for what, coulomb, smoothing, joint in frictions:
+        if coulomb is None or smoothing is not None:
+            continue
+        if direct_urdf or robot:  # a robot's joint: its description takes the smoothing per joint
+            fix = f"give coulomb_smoothing: {{{joint}: 0.01}} (for fc tanh(q'/0.01)) in " + (
+                f"a description that reads it (urdf: {spec.path})" if direct_urdf else "the description")
+            what = f"joint {joint!r}"
+        else:
+            fix = "give coulomb_smoothing (such as 0.01, for fc tanh(q'/0.01))"
+        raise SpecError(coulomb.where, f"{what}: Coulomb friction fc sign(q') jumps at rest, where the integrator "
+                                       f"stalls: {fix} to simulate it")
 
 
 def prepare(equations, settings: Settings):
@@ -145,15 +175,23 @@ def prepare(equations, settings: Settings):
     model = equations.model
     if not (settings.duration > 0 and math.isfinite(settings.duration)):
         raise SpecError(Location("--duration", 1, 1), "--duration: must be a positive number of seconds")
-    if settings.method not in METHODS:
+    if settings.samples is not None and not 2 <= settings.samples <= MAX_SAMPLES:
+        raise SpecError(Location("--samples", 1, 1), f"--samples: from 2 to {MAX_SAMPLES:,} rows, not {settings.samples:,}")
+    if settings.samples is None and SAMPLES_PER_SECOND * settings.duration + 1 > MAX_SAMPLES:
+        raise SpecError(Location("--duration", 1, 1), f"--duration: {settings.duration:g} s at {SAMPLES_PER_SECOND} "
+                                                      f"rows a second is more than {MAX_SAMPLES:,} rows: give --samples")
+    if not (settings.time_limit > 0 and math.isfinite(settings.time_limit)):
+        raise SpecError(Location("--time-limit", 1, 1), "--time-limit: must be a positive number of seconds")
+    if settings.method is not None and settings.method not in METHODS:
         raise SpecError(Location("--method", 1, 1), f"--method: {settings.method!r} is not one of {', '.join(METHODS)}")
     for option, value in (("--rtol", settings.rtol), ("--atol", settings.atol)):
         if not (value > 0 and math.isfinite(value)):
             raise SpecError(Location(option, 1, 1), f"{option}: must be a positive number")
     values = {p.symbol: p.default for p in model.parameters}
     by_name = {p.symbol.name: p.symbol for p in model.parameters}
+    given: dict = {}
     for option_text in settings.parameters:
-        for name, text, where in assignments(option_text, "--param"):
+        for name, text, where in assignments(option_text, "--param", given):
             if name not in by_name:
                 raise SpecError(where, f"--param: {name!r} is not a parameter (they are: {', '.join(by_name) or 'none'})")
             values[by_name[name]] = _number(parsed(text, where, Names(model, values, False, "--param")), where, "--param")
@@ -171,13 +209,30 @@ def prepare(equations, settings: Settings):
     inputs = {u.symbol.name: k for k, u in enumerate(model.inputs)}
     functions: list = [None] * len(model.inputs)
     names = Names(model, values, True, "--input")
+    given = {}
     for option_text in settings.inputs:
-        for name, text, where in assignments(option_text, "--input"):
+        for name, text, where in assignments(option_text, "--input", given):
             if name not in inputs:
                 raise SpecError(where, f"--input: {name!r} is not an input (they are: {', '.join(inputs) or 'none'})")
             expr = parsed(text, where, names)
-            functions[inputs[name]] = sp.lambdify([names.t, model.coordinates, model.velocities], expr, "math")
+            functions[inputs[name]] = _input_function(name, sp.lambdify([names.t, model.coordinates, model.velocities],
+                                                                        expr, "math"))
     return values, state, functions
+
+
+def _input_function(name: str, function):
+    """An input's value at (t, q, q'), or Stopped where it is not a finite number there."""
+
+    def value(t, q, qd):
+        try:
+            result = float(function(t, q, qd))
+        except (ArithmeticError, ValueError, TypeError) as error:  # math's overflow and domain errors
+            raise Stopped(f"--input {name} cannot be computed at t = {t:.6g} ({error})") from None
+        if not math.isfinite(result):
+            raise Stopped(f"--input {name} is {result} at t = {t:.6g}")
+        return result
+
+    return value
 
 
 def module_of(equations) -> types.ModuleType:
@@ -190,7 +245,8 @@ def module_of(equations) -> types.ModuleType:
 
 
 def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Run:
-    """Integrate the equations (derived for code: derive.derive_for_code) from the settings."""
+    """Integrate the equations (derived for code: derive.derive_for_code) from the settings.
+    Every way the integration can fail is a SpecError saying what failed and at which time."""
     from scipy.integrate import solve_ivp
 
     model = equations.model
@@ -203,30 +259,106 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
         return np.array([f(t, q, qd) if f is not None else 0.0 for f in functions]) if m else np.zeros(0)
 
     duration = float(settings.duration)
+    reached = [0.0]
+    began = time.monotonic()
 
     def rhs(t, x):
         step("integrating", int(100 * min(t, duration) / duration), 100)
-        return module.state_derivative(t, x, inputs, params)
+        with np.errstate(all="ignore"):
+            try:
+                rates = module.state_derivative(t, x, inputs, params)
+            except ValueError as error:  # D not positive definite at a state the run reached
+                raise Stopped(f"at t = {t:.6g}: {error}") from None
+        if not np.all(np.isfinite(rates)):
+            which = [name for name, ok in zip([*(f"{q.name}'" for q in model.coordinates),
+                                               *(f"{q.name}''" for q in model.coordinates)], np.isfinite(rates)) if not ok]
+            raise Stopped(f"{', '.join(which[:3])} {'is' if len(which) == 1 else 'are'} not finite at t = {t:.6g} "
+                          f"(the state {_shown(x)}): an overflow? Smaller initial values or parameters would stay "
+                          "within double range")
+        reached[0] = max(reached[0], t)
+        _keep_to_the_limit(began, t, duration, settings.time_limit)
+        return rates
 
-    samples = settings.samples or int(round(SAMPLES_PER_SECOND * duration)) + 1
-    times = np.linspace(0.0, duration, samples)
+    settings = _with_a_method(settings, rhs, start, duration)
+    times = np.linspace(0.0, duration, settings.rows)
     try:
         solution = solve_ivp(rhs, (0.0, duration), start, method=settings.method, t_eval=times,
                              rtol=settings.rtol, atol=settings.atol, dense_output=True)
-    except ValueError as error:  # D not positive definite at a state the run reached, a bad method
-        raise SpecError(None, f"the simulation stopped: {error}") from None
+    except Stopped as stop:
+        raise SpecError(None, f"the simulation stopped: {stop}") from None
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:  # scipy's own refusals
+        raise SpecError(None, f"the simulation stopped at t = {reached[0]:.6g}: {error}") from None
     if not solution.success:
-        raise SpecError(None, f"the simulation stopped at t = {solution.t[-1]:.6g}: {solution.message}")
+        raise SpecError(None, f"the simulation stopped at t = {reached[0]:.6g}: {solution.message}")
     q, qd = solution.y[:n].T, solution.y[n:].T
-    u = np.array([inputs(t, a, b) for t, a, b in zip(solution.t, q, qd)]).reshape(len(solution.t), m)
-    kinetic, potential, power = _energies(equations, module, params, values, q, qd, u)
-    work = np.concatenate([[0.0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(solution.t))])
+    with np.errstate(all="ignore"):
+        try:
+            u = np.array([inputs(t, a, b) for t, a, b in zip(solution.t, q, qd)]).reshape(len(solution.t), m)
+        except Stopped as stop:
+            raise SpecError(None, f"the simulation stopped: {stop}") from None
+        kinetic, potential, power = _energies(equations, module, params, values, q, qd, u)
+        work = np.concatenate([[0.0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(solution.t))])
     names = ("t", *(s.name for s in model.coordinates), *(s.name + "'" for s in model.coordinates),
              *(i.symbol.name for i in model.inputs), "T", "V")
     table = np.column_stack([solution.t, q, qd, u, kinetic, potential])
     conservative = m == 0 and not np.any(power)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
                _points(equations, values, q), solution)
+
+
+def _shown(x) -> str:
+    return "(" + ", ".join(f"{v:.3g}" for v in x[:6]) + (", ..." if len(x) > 6 else "") + ")"
+
+
+def _keep_to_the_limit(began: float, t: float, duration: float, limit: float) -> None:
+    """Stopped once the run has taken `limit` seconds, or once its pace says it would."""
+    elapsed = time.monotonic() - began
+    if elapsed > limit:
+        raise Stopped(f"--time-limit: {limit:g} s of integration reached at t = {t:.6g} of {duration:g} s: "
+                      "a shorter --duration, looser --rtol/--atol, --method Radau if the system is stiff, or a "
+                      "longer --time-limit")
+    if elapsed > FORECAST_AFTER and 0 < t < duration and elapsed * duration / t > 4 * limit:
+        raise Stopped(f"at t = {t:.6g} after {elapsed:.0f} s, the run would take about "
+                      f"{elapsed * duration / t:.3g} s, past --time-limit ({limit:g} s): a shorter --duration, "
+                      "looser --rtol/--atol, --method Radau if the system is stiff, or a longer --time-limit")
+
+
+def fastest_decay(rhs, start: np.ndarray) -> float:
+    """The largest decay rate -Re(lambda) among the modes of the state derivative's Jacobian at
+    the start (by central differences) that decay more than they oscillate; 0 where there is none
+    or it cannot be computed."""
+    size = len(start)
+    jacobian = np.empty((size, size))
+    try:
+        for k in range(size):
+            h = 1e-6 * max(1.0, abs(start[k]))
+            up, down = start.copy(), start.copy()
+            up[k] += h
+            down[k] -= h
+            jacobian[:, k] = (rhs(0.0, up) - rhs(0.0, down)) / (2 * h)
+        modes = np.linalg.eigvals(jacobian)
+    except (Stopped, ArithmeticError, ValueError, np.linalg.LinAlgError):
+        return 0.0
+    decaying = [-z.real for z in modes if np.isfinite(z) and z.real < 0 and -z.real >= abs(z.imag)]
+    return max(decaying, default=0.0)
+
+
+def _with_a_method(settings: Settings, rhs, start: np.ndarray, duration: float) -> Settings:
+    """The settings with their method: the one given, else METHOD, or Radau where the system is
+    stiff at the start (an explicit method would need more than STIFF_STEPS steps for stability
+    alone: about 3.3 / rate each). Said on standard error either way."""
+    rate = fastest_decay(rhs, start)
+    steps = duration * rate / 3.3
+    chosen = settings.method or METHOD
+    if chosen in EXPLICIT and steps > STIFF_STEPS:
+        stiff = (f"the system is stiff: a mode decays at {rate:.3g} 1/s, for which {chosen} needs about "
+                 f"{steps:.2g} steps over {duration:g} s")
+        if settings.method is None:
+            sys.stderr.write(f"note: {stiff}; integrating with Radau (an implicit method; --method {METHOD} to insist)\n")
+            chosen = "Radau"
+        else:
+            sys.stderr.write(f"note: {stiff}; --method Radau or BDF would take far fewer\n")
+    return replace(settings, method=chosen)
 
 
 def _energies(equations, module, params, values, q, qd, u):

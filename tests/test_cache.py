@@ -26,7 +26,7 @@ SPEC = """
 
 
 def _entries() -> list[Path]:
-    return sorted(p for p in cache.folder().iterdir() if not p.name.startswith("."))
+    return sorted(p for p in cache.folder().iterdir() if not p.name.startswith(".") and p.name != cache.KEY_FILE)
 
 
 @pytest.mark.parametrize("args", [(), ("--format", "latex"), ("--format", "python"), ("--digits", "3")])
@@ -105,7 +105,7 @@ def test_runs_at_the_same_time_share_the_cache_safely(write_spec):
                              stderr=subprocess.PIPE, env=os.environ) for _ in range(8)]
     outputs = {run.communicate(timeout=120)[0] for run in runs}
     assert len(outputs) == 1 and all(run.returncode == 0 for run in runs)
-    assert len(_entries()) == 1 and cache.load(_entries()[0].name) is not None
+    assert len(_entries()) == 1 and cache.load(_entries()[0].name, lambda entry: True) is not None
     assert not [p for p in cache.folder().iterdir() if p.name.startswith(".part-")]
 
 

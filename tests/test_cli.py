@@ -33,7 +33,7 @@ def test_derive_never_overwrites_its_input(run_cli, tmp_path, write_spec):
     path = write_spec((SPECS / "spring_mass.yaml").read_text())
     before = path.read_text()
     status, _, err = run_cli("derive", path, "--output", path)
-    assert status == 2 and "it is the description being read" in err
+    assert status == 2 and "it is a file this run reads" in err
     assert path.read_text() == before
 
 
@@ -95,7 +95,7 @@ def test_a_rename_failing_midway_restores_what_was_replaced(tmp_path, monkeypatc
 
     monkeypatch.setattr(output.os, "replace", failing_replace)
     try:
-        output.write_files({first: "new a", second: "new b"}, protected=tmp_path / "spec.yaml")
+        output.write_files({first: "new a", second: "new b"}, protected=[tmp_path / "spec.yaml"])
     except SpecError as error:
         assert "disk full" in str(error)
     else:

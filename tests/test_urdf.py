@@ -39,22 +39,10 @@ ROBOTS = ["ur_description/urdf/ur5_robot.urdf", "ur_description/urdf/ur3_robot.u
           "allegro_hand_description/urdf/allegro_right_hand.urdf", "baxter_description/urdf/baxter.urdf"]  # trees
 
 
-def right_angled(path: str, folder) -> str:
-    """A copy of the URDF with each rpy angle that lagrangegen reads as a right angle written as
-    the nearest double (what Pinocchio then reads)."""
-    def rewritten(match):
-        angles = [right_angle(a) for a in match.group(1).split()]
-        return 'rpy="' + " ".join(repr(int(a.split("*")[0]) * np.pi / 2) if "pi" in a else a for a in angles) + '"'
-    copy = os.path.join(folder, os.path.basename(path))
-    with open(path) as source, open(copy, "w") as target:
-        target.write(re.sub(r'rpy="([^"]*)"', rewritten, source.read()))
-    return copy
-
-
 @pytest.mark.parametrize("robot", ROBOTS, ids=lambda r: os.path.basename(r))
 def test_urdf_robot_against_pinocchio(robot, tmp_path):
     path = os.path.join(_robots_folder(), robot)
-    compare_with_pinocchio(path, pin.buildModelFromUrdf(right_angled(path, tmp_path), mimic=True),
+    compare_with_pinocchio(path, pin.buildModelFromUrdf(path, mimic=True),
                            derive_for_code(load_spec(path)), tmp_path)
 
 
@@ -73,7 +61,7 @@ def test_every_robot_of_example_robot_data(robot, tmp_path):
     parser has not reached yet: it refuses them, we derive them, and check finds them sound)."""
     path = os.path.join(_robots_folder(), robot)
     try:
-        reference = pin.buildModelFromUrdf(right_angled(path, tmp_path), mimic=True)
+        reference = pin.buildModelFromUrdf(path, mimic=True)
     except ValueError:
         reference = None
     try:
@@ -88,14 +76,19 @@ def test_every_robot_of_example_robot_data(robot, tmp_path):
     compare_with_pinocchio(path, reference, derive_for_code(spec), tmp_path)
 
 
-def test_urdf_angles_taken_literally_agree_with_pinocchio_on_the_file_itself(tmp_path):
-    """--exact-angles: the xArm7's 1.5708 is 1.5708, as Pinocchio reads it (and by default the
-    equations differ from that by about 1e-6, the difference of 1.5708 and pi/2)."""
+def test_urdf_angles_are_read_as_written_and_right_angles_are_an_option(tmp_path):
+    """By default the xArm7's 1.5708 is 1.5708, as Pinocchio reads it; --right-angles reads it as
+    pi/2, and the equations then differ from the file's by about 1e-6 (1.5708 - pi/2), said in a
+    note; without the option a note says what the option would do."""
     path = os.path.join(_robots_folder(), "xarm_description/urdf/xarm7.urdf")
     literal = pin.buildModelFromUrdf(path)
-    compare_with_pinocchio(path, literal, derive_for_code(load_spec(path, exact_angles=True)), tmp_path)
+    spec = load_spec(path)
+    compare_with_pinocchio(path, literal, derive_for_code(spec), tmp_path)
+    assert len(spec.notes) == 1 and "read as written; --right-angles" in spec.notes[0] and "1.5708" in spec.notes[0]
+    right = load_spec(path, right_angles=True)
+    assert "--right-angles read" in right.notes[0] and "at most 3.7e-06 rad" in right.notes[0], right.notes
     with pytest.raises(AssertionError):
-        compare_with_pinocchio(path, literal, derive_for_code(load_spec(path)), tmp_path / "default")
+        compare_with_pinocchio(path, literal, derive_for_code(right), tmp_path / "right")
 
 
 @pytest.mark.parametrize("written, read", [
@@ -108,7 +101,15 @@ def test_right_angles_as_written(written, read):
     assert right_angle(written) == read
 
 
+def agrees(ours, theirs, tolerance=1e-12) -> bool:
+    """Equal to `tolerance` relative to the larger entry (1e-12 of a 7-joint arm's D is far below
+    the 2.9e-5 that reading 1.5708 as pi/2 made: issue 23)."""
+    ours, theirs = np.asarray(ours), np.asarray(theirs)
+    return ours.shape == theirs.shape and np.abs(ours - theirs).max() <= tolerance * max(1.0, np.abs(theirs).max())
+
+
 def compare_with_pinocchio(path, reference, equations, folder):
+    """The equations of the URDF at `path` against Pinocchio's model of the same file, to 1e-12."""
     os.makedirs(folder, exist_ok=True)
     data = reference.createData()
     module = import_python(equations, folder)
@@ -121,18 +122,18 @@ def compare_with_pinocchio(path, reference, equations, folder):
         q_pin = pin.integrate(reference, pin.neutral(reference), q)  # (cos, sin) for continuous joints
         D = pin.crba(reference, data, q_pin)
         D = np.triu(D) + np.triu(D, 1).T
-        assert np.allclose(module.D(q), D, atol=1e-10)
+        assert agrees(module.D(q), D)
         if "<mimic" not in open(path).read():
-            assert np.allclose(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd), atol=1e-10)
+            assert agrees(module.C(q, qd), pin.computeCoriolisMatrix(reference, data, q_pin, qd))
         else:  # Pinocchio's Coriolis matrix is not the Christoffel one with mimic joints (not even C q'
             # agrees with its rnea there): dD/dt - 2C skew instead, and C q' through rnea below
             h = 1e-6
             D_dot = sum((module.D(q + h * e) - module.D(q - h * e)) / (2 * h) * v for e, v in zip(np.eye(len(q)), qd))
             N = D_dot - 2 * module.C(q, qd)
             assert np.abs(N + N.T).max() < 1e-7
-        assert np.allclose(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin), atol=1e-10)
+        assert agrees(module.G(q), pin.computeGeneralizedGravity(reference, data, q_pin))
         tau = module.inverse_dynamics(q, qd, qdd) - module.F(q, qd)  # Pinocchio's rnea has no friction
-        assert np.allclose(tau, pin.rnea(reference, data, q_pin, qd, qdd), atol=1e-9)
+        assert agrees(tau, pin.rnea(reference, data, q_pin, qd, qdd))
         leaf_frames_agree(module, reference, data, q, q_pin, qd)
 
 
@@ -306,7 +307,7 @@ def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
     path = folder / "random_tree.urdf"
     path.write_text(text)
     (folder / "pinocchio").mkdir()
-    reference = pin.buildModelFromUrdf(right_angled(str(path), folder / "pinocchio"))
+    reference = pin.buildModelFromUrdf(str(path))
     if reference.nv == 0:
         return  # every joint fixed: nothing moves
     data = reference.createData()
@@ -342,7 +343,7 @@ def test_a_hand_factors_its_inertia_matrix_finger_by_finger(tmp_path):
     equations = derive_for_code(load_spec(path))
     parents = coordinate_parents(equations)
     assert parents.count(-1) == 4 and parents != list(range(-1, len(parents) - 1))
-    reference = pin.buildModelFromUrdf(right_angled(path, tmp_path))
+    reference = pin.buildModelFromUrdf(path)
     data = reference.createData()
     c = CModel(equations, tmp_path)
     rng = np.random.default_rng(5)
@@ -432,7 +433,7 @@ def test_bad_urdf_descriptions_are_located(line, message, tmp_path):
 
 def _deep_chain(links: int, moving: int) -> str:
     """A URDF chain of `links` links, the first `moving` joints revolute, the rest fixed."""
-    inertial = '<inertial><mass value="0.1"/><inertia ixx="0.01" iyy="0.01" izz="0.01"/></inertial>'
+    inertial = '<inertial><mass value="0.1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
     parts = [f'<link name="l{i}">{inertial}</link>' for i in range(links)]
     parts += [f'<joint name="j{i}" type="{"continuous" if i <= moving else "fixed"}"><parent link="l{i - 1}"/>'
               f'<child link="l{i}"/><origin xyz="0 0 0.01"/><axis xyz="0 1 0"/></joint>' for i in range(1, links)]

@@ -7,7 +7,8 @@ contents back, so an error never leaves a half-written file nor half of a multi-
 A symbolic link is followed: the file it points to is written (replaced as above), the link
 stays. What is not a regular file is never replaced: a character device (`/dev/null`, a
 terminal) or a FIFO with a reader is written through, after every regular file is in place;
-anything else (a block device, a socket, a FIFO nobody reads) is refused.
+anything else (a block device, a socket, a FIFO nobody reads) is refused. Nor is a file the run
+read (the description, a URDF it names) ever an output, nor one file two of them.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import os
 import stat
 import tempfile
 from pathlib import Path
+from typing import Iterable
 
 from lagrangegen.errors import SpecError
 
@@ -68,14 +70,22 @@ def _open_stream(path: Path) -> int:
     return descriptor
 
 
-def write_files(targets: dict[Path, str], protected: Path) -> None:
-    protected = protected.resolve()
-    regular: dict[Path, str] = {}  # the real path (links followed) -> text
-    streams: list[tuple[Path, str]] = []
+def _bytes(contents: str | bytes) -> bytes:
+    return contents if isinstance(contents, bytes) else contents.encode("utf-8")
+
+
+def write_files(targets: dict[Path, str | bytes], protected: Iterable[str | Path]) -> None:
+    """Write every target (text, or bytes: a picture) or none; `protected`: the files the run
+    read, which no output may replace."""
+    inputs = {Path(p).resolve() for p in protected}
+    regular: dict[Path, str | bytes] = {}  # the real path (links followed) -> contents
+    streams: list[tuple[Path, str | bytes]] = []
     for path, text in targets.items():
         real = path.resolve()
-        if real == protected:
-            raise SpecError(None, f"refusing to write {path}: it is the description being read")
+        if real in inputs:
+            raise SpecError(None, f"refusing to write {path}: it is a file this run reads")
+        if real in regular or any(real == p.resolve() for p, _ in streams):
+            raise SpecError(None, f"refusing to write {path} twice: two outputs name the same file")
         kind = _kind(path)
         if kind == "folder":
             raise SpecError(None, f"cannot write {path}: it is a folder")
@@ -95,8 +105,8 @@ def write_files(targets: dict[Path, str], protected: Path) -> None:
             handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=".lagrangegen-", suffix=".tmp")
             staged.append((temporary, path))
             os.chmod(temporary, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
-            with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
-                stream.write(text)
+            with os.fdopen(handle, "wb") as stream:
+                stream.write(_bytes(text))
         for temporary, path in staged:
             backup = None
             if path.exists():
@@ -105,7 +115,7 @@ def write_files(targets: dict[Path, str], protected: Path) -> None:
             replaced.append((path, backup))
             os.replace(temporary, path)
         for descriptor, path, text in descriptors:
-            data = text.encode("utf-8")
+            data = _bytes(text)
             while data:
                 data = data[os.write(descriptor, data):]
     except BaseException as exc:  # an error or an interrupt: every replaced file gets its old contents back

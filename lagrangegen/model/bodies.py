@@ -151,7 +151,8 @@ def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
     if joint.type == "fixed":
         return rotation, xyz, None
     axis = _unit_axis(joint, table, what)
-    q = to_engine(table.value(joint.coordinate.text, joint.coordinate.where))  # a coordinate, or a mimic's definition
+    # a coordinate, or a definition (a mimic joint's angle): a position, which no velocity may enter
+    q = table.engine_position(Expr(joint.coordinate.text, joint.coordinate.where), f"{what}: its coordinate")
     if joint.type == "revolute":
         return rotation * axis_rotation(axis, q), xyz, q
     return rotation, xyz + rotation * axis * q, q

@@ -16,7 +16,8 @@ FUNCTION_ARITY = {
     "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
     "sinh": 1, "cosh": 1, "tanh": 1, "exp": 1, "log": 1, "sqrt": 1, "abs": 1, "sign": 1,
 }
-EXPRESSION_WORDS = set(FUNCTION_ARITY) | {"pi", "dot"}
+# t is time: in simulate's --input, in the CSV's first column, in constraints that move with time
+EXPRESSION_WORDS = set(FUNCTION_ARITY) | {"pi", "dot", "t"}
 
 C_KEYWORDS = set("""
 auto break case char const continue default do double else enum extern float for goto if inline
@@ -65,6 +66,8 @@ def name_problem(text: str) -> str | None:
     """Why `text` cannot be a declared name, or None when it can."""
     if not IDENTIFIER.match(text):
         return (f"{text!r} is not a valid name: use a letter, then letters, digits or '_'")
+    if text == "t":
+        return "'t' is time (in --input expressions, the CSV of simulate, constraints that move) and cannot be declared"
     if text in EXPRESSION_WORDS:
         return f"{text!r} is a word of the expression language and cannot be declared"
     if text in RESERVED:

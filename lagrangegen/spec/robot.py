@@ -9,7 +9,9 @@
     motors: {shoulder_pan_joint: {inertia: J_m, ratio: 100}}   # rotor inertia reflected: ratio^2 J
     damping: {shoulder_pan_joint: 0.5}                         # viscous, per joint (default: <dynamics>)
     coulomb: {shoulder_pan_joint: 0.1}                         # dry friction, per joint
+    coulomb_smoothing: {shoulder_pan_joint: 0.01}              # fc tanh(q'/0.01) instead of fc sign(q')
     symbolic: [wrist_3_link]        # these links' inertial parameters become parameters
+    right_angles: true              # rpy angles written as rounded right angles read as exact ones
 
 Joints are named by their coordinates (the joint's name made an identifier), links by their
 bodies' names (the link's name made an identifier). A symbolic link's parameters are
@@ -19,6 +21,8 @@ Izz_LINK, Ixy_LINK, Ixz_LINK, Iyz_LINK, their defaults the URDF's numbers.
 
 from __future__ import annotations
 
+import os
+import stat
 from dataclasses import replace
 from pathlib import Path
 
@@ -26,26 +30,38 @@ import yaml
 
 from lagrangegen.errors import SpecError
 from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec, location, validate
+from lagrangegen.spec.source import read_file
 
 ROBOT_KEYS = ("name", "description", "urdf", "parameters", "gravity", "root", "tip", "motors", "damping", "coulomb",
-              "symbolic", "frames")
+              "coulomb_smoothing", "symbolic", "frames", "right_angles")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
-def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spec:
-    """The description `top` (YAML nodes by key, read by schema._Reader) of a robot from a URDF."""
+def robot_description(reader, top: dict, digest: str, right_angles: bool) -> Spec:
+    """The description `top` (YAML nodes by key, read by schema._Reader) of a robot from a URDF;
+    `right_angles` (--right-angles) or the key `right_angles: true` reads rounded right angles as
+    exact ones."""
     from lagrangegen.spec.urdf import load_urdf
 
     file = Path(reader.path).parent / reader.text(top["urdf"], "urdf")
-    if not file.is_file():
-        reader.fail(top["urdf"], f"urdf: there is no file {str(file)!r}")
+    try:
+        mode = os.stat(file).st_mode
+    except OSError as error:
+        reader.fail(top["urdf"], f"urdf: there is no file {str(file)!r}" if isinstance(error, FileNotFoundError)
+                    else f"urdf: cannot read {str(file)!r}: {error.strerror}")
+    if not stat.S_ISREG(mode):
+        what = "a FIFO" if stat.S_ISFIFO(mode) else "a folder" if stat.S_ISDIR(mode) else "a device or socket"
+        reader.fail(top["urdf"], f"urdf: {str(file)!r} is {what}, not a regular file")
+    if "right_angles" in top:
+        right_angles = right_angles or reader.boolean(top["right_angles"], "right_angles")
     root = reader.name_reference(top["root"], "root") if "root" in top else None
     tips = ()
     if "tip" in top:
         node = top["tip"]
         items = reader.sequence(node, "tip") if isinstance(node, yaml.SequenceNode) else [node]
         tips = tuple(reader.name_reference(item, "tip") for item in items)
-    robot = load_urdf(file, exact_angles, root, tips)
+    data, read = read_file(file, str(file))
+    robot = load_urdf(file, right_angles, root, tips, data)
     coordinates = {c.text for c in robot.coordinates}
 
     def per_joint(key: str) -> dict:
@@ -62,10 +78,15 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
     bodies = list(robot.bodies)
     if "symbolic" in top:
         by_name = {b.name.text: k for k, b in enumerate(bodies)}
+        listed: dict[str, Name] = {}
         for item in reader.sequence(top["symbolic"], "symbolic"):
             name = reader.name_reference(item, "symbolic")
             if name.text not in by_name:
                 raise SpecError(name.where, f"symbolic: {name.text!r} is not a link of the robot")
+            if name.text in listed:
+                raise SpecError(name.where, f"symbolic: {name.text!r} is listed twice (first at line "
+                                            f"{listed[name.text].where.line})")
+            listed[name.text] = name
             body, new = _symbolic(bodies[by_name[name.text]], name.where)
             bodies[by_name[name.text]] = body
             for parameter in new:
@@ -77,10 +98,13 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
         bodies[k] = replace(bodies[k], joint=replace(bodies[k].joint, motor=reader.motor(value, f"motors: {text!r}")))
 
     dampers = {d.on.text: d for d in robot.dampers}
-    for key, field in (("damping", "coefficient"), ("coulomb", "coulomb")):
-        for text, (_, value) in per_joint(key).items():
+    for key, field in (("damping", "coefficient"), ("coulomb", "coulomb"), ("coulomb_smoothing", "coulomb_smoothing")):
+        for text, (key_node, value) in per_joint(key).items():
             expr = reader.expr(value, f"{key} of {text!r}")
             damper = dampers.get(text, DamperSpec(None, Expr(text, expr.where)))
+            if field == "coulomb_smoothing" and damper.coulomb is None:
+                reader.fail(key_node, f"coulomb_smoothing: joint {text!r} has no Coulomb friction (coulomb: or the "
+                                      "URDF's <dynamics friction>) to smooth")
             dampers[text] = replace(damper, **{field: expr})
     gravity = robot.gravity, robot.gravity_where
     if "gravity" in top:
@@ -91,7 +115,7 @@ def robot_description(reader, top: dict, digest: str, exact_angles: bool) -> Spe
                                 else robot.description),
                    parameters=tuple(parameters.values()), bodies=tuple(bodies),
                    dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
-                   files=(str(file),), frames=reader.frames(top["frames"]) if "frames" in top else ())
+                   files=(read,), frames=reader.frames(top["frames"]) if "frames" in top else ())
     return validate(spec)
 
 

@@ -17,7 +17,7 @@ import yaml
 
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.names import name_problem, system_name_problem
-from lagrangegen.spec.source import compose_file, location, scalar_text_location
+from lagrangegen.spec.source import FileRead, compose_file, location, scalar_text_location
 
 
 @dataclass(frozen=True)
@@ -201,7 +201,8 @@ class Spec:
     kinetic: tuple[Expr, ...]
     chain: ChainSpec | None = None
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
-    files: tuple[str, ...] = ()  # the other files the description was read from (a URDF it names)
+    files: tuple[FileRead, ...] = ()  # the other files the description was read from (a URDF it names)
+    notes: tuple[str, ...] = ()  # what the reading did that a user should know (said on standard error)
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX), from the `latex:` key
     frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
 
@@ -240,15 +241,16 @@ TOP_LEVEL_KEYS = (
 )
 
 
-def load_spec(path: str | Path, exact_angles: bool = False) -> Spec:
-    """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf; `exact_angles`:
-    its rpy angles taken literally, see spec.urdf.right_angle)."""
+def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None = None) -> Spec:
+    """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf; `right_angles`:
+    its rpy angles written as rounded right angles read as exact ones, see spec.urdf.right_angle).
+    `data`: the file's bytes, where the caller has read them (they are what is parsed)."""
     path = Path(path)
     if path.suffix.lower() == ".urdf":
         from lagrangegen.spec.urdf import load_urdf
-        return load_urdf(path, exact_angles)
-    root, digest = compose_file(path)
-    return _Reader(str(path), exact_angles).spec(root, digest)
+        return load_urdf(path, right_angles, data=data)
+    root, digest = compose_file(path, data)
+    return _Reader(str(path), right_angles).spec(root, digest)
 
 
 def validate(spec: Spec) -> Spec:
@@ -263,9 +265,9 @@ def validate(spec: Spec) -> Spec:
 class _Reader:
     """Turns YAML nodes into spec objects; every complaint names the node's place."""
 
-    def __init__(self, path: str, exact_angles: bool = False):
+    def __init__(self, path: str, right_angles: bool = False):
         self.path = path
-        self.exact_angles = exact_angles  # of a URDF that the description names (spec.robot)
+        self.right_angles = right_angles  # of a URDF that the description names (spec.robot)
 
     def fail(self, node: yaml.Node, message: str) -> NoReturn:
         raise SpecError(location(self.path, node), message)
@@ -312,6 +314,12 @@ class _Reader:
     def text(self, node: yaml.Node, what: str) -> str:
         return self.scalar(node, what).value
 
+    def boolean(self, node: yaml.Node, what: str) -> bool:
+        scalar = self.scalar(node, what)
+        if scalar.tag != "tag:yaml.org,2002:bool" or scalar.value.lower() not in ("true", "false"):
+            self.fail(node, f"{what} must be true or false, not {scalar.value!r}")
+        return scalar.value.lower() == "true"
+
     def name(self, node: yaml.Node, what: str) -> Name:
         text = self.text(node, what)
         problem = name_problem(text)
@@ -355,7 +363,7 @@ class _Reader:
         if isinstance(root, yaml.MappingNode) and any(getattr(k, "value", None) == "urdf" for k, _ in root.value):
             from lagrangegen.spec.robot import ROBOT_KEYS, robot_description
             return robot_description(self, self.mapping(root, "the description", ROBOT_KEYS, required=("urdf",)),
-                                     digest, self.exact_angles)
+                                     digest, self.right_angles)
         top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
         for key, limit in MAX_ENTRIES.items():
             node = top.get(key)

@@ -12,6 +12,7 @@ import os
 import re
 import select
 import stat
+from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
@@ -33,11 +34,30 @@ def location(path: str, node: yaml.Node) -> Location:
     return Location(path, mark.line + 1, mark.column + 1)
 
 
-def compose_file(path: Path) -> tuple[yaml.Node, str]:
-    """The root node of the one YAML document in `path`, checked for size, tags and aliases, and
-    the sha256 of the file's bytes (which names the description in generated files)."""
-    shown = str(path)
+@dataclass(frozen=True)
+class FileRead:
+    """A file as a description read it: what the cache checks before it answers for it again."""
+
+    path: str  # as it was named, made absolute (links not followed)
+    resolved: str  # the file that name led to
+    digest: str  # sha256 of the bytes that were parsed
+
+
+def read_file(path: Path, shown: str) -> tuple[bytes, FileRead]:
+    """A file's bytes (read_bounded) with the record of what was read."""
     data = read_bounded(path, shown)
+    return data, FileRead(os.path.abspath(path), os.path.realpath(path), hashlib.sha256(data).hexdigest())
+
+
+def compose_file(path: Path, data: bytes | None = None) -> tuple[yaml.Node, str]:
+    """The root node of the one YAML document in `path` (whose bytes are `data` where the caller
+    has read them already), checked for size, tags and aliases, and the sha256 of the file's
+    bytes (which names the description in generated files)."""
+    shown = str(path)
+    if data is None:
+        data = read_bounded(path, shown)
+    elif len(data) > MAX_FILE_BYTES:
+        raise SpecError(Location(shown, 1, 1), f"file is {len(data)} bytes; the limit is {MAX_FILE_BYTES}")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

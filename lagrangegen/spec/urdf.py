@@ -10,14 +10,21 @@ gives them (depth first from the root), named as identifiers; one torque input `
 coordinate; gravity (0, 0, -g) with g = 9.81; a mimic joint's angle is the definition
 multiplier * q + offset of the joint it follows; a joint's <dynamics damping friction> is a
 damper on it, viscous and Coulomb.
+
+Numbers are read as urdfdom reads them: each a decimal number, or a located error (no names, no
+arithmetic), and the attributes urdfdom requires are required. Angles are read as written (as
+Pinocchio, KDL and MuJoCo read them); with `right_angles`, an rpy angle written as a right angle
+rounded (1.5708) is read as the exact one, and the spec's notes say which and how far that is.
 """
 
 from __future__ import annotations
 
 import hashlib
-from decimal import Decimal
+import math
 import re
 import xml.etree.ElementTree as ElementTree
+from dataclasses import replace
+from decimal import Decimal
 from pathlib import Path
 
 import defusedxml
@@ -53,28 +60,43 @@ def _made_identifier(text: str, prefix: str) -> str:
     return name if name and name[0].isalpha() else prefix + name
 
 
-def identifier(text: str, taken: set[str]) -> str:
-    """A declared name from a URDF name (`_made_identifier`), a reserved word given a trailing
-    '_'; unique among `taken`."""
-    name = _made_identifier(text, "j")
-    while name_problem(name) is not None or name in taken:
-        name += "_"
-    taken.add(name)
-    return name
+class Identifiers:
+    """Declared names made from URDF names (`_made_identifier`), unique: a reserved word, or a name
+    that another kind took (a link named as a joint), gets a trailing '_'; two names of one kind
+    that would become the same identifier ('a-b' and 'a_b') are a located error naming both, since
+    the description's keys (damping: {a_b: ...}) could not tell them apart."""
+
+    def __init__(self, taken: set[str]):
+        self.taken = set(taken)
+        self.made_from: dict[tuple[str, str], str] = {}  # (kind, identifier) -> the URDF's name
+
+    def __call__(self, text: str, kind: str, where: Location) -> str:
+        name = _made_identifier(text, "j")
+        while name_problem(name) is not None or name in self.taken:
+            other = self.made_from.get((kind, name))
+            if other is not None and other != text:
+                raise SpecError(where, f"the {kind}s {other!r} and {text!r} both become the name {name!r}: "
+                                       "rename one of them in the URDF")
+            name += "_"
+        self.taken.add(name)
+        self.made_from[kind, name] = text
+        return name
 
 
 # pi to 40 digits, for comparing written angles with right angles beyond double precision
 _PI = Decimal("3.141592653589793238462643383279502884197")
 # A written angle is read as a right angle from this many decimals on (1.5708 is, 1.571 is not).
 RIGHT_ANGLE_DECIMALS = 4
+# A number as urdfdom reads one (a decimal, optionally with an exponent): nothing else is.
+_NUMBER = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
 
 
 def right_angle(text: str) -> str:
     """The angle as written, or "k*pi/2" where the text is a nonzero multiple of pi/2 correctly
     rounded to the decimals it is written with, and has at least RIGHT_ANGLE_DECIMALS of them:
     URDFs write right angles so (1.5708, 1.57079632679, 3.14159265359), and read literally their
-    rotations would be full of terms of 1e-6 .. 1e-12 that every product carries along (the
-    xArm7's D + C + G: 37 % more operations)."""
+    rotations are full of terms of 1e-6 .. 1e-12 that every product carries along (the xArm7's
+    D + C + G: 37 % more operations)."""
     number = text.strip()
     if not re.fullmatch(r"[-+]?[0-9]+\.[0-9]+", number):
         return text
@@ -88,12 +110,32 @@ def right_angle(text: str) -> str:
     return f"{quarter}*pi/2"
 
 
-def load_urdf(path: Path, exact_angles: bool = False, root_link=None, tips=()) -> Spec:
-    """A URDF robot as a description; right angles as written are right angles (`right_angle`)
-    unless `exact_angles`. With `root_link` and `tips` (Names of links), the sub-tree from that
-    link (held fixed where it is at zero joint angles) to those links (default: all below it)."""
+def right_angles_note(shown: str, changed: list[tuple[str, str]], applied: bool) -> str | None:
+    """What reading the near-right angles `changed` ((as written, as read)) as exact does: said
+    where it was done, and where it could be."""
+    if not changed:
+        return None
+    distance = max(abs(Decimal(written) - int(read.split("*")[0]) * _PI / 2) for written, read in changed)
+    examples = ", ".join(sorted({written for written, _ in changed})[:3])
+    count = f"{len(changed)} rpy angle{'s' * (len(changed) != 1)}"
+    if applied:
+        return (f"{shown}: --right-angles read {count} written as rounded right angles ({examples}) as exact "
+                f"multiples of pi/2, at most {float(distance):.2g} rad from the file's numbers: the equations "
+                "differ from those of the file as written (Pinocchio's, KDL's, MuJoCo's) by about that much")
+    return (f"{shown} holds {count} within {float(distance):.2g} rad of a right angle ({examples}): read as "
+            "written; --right-angles (or right_angles: true in a description) reads them as exact multiples of "
+            "pi/2, which drops the small terms they leave in every product (fewer operations in the generated "
+            "code) at the price of that difference from the file")
+
+
+def load_urdf(path: Path, right_angles: bool = False, root_link=None, tips=(), data: bytes | None = None) -> Spec:
+    """A URDF robot as a description (its bytes `data`, where the caller has read them); angles
+    as written, or with `right_angles` rounded right angles as exact ones (`right_angle`). With
+    `root_link` and `tips` (Names of links), the sub-tree from that link (held fixed where it is
+    at zero joint angles) to those links (default: all below it)."""
     shown = str(path)
-    data = read_bounded(path, shown)
+    if data is None:
+        data = read_bounded(path, shown)
     builder = _LocatingBuilder()
     parser = SafeElementTree.XMLParser(target=builder, forbid_dtd=True, forbid_entities=True, forbid_external=True)
     builder.parser = parser
@@ -108,7 +150,10 @@ def load_urdf(path: Path, exact_angles: bool = False, root_link=None, tips=()) -
         raise SpecError(Location(shown, expat.CurrentLineNumber, expat.CurrentColumnNumber + 1),
                         f"{type(exc).__name__.replace('Forbidden', '')} not allowed in a URDF (nothing is read from "
                         "outside the file)") from None
-    return _Robot(shown, builder.where, exact_angles).spec(root, hashlib.sha256(data).hexdigest(), root_link, tips)
+    robot = _Robot(shown, builder.where, right_angles)
+    spec = robot.spec(root, hashlib.sha256(data).hexdigest(), root_link, tips)
+    note = right_angles_note(shown, robot.right_angles_found, right_angles)
+    return replace(spec, notes=spec.notes + (note,)) if note else spec
 
 
 def _sub_tree(order: list[str], child_of: dict, root_link, tips) -> tuple[list[str], set[str]]:
@@ -155,10 +200,11 @@ def _held(joint):
 
 
 class _Robot:
-    def __init__(self, shown: str, where: dict, exact_angles: bool = False):
+    def __init__(self, shown: str, where: dict, right_angles: bool = False):
         self.shown = shown
         self.where = where
-        self.exact_angles = exact_angles
+        self.right_angles = right_angles
+        self.right_angles_found: list[tuple[str, str]] = []  # (as written, the right angle it rounds)
 
     def at(self, element) -> Location:
         line, column = self.where.get(element, (1, 1))
@@ -167,13 +213,28 @@ class _Robot:
     def fail(self, element, message: str):
         raise SpecError(self.at(element), message)
 
+    def number(self, element, attribute: str, default: str | None = None) -> Expr:
+        """One number of an element's attribute (required where `default` is None)."""
+        text = element.get(attribute, default)
+        if text is None:
+            self.fail(element, f"<{element.tag}> needs the attribute {attribute}=\"...\" (a number)")
+        return self.numbers(element, attribute, 1, text)[0]
+
     def numbers(self, element, attribute: str, count: int, default: str) -> tuple[Expr, ...]:
+        """`count` numbers of an attribute, as urdfdom reads them: decimals, or a located error."""
         text = element.get(attribute, default) if element is not None else default
         parts = text.split()
-        if attribute == "rpy" and not self.exact_angles:
-            parts = [right_angle(p) for p in parts]
         if len(parts) != count:
-            self.fail(element, f"{attribute} must have {count} numbers, not {text!r}")
+            self.fail(element, f"{attribute} must have {count} number{'s' * (count != 1)}, not {text!r}")
+        for part in parts:
+            if not _NUMBER.fullmatch(part) or not math.isfinite(float(part)):
+                self.fail(element, f"{attribute}=\"{text}\": {part!r} is not a number (a URDF holds decimal numbers "
+                                   "only: no names, no arithmetic)")
+        if attribute == "rpy":
+            read = [right_angle(p) for p in parts]
+            self.right_angles_found += [(p, r) for p, r in zip(parts, read) if p != r]
+            if self.right_angles:
+                parts = read
         return tuple(Expr(p, self.at(element) if element is not None else Location(self.shown, 1, 1)) for p in parts)
 
     def mimicked(self, joint, joints: dict, coordinate_of: dict[str, str]) -> str:
@@ -190,7 +251,7 @@ class _Robot:
             if followed in seen:
                 self.fail(mimic, f"joint {seen[-1]!r} mimics {followed!r}: the mimic joints "
                                  f"{' -> '.join(seen + [followed])} follow each other in a cycle")
-            steps.append((mimic.get("multiplier", "1"), mimic.get("offset", "0")))
+            steps.append((self.number(mimic, "multiplier", "1").text, self.number(mimic, "offset", "0").text))
             joint = joints[followed]
             seen.append(followed)
         value = coordinate_of[joint.get("name")]
@@ -201,12 +262,11 @@ class _Robot:
     def spec(self, root, digest: str, root_link=None, tips=()) -> Spec:
         if root.tag != "robot":
             self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
-        taken: set[str] = {"g", "world"}  # "world" is the parent of the root link
         name = _made_identifier(root.get("name") or "robot", "robot_")
         problem = system_name_problem(name) or name_problem(name)
         if problem:
             self.fail(root, f"robot name: {problem}")
-        taken.add(name)
+        identifier = Identifiers({"g", "world", name})  # "world" is the parent of the root link
 
         links = {}
         if len(root.findall("link")) > MAX_ENTRIES["bodies"]:
@@ -268,9 +328,9 @@ class _Robot:
         # the joints name their coordinates (and mimic angles) first: users index states by joint
         # names, so a link of the same name is the one to get a trailing '_'
         moving = [child_of[n] for n in order[1:] if child_of[n].get("type") != "fixed"]
-        coordinate_of = {j.get("name"): identifier(j.get("name"), taken) for j in moving}
+        coordinate_of = {j.get("name"): identifier(j.get("name"), "joint", self.at(j)) for j in moving}
         coordinates = [Name(coordinate_of[j.get("name")], self.at(j)) for j in moving if j.find("mimic") is None]
-        body_names = {n: identifier(n, taken) for n in order}
+        body_names = {n: identifier(n, "link", self.at(links[n])) for n in order}
         definitions, dampers = [], []
         if not coordinates:
             self.fail(root, "the robot has no moving joint (every joint is fixed): nothing to derive")
@@ -283,8 +343,8 @@ class _Robot:
                 definitions.append(DefinitionSpec(Name(angle, self.at(mimic)), Expr(value, self.at(mimic))))
             dynamics = joint.find("dynamics")
             if dynamics is not None and joint.get("name") in coordinate_of:
-                value = lambda key: (Expr(dynamics.get(key), self.at(dynamics))
-                                     if dynamics.get(key, "0").strip() not in ("0", "0.0", "") else None)
+                value = lambda key: (None if float(self.number(dynamics, key, "0").text) == 0
+                                     else self.number(dynamics, key))
                 if value("damping") or value("friction"):  # viscous, and Coulomb friction on the joint
                     dampers.append(DamperSpec(value("damping"), Expr(coordinate_of[joint.get("name")], self.at(dynamics)),
                                               value("friction")))
@@ -294,7 +354,7 @@ class _Robot:
         return validate(Spec(
             path=self.shown, digest=digest, name=Name(name, where), description=f"URDF robot {root.get('name', '')}",
             coordinates=tuple(coordinates), parameters=(ParameterSpec(Name("g", where), 9.81),),
-            inputs=tuple(InputSpec(Name(identifier(f"tau_{c.text}", taken), c.where), Expr(c.text, c.where))
+            inputs=tuple(InputSpec(Name(identifier(f"tau_{c.text}", "input", c.where), c.where), Expr(c.text, c.where))
                          for c in coordinates),
             gravity=(Expr("0", where), Expr("0", where), Expr("-g", where)), gravity_where=where,
             definitions=tuple(definitions), bodies=tuple(bodies), gears=(), springs=(), dampers=tuple(dampers),
@@ -308,12 +368,9 @@ class _Robot:
         if inertial is not None:
             mass_element = inertial.find("mass")
             if mass_element is not None:
-                mass = Expr(mass_element.get("value", "0"), self.at(mass_element))
-                try:
-                    if float(mass.text) < 0:
-                        self.fail(mass_element, f"link {link_name!r}: the mass is negative")
-                except ValueError:
-                    pass  # the expression parser says what is wrong with it
+                mass = self.number(mass_element, "value")
+                if float(mass.text) < 0:
+                    self.fail(mass_element, f"link {link_name!r}: the mass is negative")
             origin = inertial.find("origin")
             com = self.numbers(origin, "xyz", 3, "0 0 0")
             roll, pitch, yaw = self.numbers(origin, "rpy", 3, "0 0 0")
@@ -322,7 +379,7 @@ class _Robot:
                                         None, self.at(origin))
             tensor = inertial.find("inertia")
             if tensor is not None:
-                inertia = tuple(Expr(tensor.get(k, "0"), self.at(tensor)) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+                inertia = tuple(self.number(tensor, k) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
         if joint is None:  # the root link: fixed to the world
             return BodySpec(Name(body_names[link_name], where), None, mass, com, None, rotation, inertia,
                             where if inertia else None, Name("world", where),

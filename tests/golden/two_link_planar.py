@@ -105,11 +105,15 @@ def D(q, params=None):
     shape = q.shape[:-1]
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
+        try:
+            return _D(_ONE_STATE, shape, q.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _D(_BATCH, shape, np.moveaxis(q, -1, 0), p)
+
+
+def _D(fn, shape, q, p):
     q2 = q[1]
     m1 = p['m1']
     m2 = p['m2']
@@ -136,13 +140,15 @@ def C(q, qd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
+        try:
+            return _C(_ONE_STATE, shape, q.tolist(), qd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _C(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), p)
+
+
+def _C(fn, shape, q, qd, p):
     q2 = q[1]
     q1_dot = qd[0]
     q2_dot = qd[1]
@@ -165,11 +171,15 @@ def G(q, params=None):
     shape = q.shape[:-1]
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
+        try:
+            return _G(_ONE_STATE, shape, q.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _G(_BATCH, shape, np.moveaxis(q, -1, 0), p)
+
+
+def _G(fn, shape, q, p):
     q1 = q[0]
     q2 = q[1]
     m1 = p['m1']
@@ -195,13 +205,15 @@ def DCG(q, qd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
+        try:
+            return _DCG(_ONE_STATE, shape, q.tolist(), qd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _DCG(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), p)
+
+
+def _DCG(fn, shape, q, qd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -247,11 +259,15 @@ def F(q, qd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     _parameters(params)
     if shape == ():  # one state: Python floats
-        q = q.tolist()
-        qd = qd.tolist()
-    else:  # a batch: arrays of the states' entries
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
+        try:
+            return _F(_ONE_STATE, shape, q.tolist(), qd.tolist(), None)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _F(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), None)
+
+
+def _F(fn, shape, q, qd, p):
     F = np.zeros(shape + (2,))
     return F
 
@@ -262,9 +278,15 @@ def B(q, params=None):
     shape = q.shape[:-1]
     _parameters(params)
     if shape == ():  # one state: Python floats
-        q = q.tolist()
-    else:  # a batch: arrays of the states' entries
-        q = np.moveaxis(q, -1, 0)
+        try:
+            return _B(_ONE_STATE, shape, q.tolist(), None)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _B(_BATCH, shape, np.moveaxis(q, -1, 0), None)
+
+
+def _B(fn, shape, q, p):
     B = np.zeros(shape + (2, 2))
     B[..., 0, 0] = 1
     B[..., 1, 1] = 1
@@ -281,15 +303,15 @@ def forward_dynamics(q, qd, u, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], u.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-        u = u.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
-        u = np.moveaxis(u, -1, 0)
+        try:
+            return _forward_dynamics(_ONE_STATE, shape, q.tolist(), qd.tolist(), u.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _forward_dynamics(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), np.moveaxis(u, -1, 0), p)
+
+
+def _forward_dynamics(fn, shape, q, qd, u, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -338,15 +360,15 @@ def inverse_dynamics(q, qd, qdd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-        qdd = qdd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
-        qdd = np.moveaxis(qdd, -1, 0)
+        try:
+            return _inverse_dynamics(_ONE_STATE, shape, q.tolist(), qd.tolist(), qdd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _inverse_dynamics(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), np.moveaxis(qdd, -1, 0), p)
+
+
+def _inverse_dynamics(fn, shape, q, qd, qdd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -387,13 +409,15 @@ def energy(q, qd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
+        try:
+            return _energy(_ONE_STATE, shape, q.tolist(), qd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _energy(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), p)
+
+
+def _energy(fn, shape, q, qd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -425,11 +449,15 @@ def frame_elbow(q, params=None):
     shape = q.shape[:-1]
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
+        try:
+            return _frame_elbow(_ONE_STATE, shape, q.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _frame_elbow(_BATCH, shape, np.moveaxis(q, -1, 0), p)
+
+
+def _frame_elbow(fn, shape, q, p):
     q1 = q[0]
     l1 = p['l1']
     pos = np.zeros(shape + (3,))
@@ -453,11 +481,15 @@ def jacobian_elbow(q, params=None):
     shape = q.shape[:-1]
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
+        try:
+            return _jacobian_elbow(_ONE_STATE, shape, q.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _jacobian_elbow(_BATCH, shape, np.moveaxis(q, -1, 0), p)
+
+
+def _jacobian_elbow(fn, shape, q, p):
     q1 = q[0]
     l1 = p['l1']
     J = np.zeros(shape + (6, 2))
@@ -475,13 +507,15 @@ def jacobian_dot_qd_elbow(q, qd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
+        try:
+            return _jacobian_dot_qd_elbow(_ONE_STATE, shape, q.tolist(), qd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _jacobian_dot_qd_elbow(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), p)
+
+
+def _jacobian_dot_qd_elbow(fn, shape, q, qd, p):
     q1 = q[0]
     q1_dot = qd[0]
     l1 = p['l1']
@@ -501,15 +535,15 @@ def regressor(q, qd, qdd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-        qdd = qdd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
-        qdd = np.moveaxis(qdd, -1, 0)
+        try:
+            return _regressor(_ONE_STATE, shape, q.tolist(), qd.tolist(), qdd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _regressor(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), np.moveaxis(qdd, -1, 0), p)
+
+
+def _regressor(fn, shape, q, qd, qdd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -554,6 +588,10 @@ def parameter_vector(params=None):
     """The standard parameters pi (PARAMETER_VECTOR_NAMES) of the parameter values, shape (NPI,)."""
     shape = ()
     p = _parameters(params)
+    return _parameter_vector(_ONE_STATE, shape, p)
+
+
+def _parameter_vector(fn, shape, p):
     m1 = p['m1']
     m2 = p['m2']
     I1 = p['I1']
@@ -575,15 +613,15 @@ def base_regressor(q, qd, qdd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-        qdd = qdd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
-        qdd = np.moveaxis(qdd, -1, 0)
+        try:
+            return _base_regressor(_ONE_STATE, shape, q.tolist(), qd.tolist(), qdd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _base_regressor(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), np.moveaxis(qdd, -1, 0), p)
+
+
+def _base_regressor(fn, shape, q, qd, qdd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -629,6 +667,10 @@ def base_parameter_vector(params=None):
     shape (NBASE,)."""
     shape = ()
     p = _parameters(params)
+    return _base_parameter_vector(_ONE_STATE, shape, p)
+
+
+def _base_parameter_vector(fn, shape, p):
     m1 = p['m1']
     m2 = p['m2']
     I1 = p['I1']
@@ -650,15 +692,15 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     p = _parameters(params)
     if shape == ():  # one state: Python floats
-        fn = _ONE_STATE
-        q = q.tolist()
-        qd = qd.tolist()
-        qdd = qdd.tolist()
-    else:  # a batch: arrays of the states' entries
-        fn = _BATCH
-        q = np.moveaxis(q, -1, 0)
-        qd = np.moveaxis(qd, -1, 0)
-        qdd = np.moveaxis(qdd, -1, 0)
+        try:
+            return _inverse_dynamics_derivatives(_ONE_STATE, shape, q.tolist(), qd.tolist(), qdd.tolist(), p)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _inverse_dynamics_derivatives(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(qd, -1, 0), np.moveaxis(qdd, -1, 0), p)
+
+
+def _inverse_dynamics_derivatives(fn, shape, q, qd, qdd, p):
     q1 = q[0]
     q2 = q[1]
     q1_dot = qd[0]
@@ -769,11 +811,15 @@ def input_jacobian(q, u, params=None):
     shape = np.broadcast_shapes(q.shape[:-1], u.shape[:-1])
     _parameters(params)
     if shape == ():  # one state: Python floats
-        q = q.tolist()
-        u = u.tolist()
-    else:  # a batch: arrays of the states' entries
-        q = np.moveaxis(q, -1, 0)
-        u = np.moveaxis(u, -1, 0)
+        try:
+            return _input_jacobian(_ONE_STATE, shape, q.tolist(), u.tolist(), None)
+        except (ArithmeticError, ValueError, TypeError):  # math's overflow or domain error: as the batch, inf or NaN
+            pass
+    # a batch (or one state the floats could not compute): arrays of the states' entries
+    return _input_jacobian(_BATCH, shape, np.moveaxis(q, -1, 0), np.moveaxis(u, -1, 0), None)
+
+
+def _input_jacobian(fn, shape, q, u, p):
     dBu_dq = np.zeros(shape + (2, 2))
     return dBu_dq
 
