@@ -67,6 +67,7 @@ def check(equations: Equations, step=no_progress) -> Report:
     numeric = _Numeric(equations, values)
     properties = (
         lambda: _real_values(equations, values, states),
+        lambda: _physical_inertias(equations, values, sampled, states),
         lambda: _symmetric(equations, numeric, states),
         lambda: _positive_definite(numeric, states, [str(c) for c in equations.model.coordinates]),
         lambda: _skew(equations, numeric, states),
@@ -185,6 +186,62 @@ def _real_values(equations: Equations, values: dict, states) -> Finding:
             if not (np.isfinite(value.real) and value.imag == 0):
                 return Finding(name, False, f"{located.what} ({located.where}) is {value.real if value.imag == 0 else value}"
                                             f" at q = {np.round(q, 4).tolist()}")
+    return Finding(name, True)
+
+
+def _rotational_inertias(model) -> dict[str, tuple]:
+    """Each body's and link's (mass, rotational inertia about its centre of mass: 1 x 1 or 3 x 3),
+    by name, in the algebra engine."""
+    found = {}
+    for body in model.bodies:
+        if body.inertia is not None:
+            found[body.name] = (body.mass, body.inertia)
+    for joint in model.joints or ():
+        mass, moment, about_origin = joint.inertia
+        if joint.name in found:
+            continue
+        # about the centre of mass: J_c = J_o - (|h|^2 1 - h h^T) / m with h = m c (parallel axes)
+        shift = ((moment.T * moment)[0, 0] * E.eye(3) - moment * moment.T) / mass if mass != 0 else E.zeros(3, 3)
+        found[joint.name] = (mass, about_origin - shift)
+    return found
+
+
+def _physical_inertias(equations: Equations, values: dict, sampled: list[str], states) -> Finding:
+    """Every rotational inertia is one a rigid body can have: its principal moments about the
+    centre of mass are not negative and each is at most the sum of the other two (the triangle
+    inequality); a planar one is not negative. D can be positive definite with a body that breaks
+    these (an axis no joint turns about hides its moment): so they are checked on their own, where
+    the description gives their values (not at parameters `sampled` for want of a default)."""
+    model = equations.model
+    name = "inertias physical (principal moments >= 0, each at most the sum of the other two)"
+    unknown = {to_engine(p.symbol) for p in model.parameters if p.symbol.name in sampled}
+    inertias = {body: (mass, inertia) for body, (mass, inertia) in _rotational_inertias(model).items()
+                if not any(set(to_engine(e).free_symbols) & unknown for e in inertia)}
+    if not inertias:
+        return Finding(name, True)
+    entries = [entry for _, inertia in inertias.values() for entry in inertia]
+    program = Program([*model.coordinates], entries, equations.engine.intermediates, values)
+    at = program(states[:3, 0].T).T  # three sampled configurations
+    coordinates = {to_engine(q) for q in model.coordinates}
+    moving = any(set(to_engine(e).free_symbols) & coordinates for e in entries)
+    for q, row in zip(states[:3, 0], at):
+        start = 0
+        for body, (_, inertia) in inertias.items():
+            size = inertia.shape[0]
+            tensor = row[start:start + size * size].reshape(size, size)
+            start += size * size
+            if not np.all(np.isfinite(tensor)):
+                continue  # (the real-and-finite finding says so)
+            moments = np.linalg.eigvalsh((tensor + tensor.T) / 2)
+            slack = 1e-9 * max(np.abs(moments).max(), 1e-300)
+            shown = ", ".join(f"{m:.6g}" for m in moments)
+            where = f" at q = {np.round(q, 4).tolist()}" if moving else ""
+            if moments.min() < -slack:
+                return Finding(name, False, f"{body!r}: a principal moment is negative ({shown}){where}")
+            if size == 3 and moments[2] > moments[0] + moments[1] + slack:
+                return Finding(name, False, f"{body!r}: the principal moment {moments[2]:.6g} is larger than the sum "
+                                            f"of the other two ({moments[0]:.6g} + {moments[1]:.6g}): no rigid body "
+                                            f"has such an inertia{where}")
     return Finding(name, True)
 
 

@@ -4,6 +4,9 @@
 # of mass and inertias in the link frames, motor (armature) inertias Jm and gear ratios G.
 # Viscous friction: the toolbox gives B at the motor; at the joint it is B G^2. Coulomb friction
 # is symmetric here: the mean of the toolbox's two directions, times |G|, smoothed by tanh.
+# The consensus inertias are not all a rigid body's: link 1 has only the moment about its joint
+# axis (0.35), and link 3's 0.086 exceeds the sum of its other two moments; `lagrangegen check`
+# reports that (exit 1) and verifies every other property.
 name: puma560
 description: Unimation PUMA 560 (Corke and Armstrong-Helouvry 1994 parameters)
 

@@ -130,4 +130,7 @@ def test_no_progress_on_a_pipe():
 
     result = subprocess.run([sys.executable, "-m", "lagrangegen", "check", str(SPECS / "puma560.yaml"), "--no-cache"],
                             capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0 and result.stderr == "" and "ok" in result.stdout
+    # (exit 1: the consensus parameters' inertias are not a rigid body's, which check reports)
+    assert result.returncode == 1 and result.stderr == "" and "ok" in result.stdout
+    assert [line.split(":")[0] for line in result.stdout.splitlines() if "FAIL" in line] == [
+        "  FAIL  inertias physical (principal moments >= 0, each at most the sum of the other two)"]

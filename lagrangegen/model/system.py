@@ -17,7 +17,7 @@ from lagrangegen.spec.names import IDENTIFIER
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
 from lagrangegen.spec.schema import Spec
-from lagrangegen.trig import canonical, require_expandable
+from lagrangegen.trig import MAX_EXPANDED_TERMS, canonical, expanded_size, require_expandable
 
 
 @dataclass(frozen=True)
@@ -136,6 +136,10 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         table.require_differentiable(value, term, "a kinetic energy term")
         table.require_real(value, term, "a kinetic energy term")
         _require_quadratic(value, table.velocities, term.where)
+        if expanded_size(to_engine(value)) > MAX_EXPANDED_TERMS:  # every formulation expands its Hessian
+            raise SpecError(term.where, f"this kinetic energy term expands to more than {MAX_EXPANDED_TERMS:,} terms "
+                                        "(its second derivatives in the velocities are taken expanded): write it "
+                                        "with smaller powers of sums, or describe the motion by a body")
         extra_kinetic.append(value)
 
     by_name = {body.name: body for body in own_bodies}
