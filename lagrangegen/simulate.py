@@ -282,8 +282,9 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     settings = _with_a_method(settings, rhs, start, duration)
     times = np.linspace(0.0, duration, settings.rows)
     try:
-        solution = solve_ivp(rhs, (0.0, duration), start, method=settings.method, t_eval=times,
-                             rtol=settings.rtol, atol=settings.atol, dense_output=True)
+        with np.errstate(all="ignore"):  # (an overflow inside the integrator is caught by rhs's check next)
+            solution = solve_ivp(rhs, (0.0, duration), start, method=settings.method, t_eval=times,
+                                 rtol=settings.rtol, atol=settings.atol, dense_output=True)
     except Stopped as stop:
         raise SpecError(None, f"the simulation stopped: {stop}") from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:  # scipy's own refusals
