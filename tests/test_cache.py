@@ -52,7 +52,7 @@ def test_the_cache_answers_without_deriving(write_spec, run_cli, monkeypatch):
     monkeypatch.setattr(derive_module, "derive_for_people", broken)
     assert run_cli("derive", path)[0] == 0
     status, out, _ = run_cli("check", path)
-    assert status == 0 and out.count("  ok  ") == 6
+    assert status == 0 and out.count("  ok  ") == 7
     assert run_cli("derive", path, "--no-cache")[0] == 3  # --no-cache derives
 
 

@@ -127,7 +127,8 @@ def test_a_number_times_a_sum_is_multiplied_out_where_that_saves_an_operation():
 def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed, tmp_path):
     """A random arm as a standard-DH chain, a modified-DH chain, bodies on joints and a URDF:
     the same D, C, G at random states (against Pinocchio's model of the DH table too), and code
-    of the same cost within 5 % (one tree model inside: each link in the frame at its joint)."""
+    of the same cost within 5 % (one tree model inside: each link in the frame at its joint). The
+    URDF writes the twists as doubles (1.5707963267948966): read with --right-angles, as pi/2."""
     import numpy as np
 
     import pinocchio as pin
@@ -138,7 +139,7 @@ def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed,
     for form, (name, text) in same_arm_four_ways(seed).items():
         path = tmp_path / name
         path.write_text(text)
-        equations = derive_for_code(load_spec(path))
+        equations = derive_for_code(load_spec(path, right_angles=form == "urdf"))
         costs[form] = {r.name: sum(r.operation_counts()) for r in routines(equations, CodeNames(equations))}
         (tmp_path / form).mkdir()
         modules[form] = import_python(equations, tmp_path / form)

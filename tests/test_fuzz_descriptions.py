@@ -12,6 +12,7 @@ import io
 import os
 import re
 import sys
+from pathlib import Path
 from unittest import mock
 
 from hypothesis import HealthCheck, given, settings, strategies as st
@@ -125,3 +126,143 @@ def test_hostile_expressions_never_crash(expression, where, tmp_path):
         status, err = run_command(command)
         assert status in ((0, 1, 2) if command[0] == "check" else (0, 2)), (command, expression, err)
         assert "Traceback" not in err
+
+
+# -- issue 23: URDF attributes, cache entries, the options of simulate and linearize -------------
+
+URDF = """<robot name="fuzz">
+  <link name="base"/>
+  <link name="arm"><inertial><origin xyz="0.1 0 0" rpy="0 0 0"/><mass value="0.5"/>
+    <inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tip"><inertial><mass value="0.2"/>
+    <inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.1" rpy="1.5708 0 0"/><axis xyz="0 0 1"/><dynamics damping="0.1" friction="0"/></joint>
+  <joint name="elbow" type="continuous"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><mimic joint="shoulder" multiplier="2" offset="0.1"/></joint>
+</robot>
+"""
+URDF_GARBAGE = ["", " ", "x", "1 2", "1e999", "-1e999", "nan", "inf", "-1", "0", "0x10", "1,5", "1.5.5", "dot(shoulder)",
+                "1+1", "pi/2", "1e-400", "é", "elbow", "shoulder", "base", "world", "floating", "fixed", "prismatic",
+                "0 0 0", "1 0 0", "0 0 0 0", "1e308 1e308 1e308", "__import__('os')", "&amp;", "&#0;", "-0", ".5", "5."]
+
+
+@st.composite
+def mutated_urdf(draw):
+    """The URDF with one to three attribute values replaced, attributes or elements dropped."""
+    import re as regex
+    text = URDF
+    for _ in range(draw(st.integers(1, 3))):
+        values = list(regex.finditer(r'(\w+)="([^"]*)"', text))
+        chosen = values[draw(st.integers(0, len(values) - 1))]
+        kind = draw(st.sampled_from(["value", "value", "drop attribute", "drop element"]))
+        if kind == "value":
+            text = text[:chosen.start(2)] + draw(st.sampled_from(URDF_GARBAGE)).replace('"', "") + text[chosen.end(2):]
+        elif kind == "drop attribute":
+            text = text[:chosen.start()] + text[chosen.end():]
+        else:
+            elements = list(regex.finditer(r"<(origin|mass|inertia|axis|dynamics|mimic|parent|child)\b[^>]*/>", text))
+            gone = elements[draw(st.integers(0, len(elements) - 1))]
+            text = text[:gone.start()] + text[gone.end():]
+    return text
+
+
+@given(text=mutated_urdf())
+def test_mutated_urdf_attributes_fail_cleanly(text, tmp_path):
+    path = tmp_path / "fuzz.urdf"
+    path.write_text(text, encoding="utf-8")
+    for command in (["derive", str(path)], ["check", str(path)], ["derive", str(path), "--right-angles"]):
+        status, err = run_command(command)
+        assert status in ((0, 1, 2) if command[0] == "check" else (0, 2)), (command, err, text)
+        assert "Traceback" not in err
+        if status == 2:
+            assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), (err, text)
+
+
+def _json_values():
+    return st.recursive(st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=8),
+                        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=8), inner, max_size=3),
+                        max_leaves=6)
+
+
+@given(damage=st.sampled_from(["bytes", "truncate", "signed json"]), position=st.floats(0, 1),
+       value=_json_values(), key=st.sampled_from(["files", "notes", "reads", "report", "ok", "other"]))
+def test_damaged_or_reshaped_cache_entries_are_misses(damage, position, value, key, tmp_path, monkeypatch):
+    """Whatever an entry holds (damaged bytes, or a signed entry of any shape), derive and check
+    answer as they would without it."""
+    import json as json_module
+    from lagrangegen import cache
+    monkeypatch.setenv("LAGRANGEGEN_CACHE_DIR", str(tmp_path / "cache"))
+    path = tmp_path / "spring_mass.yaml"
+    path.write_text((SPECS / "spring_mass.yaml").read_text())
+    for command in (["derive", str(path)], ["check", str(path)]):
+        from lagrangegen import cli
+        out = io.StringIO()
+        with mock.patch.object(sys, "argv", ["lagrangegen", *command]), contextlib.redirect_stdout(out), \
+                contextlib.redirect_stderr(io.StringIO()):
+            try:
+                cli.main()
+            except SystemExit:
+                pass
+        expected = out.getvalue()
+        for entry in [p for p in cache.folder().iterdir() if not p.name.startswith(".") and p.name != cache.KEY_FILE]:
+            data = entry.read_bytes()
+            if damage == "bytes":
+                k = int(position * (len(data) - 1))
+                data = data[:k] + bytes([data[k] ^ 0x55]) + data[k + 1:]
+            elif damage == "truncate":
+                data = data[:int(position * len(data))]
+            else:
+                payload = json_module.loads(data.partition(b"\n")[2])
+                payload[key] = value
+                encoded = json_module.dumps(payload, sort_keys=True).encode()
+                data = cache._signed(cache._secret(cache.folder(), create=False), encoded) + encoded
+            entry.write_bytes(data)
+        out = io.StringIO()
+        err = io.StringIO()
+        with mock.patch.object(sys, "argv", ["lagrangegen", *command]), contextlib.redirect_stdout(out), \
+                contextlib.redirect_stderr(err):
+            try:
+                cli.main()
+                status = 0
+            except SystemExit as exit_:
+                status = exit_.code
+        assert status == 0 and out.getvalue() == expected, (command, damage, key, value, err.getvalue())
+
+
+OPTION_GARBAGE = ["", "0", "-1", "1e308", "1e300", "-1e300", "nan", "inf", "1e-400", "x", "theta", "theta'", "dot(x)",
+                  "__import__('os')", "(1", "1)", "1/0", "sqrt(-1)", "acos(2)", "exp(1000)", "exp(1000*t)", "t", "m",
+                  "x=1", "x=1, x=2", "x'=1e300", "x=1e300", "theta=pi", "x=", "=1", ",", "x==1", "x=1; y=2",
+                  "x=0.1, theta'=0.2", "force=sin(t)", "force=1e308*x", "force=dot(theta)", "m=2", "m=0", "m=-1",
+                  "M=1e308", "l=0", "l=1e-300", "b=1e7", "g=nan"]
+
+
+@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(options=st.lists(st.tuples(st.sampled_from(["--initial", "--input", "--param", "--duration", "--samples",
+                                                    "--method", "--rtol", "--atol"]),
+                                  st.sampled_from(OPTION_GARBAGE)), min_size=1, max_size=3))
+def test_hostile_simulate_options_never_crash(options, tmp_path):
+    """The cart-pole (damped, one input) simulated briefly with hostile options: a result or a
+    located error, never exit 3, a traceback or a file left behind."""
+    import tempfile
+    out = Path(tempfile.mkdtemp(dir=tmp_path)) / "out"  # (tmp_path is shared by the examples)
+    arguments = ["simulate", str(SPECS / "cart_pole.yaml"), "--duration", "0.05", "--time-limit", "5",
+                 "-o", str(out / "run.csv")]
+    for option, value in options:
+        arguments += [option, value]
+    status, err = run_command(arguments)
+    assert status in (0, 2), (options, err)
+    assert "Traceback" not in err and "internal error" not in err
+    if status != 0:
+        assert not out.exists() or not list(out.iterdir()), options
+
+
+@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(at=st.sampled_from(OPTION_GARBAGE), inputs=st.sampled_from(OPTION_GARBAGE),
+       format=st.sampled_from(["text", "latex"]))
+def test_hostile_linearize_options_never_crash(at, inputs, format):
+    status, err = run_command(["linearize", str(SPECS / "cart_pole.yaml"), "--at", at, "--input", inputs, "-f", format])
+    assert status in (0, 2), (at, inputs, err)
+    assert "Traceback" not in err and "internal error" not in err

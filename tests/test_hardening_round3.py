@@ -492,3 +492,52 @@ def test_one_state_gives_what_a_batch_gives_at_extreme_states(write_spec, tmp_pa
             qdd = module.forward_dynamics(state, [0.0, 0.0], [1.0])
         assert np.array_equal(one, batch, equal_nan=True), (state, one, batch)
         assert qdd.shape == (2,)
+
+
+# -- messages that say what to do ----------------------------------------------------------------
+
+def test_urdf_friction_is_told_the_key_a_robot_description_takes(tmp_path, run_cli):
+    urdf = tmp_path / "robot.urdf"
+    urdf.write_text(robot(extra='<dynamics damping="0.1" friction="0.2"/>'))
+    status, _, err = run_cli("simulate", urdf, "--duration", "0.1")
+    assert status == 2 and "joint 'j1'" in err and "coulomb_smoothing: {j1: 0.01}" in err
+    assert f"a description that reads it (urdf: {urdf})" in err and err.startswith(f"{urdf}:1:"), err
+    description = tmp_path / "spec.yaml"
+    description.write_text("urdf: robot.urdf\n")
+    status, _, err = run_cli("simulate", description, "--duration", "0.1")
+    assert status == 2 and "coulomb_smoothing: {j1: 0.01}" in err and "in the description" in err
+    description.write_text("urdf: robot.urdf\ncoulomb_smoothing: {j1: 0.01}\n")
+    status, out, err = run_cli("simulate", description, "--duration", "0.1")
+    assert status == 0 and out.startswith("t,"), err
+    description.write_text("urdf: robot.urdf\ncoulomb: {j1: 0}\ncoulomb_smoothing: {j1: 0.01}\n")
+    assert run_cli("simulate", description, "--duration", "0.1")[0] == 0
+    (tmp_path / "plain.urdf").write_text(robot())
+    description.write_text("urdf: plain.urdf\ncoulomb_smoothing: {j1: 0.01}\n")
+    status, _, err = run_cli("derive", description)
+    assert status == 2 and "has no Coulomb friction" in err and f"{description}:2:" in err
+
+
+def test_a_urdf_that_is_a_fifo_says_so(tmp_path, run_cli):
+    os.mkfifo(tmp_path / "robot.urdf")
+    description = tmp_path / "spec.yaml"
+    description.write_text("urdf: robot.urdf\n")
+    status, _, err = run_cli("derive", description)
+    assert status == 2 and "is a FIFO, not a regular file" in err and f"{description}:1:7" in err, err
+
+
+def test_a_link_listed_twice_as_symbolic_says_so(tmp_path, run_cli):
+    (tmp_path / "robot.urdf").write_text(robot())
+    description = tmp_path / "spec.yaml"
+    description.write_text("urdf: robot.urdf\nsymbolic: [arm, arm]\n")
+    status, _, err = run_cli("derive", description)
+    assert status == 2 and "symbolic: 'arm' is listed twice (first at line 2)" in err and f"{description}:2:" in err
+
+
+def test_a_kinetic_term_too_large_to_expand_is_located(write_spec, run_cli):
+    """Round 2 left it an error without a place, and one that sent the user to --format c, which
+    failed the same way."""
+    path = write_spec('name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n'
+                      'kinetic: ["(sin(x)+cos(y)+x+y+1)**64*dot(x)**2"]\n')
+    for args in ((), ("-f", "c", "-o", f"{path.parent}/c/")):
+        status, _, err = run_cli("derive", path, *args)
+        assert status == 2 and f"{path}:6:12: this kinetic energy term expands to more than 50,000 terms" in err, err

@@ -53,9 +53,15 @@ def test_skew_symmetry_of_chains_numerically(path, tmp_path):
 
 @pytest.mark.parametrize("path", EXPANDABLE_SPECS, ids=lambda p: p.stem)
 def test_check_passes_for_every_example(path):
+    """Every property holds, but the PUMA 560's consensus inertias (link 1 has only its joint
+    axis's moment, link 3's moments break the triangle inequality): what check must report."""
     report = check(equations_of(path))
-    assert report.ok, [f for f in report.findings if not f.ok]
-    assert len(report.findings) == 6
+    failed = [f for f in report.findings if not f.ok]
+    if path.stem == "puma560":
+        assert [f.name for f in failed] == [INERTIAS_PHYSICAL] and "'link1'" in failed[0].detail
+    else:
+        assert report.ok, failed
+    assert len(report.findings) == 7
 
 
 def _altered(equations, **matrices):
@@ -83,9 +89,14 @@ def _recursive_equations_of(path):
     return derive(build_model(load_spec(path), expanded=False), tape=Tape())
 
 
+INERTIAS_PHYSICAL = "inertias physical (principal moments >= 0, each at most the sum of the other two)"
+
+
 def _failed(equations) -> set[str]:
+    """The properties that fail, but for the inertias that are not physical (a fact of the
+    description, not of the equations: the PUMA's consensus parameters are such)."""
     report = check(equations)
-    return {f.name.split(" at ")[0] for f in report.findings if not f.ok}
+    return {f.name.split(" at ")[0] for f in report.findings if not f.ok and f.name != INERTIAS_PHYSICAL}
 
 
 def _mutations(equations):
@@ -126,7 +137,7 @@ def test_check_reads_the_recursive_formulation_where_the_expanded_one_is_large(r
     assert derive_for_people(load_spec(SPECS / "puma560.yaml")).formulation == "expanded"
     assert _failed(equations) == set()
     status, out, _ = run_cli("check", SPECS / "panda.yaml")
-    assert status == 0 and out.count("  ok  ") == 6 and "D symmetric at 20 sampled states" in out
+    assert status == 0 and out.count("  ok  ") == 7 and "D symmetric at 20 sampled states" in out
     wrong = _altered(equations, C=equations.engine.C.T)
     assert _failed(wrong) == {"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq'"}
 
@@ -173,7 +184,7 @@ def test_check_command_reports_actuation(run_cli):
     assert status == 0
     assert "2 degrees of freedom (x, theta), 1 input (force): underactuated" in out
     status, out, _ = run_cli("check", SPECS / "two_link_planar.yaml")
-    assert "fully actuated" in out and out.count("  ok  ") == 6
+    assert "fully actuated" in out and out.count("  ok  ") == 7
 
 
 def test_parameters_without_default_are_sampled_and_said(write_spec, run_cli):
