@@ -187,7 +187,13 @@ def our_derivation(spec: Path, folder: Path, timeout: float) -> tuple[float | No
               "    assert not e.code, e.code\n"
               "print('RESULT', time.perf_counter() - start, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
     return _measured([sys.executable, "-c", script, "derive", str(spec), "--format", "c", "--output",
-                      str(folder) + "/", "--no-cache"], timeout)
+                      str(folder) + "/", "--no-cache", *_angles(spec)], timeout)
+
+
+def _angles(spec: Path) -> list[str]:
+    """A URDF's right angles are written out as the nearest doubles (right_angles_written_out),
+    which Pinocchio reads: ours reads them as exact (--right-angles), the same robot to 1e-16."""
+    return ["--right-angles"] if Path(spec).suffix == ".urdf" else []
 
 
 def our_command(arguments: list[str], timeout: float) -> tuple[float | None, float | None]:
@@ -440,7 +446,7 @@ def operation_counts(spec: Path) -> dict[str, tuple[int, int]]:
     from lagrangegen.derive import derive_for_code
     from lagrangegen.emit.code import CodeNames, routines
     from lagrangegen.spec import load_spec
-    equations = derive_for_code(load_spec(spec))
+    equations = derive_for_code(load_spec(spec, right_angles=Path(spec).suffix == ".urdf"))
     return {r.name: r.operation_counts() for r in routines(equations, CodeNames(equations))}
 
 
@@ -559,7 +565,7 @@ def main() -> None:
             continue
         module_path = work / label / f"{path.stem}.py"
         subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(path), "--format", "python",
-                        "--output", str(module_path)], check=True)
+                        "--output", str(module_path), *_angles(path)], check=True)
         spec = importlib.util.spec_from_file_location(path.stem, module_path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)

@@ -281,7 +281,7 @@ def test_check_reports_an_inertia_no_body_has(write_spec, run_cli):
                              ("[-0.1, 0.3, 0.3]", "a principal moment is negative"),
                              ("[0.3, 0.3, 0.3, 0.29, 0, 0.29]", "a principal moment is negative")):
         status, out, err = run_cli("check", write_spec(body.replace("INERTIA", inertia)))
-        assert status == 1 and f"FAIL  inertias physical" in out and problem in out and "'b'" in out, (inertia, out)
+        assert status == 1 and "FAIL  inertias physical" in out and problem in out and "'b'" in out, (inertia, out)
     status, out, _ = run_cli("check", write_spec(body.replace("INERTIA", "[0.1, 0.2, 0.3]")))
     assert status == 0 and "ok    inertias physical" in out
 
