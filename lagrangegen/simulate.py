@@ -336,7 +336,8 @@ def fastest_decay(rhs, start: np.ndarray) -> float:
             up, down = start.copy(), start.copy()
             up[k] += h
             down[k] -= h
-            jacobian[:, k] = (rhs(0.0, up) - rhs(0.0, down)) / (2 * h)
+            with np.errstate(all="ignore"):
+                jacobian[:, k] = (rhs(0.0, up) - rhs(0.0, down)) / (2 * h)
         modes = np.linalg.eigvals(jacobian)
     except (Stopped, ArithmeticError, ValueError, np.linalg.LinAlgError):
         return 0.0
