@@ -107,12 +107,12 @@ RIGHT_ANGLES_HELP = ("URDF: read rpy angles written as rounded right angles (1.5
 EXACT_ANGLES_HELP = "URDF: read the angles as written (the default)."
 
 
-def _note(spec) -> list[str]:
-    """Say what the reading did that the user should know (spec.notes) on standard error; the
-    notes, to be said again when the result comes from the cache."""
-    for note in spec.notes:
+def _say_notes(notes) -> list[str]:
+    """Say on standard error what the reading did that the user should know (a spec's notes, or
+    those a cached result kept); returns them, for the cache to say again."""
+    for note in notes:
         typer.echo(f"note: {note}", err=True)
-    return list(spec.notes)
+    return list(notes)
 
 
 def _read_description(spec_path: Path):
@@ -168,18 +168,14 @@ def derive(
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
     if regressor and (format is not Format.text or steps):
         raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
-    if right_angles and exact_angles:
-        raise typer.BadParameter("--exact-angles (as written) and --right-angles contradict each other",
-                                 param_hint="--right-angles")
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
          f"steps={steps}", f"regressor={regressor}"], spec, data)
     found = cache.load(entry, _valid_entry(SUFFIXES[format.value]))
     if found is not None:
-        files, notes = found["files"], found["notes"]
-        for note in notes:
-            typer.echo(f"note: {note}", err=True)
+        files = found["files"]
+        _say_notes(found["notes"])
         inputs = [spec, *(named for named, _, _ in found["reads"])]
     else:
         from lagrangegen.progress import progress
@@ -193,9 +189,8 @@ def derive(
                 files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
             else:
                 files = _render(equations, format, standalone, digits, step, steps)
-        notes = _note(read)
         inputs = _inputs_of(spec, read)
-        cache.store(entry, {"files": files, "notes": notes}, read.files)
+        cache.store(entry, {"files": files, "notes": _say_notes(read.notes)}, read.files)
     if output is None:
         if len(files) > 1:
             raise typer.BadParameter(f"--format {format.value} writes {len(files)} files: give a folder",
@@ -212,14 +207,17 @@ def _valid_entry(suffixes: tuple[str, ...]):
     from lagrangegen import cache
 
     named = cache.outputs_named(suffixes)
-    return lambda entry: (named(entry) and isinstance(entry.get("notes"), list)
-                          and all(isinstance(n, str) for n in entry["notes"]))
+    return lambda entry: named(entry) and _valid_notes(entry)
 
 
 def _valid_report(entry: dict) -> bool:
-    """What a cache entry of `check` must hold."""
+    """What a cache entry of `check` must hold: its report, its verdict and its notes."""
     return (entry.get("files") == {} and isinstance(entry.get("report"), str) and isinstance(entry.get("ok"), bool)
-            and isinstance(entry.get("notes"), list) and all(isinstance(n, str) for n in entry["notes"]))
+            and _valid_notes(entry))
+
+
+def _valid_notes(entry: dict) -> bool:
+    return isinstance(entry.get("notes"), list) and all(isinstance(n, str) for n in entry["notes"])
 
 
 @app.command()
@@ -238,8 +236,7 @@ def check(spec: Path = typer.Argument(..., help="The system description (YAML)."
         found = {"files": {}, "report": report_text, "ok": ok, "notes": notes}
         cache.store(entry, found, reads)
     else:
-        for note in found["notes"]:
-            typer.echo(f"note: {note}", err=True)
+        _say_notes(found["notes"])
     _say(found["report"])
     if not found["ok"]:
         raise typer.Exit(1)
@@ -253,7 +250,7 @@ def _checked(spec: Path, right_angles: bool, data: bytes):
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles, data=data)
         report = check_equations(equations, step)
-    notes = _note(read)
+    notes = _say_notes(read.notes)
     n, m = report.degrees_of_freedom, len(report.inputs)
     if m == 0:
         actuation = "unactuated"
@@ -316,7 +313,7 @@ def simulate(
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):
             raise typer.BadParameter("the system has no bodies with a place to draw (only kinetic terms)",
                                      param_hint="--animate")
-        _note(read)
+        _say_notes(read.notes)
         run = simulation.simulate(equations, settings, step)
     # Drawn in a private temporary folder (removed whatever happens, Ctrl-C included: Python's
     # handler is back), then written with the CSV, all or nothing, as derive writes its files.
@@ -351,7 +348,7 @@ def linearize(
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
         A, B, point, drift = linearized(equations, at, inputs)
-    _note(read)
+    _say_notes(read.notes)
     _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point, drift))
 
 

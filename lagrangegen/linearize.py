@@ -50,7 +50,8 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matr
     if D0.det() == 0:
         shown = ", ".join(f"{s.name} = {v}" for s, v in point.items() if s in model.coordinates)
         raise SpecError(None, f"linearize: D is singular at the point ({shown}): the accelerations there are not "
-                              "determined (a coordinate that moves no mass at this configuration); choose another point")
+                              "determined (a coordinate that moves no mass at this configuration); choose another "
+                              "point")
     # d(D^-1 r)/dx = D^-1 (dr/dx - dD/dx D^-1 r): at the point D^-1 r is the acceleration there
     acceleration = D0.LUsolve(rates.xreplace(point))
     columns = []
@@ -111,7 +112,8 @@ def linearization_latex(equations: Equations, A, B, point: dict, drift: sp.Matri
                    r"residual $f_0 = f(x_0, u_0) \neq 0$:")
         matrices.insert(0, ("F_0", drift))
     for symbol, M in matrices:
-        rows = [(rf"f_{{0,{i}}}" if symbol == "F_0" else rf"{symbol.lower()}_{{{i},{j}}}", e) for i, j, e in _entries(M)]
+        label = (lambda i, j: rf"f_{{0,{i}}}") if symbol == "F_0" else (lambda i, j: rf"{symbol.lower()}_{{{i},{j}}}")
+        rows = [(label(i, j), e) for i, j, e in _entries(M)]
         out.append(r"\begin{align*}")
         body = []
         for label, e in rows:

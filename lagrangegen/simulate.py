@@ -176,10 +176,11 @@ def prepare(equations, settings: Settings):
     if not (settings.duration > 0 and math.isfinite(settings.duration)):
         raise SpecError(Location("--duration", 1, 1), "--duration: must be a positive number of seconds")
     if settings.samples is not None and not 2 <= settings.samples <= MAX_SAMPLES:
-        raise SpecError(Location("--samples", 1, 1), f"--samples: from 2 to {MAX_SAMPLES:,} rows, not {settings.samples:,}")
+        raise SpecError(Location("--samples", 1, 1),
+                        f"--samples: from 2 to {MAX_SAMPLES:,} rows, not {settings.samples:,}")
     if settings.samples is None and SAMPLES_PER_SECOND * settings.duration + 1 > MAX_SAMPLES:
-        raise SpecError(Location("--duration", 1, 1), f"--duration: {settings.duration:g} s at {SAMPLES_PER_SECOND} "
-                                                      f"rows a second is more than {MAX_SAMPLES:,} rows: give --samples")
+        raise SpecError(Location("--duration", 1, 1), f"--duration: {settings.duration:g} s at {SAMPLES_PER_SECOND} rows "
+                                                      f"a second is more than {MAX_SAMPLES:,} rows: give --samples")
     if not (settings.time_limit > 0 and math.isfinite(settings.time_limit)):
         raise SpecError(Location("--time-limit", 1, 1), "--time-limit: must be a positive number of seconds")
     if settings.method is not None and settings.method not in METHODS:
@@ -270,8 +271,8 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             except ValueError as error:  # D not positive definite at a state the run reached
                 raise Stopped(f"at t = {t:.6g}: {error}") from None
         if not np.all(np.isfinite(rates)):
-            which = [name for name, ok in zip([*(f"{q.name}'" for q in model.coordinates),
-                                               *(f"{q.name}''" for q in model.coordinates)], np.isfinite(rates)) if not ok]
+            rates_named = [*(f"{q.name}'" for q in model.coordinates), *(f"{q.name}''" for q in model.coordinates)]
+            which = [name for name, ok in zip(rates_named, np.isfinite(rates)) if not ok]
             raise Stopped(f"{', '.join(which[:3])} {'is' if len(which) == 1 else 'are'} not finite at t = {t:.6g} "
                           f"(the state {_shown(x)}): an overflow? Smaller initial values or parameters would stay "
                           "within double range")
@@ -356,7 +357,8 @@ def _with_a_method(settings: Settings, rhs, start: np.ndarray, duration: float) 
         stiff = (f"the system is stiff: a mode decays at {rate:.3g} 1/s, for which {chosen} needs about "
                  f"{steps:.2g} steps over {duration:g} s")
         if settings.method is None:
-            sys.stderr.write(f"note: {stiff}; integrating with Radau (an implicit method; --method {METHOD} to insist)\n")
+            sys.stderr.write(f"note: {stiff}; integrating with Radau (an implicit method; --method {METHOD} "
+                             "to insist)\n")
             chosen = "Radau"
         else:
             sys.stderr.write(f"note: {stiff}; --method Radau or BDF would take far fewer\n")

@@ -142,8 +142,8 @@ URDF = """<robot name="fuzz">
     <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><mimic joint="shoulder" multiplier="2" offset="0.1"/></joint>
 </robot>
 """
-URDF_GARBAGE = ["", " ", "x", "1 2", "1e999", "-1e999", "nan", "inf", "-1", "0", "0x10", "1,5", "1.5.5", "dot(shoulder)",
-                "1+1", "pi/2", "1e-400", "é", "elbow", "shoulder", "base", "world", "floating", "fixed", "prismatic",
+URDF_GARBAGE = ["", " ", "x", "1 2", "1e999", "-1e999", "nan", "inf", "-1", "0", "0x10", "1,5", "1.5.5",
+                "dot(shoulder)", "1+1", "pi/2", "1e-400", "é", "elbow", "shoulder", "base", "world", "floating", "fixed", "prismatic",
                 "0 0 0", "1 0 0", "0 0 0 0", "1e308 1e308 1e308", "__import__('os')", "&amp;", "&#0;", "-0", ".5", "5."]
 
 
@@ -181,7 +181,8 @@ def test_mutated_urdf_attributes_fail_cleanly(text, tmp_path):
 
 def _json_values():
     return st.recursive(st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=8),
-                        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=8), inner, max_size=3),
+                        lambda inner: (st.lists(inner, max_size=3)
+                                       | st.dictionaries(st.text(max_size=8), inner, max_size=3)),
                         max_leaves=6)
 
 

@@ -87,7 +87,8 @@ def spatial_system(draw):
         com = list(R * offset)
         if cart and number == 0:
             com[0] += sp.Symbol("x")
-        diagonal = [draw(st.sampled_from(["0.02", "0.03", "0.05"])) for _ in range(3)]
+        # moments a rigid body can have (check verifies the triangle inequality), products included
+        diagonal = [draw(st.sampled_from(["0.04", "0.05", "0.06"])) for _ in range(3)]
         products = [draw(st.sampled_from(["0", "0.001", "-0.002"])) for _ in range(3)]
         sequence = ", ".join(f"[{a}, {angle}]" for a, angle in zip(axes, q))
         lines += [f"  body{number + 1}:", f"    mass: {draw(st.sampled_from(['0.5', '1', '2']))}",

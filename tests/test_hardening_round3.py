@@ -8,8 +8,6 @@ from __future__ import annotations
 import json
 import os
 import stat
-import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
@@ -19,18 +17,12 @@ import pytest
 
 from conftest import SPECS
 from generated import import_python
+from test_cache import SPEC as PENDULUM, _entries
+from test_hardening import lagrangegen
 from lagrangegen import cache
 from lagrangegen.derive import derive_for_code
 from lagrangegen.spec import load_spec
 
-PENDULUM = """
-    name: pendulum
-    coordinates: [theta]
-    parameters: {m: 1.0, l: 0.5, g: 9.81}
-    bodies:
-      bob: {mass: m, com: [l*sin(theta), -l*cos(theta)]}
-    gravity: [0, -g]
-"""
 LINK = ('<link name="{name}"><inertial><mass value="{mass}"/>'
         '<inertia ixx="0.1" iyy="0.1" izz="{mass}" ixy="0" ixz="0" iyz="0"/></inertial></link>')
 JOINT = ('<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
@@ -43,15 +35,6 @@ def robot(mass: str = "0.2", xyz: str = "0 0 0", rpy: str = "0 0 0", extra: str 
     """A one-link URDF robot, its parts replaceable."""
     return (f'<robot name="r"><link name="base"/>{LINK.format(name="arm", mass=mass)}'
             f'{JOINT.format(name=name, parent="base", child="arm", xyz=xyz, rpy=rpy, extra=extra)}{more}</robot>\n')
-
-
-def lagrangegen(*args, timeout=60, **options) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "lagrangegen", *map(str, args)], capture_output=True, text=True,
-                          timeout=timeout, **options)
-
-
-def _entries() -> list[Path]:
-    return sorted(p for p in cache.folder().iterdir() if not p.name.startswith(".") and p.name != cache.KEY_FILE)
 
 
 def _sign(entry: dict) -> bytes:
@@ -380,24 +363,8 @@ def test_a_plot_into_a_file_that_is_no_folder_names_the_path(tmp_path, run_cli):
 # -- 5. simulate and linearize: never exit 3, never a silent hang -------------------------------
 
 @pytest.mark.parametrize("arguments, message", [
-    (["--duration", "1e308"], "--duration: 1e+308 s at 100 rows a second is more than 1,000,000 rows"),
-    (["--duration", "1e7"], "--duration: 1e+07 s"),
-    (["--samples", "1000000000"], "--samples: from 2 to 1,000,000 rows"),
-    (["--samples", "1"], "--samples: from 2"),
-    (["--time-limit", "0"], "--time-limit: must be a positive number"),
-    (["--initial", "theta1=0.3, theta1=0.5"], "--initial:1:13: --initial: 'theta1' is given twice"),
-    (["--param", "m1=2", "--param", "m1=3"], "--param: 'm1' is given twice"),
-])
-def test_bounds_and_repeats_are_refused_before_anything_runs(arguments, message, run_cli, monkeypatch):
-    import lagrangegen.simulate as simulation
-
-    monkeypatch.setattr(simulation, "simulate", lambda *a, **k: pytest.fail("ran"))
-    status, _, err = run_cli("simulate", SPECS / "double_pendulum.yaml", *arguments)
-    assert status == 2 and message in err, err
-
-
-@pytest.mark.parametrize("arguments, message", [
-    (["--initial", "theta1'=1e300"], "the simulation stopped: theta1'', theta2'' are not finite at t = 0 (the state (0, 0, 1e+300, 0))"),
+    (["--initial", "theta1'=1e300"],
+     "the simulation stopped: theta1'', theta2'' are not finite at t = 0 (the state (0, 0, 1e+300, 0))"),
     (["--param", "m1=1e308", "--initial", "theta1=1"], "the simulation stopped"),
     (["--param", "l1=1e-300", "--param", "m1=1e-300", "--initial", "theta1=1"], "the simulation stopped"),
 ])

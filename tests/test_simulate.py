@@ -122,6 +122,14 @@ def test_every_spec_simulates_with_a_plot_and_an_animation(path, run_cli, tmp_pa
     (["--method", "euler"], "--method:1:1: --method: 'euler' is not one of"),
     (["--rtol", "0"], "--rtol"),
     (["--plot", "run.txt"], "--plot"),
+    # issue 23: bounded before the run, and no name given twice
+    (["--duration", "1e308"], "--duration: 1e+308 s at 100 rows a second is more than 1,000,000 rows"),
+    (["--duration", "1e7"], "--duration: 1e+07 s"),
+    (["--samples", "1000000000"], "--samples: from 2 to 1,000,000 rows"),
+    (["--samples", "1"], "--samples: from 2"),
+    (["--time-limit", "0"], "--time-limit: must be a positive number"),
+    (["--initial", "theta1=0.3, theta1=0.5"], "--initial:1:13: --initial: 'theta1' is given twice"),
+    (["--param", "m1=2", "--param", "m1=3"], "--param: 'm1' is given twice"),
 ])
 def test_hostile_options_are_located_errors_and_nothing_runs(arguments, message, run_cli, tmp_path, monkeypatch):
     import lagrangegen.simulate as simulation
