@@ -130,7 +130,17 @@ def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool
 
     step("reading the description")
     spec = load_spec(spec_path, right_angles, data)
+    if for_code:
+        _require_no_constraints(spec, "generated code")
     return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
+
+
+def _require_no_constraints(spec, what: str) -> None:
+    """Constrained systems (contract section 7) have their equations in text so far; every other
+    output would leave the multipliers out, so it is refused where the constraints are."""
+    if spec.constraints:
+        raise SpecError(spec.constraints[0].where, f"{what} of a system with constraints is not built yet: "
+                                                   "`derive --format text` shows its equations with the multipliers")
 
 
 def _inputs_of(spec_path: Path, read) -> list:
@@ -183,6 +193,8 @@ def derive(
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           right_angles=right_angles, data=data)
+            if format is Format.latex or steps:
+                _require_no_constraints(read, "LaTeX and --steps")
             step(f"generating {format.value}")
             if regressor:
                 from lagrangegen.emit.text import render_regressor_text
@@ -249,6 +261,7 @@ def _checked(spec: Path, right_angles: bool, data: bytes):
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles, data=data)
+        _require_no_constraints(read, "check")
         report = check_equations(equations, step)
     notes = _say_notes(read.notes)
     n, m = report.degrees_of_freedom, len(report.inputs)
@@ -347,6 +360,7 @@ def linearize(
         raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
+        _require_no_constraints(read, "linearize")
         A, B, point, drift = linearized(equations, at, inputs)
     _say_notes(read.notes)
     _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point, drift))

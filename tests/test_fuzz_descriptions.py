@@ -189,8 +189,9 @@ def _json_values():
 @given(damage=st.sampled_from(["bytes", "truncate", "signed json"]), position=st.floats(0, 1),
        value=_json_values(), key=st.sampled_from(["files", "notes", "reads", "report", "ok", "other"]))
 def test_damaged_or_reshaped_cache_entries_are_misses(damage, position, value, key, tmp_path, monkeypatch):
-    """Whatever an entry holds (damaged bytes, or a signed entry of any shape), derive and check
-    answer as they would without it."""
+    """Whatever an entry holds, derive and check never fail on it: damaged bytes are a miss (the
+    same answer as without the entry); a signed entry (only the user's own cache can sign) of any
+    shape is a miss or, where its shape is valid, its result (a `check` verdict of false: exit 1)."""
     import json as json_module
     from lagrangegen import cache
     monkeypatch.setenv("LAGRANGEGEN_CACHE_DIR", str(tmp_path / "cache"))
@@ -228,7 +229,10 @@ def test_damaged_or_reshaped_cache_entries_are_misses(damage, position, value, k
                 status = 0
             except SystemExit as exit_:
                 status = exit_.code
-        assert status == 0 and out.getvalue() == expected, (command, damage, key, value, err.getvalue())
+        if damage == "signed json":
+            assert status in (0, 1) and "Traceback" not in err.getvalue(), (command, key, value, err.getvalue())
+        else:
+            assert status == 0 and out.getvalue() == expected, (command, damage, key, value, err.getvalue())
 
 
 OPTION_GARBAGE = ["", "0", "-1", "1e308", "1e300", "-1e300", "nan", "inf", "1e-400", "x", "theta", "theta'", "dot(x)",

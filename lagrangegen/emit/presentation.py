@@ -38,6 +38,18 @@ class Presentation:
     frames: tuple[tuple[str, tuple[sp.Expr, ...]], ...] = ()
 
 
+def constraint_matrices(equations: Equations) -> dict[str, sp.Matrix]:
+    """phi (the holonomic rows' residuals), A and the bias of a constrained system; none else."""
+    from lagrangegen.model.constraints import bias, jacobian
+
+    rows = equations.model.constraints
+    if not rows:
+        return {}
+    model = equations.model
+    return {"phi": sp.Matrix([r.residual if r.holonomic else 0 for r in rows]), "A": jacobian(rows),
+            "bias": bias(rows, model.coordinates, model.velocities)}
+
+
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
     model = equations.model
     if equations.formulation == "expanded":
@@ -47,6 +59,7 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
         step("naming the intermediate quantities")
         shown = named(equations)
         named_quantities, meanings, matrices = shown.quantities, shown.meanings, shown.matrices
+    matrices = {**matrices, **constraint_matrices(equations)}
     upper = {"D"}  # of D, symmetric, the upper triangle
     places = {symbol: [(i, j) for i in range(M.shape[0]) for j in range(M.shape[1])
                        if M[i, j] != 0 and (symbol not in upper or j >= i)] for symbol, M in matrices.items()}
@@ -65,10 +78,12 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
                        for q in named_quantities)
     titles = {"D": "Inertia matrix D(q), symmetric", "C": "Coriolis and centrifugal matrix C(q, q')",
               "G": "Gravity and spring forces G(q) = dV/dq", "F": "Dissipative forces F(q, q') = dR/dq'",
-              "B": "Input matrix B(q)"}
+              "B": "Input matrix B(q)", "phi": "Holonomic constraints phi(q, t) = 0",
+              "A": "Constraint Jacobian A(q, t), a row per multiplier", "bias": "Constraint bias A' q' + time terms "
+              "(A q'' + bias = 0)"}
     blocks = []
     for symbol, M in matrices.items():
-        vector = symbol in ("G", "F")
+        vector = symbol in ("G", "F", "phi", "bias")
         entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities))
                         for i, j in places[symbol])
         blocks.append(Block(symbol, titles[symbol], entries, M.shape))

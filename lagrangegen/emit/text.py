@@ -108,6 +108,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
                                               wrapped(f"    {axis} = {to_text(e, digits)}", indent=INDENT + 2)]],
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
+        multipliers=[r.multiplier.name for r in model.constraints],
     ))
 
 

@@ -13,6 +13,7 @@ from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column
 from lagrangegen.model.frames import NamedFrame, named_frames
 from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
+from lagrangegen.model.constraints import ConstraintRow, build_constraints
 from lagrangegen.spec.names import IDENTIFIER
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
@@ -71,6 +72,7 @@ class Model:
     # description has (unlike chain_gravity)
     joints_gravity: object | None = None
     joints_base: tuple = (E.eye(3), E.zeros(3, 1))  # with joints: (world-from-base rotation, base origin)
+    constraints: tuple[ConstraintRow, ...] = ()  # rows of A q' + b = 0 with their multipliers (model.constraints)
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -143,6 +145,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         extra_kinetic.append(value)
 
     by_name = {body.name: body for body in own_bodies}
+    constraints = build_constraints(spec, table, _point_finder(spec, table, frames)) if spec.constraints else ()
     inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}")) if i.on is not None
                    else Input(symbol, None, input_column(i, spec, by_name, frames, table))
                    for symbol, i in zip(table.inputs, spec.inputs))
@@ -170,6 +173,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         frames=named_frames(spec, table, frames, gravity),
         friction_terms=tuple(friction_terms),
         joints_base=chain.base_placement if chain is not None else (E.eye(3), E.zeros(3, 1)),
+        constraints=constraints,
         joints_gravity=(chain.base_gravity if chain is not None and not spec.bodies
                         else in_space(gravity) if tree is not None and gravity is not None else None),
     )
@@ -210,6 +214,23 @@ def _gravity(spec: Spec, table: SymbolTable) -> sp.ImmutableMatrix | None:
         raise SpecError(spec.gravity_where, f"gravity has {len(gravity)} components but the centres of mass "
                                             f"have {sizes.pop()}")
     return gravity
+
+
+def _point_finder(spec: Spec, table: SymbolTable, frames: dict):
+    """point_of(body, point, what): a body point's world position (3 sympy expressions): for a
+    body in the world, the point is given in world coordinates; on a chain link or a joint, in its
+    frame (its origin plus its rotation times the point)."""
+    world = {b.name.text for b in spec.bodies if b.joint is None and b.frame is None}
+
+    def point_of(body: str, point, what: str) -> list[sp.Expr]:
+        values = [table.parse_position(e, f"{what}: point") for e in point] + [sp.Integer(0)] * (3 - len(point))
+        if body == "world" or body in world:
+            return values
+        frame = frames[body]
+        placed = frame.origin + frame.rotation * E.Matrix([to_engine(v) for v in values])
+        return [table.symbols.to_sympy(e) for e in placed]
+
+    return point_of
 
 
 def _require_quadratic(term: sp.Expr, velocities: tuple[sp.Symbol, ...], where: Location) -> None:

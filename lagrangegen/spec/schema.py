@@ -171,6 +171,34 @@ class DamperSpec:
 
 
 @dataclass(frozen=True)
+class LoopPoint:
+    body: Name
+    point: tuple[Expr, ...]  # in the body's own frame; world coordinates for a body in the world
+
+
+@dataclass(frozen=True)
+class ConstraintSpec:
+    """One entry of `constraints:` (contract section 7): holonomic phi(q, t) = 0, velocity rows
+    linear in q', or a loop (two body points coincide, in the world axes `axes`)."""
+
+    name: Name
+    kind: str  # "holonomic", "velocity" or "loop"
+    equations: tuple[Expr, ...] = ()  # holonomic and velocity
+    loop: tuple[LoopPoint, LoopPoint] | None = None
+    axes: tuple[str, ...] = ()  # a loop's kept world axes, of "x", "y", "z"
+    where: Location | None = None
+
+    def multipliers(self, planar: bool) -> tuple[str, ...]:
+        """lambda_<name>, or lambda_<name>_1, ... for several equations, _x, _y, _z for a loop."""
+        base = f"lambda_{self.name.text}"
+        if self.kind == "loop":
+            return tuple(f"{base}_{axis}" for axis in (self.axes or ("x", "y") if planar else self.axes or ("x", "y", "z")))
+        if len(self.equations) == 1:
+            return (base,)
+        return tuple(f"{base}_{k + 1}" for k in range(len(self.equations)))
+
+
+@dataclass(frozen=True)
 class FrameSpec:
     """A named frame fixed on a body or chain link: its origin at `position` and its axes turned
     by `rotation` (body-from-frame), both in the body's own frame."""
@@ -203,6 +231,8 @@ class Spec:
     default_inputs: bool = False  # a chain without `inputs`: tau_<coordinate> on every joint
     files: tuple[FileRead, ...] = ()  # the other files the description was read from (a URDF it names)
     notes: tuple[str, ...] = ()  # what the reading did that a user should know (said on standard error)
+    constraints: tuple[ConstraintSpec, ...] = ()
+    independent: tuple[Name, ...] = ()  # the coordinates the reduced equations keep (`independent:`)
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX), from the `latex:` key
     frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
 
@@ -238,6 +268,7 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
     "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex", "frames",
+    "constraints", "independent",
 )
 
 
@@ -251,6 +282,14 @@ def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None =
         return load_urdf(path, right_angles, data=data)
     root, digest = compose_file(path, data)
     return _Reader(str(path), right_angles).spec(root, digest)
+
+
+def _planar(spec: Spec) -> bool:
+    """A planar description: gravity or every centre of mass in 2 components, and no chain."""
+    if spec.chain is not None or any(b.joint is not None or b.rotation is not None for b in spec.bodies):
+        return False
+    sizes = {len(b.com) for b in spec.bodies if b.com} | ({len(spec.gravity)} if spec.gravity else set())
+    return sizes <= {2}
 
 
 def validate(spec: Spec) -> Spec:
@@ -426,7 +465,15 @@ class _Reader:
             default_inputs=bool(chain) and "inputs" not in top,
         )
         spec = replace(spec, frames=self.frames(top["frames"])) if "frames" in top else spec
+        if "constraints" in top:
+            spec = replace(spec, constraints=self.listed(top, "constraints", self.constraint))
+        if "independent" in top:
+            if not spec.constraints:
+                self.fail(top["independent"], "independent: goes with constraints (the coordinates they leave free)")
+            spec = replace(spec, independent=tuple(self.name_reference(item, "independent")
+                                                   for item in self.sequence(top["independent"], "independent")))
         self.check_unique(spec)
+        self.check_constraints(spec)
         self.check_frames(spec)
         return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
 
@@ -816,6 +863,75 @@ class _Reader:
         optional = lambda key: self.expr(keys[key], f"{what}: {key}") if key in keys else None
         return DamperSpec(optional("coefficient"), self.expr(keys["on"], f"{what}: on"), optional("coulomb"),
                           optional("coulomb_smoothing"))
+
+    def constraint(self, node: yaml.Node, what: str) -> ConstraintSpec:
+        """`{name: closure, holonomic: [...]}`, `{name: roll, velocity: [...]}` or
+        `{name: pin, loop: {a: {body, point}, b: {body, point}}, axes: [x, y]}`."""
+        keys = self.mapping(node, what, ("name", "holonomic", "velocity", "loop", "axes"), required=("name",))
+        kinds = [k for k in ("holonomic", "velocity", "loop") if k in keys]
+        if len(kinds) != 1:
+            self.fail(node, f"{what} needs one of holonomic:, velocity: or loop: " + ("(not several)" if kinds else ""))
+        kind = kinds[0]
+        name = self.name(keys["name"], f"{what}: name")
+        where = location(self.path, node)
+        if "axes" in keys and kind != "loop":
+            self.fail(keys["axes"], f"{what}: axes: goes with a loop")
+        if kind != "loop":
+            equations = self.terms(keys, kind)
+            if not equations:
+                self.fail(keys[kind], f"{what}: {kind}: needs at least one equation")
+            return ConstraintSpec(name, kind, equations, where=where)
+        ends = self.mapping(keys["loop"], f"{what}: loop", ("a", "b"), required=("a", "b"))
+        points = []
+        for end in ("a", "b"):
+            at = self.mapping(ends[end], f"{what}: loop: {end}", ("body", "point"), required=("body", "point"))
+            points.append(LoopPoint(self.name_reference(at["body"], f"{what}: loop: {end}: body"),
+                                    self.exprs(at["point"], f"{what}: loop: {end}: point", (2, 3))))
+        axes = ()
+        if "axes" in keys:
+            axes = tuple(self.text(item, f"{what}: axes") for item in self.sequence(keys["axes"], f"{what}: axes"))
+            for item, axis in zip(keys["axes"].value, axes):
+                if axis not in ("x", "y", "z"):
+                    self.fail(item, f"{what}: axes are world axes x, y, z, not {axis!r}")
+            if len(set(axes)) != len(axes) or not axes:
+                self.fail(keys["axes"], f"{what}: axes: each of x, y, z at most once, at least one")
+        return ConstraintSpec(name, kind, loop=(points[0], points[1]), axes=axes, where=where)
+
+    def check_constraints(self, spec: Spec) -> None:
+        """Names, bodies and the independent coordinates of the constraints exist and do not clash."""
+        if not spec.constraints:
+            return
+        declared = {name.text: kind for kind, name in spec.declared_names()}
+        bodies = {name.text for kind, name in spec.declared_names() if "body" in kind} | {"world"}
+        seen: dict[str, Name] = {}
+        planar = _planar(spec)
+        for constraint in spec.constraints:
+            if constraint.name.text in seen:
+                raise SpecError(constraint.name.where, f"constraint {constraint.name.text!r} is named twice (first at "
+                                                       f"line {seen[constraint.name.text].where.line})")
+            seen[constraint.name.text] = constraint.name
+            for multiplier in constraint.multipliers(planar):
+                if multiplier in declared:
+                    raise SpecError(constraint.name.where, f"constraint {constraint.name.text!r}: its multiplier "
+                                                           f"{multiplier!r} is declared as a {declared[multiplier]}")
+            if constraint.loop is not None:
+                a, b = constraint.loop
+                for end in (a, b):
+                    if end.body.text not in bodies:
+                        raise SpecError(end.body.where, f"constraint {constraint.name.text!r}: {end.body.text!r} is "
+                                                        "not a body or chain link of the description")
+                if a.body.text == b.body.text:
+                    raise SpecError(b.body.where, f"constraint {constraint.name.text!r}: a loop joins two bodies; "
+                                                  f"both ends are on {a.body.text!r}")
+                if planar and "z" in constraint.axes:
+                    raise SpecError(constraint.where, f"constraint {constraint.name.text!r}: a planar system has no "
+                                                      "z axis to keep")
+        coordinates = {c.text for c in spec.coordinates}
+        for name in spec.independent:
+            if name.text not in coordinates:
+                raise SpecError(name.where, f"independent: {name.text!r} is not a coordinate")
+        if len({n.text for n in spec.independent}) != len(spec.independent):
+            raise SpecError(spec.independent[0].where, "independent: a coordinate is named twice")
 
     def terms(self, top: dict[str, yaml.Node], key: str) -> tuple[Expr, ...]:
         if key not in top:

@@ -1,0 +1,273 @@
+"""Constrained systems (issue 24, first part): the equations with multipliers,
+D q'' + C q' + G + F = B u + A^T lambda with A q'' + bias = 0, against independent results: the
+pendulum in Cartesian coordinates (its angle form and the rod's tension), the four-bar linkage
+against sympy.physics.mechanics' LagrangesMethod, a knife edge (nonholonomic) and a pendulum on a
+pivot driven in time, by hand; bad constraints are located errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from lagrangegen.derive import derive_for_people
+from lagrangegen.derive.constrained import constrained_accelerations
+from lagrangegen.spec import load_spec
+
+CARTESIAN_PENDULUM = """
+    name: cartesian_pendulum
+    coordinates: [x, y]
+    parameters: {m: 1.0, l: 0.5, g: 9.81}
+    bodies:
+      bob: {mass: m, com: [x, y]}
+    gravity: [0, -g]
+    constraints:
+      - {name: rod, holonomic: [x**2 + y**2 - l**2]}
+"""
+
+
+def _numeric_kkt(equations):
+    """(q, q') -> (q'', lambda) from the derived D, C, G, F, A and bias at the default
+    parameters, the KKT system solved by numpy (the linkages' symbolic solution is too large)."""
+    from lagrangegen.emit.presentation import constraint_matrices
+    model = equations.model
+    values = {p.symbol: p.default for p in model.parameters}
+    matrices = constraint_matrices(equations)
+    qd = sp.Matrix(model.velocities)
+    parts = [equations.D, equations.C * qd + equations.G + equations.F, matrices["A"], matrices["bias"]]
+    function = sp.lambdify([model.coordinates, model.velocities], [p.subs(values) for p in parts], "numpy")
+
+    def solve(q, v):
+        D, h, A, bias = (np.array(x, dtype=float) for x in function(q, v))
+        n, k = D.shape[0], A.shape[0]
+        kkt = np.block([[D, -A.T], [A, np.zeros((k, k))]])
+        x = np.linalg.solve(kkt, np.concatenate([-h.ravel(), -bias.ravel()]))
+        return x[:n], x[n:]
+
+    return solve
+
+
+def _solved(write_spec, text):
+    equations = derive_for_people(load_spec(write_spec(text)))
+    qdd, lam = constrained_accelerations(equations)
+    return equations, qdd, lam
+
+
+def test_the_cartesian_pendulum_moves_as_its_angle_form_and_the_multiplier_is_the_tension(write_spec, run_cli):
+    equations, qdd, lam = _solved(write_spec, CARTESIAN_PENDULUM)
+    x, y = equations.model.coordinates
+    xd, yd = equations.model.velocities
+    m, l, g = (p.symbol for p in equations.model.parameters)
+    theta, omega = sp.symbols("theta omega", real=True)
+    on_the_circle = {x: l * sp.sin(theta), y: -l * sp.cos(theta), xd: l * sp.cos(theta) * omega,
+                     yd: l * sp.sin(theta) * omega}
+    theta_dd = -g / l * sp.sin(theta)  # the angle form
+    expected = [l * sp.cos(theta) * theta_dd - l * sp.sin(theta) * omega**2,
+                l * sp.sin(theta) * theta_dd + l * sp.cos(theta) * omega**2]
+    for ours, theirs in zip(qdd, expected):
+        assert sp.simplify(ours.xreplace(on_the_circle) - theirs) == 0
+    # the rod pulls the bob toward the pivot with the tension m (g cos(theta) + l omega^2): A^T lambda
+    # = 2 (x, y) lambda is that force, so lambda = -tension / (2 l)
+    tension = m * (g * sp.cos(theta) + l * omega**2)
+    assert sp.simplify(lam[0].xreplace(on_the_circle) + tension / (2 * l)) == 0
+    status, out, err = run_cli("derive", write_spec(CARTESIAN_PENDULUM))
+    assert status == 0, err
+    assert "= A(q, t)^T lambda," in out and "lambda = (lambda_rod)" in out
+    assert "phi1 = -l^2 + x^2 + y^2" in out and "A11 = 2*x" in out and "bias1 = 2*(x'^2 + y'^2)" in out
+
+
+FOUR_BAR = """
+    name: four_bar
+    coordinates: [q1, q2, q3]
+    parameters: {m1: 1.0, m2: 0.7, m3: 1.3, l1: 0.4, l2: 1.0, l3: 0.8, d: 0.9, g: 9.81}
+    definitions:
+      x2: l1*cos(q1) + l2/2*cos(q2)
+      y2: l1*sin(q1) + l2/2*sin(q2)
+    bodies:
+      crank: {mass: m1, com: [l1/2*cos(q1), l1/2*sin(q1)], angle: q1, inertia: m1*l1**2/12}
+      coupler: {mass: m2, com: [x2, y2], angle: q2, inertia: m2*l2**2/12}
+      rocker: {mass: m3, com: [d + l3/2*cos(q3), l3/2*sin(q3)], angle: q3, inertia: m3*l3**2/12}
+    gravity: [0, -g]
+    constraints:
+      - {name: closure, holonomic: [l1*cos(q1) + l2*cos(q2) - d - l3*cos(q3), l1*sin(q1) + l2*sin(q2) - l3*sin(q3)]}
+"""
+
+
+def _four_bar_reference():
+    """sympy.physics.mechanics' LagrangesMethod on the same linkage, its right-hand side
+    (q', q'', lambda) as a function of (q, q') at the same parameters."""
+    from sympy.physics import mechanics as me
+    q = me.dynamicsymbols("q1 q2 q3")
+    t = me.dynamicsymbols._t
+    values = dict(m1=1.0, m2=0.7, m3=1.3, l1=0.4, l2=1.0, l3=0.8, d=0.9, g=9.81)
+    m1, m2, m3, l1, l2, l3, d, g = (sp.Rational(str(v)) for v in values.values())
+    centres = [(l1 / 2 * sp.cos(q[0]), l1 / 2 * sp.sin(q[0])),
+               (l1 * sp.cos(q[0]) + l2 / 2 * sp.cos(q[1]), l1 * sp.sin(q[0]) + l2 / 2 * sp.sin(q[1])),
+               (d + l3 / 2 * sp.cos(q[2]), l3 / 2 * sp.sin(q[2]))]
+    masses, lengths = (m1, m2, m3), (l1, l2, l3)
+    T = sum(m / 2 * (sp.diff(x, t)**2 + sp.diff(y, t)**2) + m * length**2 / 24 * sp.diff(angle, t)**2
+            for m, (x, y), length, angle in zip(masses, centres, lengths, q))
+    V = g * sum(m * y for m, (_, y) in zip(masses, centres))
+    closure = [l1 * sp.cos(q[0]) + l2 * sp.cos(q[1]) - d - l3 * sp.cos(q[2]),
+               l1 * sp.sin(q[0]) + l2 * sp.sin(q[1]) - l3 * sp.sin(q[2])]
+    method = me.LagrangesMethod(T - V, q, hol_coneqs=closure)
+    method.form_lagranges_equations()
+    rates = [sp.diff(c, t) for c in q]
+    plain = sp.symbols("a1:4 b1:4")
+    swap = dict(zip(rates + q, plain[3:] + plain[:3]))
+    return sp.lambdify(plain, [e.subs(swap) for e in method.rhs()], "numpy"), closure, values
+
+
+def _consistent_states(count: int, seed: int = 3):
+    """(q, q') of the four-bar on its closure, the crank at random angles (the rocker's branch
+    found by Newton from a nearby guess)."""
+    from scipy.optimize import fsolve
+    l1, l2, l3, d = 0.4, 1.0, 0.8, 0.9
+    rng = np.random.default_rng(seed)
+    states = []
+    for _ in range(count):
+        q1 = rng.uniform(0, 2 * np.pi)
+        closure = lambda v: [l1 * np.cos(q1) + l2 * np.cos(v[0]) - d - l3 * np.cos(v[1]),
+                             l1 * np.sin(q1) + l2 * np.sin(v[0]) - l3 * np.sin(v[1])]
+        q2, q3 = fsolve(closure, [0.5, 1.5], xtol=1e-12)
+        assert np.abs(closure([q2, q3])).max() < 1e-12
+        A = np.array([[-l1 * np.sin(q1), -l2 * np.sin(q2), l3 * np.sin(q3)],
+                      [l1 * np.cos(q1), l2 * np.cos(q2), -l3 * np.cos(q3)]])
+        w1 = rng.uniform(-2, 2)
+        w23 = np.linalg.solve(A[:, 1:], -A[:, 0] * w1)
+        states.append((np.array([q1, q2, q3]), np.array([w1, *w23])))
+    return states
+
+
+def test_the_four_bar_agrees_with_sympy_mechanics(write_spec):
+    ours = _numeric_kkt(derive_for_people(load_spec(write_spec(FOUR_BAR))))
+    reference, _, _ = _four_bar_reference()
+    for q, qd in _consistent_states(5):
+        qdd, lam = ours(q, qd)
+        theirs = np.array(reference(*q, *qd), dtype=float)
+        assert np.allclose(qdd, theirs[3:6], rtol=1e-10, atol=1e-10)
+        # LagrangesMethod's multipliers: the same convention, d/dt dL/dq' - dL/dq = A^T lambda
+        assert np.allclose(lam, theirs[6:], rtol=1e-10, atol=1e-10)
+
+
+def test_a_knife_edge_rolls_on_its_heading(write_spec):
+    """Nonholonomic: a sled at (x, y) heading theta slides only along its heading. Without forces
+    its speed v and turning rate stay constant; the constraint force m v theta' is sideways."""
+    equations, qdd, lam = _solved(write_spec, """
+        name: knife_edge
+        coordinates: [x, y, theta]
+        parameters: {m: 2.0, J: 0.3}
+        bodies:
+          sled: {mass: m, com: [x, y], angle: theta, inertia: J}
+        constraints:
+          - {name: edge, velocity: [-sin(theta)*dot(x) + cos(theta)*dot(y)]}
+    """)
+    x, y, theta = equations.model.coordinates
+    xd, yd, thetad = equations.model.velocities
+    m = equations.model.parameters[0].symbol
+    v = sp.Symbol("v", real=True)
+    along = {xd: v * sp.cos(theta), yd: v * sp.sin(theta)}
+    expected = [-v * thetad * sp.sin(theta), v * thetad * sp.cos(theta), 0]
+    for ours, theirs in zip(qdd, expected):
+        assert sp.simplify(ours.xreplace(along) - theirs) == 0
+    assert sp.simplify(lam[0].xreplace(along) - m * v * thetad) == 0
+
+
+def test_a_pendulum_on_a_pivot_driven_in_time(write_spec):
+    """The pivot moves as s(t) = a sin(w t) along x: the constraint moves with t, and the bob
+    follows theta'' = -(g sin(theta) + s'' cos(theta)) / l."""
+    equations, qdd, _ = _solved(write_spec, """
+        name: driven_pivot
+        coordinates: [x, y]
+        parameters: {m: 1.0, l: 0.5, g: 9.81, a: 0.1, w: 3.0}
+        bodies:
+          bob: {mass: m, com: [x, y]}
+        gravity: [0, -g]
+        constraints:
+          - {name: rod, holonomic: [(x - a*sin(w*t))**2 + y**2 - l**2]}
+    """)
+    x, y = equations.model.coordinates
+    xd, yd = equations.model.velocities
+    _, l, g, a, w = (p.symbol for p in equations.model.parameters)
+    t = sp.Symbol("t", real=True)
+    theta, omega = sp.symbols("theta omega", real=True)
+    s = a * sp.sin(w * t)
+    on_the_circle = {x: s + l * sp.sin(theta), y: -l * sp.cos(theta),
+                     xd: sp.diff(s, t) + l * sp.cos(theta) * omega, yd: l * sp.sin(theta) * omega}
+    theta_dd = -(g * sp.sin(theta) + sp.diff(s, t, 2) * sp.cos(theta)) / l
+    expected = [sp.diff(s, t, 2) + l * sp.cos(theta) * theta_dd - l * sp.sin(theta) * omega**2,
+                l * sp.sin(theta) * theta_dd + l * sp.cos(theta) * omega**2]
+    for ours, theirs in zip(qdd, expected):
+        assert sp.simplify(ours.xreplace(on_the_circle) - theirs) == 0
+
+
+def test_a_loop_between_bodies_on_joints_is_the_four_bar(write_spec):
+    """The same four-bar as bodies on joints, relative angles, closed by a loop between the
+    coupler's end and the rocker's: the same motion as the absolute angles' (theta2 = q1 + q2)."""
+    equations = derive_for_people(load_spec(write_spec("""
+        name: four_bar_joints
+        coordinates: [q1, q2, q3]
+        parameters: {m1: 1.0, m2: 0.7, m3: 1.3, l1: 0.4, l2: 1.0, l3: 0.8, d: 0.9, g: 9.81}
+        gravity: [0, -g, 0]
+        bodies:
+          crank: {parent: world, joint: {type: revolute, coordinate: q1, axis: [0, 0, 1]},
+                  mass: m1, com: [l1/2, 0, 0], inertia: [0, m1*l1**2/12, m1*l1**2/12]}
+          coupler: {parent: crank, joint: {type: revolute, coordinate: q2, axis: [0, 0, 1],
+                                           origin: {xyz: [l1, 0, 0]}},
+                    mass: m2, com: [l2/2, 0, 0], inertia: [0, m2*l2**2/12, m2*l2**2/12]}
+          rocker: {parent: world, joint: {type: revolute, coordinate: q3, axis: [0, 0, 1],
+                                          origin: {xyz: [d, 0, 0]}},
+                   mass: m3, com: [l3/2, 0, 0], inertia: [0, m3*l3**2/12, m3*l3**2/12]}
+        constraints:
+          - {name: pin, loop: {a: {body: coupler, point: [l2, 0, 0]}, b: {body: rocker, point: [l3, 0, 0]}},
+             axes: [x, y]}
+    """)))
+    ours = _numeric_kkt(equations)
+    reference, _, _ = _four_bar_reference()
+    assert [r.multiplier.name for r in equations.model.constraints] == ["lambda_pin_x", "lambda_pin_y"]
+    for q, qd in _consistent_states(4, seed=5):
+        relative, rates = np.array([q[0], q[1] - q[0], q[2]]), np.array([qd[0], qd[1] - qd[0], qd[2]])
+        qdd, lam = ours(relative, rates)
+        theirs = np.array(reference(*q, *qd), dtype=float)
+        assert np.allclose(qdd, [theirs[3], theirs[4] - theirs[3], theirs[5]], rtol=1e-9, atol=1e-9)
+        # lambda_pin is the force on the coupler's end in world axes: the closure's multipliers (the
+        # coupler's end minus the rocker's, as the absolute angles' closure is written)
+        assert np.allclose(lam, theirs[6:], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("constraints, message, line", [
+    ("  - {name: c, holonomic: [x + zz]}\n", "undefined name 'zz'", 8),
+    ("  - {name: c, velocity: [dot(x)**2]}\n", "must be linear in the rates", 8),
+    ("  - {name: c, holonomic: [dot(x)]}\n", "cannot depend on rates", 8),
+    ("  - {name: c, loop: {a: {body: bob, point: [0, 0]}, b: {body: bob, point: [1, 0]}}}\n",
+     "both ends are on 'bob'", 8),
+    ("  - {name: c, loop: {a: {body: rod, point: [0, 0]}, b: {body: world, point: [1, 0]}}}\n",
+     "'rod' is not a body", 8),
+    ("  - {name: c, holonomic: [x, y]}\n", "they leave no degree of freedom", 8),
+    ("  - {name: c, holonomic: [x]}\n  - {name: c, holonomic: [y]}\n", "is named twice", 9),
+    ("  - {name: c, holonomic: [m]}\n", "does not involve the coordinates' rates", 8),
+    ("  - {name: c}\n", "needs one of holonomic:, velocity: or loop:", 8),
+    ("  - {name: c, holonomic: [x], velocity: [dot(y)]}\n", "needs one of holonomic:, velocity: or loop:", 8),
+    ("  - {name: rod, holonomic: [x]}\nparameters: {lambda_rod: 1}\n", "is declared as a parameter", 7),
+    ("  - {name: c, holonomic: [x]}\nindependent: [zz]\n", "independent: 'zz' is not a coordinate", 9),
+])
+def test_bad_constraints_are_located(constraints, message, line, write_spec, run_cli):
+    text = ("name: bad\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  bob: {mass: m, com: [x, y]}\n"
+            "gravity: [0, -9.81]\nconstraints:\n" + constraints)
+    if "parameters: {lambda_rod" in constraints:
+        text = text.replace("parameters: {m: 1.0}\n", "").replace("mass: m", "mass: 1")
+    path = write_spec(text)
+    status, _, err = run_cli("derive", path)
+    assert status == 2 and message in err and f"{path}:{line}:" in err, err
+
+
+@pytest.mark.parametrize("command", [("derive", "-f", "python"), ("derive", "-f", "c", "-o", "out/"),
+                                     ("derive", "-f", "latex"), ("check",), ("simulate",), ("linearize",)])
+def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, tmp_path, monkeypatch):
+    """Until each output has the multipliers, it refuses a constrained system (never equations
+    that silently leave them out)."""
+    monkeypatch.chdir(tmp_path)
+    path = write_spec(CARTESIAN_PENDULUM)
+    status, out, err = run_cli(command[0], path, *command[1:])
+    assert status == 2 and "of a system with constraints is not built yet" in err and f"{path}:8:" in err, err
+    assert not (tmp_path / "out").exists()
