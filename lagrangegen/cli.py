@@ -130,8 +130,6 @@ def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool
 
     step("reading the description")
     spec = load_spec(spec_path, right_angles, data)
-    if for_code:
-        _require_no_constraints(spec, "generated code")
     return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
 
 
@@ -193,8 +191,8 @@ def derive(
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           right_angles=right_angles, data=data)
-            if format is Format.latex or steps:
-                _require_no_constraints(read, "LaTeX and --steps")
+            if format in (Format.latex, Format.c) or steps or regressor:
+                _require_no_constraints(read, "LaTeX, C, --steps and --regressor")
             step(f"generating {format.value}")
             if regressor:
                 from lagrangegen.emit.text import render_regressor_text

@@ -280,12 +280,17 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
         _keep_to_the_limit(began, t, duration, settings.time_limit)
         return rates
 
+    if model.constraints:  # on the constraint from the start: what --initial left out is assembled
+        start = _consistent(module, params, start, settings.initial, model)
     settings = _with_a_method(settings, rhs, start, duration)
     times = np.linspace(0.0, duration, settings.rows)
     try:
         with np.errstate(all="ignore"):  # (an overflow inside the integrator is caught by rhs's check next)
-            solution = solve_ivp(rhs, (0.0, duration), start, method=settings.method, t_eval=times,
-                                 rtol=settings.rtol, atol=settings.atol, dense_output=True)
+            if model.constraints:
+                solution = _projected_run(solve_ivp, rhs, start, times, settings, module, params, n)
+            else:
+                solution = solve_ivp(rhs, (0.0, duration), start, method=settings.method, t_eval=times,
+                                     rtol=settings.rtol, atol=settings.atol, dense_output=True)
     except Stopped as stop:
         raise SpecError(None, f"the simulation stopped: {stop}") from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:  # scipy's own refusals
@@ -301,11 +306,54 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
         kinetic, potential, power = _energies(equations, module, params, values, q, qd, u)
         work = np.concatenate([[0.0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(solution.t))])
     names = ("t", *(s.name for s in model.coordinates), *(s.name + "'" for s in model.coordinates),
-             *(i.symbol.name for i in model.inputs), "T", "V")
-    table = np.column_stack([solution.t, q, qd, u, kinetic, potential])
+             *(i.symbol.name for i in model.inputs), "T", "V", *(r.multiplier.name for r in model.constraints))
+    columns = [solution.t, q, qd, u, kinetic, potential]
+    if model.constraints:  # the multipliers at each row (the constraint forces), after T and V
+        with np.errstate(all="ignore"):
+            columns.append(module.constrained_dynamics(q, qd, u, params, solution.t)[1])
+    table = np.column_stack(columns)
     conservative = m == 0 and not np.any(power)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
                _points(equations, values, q), solution)
+
+
+def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:
+    """The initial state moved onto the constraints at t = 0: the coordinates and rates --initial
+    gave (else the description's independent ones) kept, the others assembled; a mechanism that
+    cannot close there is an error with the residual."""
+    n = len(model.coordinates)
+    given = {name for name, _, _ in assignments(initial, "--initial")}
+    keep = [k for k, c in enumerate(model.coordinates) if c.name in given] or list(module.INDEPENDENT)
+    try:
+        q = module.assemble(start[:n], params, 0.0, keep=keep)
+    except ValueError as error:
+        shown = ", ".join(c.name for c in model.coordinates if c.name in given) or "none"
+        raise SpecError(Location("--initial", 1, 1), f"--initial: {error} (the coordinates given: {shown})") from None
+    kept_rates = [k for k, c in enumerate(model.coordinates) if c.name + "'" in given]
+    qd = start[n:].copy()
+    A, rate = module.constraint_jacobian(q, 0.0, params), module.constraint_rate(q, qd, 0.0, params)
+    free = [k for k in range(n) if k not in kept_rates]
+    qd[free] -= np.linalg.lstsq(A[:, free], rate, rcond=None)[0]  # the other rates: A q' + b = 0
+    return np.concatenate([q, qd])
+
+
+def _projected_run(solve_ivp, rhs, start, times, settings, module, params, n):
+    """A constrained system integrated from sample to sample, its state projected back onto the
+    constraints (positions and rates, module.project) after each: the closure cannot drift."""
+    import types
+
+    states, x = [start], start
+    for a, b in zip(times[:-1], times[1:]):
+        piece = solve_ivp(rhs, (a, b), x, method=settings.method, rtol=settings.rtol, atol=settings.atol)
+        if not piece.success:
+            return types.SimpleNamespace(success=False, message=piece.message)
+        try:
+            q, qd = module.project(piece.y[:n, -1], piece.y[n:, -1], params, b)
+        except ValueError as error:
+            raise Stopped(f"at t = {b:.6g}: {error}") from None
+        x = np.concatenate([q, qd])
+        states.append(x)
+    return types.SimpleNamespace(success=True, t=times, y=np.array(states).T, sol=None)
 
 
 def _shown(x) -> str:

@@ -261,8 +261,8 @@ def test_bad_constraints_are_located(constraints, message, line, write_spec, run
     assert status == 2 and message in err and f"{path}:{line}:" in err, err
 
 
-@pytest.mark.parametrize("command", [("derive", "-f", "python"), ("derive", "-f", "c", "-o", "out/"),
-                                     ("derive", "-f", "latex"), ("check",), ("simulate",), ("linearize",)])
+@pytest.mark.parametrize("command", [("derive", "-f", "c", "-o", "out/"), ("derive", "--regressor"),
+                                     ("derive", "-f", "latex"), ("check",), ("linearize",)])
 def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, tmp_path, monkeypatch):
     """Until each output has the multipliers, it refuses a constrained system (never equations
     that silently leave them out)."""
@@ -271,3 +271,85 @@ def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, 
     status, out, err = run_cli(command[0], path, *command[1:])
     assert status == 2 and "of a system with constraints is not built yet" in err and f"{path}:8:" in err, err
     assert not (tmp_path / "out").exists()
+
+
+# -- generated Python and simulate -----------------------------------------------------------------
+
+def _module(write_spec, text, tmp_path):
+    from generated import import_python
+    from lagrangegen.derive import derive_for_code
+    return import_python(derive_for_code(load_spec(write_spec(text))), tmp_path)
+
+
+def test_the_generated_python_solves_the_constrained_equations(write_spec, tmp_path):
+    module = _module(write_spec, FOUR_BAR, tmp_path)
+    reference = _numeric_kkt(derive_for_people(load_spec(write_spec(FOUR_BAR))))
+    assert module.CONSTRAINTS == ("lambda_closure_1", "lambda_closure_2")
+    states = _consistent_states(6, seed=11)
+    for q, qd in states:
+        assert np.abs(module.constraint(q)).max() < 1e-12 and np.abs(module.constraint_rate(q, qd)).max() < 1e-12
+        qdd, lam = module.constrained_dynamics(q, qd)
+        expected_qdd, expected_lam = reference(q, qd)
+        assert np.allclose(qdd, expected_qdd, rtol=1e-12, atol=1e-12)
+        assert np.allclose(lam, expected_lam, rtol=1e-12, atol=1e-12)
+        assert np.allclose(module.forward_dynamics(q, qd), qdd, rtol=0, atol=0)
+        # A q'' = -bias, and the state derivative is (q', q'')
+        assert np.allclose(module.constraint_jacobian(q) @ qdd, -module.constraint_bias(q, qd), atol=1e-12)
+        assert np.allclose(module.state_derivative(0.0, np.concatenate([q, qd])), np.concatenate([qd, qdd]))
+    Q, V = np.array([s[0] for s in states]), np.array([s[1] for s in states])
+    qdd, lam = module.constrained_dynamics(Q, V)  # a batch, one row per state
+    assert qdd.shape == (6, 3) and lam.shape == (6, 2)
+    assert np.allclose(qdd[2], module.constrained_dynamics(Q[2], V[2])[0], rtol=1e-14, atol=1e-14)
+
+
+def test_assemble_and_project_bring_a_state_onto_the_constraints(write_spec, tmp_path):
+    module = _module(write_spec, FOUR_BAR + "    independent: [q1]\n", tmp_path)
+    (q, qd), = _consistent_states(1, seed=2)
+    assert module.INDEPENDENT == (0,)
+    guess = q + np.array([0.0, 0.05, -0.04])
+    assembled = module.assemble(guess)
+    assert assembled[0] == guess[0] and np.abs(module.constraint(assembled)).max() < 1e-12
+    assert np.allclose(assembled, q, atol=1e-10)  # the same branch, near the guess
+    moved, rates = module.project(q + 0.01, qd + 0.1)
+    assert np.abs(module.constraint(moved)).max() < 1e-12 and np.abs(module.constraint_rate(moved, rates)).max() < 1e-12
+    with pytest.raises(ValueError, match="no configuration satisfies the constraints near the guess"):
+        module.assemble([0.0, 3.0, 0.0], {"l2": 0.1})  # a coupler too short to close
+
+
+def test_redundant_constraints_are_a_value_error_not_nan(write_spec, tmp_path):
+    module = _module(write_spec, """
+        name: redundant
+        coordinates: [x, y, z]
+        parameters: {l: 1.0}
+        bodies:
+          bob: {mass: 1, com: [x, y, z]}
+        gravity: [0, 0, -9.81]
+        constraints:
+          - {name: rod, holonomic: [x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]}
+    """, tmp_path)
+    with pytest.raises(ValueError, match="loses rank"):
+        module.constrained_dynamics([0.0, 0.0, -1.0], [0.1, 0.0, 0.0])
+
+
+def test_simulate_keeps_the_four_bar_on_its_closure(write_spec, run_cli, tmp_path):
+    """10 s of the conservative four-bar from its crank angle alone: the closure within 1e-9 and
+    the energy within 1e-8 (measured 4e-13 and 2e-12), the multipliers in the CSV."""
+    path = write_spec(FOUR_BAR)
+    status, _, err = run_cli("simulate", path, "--initial", "q1=1.0", "--duration", "10", "-o", tmp_path / "run.csv")
+    assert status == 0, err
+    run = np.genfromtxt(tmp_path / "run.csv", delimiter=",", names=True)
+    l1, l2, l3, d = 0.4, 1.0, 0.8, 0.9
+    q1, q2, q3 = run["q1"], run["q2"], run["q3"]
+    closure = np.maximum(np.abs(l1 * np.cos(q1) + l2 * np.cos(q2) - d - l3 * np.cos(q3)),
+                         np.abs(l1 * np.sin(q1) + l2 * np.sin(q2) - l3 * np.sin(q3)))
+    energy = run["T"] + run["V"]
+    assert closure.max() < 1e-9 and np.abs(energy - energy[0]).max() < 1e-8 * np.abs(energy).max()
+    assert q1[0] == 1.0 and q1.min() < 0  # it moved, from the crank angle given
+    assert "lambda_closure_1" in run.dtype.names and np.all(np.isfinite(run["lambda_closure_2"]))
+
+
+def test_a_mechanism_that_cannot_close_is_said_with_the_residual(write_spec, run_cli):
+    path = write_spec(FOUR_BAR)
+    status, _, err = run_cli("simulate", path, "--initial", "q1=1.0", "--param", "l2=0.01", "--duration", "1")
+    assert status == 2 and "--initial:1:1: --initial: assemble: no configuration satisfies the constraints" in err
+    assert "residual" in err and "(the coordinates given: q1)" in err, err

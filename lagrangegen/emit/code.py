@@ -18,6 +18,7 @@ from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
+from lagrangegen.model.constraints import TIME, constraint_outputs
 from lagrangegen.model.namespace import acceleration_symbol
 
 # Names the code uses that the templates do not spell out (outputs, arguments, helpers): with
@@ -96,6 +97,7 @@ class CodeNames:
         self.accelerations = tuple(acceleration_symbol(q) for q in model.coordinates)
         for q, a in zip(model.coordinates, self.accelerations):
             self.of[a] = self.fresh(q.name + "_ddot")
+        self.of[TIME] = self.fresh("time")  # the argument t's value (constraints that move)
         self.engine_of = {to_engine(s): name for s, name in self.of.items()}  # the same, by engine symbol
         self.code_names = {name for s, name in self.of.items() if s in model.coordinates}
         self.temporary_prefix = self.fresh_prefix("t")
@@ -287,7 +289,8 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
         of_forces = square(derivatives(list(forces), coordinates, equations.engine.intermediates, derived))
         outputs["inverse_dynamics_derivatives"] = {"dtau_dq": of_tau, "dtau_dqd": C * 2 + of_friction}
         outputs["input_jacobian"] = {"dBu_dq": of_forces}
-    functions = functions_of(tuple(frame.name for frame in model.frames), identification)
+    outputs.update(constraint_outputs(model))
+    functions = functions_of(tuple(frame.name for frame in model.frames), identification, bool(model.constraints))
     return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
 
 
@@ -349,7 +352,7 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta")
+VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias")
 
 
 def numbers_distributed(expr):
@@ -468,7 +471,7 @@ def _routine(function: GeneratedFunction, outputs, equations: Equations, names: 
         used |= {s.name for s in step.value.free_symbols}
     local = names.of
     sources = [("q", model.coordinates), ("qd", model.velocities), ("u", [i.symbol for i in model.inputs]),
-               ("qdd", names.accelerations)]
+               ("qdd", names.accelerations), ("t", [TIME])]
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)

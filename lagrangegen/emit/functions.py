@@ -13,7 +13,7 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class GeneratedFunction:
     name: str
-    arguments: tuple[str, ...]  # of "q", "qd", "qdd", "u", in order
+    arguments: tuple[str, ...]  # of "q", "qd", "qdd", "u", "t" (time, one number), in order
     results: tuple[str, ...]  # the outputs' keys (code.py); C's output arguments bear these names
     python_doc: str  # {n}, {m}: the numbers of coordinates and inputs
     c_doc: str
@@ -121,15 +121,39 @@ DERIVATIVE_FUNCTIONS = (
 )
 
 
+# A constrained system's (model/constraints.py): A q' + b = 0 row by row, {c} of them; the
+# functions that solve with them (constrained_dynamics, assemble, project) are written in the
+# templates from these and D, C, G, F, B.
+CONSTRAINT_FUNCTIONS = (
+    GeneratedFunction("constraint", ("q", "t"), ("phi",),
+                      "The holonomic constraints' residuals phi(q, t), shape (..., {c}): zero on the constraint\n"
+                      "    (0 in the rows of velocity constraints).",
+                      "The holonomic constraints' residuals phi[NC] (0 in the rows of velocity constraints)."),
+    GeneratedFunction("constraint_jacobian", ("q", "t"), ("A",),
+                      "The constraint Jacobian A(q, t), shape (..., {c}, {n}): the constraints are A q' + b = 0.",
+                      "The constraint Jacobian A[NC*NQ], row-major: the constraints are A qd + b = 0."),
+    GeneratedFunction("constraint_rate", ("q", "qd", "t"), ("rate",),
+                      "A(q, t) q' + b(q, t), shape (..., {c}): zero where the rates keep the constraints.",
+                      "rate[NC] = A qd + b: zero where the rates keep the constraints."),
+    GeneratedFunction("constraint_bias", ("q", "qd", "t"), ("bias",),
+                      "The bias A' q' + the time terms, shape (..., {c}): the accelerations that keep the\n"
+                      "    constraints satisfy A(q, t) q'' = -bias.",
+                      "bias[NC] = A' qd + the time terms: the accelerations that keep the constraints satisfy\n"
+                      " * A qdd = -bias."),
+)
+
+
 COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
 
 
-def functions_of(frames: tuple[str, ...] = (), identification: bool = False) -> tuple[GeneratedFunction, ...]:
+def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
+                 constrained: bool = False) -> tuple[GeneratedFunction, ...]:
     """The generated functions of a system with these named frames (and, from the recursive
-    formulation, the regressor and derivatives), in order."""
+    formulation, the regressor and derivatives; with constraints, theirs), in order."""
     return (FUNCTIONS + tuple(f for frame in frames for f in frame_functions(frame))
-            + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ()))
+            + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ())
+            + (CONSTRAINT_FUNCTIONS if constrained else ()))
 
 
 # the names every system's code uses, whatever its frames
-ALL_RESULTS = frozenset(r for f in functions_of(("F",), True) for r in (f.name, *f.results, *f.arguments))
+ALL_RESULTS = frozenset(r for f in functions_of(("F",), True, True) for r in (f.name, *f.results, *f.arguments))

@@ -25,7 +25,13 @@ def render_python(equations: Equations) -> str:
     model = equations.model
     n, m = len(model.coordinates), len(model.inputs)
     made = routines(equations, names)
-    functions = [_function(r, n, m) for r in made]
+    c = len(model.constraints)
+    functions = [_function(r, n, m, c) for r in made]
+    if c:  # the accelerations without the constraints keep a name of their own; forward_dynamics keeps them
+        for f in functions:
+            if f["name"] == "forward_dynamics":
+                f["name"] = "unconstrained_forward_dynamics"
+                f["doc"] = f["doc"].replace("Accelerations q''", "Accelerations q'' without the constraints,")
     linearize = ({"doc": COMPOSED["linearize"].python_doc.format(n=n, m=m, n2=2 * n)}
                  if any(r.name == "inverse_dynamics_derivatives" for r in made) else None)
     called = sorted(set().union(*(f["called"] for f in functions)))
@@ -44,10 +50,21 @@ def render_python(equations: Equations) -> str:
         one_state={f: _ONE_STATE.get(f, f"math.{f}") for f in called},
         batch={f: _BATCH.get(f, f"np.{f}") for f in called},
         uses_math=any(_ONE_STATE.get(f, "math.").startswith("math.") for f in called),
+        constraints=_constraint_facts(model),
     )
 
 
-def _function(routine: Routine, n: int, m: int) -> dict:
+def _constraint_facts(model) -> dict | None:
+    """What the template's constrained functions need: the multipliers, which rows are
+    holonomic, the coordinates `assemble` keeps."""
+    if not model.constraints:
+        return None
+    return {"multipliers": [r.multiplier.name for r in model.constraints],
+            "holonomic": [k for k, r in enumerate(model.constraints) if r.holonomic],
+            "independent": list(model.independent), "c": len(model.constraints)}
+
+
+def _function(routine: Routine, n: int, m: int, c: int = 0) -> dict:
     printer = PythonPrinter()
     statements = []
     for step in routine.steps:
@@ -67,12 +84,13 @@ def _function(routine: Routine, n: int, m: int) -> dict:
     outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
                for key, shape in routine.shapes.items()]
     optional_inputs = "u" in routine.arguments and m == 0  # forward_dynamics(q, qd) of an unactuated system
-    arguments = [a + "=None" if a == "u" and optional_inputs else a for a in routine.arguments]
+    arguments = [a + "=None" if a == "u" and optional_inputs else a for a in routine.arguments if a != "t"]
+    timed = "t" in routine.arguments  # t comes last, optional: constraint(q, t=0.0)
     return {
         "name": routine.name,
-        "signature": ", ".join(arguments + ["params=None"]),
+        "signature": ", ".join(arguments + (["t=0.0"] if timed else []) + ["params=None"]),
         "optional_inputs": optional_inputs,
-        "doc": declared.python_doc.format(n=n, m=m, n2=2 * n),
+        "doc": declared.python_doc.format(n=n, m=m, n2=2 * n, c=c),
         "solves": declared.solves,
         "scalars": declared.scalars,
         "arguments": list(routine.arguments),

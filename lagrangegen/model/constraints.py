@@ -114,3 +114,20 @@ def bias(rows: tuple[ConstraintRow, ...], coordinates, velocities) -> sp.Matrix:
         out.append(sum((sp.diff(rate, c) * v for c, v in zip(coordinates, velocities)), sp.Integer(0))
                    + sp.diff(rate, TIME))
     return sp.Matrix(out)
+
+
+def constraint_outputs(model) -> dict:
+    """The constraint functions' outputs (emit/functions.py CONSTRAINT_FUNCTIONS) as engine
+    matrices; none for a system without constraints."""
+    from lagrangegen.algebra import matrix_to_engine
+
+    rows = model.constraints
+    if not rows:
+        return {}
+    q, qd = model.coordinates, model.velocities
+    rate = sp.Matrix([sum((a * v for a, v in zip(r.row, qd)), sp.Integer(0)) + r.rest for r in rows])
+    engine = lambda M: matrix_to_engine(sp.Matrix(M))
+    return {"constraint": {"phi": engine([r.residual if r.holonomic else 0 for r in rows])},
+            "constraint_jacobian": {"A": engine(jacobian(rows))},
+            "constraint_rate": {"rate": engine(rate)},
+            "constraint_bias": {"bias": engine(bias(rows, q, qd))}}

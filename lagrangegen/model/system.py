@@ -73,6 +73,7 @@ class Model:
     joints_gravity: object | None = None
     joints_base: tuple = (E.eye(3), E.zeros(3, 1))  # with joints: (world-from-base rotation, base origin)
     constraints: tuple[ConstraintRow, ...] = ()  # rows of A q' + b = 0 with their multipliers (model.constraints)
+    independent: tuple[int, ...] = ()  # the coordinates (indices) that assembling keeps (`independent:`)
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -174,6 +175,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         friction_terms=tuple(friction_terms),
         joints_base=chain.base_placement if chain is not None else (E.eye(3), E.zeros(3, 1)),
         constraints=constraints,
+        independent=tuple(table.coordinates.index(table.value(n.text, n.where)) for n in spec.independent),
         joints_gravity=(chain.base_gravity if chain is not None and not spec.bodies
                         else in_space(gravity) if tree is not None and gravity is not None else None),
     )
