@@ -39,6 +39,7 @@ class Report:
     actuated_rank: int  # rank of B at sampled states; < degrees_of_freedom means underactuated
     sampled_parameters: tuple[str, ...]  # parameters without default, given random values
     findings: tuple[Finding, ...]
+    multipliers: tuple[str, ...] = ()  # a constrained system's (its degrees of freedom: n - rank A)
 
     @property
     def ok(self) -> bool:
@@ -65,11 +66,17 @@ def check(equations: Equations, step=no_progress) -> Report:
     step("compiling the equations for numbers")
     states = rng.uniform(-np.pi, np.pi, size=(SAMPLES, 3, n))  # q, q', q'' per sample
     numeric = _Numeric(equations, values)
+    freedom, constrained = n, []
+    if model.constraints:  # D need be positive definite only where the constraints let the system move
+        freedom, constrained = _constrained(equations, numeric, values, states)
+        inertia = [lambda finding=finding: Finding(*finding) for finding in constrained]
+    else:
+        inertia = [lambda: _positive_definite(numeric, states, [str(c) for c in equations.model.coordinates])]
     properties = (
         lambda: _real_values(equations, values, states),
         lambda: _physical_inertias(equations, values, sampled, states),
         lambda: _symmetric(equations, numeric, states),
-        lambda: _positive_definite(numeric, states, [str(c) for c in equations.model.coordinates]),
+        *inertia,
         lambda: _skew(equations, numeric, states),
         lambda: _gravity_gradient(equations, numeric, states),
         lambda: _euler_lagrange(numeric, states),
@@ -80,8 +87,26 @@ def check(equations: Equations, step=no_progress) -> Report:
             step("checking properties", k, len(properties))
             findings.append(finding())
         rank = _input_rank(numeric, states) if model.inputs else 0
-    return Report(n, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
-                  int(rank), tuple(sampled), tuple(findings))
+    return Report(freedom, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
+                  int(min(rank, freedom)), tuple(sampled), tuple(findings),
+                  tuple(r.multiplier.name for r in model.constraints))
+
+
+def _constrained(equations: Equations, numeric, values: dict, states) -> tuple[int, list[tuple[str, bool, str]]]:
+    """(the degrees of freedom, the constraint findings) at states assembled from the samples."""
+    from lagrangegen.check_constraints import assembled_states, null_space_inertia, rank_findings
+
+    model = equations.model
+    multipliers = [r.multiplier.name for r in model.constraints]
+    with np.errstate(all="ignore"):
+        found = assembled_states(equations, values, states[:, 0], states[:, 1])
+    if not len(found.q):
+        return len(model.coordinates) - len(multipliers), [(
+            "constraints satisfiable", False, f"no configuration satisfies the constraints near {len(states)} random "
+                                              f"guesses (the smallest residual left: {found.residual:.3g})")]
+    freedom, findings = rank_findings(found, multipliers)
+    findings.append(null_space_inertia(found, numeric.at(found.q).D))
+    return freedom, findings
 
 
 def _symbolic(equations: Equations) -> bool:

@@ -259,7 +259,6 @@ def _checked(spec: Path, right_angles: bool, data: bytes):
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles, data=data)
-        _require_no_constraints(read, "check")
         report = check_equations(equations, step)
     notes = _say_notes(read.notes)
     n, m = report.degrees_of_freedom, len(report.inputs)
@@ -269,7 +268,9 @@ def _checked(spec: Path, right_angles: bool, data: bytes):
         actuation = f"underactuated (rank B = {report.actuated_rank} < {n})"
     else:
         actuation = "fully actuated"
-    lines = [f"{equations.model.name}: {n} degree{'s' * (n != 1)} of freedom ({', '.join(report.coordinates)}), "
+    held = (f" under {len(report.multipliers)} constraint equation{'s' * (len(report.multipliers) != 1)} "
+            f"({', '.join(report.multipliers)})" if report.multipliers else "")
+    lines = [f"{equations.model.name}: {n} degree{'s' * (n != 1)} of freedom ({', '.join(report.coordinates)}{held}), "
              f"{m} input{'s' * (m != 1)}{' (' + ', '.join(report.inputs) + ')' if m else ''}: {actuation}"]
     if report.sampled_parameters:
         lines.append(f"  parameters without default, sampled in [0.5, 2]: {', '.join(report.sampled_parameters)}")

@@ -262,7 +262,7 @@ def test_bad_constraints_are_located(constraints, message, line, write_spec, run
 
 
 @pytest.mark.parametrize("command", [("derive", "-f", "c", "-o", "out/"), ("derive", "--regressor"),
-                                     ("derive", "-f", "latex"), ("check",), ("linearize",)])
+                                     ("derive", "-f", "latex"), ("linearize",)])
 def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, tmp_path, monkeypatch):
     """Until each output has the multipliers, it refuses a constrained system (never equations
     that silently leave them out)."""
@@ -353,3 +353,42 @@ def test_a_mechanism_that_cannot_close_is_said_with_the_residual(write_spec, run
     status, _, err = run_cli("simulate", path, "--initial", "q1=1.0", "--param", "l2=0.01", "--duration", "1")
     assert status == 2 and "--initial:1:1: --initial: assemble: no configuration satisfies the constraints" in err
     assert "residual" in err and "(the coordinates given: q1)" in err, err
+
+
+# -- check ------------------------------------------------------------------------------------------
+
+def test_check_of_a_constrained_system(write_spec, run_cli):
+    """The degrees of freedom are n - rank A at assembled states; redundant rows are named; a
+    mechanism nothing satisfies is said; D need be positive definite only on the motions A allows."""
+    status, out, err = run_cli("check", write_spec(FOUR_BAR))
+    assert status == 0, out + err
+    assert out.startswith("four_bar: 1 degree of freedom (q1, q2, q3 under 2 constraint equations")
+    assert "ok    constraints independent (rank A = 2) at 20 assembled states" in out
+    assert "ok    D positive definite on the null space of A at 20 assembled states" in out
+    redundant = """
+        name: redundant
+        coordinates: [x, y, z]
+        parameters: {l: 1.0}
+        bodies:
+          bob: {mass: 1, com: [x, y, z]}
+        gravity: [0, 0, -9.81]
+        constraints:
+          - {name: rod, holonomic: [x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]}
+    """
+    status, out, _ = run_cli("check", write_spec(redundant))
+    assert status == 1 and "the row of lambda_rod_2 depends on those of lambda_rod_1 (rank A = 1)" in out
+    assert out.startswith("redundant: 2 degrees of freedom")
+    status, out, _ = run_cli("check", write_spec(redundant.replace(
+        "[x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]", "[x**2 + y**2 + z**2 + l**2]")))
+    assert status == 1 and "FAIL  constraints satisfiable: no configuration satisfies the constraints" in out
+    # a coordinate with no inertia of its own, tied to one that has: D singular, yet sound
+    status, out, err = run_cli("check", write_spec("""
+        name: tied
+        coordinates: [x, y, s]
+        bodies:
+          bob: {mass: 1, com: [x, y]}
+        constraints:
+          - {name: tie, holonomic: [s - x]}
+    """))
+    assert status == 0 and "ok    D positive definite on the null space of A" in out, out + err
+    assert out.startswith("tied: 2 degrees of freedom")
