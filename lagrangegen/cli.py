@@ -191,8 +191,8 @@ def derive(
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           right_angles=right_angles, data=data)
-            if format in (Format.latex, Format.c) or steps or regressor:
-                _require_no_constraints(read, "LaTeX, C, --steps and --regressor")
+            if format is Format.c or steps or regressor:
+                _require_no_constraints(read, "C, --steps and --regressor")
             step(f"generating {format.value}")
             if regressor:
                 from lagrangegen.emit.text import render_regressor_text

@@ -74,6 +74,10 @@ def test_the_cartesian_pendulum_moves_as_its_angle_form_and_the_multiplier_is_th
     assert status == 0, err
     assert "= A(q, t)^T lambda," in out and "lambda = (lambda_rod)" in out
     assert "phi1 = -l^2 + x^2 + y^2" in out and "A11 = 2*x" in out and "bias1 = 2*(x'^2 + y'^2)" in out
+    status, out, err = run_cli("derive", write_spec(CARTESIAN_PENDULUM), "-f", "latex")
+    assert status == 0, err
+    assert r"= A(q,t)^{T} \lambda" in out and r"\lambda = \begin{pmatrix} \lambda_{\mathrm{rod}} \end{pmatrix}" in out
+    assert r"\varphi_{1} &= - l^{2} + x^{2} + y^{2}" in out and r"\gamma_{1} &=" in out
 
 
 FOUR_BAR = """
@@ -262,7 +266,7 @@ def test_bad_constraints_are_located(constraints, message, line, write_spec, run
 
 
 @pytest.mark.parametrize("command", [("derive", "-f", "c", "-o", "out/"), ("derive", "--regressor"),
-                                     ("derive", "-f", "latex"), ("linearize",)])
+                                     ("derive", "--steps"), ("linearize",)])
 def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, tmp_path, monkeypatch):
     """Until each output has the multipliers, it refuses a constrained system (never equations
     that silently leave them out)."""

@@ -79,7 +79,11 @@ ARTIFACTS = Path(__file__).resolve().parent.parent / "artifacts"  # page 1 of so
 
 
 def _systems():
-    return [(p.stem, p) for p in ALL_SPECS] + [("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS)]
+    import textwrap
+    from test_constraints import CARTESIAN_PENDULUM, FOUR_BAR  # with multipliers (issue 24)
+    return [(p.stem, p) for p in ALL_SPECS] + [("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS),
+                                                ("four_bar", textwrap.dedent(FOUR_BAR)),
+                                                ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
 
 
 @pytest.mark.parametrize("name, source", _systems(), ids=lambda x: x if isinstance(x, str) and "\n" not in x else "")

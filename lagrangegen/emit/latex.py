@@ -30,7 +30,11 @@ TITLES = {
     "G": r"Gravity and spring forces $G(q) = \partial V / \partial q$:",
     "F": r"Dissipative forces $F(q,\dot{q}) = \partial R / \partial \dot{q}$:",
     "B": r"Input matrix $B(q)$:",
+    "phi": r"Holonomic constraints $\varphi(q,t) = 0$:",
+    "A": r"Constraint Jacobian $A(q,t)$, a row per multiplier:",
+    "bias": r"Constraint bias $\gamma = \dot{A}\,\dot{q}$ and the time terms, so that $A\,\ddot{q} + \gamma = 0$:",
 }
+_LETTERS = {"phi": r"\varphi", "bias": r"\gamma"}  # a block's entries' letter, where not its symbol lower-cased
 
 
 class _Printer(LatexPrinter):
@@ -167,7 +171,7 @@ def _broken_product(printer: _Printer, term: sp.Expr, width: int) -> list[str] |
 
 
 def _entry_label(symbol: str, row: int, column: int | None, wide: bool) -> str:
-    letter = symbol.lower()
+    letter = _LETTERS.get(symbol, symbol.lower())
     if column is None:
         return f"{letter}_{{{row}}}"
     return f"{letter}_{{{row},{column}}}" if wide else f"{letter}_{{{row}{column}}}"
@@ -214,8 +218,8 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
         rows.append({"label": label, "lines": _row_lines(printer, label, entry.value)})
     count = block.shape[0] * block.shape[1]
     shown = sum(2 if block.symbol == "D" and e.row != e.column else 1 for e in block.entries)
-    letter = block.symbol.lower()
-    others = f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in "DCB" else f"{letter}_{{i}}"
+    letter = _LETTERS.get(block.symbol, block.symbol.lower())
+    others = f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in ("D", "C", "B", "A") else f"{letter}_{{i}}"
     return {"symbol": block.symbol, "title": TITLES[block.symbol], "displays": _in_displays(rows), "others": others,
             "others_zero": 0 < shown < count, "all_zero": not block.entries, "empty": count == 0}
 
@@ -266,6 +270,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     model = equations.model
     shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
+    declared += [r.multiplier for r in model.constraints]
     given = dict(model.latex)  # the description's `latex:` key
     names = {s: given.get(s.name) or _latex_name(s.name) for s in declared}
     names.update({v: rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
@@ -287,6 +292,9 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         q=q,
         u=u,
         vectors=vectors,
+        right_side=(r"B(q)\,u" if u else "0") if not model.constraints else
+                   (r"B(q)\,u + " if u else "") + r"A(q,t)^{T} \lambda",
+        multipliers=symbols([r.multiplier for r in model.constraints]),
         listed=_in_displays([{"label": label, "lines": _listed(names, end)}
                              for label, names, end in (("q", q, "," if u else "."), ("u", u, ".")) if names]),
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
