@@ -84,7 +84,8 @@ def template_identifiers() -> frozenset[str]:
     for folder in ("python", "c"):
         for template in sorted((template_folder() / folder).glob("*.j2")):
             literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", " ", template.read_text(), flags=re.S)
-            words.update(re.findall(r"[A-Za-z][A-Za-z0-9_]*", literal))
+            # (a letter after a digit is a number's exponent, 1e-12, or a format's type, .3g: no name)
+            words.update(re.findall(r"(?<![0-9])[A-Za-z][A-Za-z0-9_]*", literal))
     return frozenset(words)
 
 
