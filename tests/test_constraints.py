@@ -320,8 +320,7 @@ def test_assemble_and_project_bring_a_state_onto_the_constraints(write_spec, tmp
         module.assemble([0.0, 3.0, 0.0], {"l2": 0.1})  # a coupler too short to close
 
 
-def test_redundant_constraints_are_a_value_error_not_nan(write_spec, tmp_path):
-    module = _module(write_spec, """
+REDUNDANT = """
         name: redundant
         coordinates: [x, y, z]
         parameters: {l: 1.0}
@@ -330,7 +329,11 @@ def test_redundant_constraints_are_a_value_error_not_nan(write_spec, tmp_path):
         gravity: [0, 0, -9.81]
         constraints:
           - {name: rod, holonomic: [x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]}
-    """, tmp_path)
+"""  # the rod's equation twice: A has rank 1 everywhere
+
+
+def test_redundant_constraints_are_a_value_error_not_nan(write_spec, tmp_path):
+    module = _module(write_spec, REDUNDANT, tmp_path)
     with pytest.raises(ValueError, match="loses rank"):
         module.constrained_dynamics([0.0, 0.0, -1.0], [0.1, 0.0, 0.0])
 
@@ -369,20 +372,10 @@ def test_check_of_a_constrained_system(write_spec, run_cli):
     assert out.startswith("four_bar: 1 degree of freedom (q1, q2, q3 under 2 constraint equations")
     assert "ok    constraints independent (rank A = 2) at 20 assembled states" in out
     assert "ok    D positive definite on the null space of A at 20 assembled states" in out
-    redundant = """
-        name: redundant
-        coordinates: [x, y, z]
-        parameters: {l: 1.0}
-        bodies:
-          bob: {mass: 1, com: [x, y, z]}
-        gravity: [0, 0, -9.81]
-        constraints:
-          - {name: rod, holonomic: [x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]}
-    """
-    status, out, _ = run_cli("check", write_spec(redundant))
+    status, out, _ = run_cli("check", write_spec(REDUNDANT))
     assert status == 1 and "the row of lambda_rod_2 depends on those of lambda_rod_1 (rank A = 1)" in out
     assert out.startswith("redundant: 2 degrees of freedom")
-    status, out, _ = run_cli("check", write_spec(redundant.replace(
+    status, out, _ = run_cli("check", write_spec(REDUNDANT.replace(
         "[x**2 + y**2 + z**2 - l**2, 2*(x**2 + y**2 + z**2 - l**2)]", "[x**2 + y**2 + z**2 + l**2]")))
     assert status == 1 and "FAIL  constraints satisfiable: no configuration satisfies the constraints" in out
     # a coordinate with no inertia of its own, tied to one that has: D singular, yet sound

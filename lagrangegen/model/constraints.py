@@ -67,8 +67,8 @@ def build_constraints(spec: Spec, table, point_of) -> tuple[ConstraintRow, ...]:
         elif constraint.kind == "loop":
             a, b = constraint.loop
             ends = [point_of(end.body.text, end.point, f"{what}: loop") for end in (a, b)]
-            axes = constraint.axes or (("x", "y") if planar else ("x", "y", "z"))
-            residuals = [(ends[0]["xyz".index(axis)] - ends[1]["xyz".index(axis)], constraint.where) for axis in axes]
+            residuals = [(ends[0]["xyz".index(axis)] - ends[1]["xyz".index(axis)], constraint.where)
+                         for axis in constraint.loop_axes(planar)]
         else:
             residuals = None
         if residuals is not None:

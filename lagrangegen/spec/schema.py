@@ -188,11 +188,15 @@ class ConstraintSpec:
     axes: tuple[str, ...] = ()  # a loop's kept world axes, of "x", "y", "z"
     where: Location | None = None
 
+    def loop_axes(self, planar: bool) -> tuple[str, ...]:
+        """The world axes a loop's two points must agree in: those given, else all of the plane's or space's."""
+        return self.axes or (("x", "y") if planar else ("x", "y", "z"))
+
     def multipliers(self, planar: bool) -> tuple[str, ...]:
         """lambda_<name>, or lambda_<name>_1, ... for several equations, _x, _y, _z for a loop."""
         base = f"lambda_{self.name.text}"
         if self.kind == "loop":
-            return tuple(f"{base}_{axis}" for axis in (self.axes or ("x", "y") if planar else self.axes or ("x", "y", "z")))
+            return tuple(f"{base}_{axis}" for axis in self.loop_axes(planar))
         if len(self.equations) == 1:
             return (base,)
         return tuple(f"{base}_{k + 1}" for k in range(len(self.equations)))
