@@ -389,3 +389,159 @@ def test_check_of_a_constrained_system(write_spec, run_cli):
     """))
     assert status == 0 and "ok    D positive definite on the null space of A" in out, out + err
     assert out.startswith("tied: 2 degrees of freedom")
+
+
+# -- more mechanisms against LagrangesMethod ---------------------------------------------------
+
+def _lagranges_rhs(names: str, energies, values: dict):
+    """LagrangesMethod's (q', q'', lambda) as a numeric function of (q, q'): `energies(q, t, p)`
+    gives (T, V, holonomic equations) in its dynamic symbols q and parameters p (exact, from
+    `values`)."""
+    from sympy.physics import mechanics as me
+    q = me.dynamicsymbols(names)
+    t = me.dynamicsymbols._t
+    p = {k: sp.Rational(str(v)) for k, v in values.items()}
+    T, V, closure = energies(q, t, p)
+    method = me.LagrangesMethod(T - V, q, hol_coneqs=closure)
+    method.form_lagranges_equations()
+    n = len(q)
+    plain = sp.symbols(f"a1:{n + 1} b1:{n + 1}")
+    swap = dict(zip([sp.diff(c, t) for c in q] + q, plain[n:] + plain[:n]))
+    return sp.lambdify(plain, [e.subs(swap) for e in method.rhs()], "numpy")
+
+
+def _agree_on(text: str, reference, states, write_spec, tmp_path):
+    """The generated Python's constrained_dynamics equals the reference's q'' and lambda."""
+    module = _module(write_spec, text, tmp_path)
+    n = len(states[0][0])
+    for q, qd in states:
+        assert np.abs(module.constraint(q)).max() < 1e-12 and np.abs(module.constraint_rate(q, qd)).max() < 1e-12
+        qdd, lam = module.constrained_dynamics(q, qd)
+        theirs = np.array(reference(*q, *qd), dtype=float)
+        assert np.allclose(qdd, theirs[n:2 * n], rtol=1e-10, atol=1e-10)
+        assert np.allclose(lam, theirs[2 * n:], rtol=1e-10, atol=1e-10)
+
+
+def _on_the_constraints(module_rates, q, rng):
+    """Rates that keep the constraints at q: A q' = 0 solved for all but the first ones."""
+    A = module_rates(q)
+    k = A.shape[0]
+    free = rng.uniform(-2, 2, A.shape[1] - k)
+    rest = np.linalg.solve(A[:, A.shape[1] - k:], -A[:, :A.shape[1] - k] @ free)
+    return np.concatenate([free, rest])
+
+
+SLIDER_CRANK = """
+    name: slider_crank
+    coordinates: [theta, phi, s]
+    parameters: {m1: 0.5, m2: 0.8, m3: 1.5, r: 0.2, l: 0.6, g: 9.81}
+    bodies:
+      crank: {mass: m1, com: [r/2*cos(theta), r/2*sin(theta)], angle: theta, inertia: m1*r**2/12}
+      rod: {mass: m2, com: [r*cos(theta) + l/2*cos(phi), r*sin(theta) + l/2*sin(phi)], angle: phi,
+            inertia: m2*l**2/12}
+      piston: {mass: m3, com: [s, 0]}
+    gravity: [0, -g]
+    constraints:
+      - {name: pin, holonomic: [r*cos(theta) + l*cos(phi) - s, r*sin(theta) + l*sin(phi)]}
+"""
+
+
+def test_a_slider_crank_agrees_with_sympy_mechanics(write_spec, tmp_path):
+    values = dict(m1=0.5, m2=0.8, m3=1.5, r=0.2, l=0.6, g=9.81)
+
+    def energies(q, t, p):
+        theta, phi, s = q
+        centres = [(p["r"] / 2 * sp.cos(theta), p["r"] / 2 * sp.sin(theta)),
+                   (p["r"] * sp.cos(theta) + p["l"] / 2 * sp.cos(phi), p["r"] * sp.sin(theta) + p["l"] / 2 * sp.sin(phi)),
+                   (s, 0)]
+        masses = (p["m1"], p["m2"], p["m3"])
+        T = sum(m / 2 * (sp.diff(x, t)**2 + sp.diff(y, t)**2) for m, (x, y) in zip(masses, centres))
+        T += p["m1"] * p["r"]**2 / 24 * sp.diff(theta, t)**2 + p["m2"] * p["l"]**2 / 24 * sp.diff(phi, t)**2
+        V = p["g"] * sum(m * y for m, (_, y) in zip(masses, centres))
+        return T, V, [p["r"] * sp.cos(theta) + p["l"] * sp.cos(phi) - s, p["r"] * sp.sin(theta) + p["l"] * sp.sin(phi)]
+
+    reference = _lagranges_rhs("theta phi s", energies, values)
+    rng = np.random.default_rng(4)
+    states = []
+    for _ in range(5):
+        theta = rng.uniform(0, 2 * np.pi)
+        phi = np.arcsin(-0.2 * np.sin(theta) / 0.6)
+        q = np.array([theta, phi, 0.2 * np.cos(theta) + 0.6 * np.cos(phi)])
+        A = lambda q: np.array([[-0.2 * np.sin(q[0]), -0.6 * np.sin(q[1]), -1.0],
+                                [0.2 * np.cos(q[0]), 0.6 * np.cos(q[1]), 0.0]])
+        states.append((q, _on_the_constraints(A, q, rng)))
+    _agree_on(SLIDER_CRANK, reference, states, write_spec, tmp_path)
+
+
+FIVE_BAR = """
+    name: five_bar
+    coordinates: [a1, a2, b1, b2]
+    parameters: {m: 0.4, L: 0.3, M: 0.5, K: 0.45, w: 0.2, g: 9.81}
+    bodies:
+      arm1: {mass: m, com: [L/2*cos(a1), L/2*sin(a1)], angle: a1, inertia: m*L**2/12}
+      arm2: {mass: m, com: [w + L/2*cos(a2), L/2*sin(a2)], angle: a2, inertia: m*L**2/12}
+      fore1: {mass: M, com: [L*cos(a1) + K/2*cos(b1), L*sin(a1) + K/2*sin(b1)], angle: b1, inertia: M*K**2/12}
+      fore2: {mass: M, com: [w + L*cos(a2) + K/2*cos(b2), L*sin(a2) + K/2*sin(b2)], angle: b2, inertia: M*K**2/12}
+    gravity: [0, -g]
+    constraints:
+      - {name: tool, holonomic: [L*cos(a1) + K*cos(b1) - w - L*cos(a2) - K*cos(b2),
+                                 L*sin(a1) + K*sin(b1) - L*sin(a2) - K*sin(b2)]}
+"""
+
+
+def test_a_planar_five_bar_has_two_degrees_of_freedom_and_agrees_with_sympy_mechanics(write_spec, tmp_path, run_cli):
+    values = dict(m=0.4, L=0.3, M=0.5, K=0.45, w=0.2, g=9.81)
+
+    def energies(q, t, p):
+        a1, a2, b1, b2 = q
+        L, K, w = p["L"], p["K"], p["w"]
+        bodies = [(p["m"], L, a1, (L / 2 * sp.cos(a1), L / 2 * sp.sin(a1))),
+                  (p["m"], L, a2, (w + L / 2 * sp.cos(a2), L / 2 * sp.sin(a2))),
+                  (p["M"], K, b1, (L * sp.cos(a1) + K / 2 * sp.cos(b1), L * sp.sin(a1) + K / 2 * sp.sin(b1))),
+                  (p["M"], K, b2, (w + L * sp.cos(a2) + K / 2 * sp.cos(b2), L * sp.sin(a2) + K / 2 * sp.sin(b2)))]
+        T = sum(m / 2 * (sp.diff(x, t)**2 + sp.diff(y, t)**2) + m * length**2 / 24 * sp.diff(angle, t)**2
+                for m, length, angle, (x, y) in bodies)
+        V = p["g"] * sum(m * y for m, _, _, (_, y) in bodies)
+        closure = [L * sp.cos(a1) + K * sp.cos(b1) - w - L * sp.cos(a2) - K * sp.cos(b2),
+                   L * sp.sin(a1) + K * sp.sin(b1) - L * sp.sin(a2) - K * sp.sin(b2)]
+        return T, V, closure
+
+    reference = _lagranges_rhs("a1 a2 b1 b2", energies, values)
+    (tmp_path / "assembled").mkdir()
+    module = _module(write_spec, FIVE_BAR, tmp_path / "assembled")
+    rng = np.random.default_rng(8)
+    states = []
+    for _ in range(5):  # the arms at random angles about up, the forearms assembled from a guess
+        a1, a2 = rng.uniform(1.2, 2.0), rng.uniform(1.0, 1.8)
+        q = module.assemble([a1, a2, 0.3, 2.8], keep=(0, 1))
+        states.append((q, _on_the_constraints(lambda q: module.constraint_jacobian(q), q, rng)))
+    _agree_on(FIVE_BAR, reference, states, write_spec, tmp_path)
+    status, out, err = run_cli("check", write_spec(FIVE_BAR))
+    assert status == 0 and out.startswith("five_bar: 2 degrees of freedom"), out + err
+
+
+def test_a_rolling_disk_keeps_its_speed_and_turning_rate(write_spec, tmp_path):
+    """A disk rolling upright without slipping (the unicycle): x' = r cos(psi) phi',
+    y' = r sin(psi) phi'. With no force, phi' and psi' stay constant and the contact point
+    circles; the multipliers are the ground's pushes that turn it."""
+    module = _module(write_spec, """
+        name: unicycle
+        coordinates: [x, y, psi, phi]
+        parameters: {m: 2.0, r: 0.3, Jspin: 0.09, Jturn: 0.045}
+        bodies:
+          disk: {mass: m, com: [x, y]}
+        kinetic: [Jspin/2*dot(phi)**2 + Jturn/2*dot(psi)**2]
+        constraints:
+          - {name: roll, velocity: [dot(x) - r*cos(psi)*dot(phi), dot(y) - r*sin(psi)*dot(phi)]}
+    """, tmp_path)
+    q, spin, turn = np.array([0.1, -0.2, 0.7, 0.0]), 2.0, 0.5
+    qd = np.array([0.3 * np.cos(0.7) * spin, 0.3 * np.sin(0.7) * spin, turn, spin])
+    qdd, lam = module.constrained_dynamics(q, qd)
+    # the centre turns with the heading at constant speed r phi': x'' = -r phi' psi' sin(psi), ...
+    assert np.allclose(qdd, [-0.3 * spin * turn * np.sin(0.7), 0.3 * spin * turn * np.cos(0.7), 0, 0], atol=1e-12)
+    assert np.allclose(lam, 2.0 * qdd[:2], atol=1e-12)  # m x'' = lambda_roll_1: the ground's force
+    x = np.concatenate([q, qd])
+    from scipy.integrate import solve_ivp
+    run = solve_ivp(lambda t, x: module.state_derivative(t, x), (0, 10), x, rtol=1e-11, atol=1e-12)
+    end = run.y[:, -1]
+    assert np.allclose(end[4:], [0.3 * np.cos(0.7 + 5) * spin, 0.3 * np.sin(0.7 + 5) * spin, turn, spin], atol=1e-8)
