@@ -451,8 +451,9 @@ def test_a_slider_crank_agrees_with_sympy_mechanics(write_spec, tmp_path):
 
     def energies(q, t, p):
         theta, phi, s = q
-        centres = [(p["r"] / 2 * sp.cos(theta), p["r"] / 2 * sp.sin(theta)),
-                   (p["r"] * sp.cos(theta) + p["l"] / 2 * sp.cos(phi), p["r"] * sp.sin(theta) + p["l"] / 2 * sp.sin(phi)),
+        r, length = p["r"], p["l"]
+        centres = [(r / 2 * sp.cos(theta), r / 2 * sp.sin(theta)),
+                   (r * sp.cos(theta) + length / 2 * sp.cos(phi), r * sp.sin(theta) + length / 2 * sp.sin(phi)),
                    (s, 0)]
         masses = (p["m1"], p["m2"], p["m3"])
         T = sum(m / 2 * (sp.diff(x, t)**2 + sp.diff(y, t)**2) for m, (x, y) in zip(masses, centres))
