@@ -546,3 +546,51 @@ def test_a_rolling_disk_keeps_its_speed_and_turning_rate(write_spec, tmp_path):
     run = solve_ivp(lambda t, x: module.state_derivative(t, x), (0, 10), x, rtol=1e-11, atol=1e-12)
     end = run.y[:, -1]
     assert np.allclose(end[4:], [0.3 * np.cos(0.7 + 5) * spin, 0.3 * np.sin(0.7 + 5) * spin, turn, spin], atol=1e-8)
+
+
+SPATIAL_CHAIN = """
+    name: {name}
+    coordinates: [q1, q2, q3, q4]
+    parameters: {{m: 0.6, g: 9.81}}
+    gravity: [0, 0, -g]
+    bodies:
+      l1: {{parent: world, joint: {{type: revolute, coordinate: q1, axis: [0, 0, 1]}},
+           mass: m, com: [0.15, 0, 0], inertia: [0.001, 0.004, 0.004]}}
+      l2: {{parent: l1, joint: {{type: revolute, coordinate: q2, axis: [0, 1, 0], origin: {{xyz: [0.3, 0, 0]}}}},
+           mass: m, com: [0.15, 0, 0], inertia: [0.001, 0.004, 0.004]}}
+      l3: {{parent: l2, joint: {{type: revolute, coordinate: q3, axis: [1, 0, 1], origin: {{xyz: [0.3, 0, 0]}}}},
+           mass: m, com: [0, 0.15, 0], inertia: [0.004, 0.001, 0.004]}}
+      l4: {{parent: l3, joint: {{type: revolute, coordinate: q4, axis: [0, 1, 1], origin: {{xyz: [0, 0.3, 0]}}}},
+           mass: m, com: [0.1, 0, 0.05], inertia: [0.002, 0.003, 0.004, 0.0002, 0, 0]}}
+{extra}"""
+
+
+def test_a_spatial_closed_chain_stays_closed_and_keeps_its_energy(write_spec, run_cli, tmp_path):
+    """Four revolute joints on skew axes, the last link's point pinned to where it is at a start
+    configuration (a loop of 3 equations: 1 degree of freedom). The closure is measured by the
+    unconstrained chain's own frame (its kinematics, compared with Pinocchio elsewhere), the energy
+    from T and V: both kept while it swings for 5 s."""
+    from generated import import_python
+    from lagrangegen.derive import derive_for_code
+    free = import_python(derive_for_code(load_spec(write_spec(SPATIAL_CHAIN.format(name="open_chain", extra=""),
+                                                              "open.yaml"))), tmp_path)
+    start = np.array([0.3, -0.4, 0.5, 0.2])
+    tip, rotation = free.frame_l4(start)
+    pinned = rotation @ np.array([0.2, 0.0, 0.0]) + tip  # a point 0.2 along l4's x axis
+    loop = (f"    constraints:\n      - {{name: pin, loop: {{a: {{body: l4, point: [0.2, 0, 0]}}, "
+            f"b: {{body: world, point: [{', '.join(repr(float(v)) for v in pinned)}]}}}}}}\n")
+    path = write_spec(SPATIAL_CHAIN.format(name="closed_chain", extra=loop), "closed.yaml")
+    status, out, err = run_cli("check", path)
+    assert status == 0 and out.startswith("closed_chain: 1 degree of freedom"), out + err
+    status, _, err = run_cli("simulate", path, "--initial", "q1=0.3, q2=-0.4, q3=0.5, q4=0.2", "--duration", "5",
+                             "-o", tmp_path / "run.csv")
+    assert status == 0, err
+    run = np.genfromtxt(tmp_path / "run.csv", delimiter=",", names=True)
+    q = np.column_stack([run[f"q{k}"] for k in range(1, 5)])
+    positions, rotations = free.frame_l4(q)
+    points = np.einsum("pij,j->pi", rotations, [0.2, 0.0, 0.0]) + positions
+    energy = run["T"] + run["V"]
+    assert np.abs(points - pinned).max() < 1e-9
+    assert np.abs(energy - energy[0]).max() < 1e-8 * np.abs(energy).max()
+    assert np.ptp(run["q1"]) > 0.1  # it moved
+    assert {"lambda_pin_x", "lambda_pin_y", "lambda_pin_z"} <= set(run.dtype.names)
