@@ -58,14 +58,16 @@ def _note(reason: str) -> None:
         sys.stderr.write(f"note: the cache is not used: {reason}\n")
 
 
-def _untrusted(status: os.stat_result, what: str) -> str | None:
-    """Why a folder or file with this status is not the user's own, or None."""
+def _untrusted(status: os.stat_result, what: str, others: int = 0o022, open_to: str = "writable by others",
+               fix: str = "chmod go-w") -> str | None:
+    """Why a folder or file with this status is not the user's own, or has any of the mode bits
+    `others` (by default: writable by others), or None."""
     if not hasattr(os, "geteuid"):  # Windows: a user's profile folder is private by its ACLs
         return None
     if status.st_uid != os.geteuid():
         return f"{what} belongs to another user (uid {status.st_uid})"
-    if status.st_mode & 0o022:
-        return f"{what} is writable by others (mode {stat.S_IMODE(status.st_mode):04o}; chmod go-w fixes it)"
+    if status.st_mode & others:
+        return f"{what} is {open_to} (mode {stat.S_IMODE(status.st_mode):04o}; {fix} fixes it)"
     return None
 
 
@@ -127,8 +129,10 @@ def _secret(where: Path, create: bool) -> bytes | None:
     if content is None:
         return None
     data, status = content
-    if hasattr(os, "geteuid") and (status.st_uid != os.geteuid() or status.st_mode & 0o077):
-        _note(f"its key {path} is readable or writable by others (chmod 600 fixes it)")
+    reason = _untrusted(status, f"its key {path}", others=0o077, open_to="readable or writable by others",
+                        fix="chmod 600")
+    if reason:
+        _note(reason)
         return None
     return data if len(data) == 32 else None
 

@@ -115,11 +115,11 @@ def _say_notes(notes) -> list[str]:
     return list(notes)
 
 
-def _read_description(spec_path: Path):
+def _read_description(spec_path: Path) -> bytes:
     """The description's bytes, read once: the bytes the cache key hashes are the bytes parsed."""
-    from lagrangegen.spec.source import read_file
+    from lagrangegen.spec.source import read_bounded
 
-    return read_file(spec_path, str(spec_path))[0]
+    return read_bounded(spec_path, str(spec_path))
 
 
 def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None):
@@ -134,11 +134,13 @@ def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool
 
 
 def _require_no_constraints(spec, what: str) -> None:
-    """Constrained systems (contract section 7) have their equations in text so far; every other
-    output would leave the multipliers out, so it is refused where the constraints are."""
+    """Constrained systems (contract section 7) have their equations in text, LaTeX, Python,
+    `check` and `simulate` so far; an output not built for them would leave the multipliers out,
+    so it is refused where the constraints are."""
     if spec.constraints:
         raise SpecError(spec.constraints[0].where, f"{what} of a system with constraints is not built yet: "
-                                                   "`derive --format text` shows its equations with the multipliers")
+                                                   "--format text, latex and python show its equations with the "
+                                                   "multipliers")
 
 
 def _inputs_of(spec_path: Path, read) -> list:

@@ -29,10 +29,10 @@ CARTESIAN_PENDULUM = """
 def _numeric_kkt(equations):
     """(q, q') -> (q'', lambda) from the derived D, C, G, F, A and bias at the default
     parameters, the KKT system solved by numpy (the linkages' symbolic solution is too large)."""
-    from lagrangegen.emit.presentation import constraint_matrices
+    from lagrangegen.model.constraints import constraint_matrices
     model = equations.model
     values = {p.symbol: p.default for p in model.parameters}
-    matrices = constraint_matrices(equations)
+    matrices = constraint_matrices(model)
     qd = sp.Matrix(model.velocities)
     parts = [equations.D, equations.C * qd + equations.G + equations.F, matrices["A"], matrices["bias"]]
     function = sp.lambdify([model.coordinates, model.velocities], [p.subs(values) for p in parts], "numpy")

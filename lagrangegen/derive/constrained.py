@@ -13,7 +13,7 @@ from __future__ import annotations
 import sympy as sp
 
 from lagrangegen.derive.equations import Equations
-from lagrangegen.emit.presentation import constraint_matrices
+from lagrangegen.model.constraints import constraint_matrices
 
 
 def constrained_accelerations(equations: Equations) -> tuple[sp.Matrix, sp.Matrix]:
@@ -23,7 +23,7 @@ def constrained_accelerations(equations: Equations) -> tuple[sp.Matrix, sp.Matri
     u = sp.Matrix([i.symbol for i in model.inputs])
     forces = equations.B * u if model.inputs else sp.zeros(len(qd), 1)
     rhs = forces - equations.C * qd - equations.G - equations.F
-    matrices = constraint_matrices(equations)
+    matrices = constraint_matrices(model)
     A, bias = matrices["A"], matrices["bias"]
     free = equations.D.LUsolve(rhs)  # D^-1 rhs
     spread = equations.D.LUsolve(A.T)  # D^-1 A^T

@@ -11,6 +11,7 @@ import sympy as sp
 from lagrangegen.derive import Equations
 from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
+from lagrangegen.model.constraints import constraint_matrices
 from lagrangegen.progress import no_progress
 
 
@@ -38,18 +39,6 @@ class Presentation:
     frames: tuple[tuple[str, tuple[sp.Expr, ...]], ...] = ()
 
 
-def constraint_matrices(equations: Equations) -> dict[str, sp.Matrix]:
-    """phi (the holonomic rows' residuals), A and the bias of a constrained system; none else."""
-    from lagrangegen.model.constraints import bias, jacobian
-
-    rows = equations.model.constraints
-    if not rows:
-        return {}
-    model = equations.model
-    return {"phi": sp.Matrix([r.residual if r.holonomic else 0 for r in rows]), "A": jacobian(rows),
-            "bias": bias(rows, model.coordinates, model.velocities)}
-
-
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
     model = equations.model
     if equations.formulation == "expanded":
@@ -59,7 +48,8 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
         step("naming the intermediate quantities")
         shown = named(equations)
         named_quantities, meanings, matrices = shown.quantities, shown.meanings, shown.matrices
-    matrices = {**matrices, **constraint_matrices(equations)}
+    shown_constraints = constraint_matrices(model)
+    matrices = {**matrices, **{k: shown_constraints[k] for k in ("phi", "A", "bias") if k in shown_constraints}}
     upper = {"D"}  # of D, symmetric, the upper triangle
     places = {symbol: [(i, j) for i in range(M.shape[0]) for j in range(M.shape[1])
                        if M[i, j] != 0 and (symbol not in upper or j >= i)] for symbol, M in matrices.items()}

@@ -53,11 +53,10 @@ def build_constraints(spec: Spec, table, point_of) -> tuple[ConstraintRow, ...]:
     """The rows of every constraint; `point_of(body name, point exprs, what)` gives a body point's
     world position (3 sympy expressions of q)."""
     from lagrangegen.spec.expressions import parse_expression
-    from lagrangegen.spec.schema import _planar
 
     names = _WithTime(table)
     q, qd = table.coordinates, table.velocities
-    planar = _planar(spec)
+    planar = spec.is_planar
     rows = []
     for constraint in spec.constraints:
         what = f"constraint {constraint.name.text!r}"
@@ -101,19 +100,18 @@ def _position(value: sp.Expr, velocities, expr: Expr, what: str) -> sp.Expr:
     return value
 
 
-def jacobian(rows: tuple[ConstraintRow, ...]) -> sp.Matrix:
-    """A (rows x coordinates)."""
-    return sp.Matrix([list(r.row) for r in rows])
-
-
-def bias(rows: tuple[ConstraintRow, ...], coordinates, velocities) -> sp.Matrix:
-    """A' q' + the time terms: A q'' + bias = 0 along every motion that keeps the constraints."""
-    out = []
-    for r in rows:
-        rate = sum((a * v for a, v in zip(r.row, velocities)), sp.Integer(0)) + r.rest
-        out.append(sum((sp.diff(rate, c) * v for c, v in zip(coordinates, velocities)), sp.Integer(0))
-                   + sp.diff(rate, TIME))
-    return sp.Matrix(out)
+def constraint_matrices(model) -> dict[str, sp.Matrix]:
+    """phi (the holonomic rows' residuals, 0 in a velocity row), A, rate = A q' + b and the bias
+    A' q' + the time terms (A q'' + bias = 0 along every motion that keeps the constraints), in
+    sympy; none for a system without constraints."""
+    rows = model.constraints
+    if not rows:
+        return {}
+    q, qd = model.coordinates, model.velocities
+    rates = [sum((a * v for a, v in zip(r.row, qd)), sp.Integer(0)) + r.rest for r in rows]
+    bias = [sum((sp.diff(rate, c) * v for c, v in zip(q, qd)), sp.Integer(0)) + sp.diff(rate, TIME) for rate in rates]
+    return {"phi": sp.Matrix([r.residual if r.holonomic else 0 for r in rows]),
+            "A": sp.Matrix([list(r.row) for r in rows]), "rate": sp.Matrix(rates), "bias": sp.Matrix(bias)}
 
 
 def constraint_outputs(model) -> dict:
@@ -121,13 +119,8 @@ def constraint_outputs(model) -> dict:
     matrices; none for a system without constraints."""
     from lagrangegen.algebra import matrix_to_engine
 
-    rows = model.constraints
-    if not rows:
+    matrices = {key: matrix_to_engine(M) for key, M in constraint_matrices(model).items()}
+    if not matrices:
         return {}
-    q, qd = model.coordinates, model.velocities
-    rate = sp.Matrix([sum((a * v for a, v in zip(r.row, qd)), sp.Integer(0)) + r.rest for r in rows])
-    engine = lambda M: matrix_to_engine(sp.Matrix(M))
-    return {"constraint": {"phi": engine([r.residual if r.holonomic else 0 for r in rows])},
-            "constraint_jacobian": {"A": engine(jacobian(rows))},
-            "constraint_rate": {"rate": engine(rate)},
-            "constraint_bias": {"bias": engine(bias(rows, q, qd))}}
+    return {"constraint": {"phi": matrices["phi"]}, "constraint_jacobian": {"A": matrices["A"]},
+            "constraint_rate": {"rate": matrices["rate"]}, "constraint_bias": {"bias": matrices["bias"]}}

@@ -241,6 +241,14 @@ class Spec:
     frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
 
     @property
+    def is_planar(self) -> bool:
+        """Gravity and every centre of mass in 2 components, no chain, no body on a joint or turned in space."""
+        if self.chain is not None or any(b.joint is not None or b.rotation is not None for b in self.bodies):
+            return False
+        sizes = {len(b.com) for b in self.bodies if b.com} | ({len(self.gravity)} if self.gravity else set())
+        return sizes <= {2}
+
+    @property
     def is_tree(self) -> bool:
         """Bodies on joints alone, no chain: a kinematic tree, which has the recursions."""
         return bool(self.bodies) and self.chain is None and all(b.joint is not None for b in self.bodies)
@@ -260,7 +268,7 @@ class Spec:
         return names
 
 
-_DECIMAL = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+DECIMAL = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 MAX_COORDINATES = 64  # a derivation grows fast with them; far beyond any arm, short of hostile
 # The most entries of each list: far beyond real systems, bounded so that the work of each
@@ -286,14 +294,6 @@ def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None =
         return load_urdf(path, right_angles, data=data)
     root, digest = compose_file(path, data)
     return _Reader(str(path), right_angles).spec(root, digest)
-
-
-def _planar(spec: Spec) -> bool:
-    """A planar description: gravity or every centre of mass in 2 components, and no chain."""
-    if spec.chain is not None or any(b.joint is not None or b.rotation is not None for b in spec.bodies):
-        return False
-    sizes = {len(b.com) for b in spec.bodies if b.com} | ({len(spec.gravity)} if spec.gravity else set())
-    return sizes <= {2}
 
 
 def validate(spec: Spec) -> Spec:
@@ -388,7 +388,7 @@ class _Reader:
         # YAML 1.1 reads 1e-3 (no dot) as a string: a plain scalar written as a number is one
         written = scalar.value.replace("_", "")
         if scalar.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float") or (
-                scalar.style is None and _DECIMAL.fullmatch(written)):
+                scalar.style is None and DECIMAL.fullmatch(written)):
             try:
                 value = float(written)
                 exact = Fraction(written)
@@ -908,7 +908,7 @@ class _Reader:
         declared = {name.text: kind for kind, name in spec.declared_names()}
         bodies = {name.text for kind, name in spec.declared_names() if "body" in kind} | {"world"}
         seen: dict[str, Name] = {}
-        planar = _planar(spec)
+        planar = spec.is_planar
         for constraint in spec.constraints:
             if constraint.name.text in seen:
                 raise SpecError(constraint.name.where, f"constraint {constraint.name.text!r} is named twice (first at "
@@ -931,11 +931,13 @@ class _Reader:
                     raise SpecError(constraint.where, f"constraint {constraint.name.text!r}: a planar system has no "
                                                       "z axis to keep")
         coordinates = {c.text for c in spec.coordinates}
+        named: set[str] = set()
         for name in spec.independent:
             if name.text not in coordinates:
                 raise SpecError(name.where, f"independent: {name.text!r} is not a coordinate")
-        if len({n.text for n in spec.independent}) != len(spec.independent):
-            raise SpecError(spec.independent[0].where, "independent: a coordinate is named twice")
+            if name.text in named:
+                raise SpecError(name.where, f"independent: {name.text!r} is named twice")
+            named.add(name.text)
 
     def terms(self, top: dict[str, yaml.Node], key: str) -> tuple[Expr, ...]:
         if key not in top:

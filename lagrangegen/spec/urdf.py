@@ -32,7 +32,7 @@ import defusedxml.ElementTree as SafeElementTree
 
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.names import name_problem, system_name_problem
-from lagrangegen.spec.schema import (MAX_ENTRIES, BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr,
+from lagrangegen.spec.schema import (DECIMAL, MAX_ENTRIES, BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr,
                                      InputSpec, JointSpec, Name, ParameterSpec, RotationSpec, Spec, validate)
 from lagrangegen.spec.source import MAX_NODES, read_bounded
 
@@ -87,8 +87,6 @@ class Identifiers:
 _PI = Decimal("3.141592653589793238462643383279502884197")
 # A written angle is read as a right angle from this many decimals on (1.5708 is, 1.571 is not).
 RIGHT_ANGLE_DECIMALS = 4
-# A number as urdfdom reads one (a decimal, optionally with an exponent): nothing else is.
-_NUMBER = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
 
 
 def right_angle(text: str) -> str:
@@ -227,7 +225,7 @@ class _Robot:
         if len(parts) != count:
             self.fail(element, f"{attribute} must have {count} number{'s' * (count != 1)}, not {text!r}")
         for part in parts:
-            if not _NUMBER.fullmatch(part) or not math.isfinite(float(part)):
+            if not DECIMAL.fullmatch(part) or not math.isfinite(float(part)):  # a number, as urdfdom reads one
                 self.fail(element, f"{attribute}=\"{text}\": {part!r} is not a number (a URDF holds decimal numbers "
                                    "only: no names, no arithmetic)")
         if attribute == "rpy":
