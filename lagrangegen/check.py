@@ -94,7 +94,7 @@ def check(equations: Equations, step=no_progress) -> Report:
 
 def _constrained(equations: Equations, numeric, values: dict, states) -> tuple[int, list[tuple[str, bool, str]]]:
     """(the degrees of freedom, the constraint findings) at states assembled from the samples."""
-    from lagrangegen.check_constraints import assembled_states, null_space_inertia, rank_findings
+    from lagrangegen.check_constraints import assembled_states, energy_balance, null_space_inertia, rank_findings
 
     model = equations.model
     multipliers = [r.multiplier.name for r in model.constraints]
@@ -106,6 +106,8 @@ def _constrained(equations: Equations, numeric, values: dict, states) -> tuple[i
                                               f"guesses (the smallest residual left: {found.residual:.3g})")]
     freedom, findings = rank_findings(found, multipliers)
     findings.append(null_space_inertia(found, numeric.at(found.q).D))
+    if freedom == len(model.coordinates) - len(multipliers):  # (the KKT system needs A of full rank)
+        findings.append(energy_balance(equations, values, found, numeric, TOLERANCE))
     return freedom, findings
 
 

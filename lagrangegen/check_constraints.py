@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lagrangegen.model.constraints import TIME, constraint_outputs
+from lagrangegen.model.constraints import TIME, constraint_matrices, constraint_outputs
 from lagrangegen.numeric import Program
 
 ITERATIONS = 60
@@ -103,3 +103,41 @@ def null_space_inertia(states: ConstrainedStates, D: np.ndarray) -> tuple[str, b
             return name, False, f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {smallest:.6g}"
     return name, True, ""
 
+
+
+def energy_balance(equations, values: dict, states: ConstrainedStates, numeric, tolerance: float) -> tuple[str, bool, str]:
+    """Along the constrained motion, at each assembled state with random inputs: dE/dt (from D's
+    rate and V's gradient by central differences: independent of C and G) equals the power of the
+    inputs and dissipative forces, q'^T (B u - F), plus the multipliers' power lambda^T A q', which
+    is zero unless a constraint moves with t; q'' and lambda solved from the KKT system."""
+    model = equations.model
+    c = len(model.constraints)
+    bias_of = Program([*model.coordinates, *model.velocities], list(constraint_outputs(model)["constraint_bias"]["bias"]),
+                      (), {**values, TIME: 0})
+    q, qd = states.q, states.qd
+    here = numeric.at(q, qd)
+    bias = bias_of(np.concatenate([q, qd], axis=1).T).T
+    u = np.random.default_rng(3).uniform(-1, 1, (len(q), numeric.m))
+    inputs = np.einsum("pij,pj->pi", here.B, u)
+    rhs = inputs - np.einsum("pij,pj->pi", here.C, qd) - here.G - here.F
+    n = q.shape[1]
+    kkt = np.zeros((len(q), n + c, n + c))
+    kkt[:, :n, :n], kkt[:, :n, n:], kkt[:, n:, :n] = here.D, -np.swapaxes(states.A, 1, 2), states.A
+    solved = np.linalg.solve(kkt, np.concatenate([rhs, -bias], axis=1)[..., None])[..., 0]
+    qdd, lam = solved[:, :n], solved[:, n:]
+    grad_V, _, _ = numeric.gradients(q, qd)
+    D_dot = numeric.inertia_rates(q, qd)
+    rate = (np.einsum("pi,pij,pj->p", qd, here.D, qdd) + np.einsum("pi,pij,pj->p", qd, D_dot, qd) / 2
+            + np.einsum("pi,pi->p", grad_V, qd))
+    work = np.einsum("pk,pkj,pj->p", lam, states.A, qd)
+    power = np.einsum("pi,pi->p", qd, inputs - here.F) + work
+    moving = constraint_matrices(model)["rate"].has(TIME)
+    work_said = " + the moving constraints' work" if moving else " (the multipliers do no work)"
+    name = f"energy balance dE/dt = q'^T (B u - F){work_said} at {len(q)} assembled states"
+    for p in range(len(q)):
+        scale = max(1.0, abs(rate[p]), abs(power[p]))
+        if not abs(rate[p] - power[p]) <= tolerance * scale:
+            return name, False, f"dE/dt = {rate[p]:.6g} but the power is {power[p]:.6g} at q = {np.round(q[p], 4).tolist()}"
+        if not moving and not abs(work[p]) <= tolerance * scale:
+            return name, False, f"the multipliers do work ({work[p]:.3g}) at q = {np.round(q[p], 4).tolist()}"
+    return name, True, ""

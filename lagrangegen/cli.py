@@ -134,13 +134,12 @@ def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool
 
 
 def _require_no_constraints(spec, what: str) -> None:
-    """Constrained systems (contract section 7) have their equations in text, LaTeX, Python,
-    `check` and `simulate` so far; an output not built for them would leave the multipliers out,
-    so it is refused where the constraints are."""
+    """An output not built for constrained systems (contract section 7) would leave the
+    multipliers out: it is refused where the constraints are."""
     if spec.constraints:
-        raise SpecError(spec.constraints[0].where, f"{what} of a system with constraints is not built yet: "
-                                                   "--format text, latex and python show its equations with the "
-                                                   "multipliers")
+        raise SpecError(spec.constraints[0].where, f"{what} of a system with constraints is not built yet (its "
+                                                   "identification needs the multipliers, or the reduced equations' "
+                                                   "projection): every --format shows its equations with them")
 
 
 def _inputs_of(spec_path: Path, read) -> list:
@@ -193,8 +192,8 @@ def derive(
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
                                           right_angles=right_angles, data=data)
-            if format is Format.c or steps or regressor:
-                _require_no_constraints(read, "C, --steps and --regressor")
+            if regressor:
+                _require_no_constraints(read, "--regressor")
             step(f"generating {format.value}")
             if regressor:
                 from lagrangegen.emit.text import render_regressor_text
@@ -361,10 +360,9 @@ def linearize(
         raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
-        _require_no_constraints(read, "linearize")
-        A, B, point, drift = linearized(equations, at, inputs)
+        found = linearized(equations, at, inputs)
     _say_notes(read.notes)
-    _say((linearization_text if format is Format.text else linearization_latex)(equations, A, B, point, drift))
+    _say((linearization_text if format is Format.text else linearization_latex)(equations, found))
 
 
 def _drawn(draw, run, suffix: str) -> bytes:

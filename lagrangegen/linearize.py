@@ -9,6 +9,9 @@ an equilibrium has a drift f(x0, u0) != 0: it is said, and the affine model prin
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
+import numpy as np
 import sympy as sp
 
 from lagrangegen.derive import Equations
@@ -19,29 +22,27 @@ from lagrangegen.simulate import Names, assignments, parsed
 TIDY_UP_TO_OPERATIONS = 400
 
 
-def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matrix, sp.Matrix, dict, sp.Matrix]:
-    """(A, B, the point, the drift f(x0, u0)) about `at` ("theta=pi, x=0": coordinates and rates,
-    others 0) and the inputs `inputs` ("force=0", others 0)."""
+class Linearization(NamedTuple):
+    A: sp.Matrix
+    B: sp.Matrix
+    point: dict  # symbol -> value: the coordinates, rates and inputs there
+    drift: sp.Matrix  # f(x0, u0)
+    coordinates: tuple  # those of the state x = (q, q'): all, or a constrained system's independent ones
+
+
+def linearized(equations: Equations, at: str, inputs: str = "") -> Linearization:
+    """A and B about `at` ("theta=pi, x=0": coordinates and rates, others 0) and the inputs
+    `inputs` ("force=0", others 0)."""
     model = equations.model
     n = len(model.coordinates)
+    if model.constraints:
+        return _linearized_on_the_constraints(equations, at, inputs)
     if equations.formulation != "expanded" or n > MAX_COORDINATES:
         raise SpecError(None, f"linearize shows A and B of systems of at most {MAX_COORDINATES} coordinates in "
                               f"the expanded form; {model.name} has {n} coordinates (its generated Python and C "
                               "give them as numbers at any state: linearize(q, qd, u))")
-    names = Names(model, None, False, "--at")
-    point = {s: sp.Integer(0) for s in (*model.coordinates, *model.velocities)}
-    slots = {q.name: q for q in model.coordinates} | {q.name + "'": v for q, v in zip(model.coordinates, model.velocities)}
-    for name, text, where in assignments(at, "--at"):
-        if name not in slots:
-            raise SpecError(where, f"--at: {name!r} is neither a coordinate nor one's rate (q or q')")
-        point[slots[name]] = parsed(text, where, names)
+    point, _ = _point(model, at, inputs, None)
     u = [i.symbol for i in model.inputs]
-    by_name = {s.name: s for s in u}
-    for name, text, where in assignments(inputs, "--input"):
-        if name not in by_name:
-            raise SpecError(where, f"--input: {name!r} is not an input (they are: {', '.join(by_name) or 'none'})")
-        point[by_name[name]] = parsed(text, where, Names(model, None, False, "--input"))
-    point.update({s: sp.Integer(0) for s in u if s not in point})
     qd = sp.Matrix(model.velocities)
     forces = equations.B * sp.Matrix(u) if u else sp.zeros(n, 1)
     rates = forces - equations.C * qd - equations.G - equations.F
@@ -66,21 +67,137 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> tuple[sp.Matr
     # the entries are left as solved (sin(3/10) is no number cancel can reduce by)
     tidy = lambda e: sp.factor(sp.cancel(e)) if sp.count_ops(e) <= TIDY_UP_TO_OPERATIONS else e
     drift = sp.Matrix.vstack(qd.xreplace(point), acceleration)
-    return A.applyfunc(tidy), B.applyfunc(tidy), point, drift.applyfunc(tidy)
+    return Linearization(A.applyfunc(tidy), B.applyfunc(tidy), point, drift.applyfunc(tidy), tuple(model.coordinates))
+
+
+def _point(model, at: str, inputs: str, values: dict | None) -> tuple[dict, set]:
+    """(symbol -> value of the coordinates, rates and inputs at `at` and `inputs`, the others 0;
+    the symbols given). `values`: the parameters' (None: symbols)."""
+    names = Names(model, values, False, "--at")
+    point = {s: sp.Integer(0) for s in (*model.coordinates, *model.velocities)}
+    slots = {q.name: q for q in model.coordinates} | {q.name + "'": v for q, v in zip(model.coordinates, model.velocities)}
+    given = set()
+    for name, text, where in assignments(at, "--at"):
+        if name not in slots:
+            raise SpecError(where, f"--at: {name!r} is neither a coordinate nor one's rate (q or q')")
+        point[slots[name]] = parsed(text, where, names)
+        given.add(slots[name])
+    u = [i.symbol for i in model.inputs]
+    by_name = {s.name: s for s in u}
+    for name, text, where in assignments(inputs, "--input"):
+        if name not in by_name:
+            raise SpecError(where, f"--input: {name!r} is not an input (they are: {', '.join(by_name) or 'none'})")
+        point[by_name[name]] = parsed(text, where, Names(model, values, False, "--input"))
+    point.update({s: sp.Integer(0) for s in u if s not in point})
+    return point, given
+
+
+ASSEMBLY_TOLERANCE = 1e-13  # of the holonomic equations at the point found
+
+
+def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -> Linearization:
+    """A constrained system's linearization in its independent coordinates q_i and rates nu,
+    about a point on the constraints (the dependent coordinates assembled from the values given,
+    their guesses), numerically at the parameters' defaults: the reduced equations
+    (derive/reduced.py) D_r nu' = B_r u - k_r - G_r - F_r with q' = S nu, differentiated in nu, and
+    in q_i along the constraints (d/dq_i + the sum over dependent q_d of S_di d/dq_d)."""
+    from lagrangegen.derive.reduced import reduced_equations
+    from lagrangegen.model.constraints import TIME, constraint_matrices
+
+    model = equations.model
+    rows = model.constraints
+    if any(not r.holonomic for r in rows):
+        raise SpecError(rows[0].where, "linearize of a system with velocity constraints is not built: its state "
+                                       "(all the coordinates, the independent rates) has no configuration to hold "
+                                       "still; the generated code gives constrained_dynamics at any state")
+    matrices = constraint_matrices(model)
+    if any(M.has(TIME) for M in matrices.values()):
+        raise SpecError(rows[0].where, "linearize: these constraints move with t, so the reduced equations change in "
+                                       "time and have no fixed point to linearize about")
+    missing = [p.symbol.name for p in model.parameters if p.default is None]
+    if missing:
+        raise SpecError(None, f"linearize of a constrained system is numeric, at the parameters' defaults: "
+                              f"{', '.join(missing)} ha{'s' if len(missing) == 1 else 've'} none")
+    values = {p.symbol: sp.Float(float(p.default), 17) for p in model.parameters}
+    reduced = reduced_equations(equations)
+    if reduced is None:
+        raise SpecError(None, "linearize: no set of independent coordinates leaves the constraints solvable for the "
+                              "others (redundant constraints? `lagrangegen check` names them)")
+    point, given = _point(model, at, inputs, {p.symbol: p.default for p in model.parameters})
+    q = list(model.coordinates)
+    kept = [q.index(x) for x in reduced.independent]
+    dependent = [q.index(x) for x in reduced.dependent]
+    for k in dependent:
+        rate = model.velocities[k]
+        if rate in given:
+            raise SpecError(None, f"linearize: {rate.name.rstrip(chr(39))}' follows from the constraints; give the "
+                                  f"rates of the independent coordinates ({', '.join(x.name for x in reduced.independent)})")
+    configuration = _assembled(matrices["phi"].xreplace(values), matrices["A"].xreplace(values), q,
+                               [float(point[x]) for x in q], dependent)
+    state = dict(zip(q, (sp.Float(v, 17) for v in configuration)))
+    nu = sp.Matrix([model.velocities[k] for k in kept])
+    accelerations = dict(zip(reduced.accelerations, [reduced.w[k] for k in dependent]))
+    rates = dict(zip(model.velocities, reduced.S * nu))  # (after w, which is written in q')
+    fix = lambda M: M.xreplace(accelerations).xreplace(rates).xreplace(values)
+    inertia, S = fix(reduced.D), reduced.S.xreplace(values)
+    u = sp.Matrix([i.symbol for i in model.inputs])
+    forces = (fix(reduced.B) * u if model.inputs else sp.zeros(len(kept), 1)) - fix(reduced.k) - fix(reduced.G) - fix(reduced.F)
+    here = {**state, **{model.velocities[k]: point[model.velocities[k]] for k in kept},
+            **{s: point[s] for s in u}}
+    at_point = lambda M: M.xreplace(here).evalf(17)
+    D0 = at_point(inertia)
+    acceleration = D0.LUsolve(at_point(forces))
+    along = lambda M, k: M.diff(q[k]) + sum((M.diff(q[d]) * S[d, column] for d in dependent), sp.zeros(*M.shape))
+    columns = []
+    for column, k in enumerate(kept):  # d/dq_i along the constraints
+        change = along(forces, k) - along(inertia, k) * acceleration
+        columns.append(D0.LUsolve(at_point(change)))
+    for variable in nu:
+        columns.append(D0.LUsolve(at_point(forces.diff(variable) - inertia.diff(variable) * acceleration)))
+    count = len(kept)
+    lower = sp.Matrix.hstack(*columns)
+    A = sp.Matrix.vstack(sp.Matrix.hstack(sp.zeros(count, count), sp.eye(count)), lower)
+    B = sp.Matrix.vstack(sp.zeros(count, len(u)), D0.LUsolve(at_point(fix(reduced.B))) if model.inputs
+                         else sp.zeros(count, 0))
+    shown = {**state, **{v: (S * nu)[k].xreplace(here).evalf(17) for k, v in enumerate(model.velocities)},
+             **{s: point[s] for s in u}}
+    drift = sp.Matrix.vstack(nu.xreplace(here), acceleration)
+    clean = lambda M: M.applyfunc(lambda e: sp.Float(e, 15) if abs(e) > 1e-14 else sp.Integer(0))
+    return Linearization(clean(A), clean(B), shown, clean(drift), tuple(reduced.independent))
+
+
+def _assembled(phi: sp.Matrix, A: sp.Matrix, q: list, guess: list[float], dependent: list[int]) -> list[float]:
+    """The configuration on phi = 0 by Newton's method on the dependent coordinates from `guess`."""
+    residual, jacobian = (sp.lambdify([q], M, "numpy") for M in (phi, A[:, dependent]))
+    x = np.array(guess, dtype=float)
+    for _ in range(50):
+        r = np.array(residual(x), dtype=float).ravel()
+        if np.all(np.abs(r) <= ASSEMBLY_TOLERANCE):
+            return x.tolist()
+        step = np.linalg.lstsq(np.array(jacobian(x), dtype=float), r, rcond=None)[0]
+        x[dependent] -= step
+    shown = ", ".join(f"{s.name} = {v:.6g}" for s, v in zip(q, guess))
+    raise SpecError(None, f"linearize: no configuration satisfies the constraints near the point ({shown}; the "
+                          f"independent coordinates kept; residual {np.abs(r).max():.3g}): give guesses of the others "
+                          "in --at")
 
 
 def _entries(M: sp.Matrix):
     return [(i + 1, j + 1, M[i, j]) for i in range(M.shape[0]) for j in range(M.shape[1]) if M[i, j] != 0]
 
 
-def linearization_text(equations: Equations, A, B, point: dict, drift: sp.Matrix) -> str:
+def linearization_text(equations: Equations, found: Linearization) -> str:
     from lagrangegen.emit.text import to_text, wrapped
 
     model = equations.model
-    state = [*(q.name for q in model.coordinates), *(q.name + "'" for q in model.coordinates)]
+    A, B, point, drift = found.A, found.B, found.point, found.drift
+    state = [*(q.name for q in found.coordinates), *(q.name + "'" for q in found.coordinates)]
     at = ", ".join(f"{s.name} = {to_text(v)}" for s, v in point.items())
     inputs = ", ".join(u.symbol.name for u in model.inputs)
     lines = [f"{model.name} linearized at {at}:", ""]
+    if model.constraints:
+        lines += [f"  In the independent coordinates ({', '.join(q.name for q in found.coordinates)}), on the "
+                  "constraints (the others assembled there), at the parameters' defaults.", ""]
     if any(e != 0 for e in drift):
         lines += ["  The point is not an equilibrium: there f(x0, u0) = f0 is not zero (the residual below), and",
                   "  the model is affine, about the point x0, u0:", "",
@@ -95,17 +212,22 @@ def linearization_text(equations: Equations, A, B, point: dict, drift: sp.Matrix
     return "\n".join(lines) + "\n"
 
 
-def linearization_latex(equations: Equations, A, B, point: dict, drift: sp.Matrix) -> str:
+def linearization_latex(equations: Equations, found: Linearization) -> str:
     from lagrangegen.emit.latex import _latex_name, _Printer, _row_lines
 
     model = equations.model
+    A, B, point, drift = found.A, found.B, found.point, found.drift
     names = {s: _latex_name(s.name) for s in (*model.coordinates, *(p.symbol for p in model.parameters),
                                             *(u.symbol for u in model.inputs))}
     printer = _Printer(names)
     at = ", ".join(f"{printer.doprint(s) if s in names else s.name} = {printer.doprint(v)}" for s, v in point.items()
                    if s in names)
+    coordinates = [printer.doprint(q) for q in found.coordinates]
+    state = ", ".join(coordinates + [rf"\dot{{{c}}}" for c in coordinates])
     out = [f"% {model.name}: x' = A x + B u linearized at the point below (lagrangegen linearize).",
-           rf"\noindent Linearized at ${at}$, $x = (q, \dot{{q}})$:"]
+           rf"\noindent Linearized at ${at}$, $x = ({state})$"
+           + (" (the independent coordinates, on the constraints, at the parameters' defaults):" if model.constraints
+              else ":")]
     matrices = [("A", A), ("B", B)]
     if any(e != 0 for e in drift):
         out.append(r"The point is not an equilibrium: $\dot{x} = f_0 + A\,(x - x_0) + B\,(u - u_0)$ with the "

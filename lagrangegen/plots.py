@@ -38,10 +38,17 @@ def _pyplot():
 
 def plot(run: Run, path: Path) -> None:
     """q(t), q'(t), and the energy: its relative drift for a conservative system, else the
-    energy beside its start plus the work of inputs and dissipation (the power balance)."""
+    energy beside its start plus the work of inputs and dissipation (the power balance); a
+    constrained system's multipliers (its constraint forces) below."""
     plt = _pyplot()
     t = run.column("t")
-    figure, (positions, rates, energy) = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    rows = 4 if run.multipliers else 3
+    figure, axes_list = plt.subplots(rows, 1, figsize=(8, 3 * rows), sharex=True)
+    positions, rates, energy = axes_list[:3]
+    for name in run.multipliers:
+        axes_list[3].plot(t, run.column(name), label=name)
+    if run.multipliers:
+        axes_list[3].set_ylabel("multipliers")
     for name in run.coordinates:
         positions.plot(t, run.column(name), label=name)
         rates.plot(t, run.column(name + "'"), label=name + "'")
@@ -56,8 +63,8 @@ def plot(run: Run, path: Path) -> None:
         energy.plot(t, total, label="E = T + V")
         energy.plot(t, total[0] + run.work, "--", label="E(0) + work of inputs and dissipation")
         energy.set_ylabel("energy")
-    energy.set_xlabel("t")
-    for axes in (positions, rates, energy):
+    axes_list[-1].set_xlabel("t")
+    for axes in axes_list:
         axes.grid(True, alpha=0.3)
         axes.legend(loc="upper right", fontsize="small")
     figure.tight_layout()

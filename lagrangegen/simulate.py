@@ -59,13 +59,14 @@ class Stopped(Exception):
 
 @dataclass(frozen=True)
 class Run:
-    names: tuple[str, ...]  # the columns: t, each q, each q', each u, T, V
+    names: tuple[str, ...]  # the columns: t, each q, each q', each u, T, V, then the multipliers
     table: np.ndarray  # one row per sample time
     coordinates: tuple[str, ...]
     conservative: bool  # no damping, friction nor input: the energy is constant
     work: np.ndarray  # the work of inputs and dissipation since the start, per row (0 if conservative)
     points: np.ndarray  # (rows, points, 3): the bodies' reference points, for animations
     solution: object  # solve_ivp's result, with dense output
+    multipliers: tuple[str, ...] = ()  # a constrained system's (the forces of its constraints)
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
@@ -314,7 +315,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     table = np.column_stack(columns)
     conservative = m == 0 and not np.any(power)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
-               _points(equations, values, q), solution)
+               _points(equations, values, q), solution, tuple(r.multiplier.name for r in model.constraints))
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:

@@ -74,11 +74,12 @@ class CModel:
     def outputs(self, function: str, arguments, sizes, params) -> tuple[int, list[np.ndarray]]:
         """(status, outputs) of NAME_function(arguments..., &params, outputs...): each output an
         array of its size (NULL for 0), NaN before the call, so an entry the function leaves unset
-        fails a test."""
+        fails a test. A float argument is passed as a double (the time t), the rest as arrays."""
         pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-        inputs = [np.ascontiguousarray(a, dtype=float) for a in arguments]
+        arrays = [a if isinstance(a, float) else np.ascontiguousarray(a, dtype=float) for a in arguments]
+        inputs = [ctypes.c_double(a) if isinstance(a, float) else pointer(a) for a in arrays]
         results = [np.full(size, np.nan) for size in sizes]
-        status = getattr(self.lib, f"{self.prefix}_{function}")(*map(pointer, inputs), ctypes.byref(params),
+        status = getattr(self.lib, f"{self.prefix}_{function}")(*inputs, ctypes.byref(params),
                                                                *[pointer(r) if r.size else None for r in results])
         return status, results
 

@@ -265,16 +265,23 @@ def test_bad_constraints_are_located(constraints, message, line, write_spec, run
     assert status == 2 and message in err and f"{path}:{line}:" in err, err
 
 
-@pytest.mark.parametrize("command", [("derive", "-f", "c", "-o", "out/"), ("derive", "--regressor"),
-                                     ("derive", "--steps"), ("linearize",)])
-def test_outputs_not_built_for_constraints_say_so(command, write_spec, run_cli, tmp_path, monkeypatch):
-    """Until each output has the multipliers, it refuses a constrained system (never equations
-    that silently leave them out)."""
-    monkeypatch.chdir(tmp_path)
+def test_the_regressor_of_a_constrained_system_says_it_is_not_built(write_spec, run_cli):
+    """(Its identification needs the multipliers or the projection S^T: never a regressor that
+    silently leaves them out.)"""
     path = write_spec(CARTESIAN_PENDULUM)
-    status, out, err = run_cli(command[0], path, *command[1:])
+    status, out, err = run_cli("derive", path, "--regressor")
     assert status == 2 and "of a system with constraints is not built yet" in err and f"{path}:8:" in err, err
-    assert not (tmp_path / "out").exists()
+
+
+def test_steps_show_the_constraints_and_their_forces(write_spec, run_cli):
+    status, out, err = run_cli("derive", write_spec(CARTESIAN_PENDULUM), "--steps")
+    assert status == 0, err
+    assert "(Lagrange's equations d/dt dL/dq' - dL/dq + dR/dq' = B u + A^T lambda)" in out
+    assert "The constraints:\n  phi1 = -l^2 + x^2 + y^2\n" in out
+    assert "2*lambda_rod*x = m*x''" in out and "2*lambda_rod*y = m*(g + y'')" in out
+    status, out, err = run_cli("derive", write_spec(KNIFE_EDGE), "--steps", "-f", "latex")
+    assert status == 0, err
+    assert r"(A \dot{q} + b)_{1} &= " in out and r"\lambda_{\mathrm{edge}} \sin" in out
 
 
 # -- generated Python and simulate -----------------------------------------------------------------
@@ -342,8 +349,10 @@ def test_simulate_keeps_the_four_bar_on_its_closure(write_spec, run_cli, tmp_pat
     """10 s of the conservative four-bar from its crank angle alone: the closure within 1e-9 and
     the energy within 1e-8 (measured 4e-13 and 2e-12), the multipliers in the CSV."""
     path = write_spec(FOUR_BAR)
-    status, _, err = run_cli("simulate", path, "--initial", "q1=1.0", "--duration", "10", "-o", tmp_path / "run.csv")
+    status, _, err = run_cli("simulate", path, "--initial", "q1=1.0", "--duration", "10", "-o", tmp_path / "run.csv",
+                             "--plot", tmp_path / "run.png")
     assert status == 0, err
+    assert (tmp_path / "run.png").read_bytes().startswith(b"\x89PNG")  # with the multipliers' panel
     run = np.genfromtxt(tmp_path / "run.csv", delimiter=",", names=True)
     l1, l2, l3, d = 0.4, 1.0, 0.8, 0.9
     q1, q2, q3 = run["q1"], run["q2"], run["q3"]
@@ -372,6 +381,9 @@ def test_check_of_a_constrained_system(write_spec, run_cli):
     assert out.startswith("four_bar: 1 degree of freedom (q1, q2, q3 under 2 constraint equations")
     assert "ok    constraints independent (rank A = 2) at 20 assembled states" in out
     assert "ok    D positive definite on the null space of A at 20 assembled states" in out
+    assert "ok    energy balance dE/dt = q'^T (B u - F) (the multipliers do no work) at 20 assembled states" in out
+    status, out, err = run_cli("check", write_spec(DRIVEN_PIVOT))
+    assert status == 0 and "ok    energy balance dE/dt = q'^T (B u - F) + the moving constraints' work" in out, out + err
     status, out, _ = run_cli("check", write_spec(REDUNDANT))
     assert status == 1 and "the row of lambda_rod_2 depends on those of lambda_rod_1 (rank A = 1)" in out
     assert out.startswith("redundant: 2 degrees of freedom")
@@ -594,3 +606,222 @@ def test_a_spatial_closed_chain_stays_closed_and_keeps_its_energy(write_spec, ru
     assert np.abs(energy - energy[0]).max() < 1e-8 * np.abs(energy).max()
     assert np.ptp(run["q1"]) > 0.1  # it moved
     assert {"lambda_pin_x", "lambda_pin_y", "lambda_pin_z"} <= set(run.dtype.names)
+
+
+# -- generated C ---------------------------------------------------------------------------------
+
+KNIFE_EDGE = """
+    name: knife_edge
+    coordinates: [x, y, theta]
+    parameters: {m: 2.0, J: 0.3}
+    bodies:
+      sled: {mass: m, com: [x, y], angle: theta, inertia: J}
+    constraints:
+      - {name: edge, velocity: [-sin(theta)*dot(x) + cos(theta)*dot(y)]}
+"""
+
+DRIVEN_PIVOT = """
+    name: driven_pivot
+    coordinates: [x, y]
+    parameters: {m: 1.0, l: 0.5, g: 9.81, a: 0.1, w: 3.0}
+    bodies:
+      bob: {mass: m, com: [x, y]}
+    gravity: [0, -g]
+    constraints:
+      - {name: rod, holonomic: [(x - a*sin(w*t))**2 + y**2 - l**2]}
+"""
+
+
+def _both(write_spec, text, tmp_path):
+    """The generated Python and the generated C (compiled) of one description."""
+    from generated import CModel, import_python
+    from lagrangegen.derive import derive_for_code
+    equations = derive_for_code(load_spec(write_spec(text)))
+    return import_python(equations, tmp_path), CModel(equations, tmp_path)
+
+
+@pytest.mark.parametrize("text", [FOUR_BAR, SLIDER_CRANK, KNIFE_EDGE, DRIVEN_PIVOT, FIVE_BAR,
+                                  SPATIAL_CHAIN.format(name="chain", extra="""    constraints:
+      - {name: pin, loop: {a: {body: l4, point: [0.2, 0, 0]}, b: {body: world, point: [0.3, 0.2, 0.1]}}}
+""")], ids=["four_bar", "slider_crank", "knife_edge", "driven_pivot", "five_bar", "spatial_loop"])
+def test_the_generated_c_equals_the_python(text, write_spec, tmp_path):
+    """Every constrained function of the C against the Python at random states (the Python's own
+    tests compare it with independent references): the constraint functions with their time,
+    constrained_dynamics with and without Baumgarte's terms, forward_dynamics, assemble and project."""
+    module, c = _both(write_spec, text, tmp_path)
+    n, k = c.n, len(module.CONSTRAINTS)
+    p = c.params()
+    rng = np.random.default_rng(12)
+    for _ in range(4):
+        q, qd, u, t = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), rng.uniform(-1, 1, c.m), float(rng.uniform(0, 2))
+        for name, arguments, size in [("constraint", [q, t], k), ("constraint_jacobian", [q, t], k * n),
+                                      ("constraint_rate", [q, qd, t], k), ("constraint_bias", [q, qd, t], k)]:
+            _, out = c.call(name, arguments, size, p)
+            assert np.allclose(out, np.ravel(getattr(module, name)(*arguments[:-1], t=t)), rtol=1e-12, atol=1e-12)
+        for gains in [(), (2.0, 3.0)]:
+            status, (qdd, lam) = c.outputs("constrained_dynamics_baumgarte" if gains else "constrained_dynamics",
+                                           [q, qd, u, t, *map(float, gains)], (n, k), p)
+            expected_qdd, expected_lam = module.constrained_dynamics(q, qd, u, t=t, alpha=gains[0] if gains else 0.0,
+                                                                     beta=gains[1] if gains else 0.0)
+            assert status == 0
+            assert np.allclose(qdd, expected_qdd, rtol=1e-9, atol=1e-9) and np.allclose(lam, expected_lam, rtol=1e-9,
+                                                                                       atol=1e-9)
+        status, qdd = c.call("forward_dynamics", [q, qd, u], n, p)
+        assert status == 0 and np.allclose(qdd, module.forward_dynamics(q, qd, u), rtol=1e-9, atol=1e-9)
+        try:
+            expected_q, expected_qd = module.project(q, qd, t=t)
+        except ValueError:
+            continue  # no configuration near this guess: the C says so too
+        status, (q_out, qd_out) = c.outputs("project", [q, qd, t], (n, n), p)
+        assert status == 0
+        assert np.abs(module.constraint(q_out, t=t)).max() < 1e-11
+        assert np.abs(module.constraint_rate(q_out, qd_out, t=t)).max() < 1e-10
+        assert np.allclose(q_out, expected_q, atol=1e-8) and np.allclose(qd_out, expected_qd, atol=1e-8)
+        status, (assembled, residual) = c.outputs("assemble", [q, t], (n, 1), p)
+        assert status == 0 and residual[0] <= 1e-12
+        kept = list(module.INDEPENDENT)
+        assert np.array_equal(assembled[kept], q[kept]) and np.abs(module.constraint(assembled, t=t)).max() < 1e-11
+
+
+def test_the_c_status_says_what_went_wrong(write_spec, tmp_path):
+    """Never a NaN: redundant constraints are CONSTRAINTS_SINGULAR, a coupler too short to close
+    NOT_ASSEMBLED (with the residual), D singular D_NOT_POSITIVE_DEFINITE."""
+    (tmp_path / "redundant").mkdir()
+    _, c = _both(write_spec, REDUNDANT, tmp_path / "redundant")
+    status, _ = c.outputs("constrained_dynamics", [[0.0, 0.0, -1.0], [0.1, 0.0, 0.0], [], 0.0], (3, 2), c.params())
+    assert status == -2
+    status, (q, residual) = c.outputs("assemble", [[0.1, 0.0, -1.2], 0.0], (3, 1), c.params())
+    assert status == 0 and residual[0] <= 1e-12 and abs(np.linalg.norm(q) - 1.0) < 1e-12  # redundant rows: no harm
+    status, _ = c.outputs("project", [[0.1, 0.0, -1.0], [0.1, 0.0, 0.0], 0.0], (3, 3), c.params())
+    assert status == -2  # but the rates' projection needs the rows independent
+    module, c = _both(write_spec, FOUR_BAR + "    independent: [q1]\n", tmp_path)
+    status, (_, residual) = c.outputs("assemble", [[0.0, 3.0, 0.0], 0.0], (3, 1), c.params({"l2": 0.1}))
+    assert status == -3 and residual[0] > 0.1
+    status, _ = c.outputs("constrained_dynamics", [[0.1, 0.2, 0.3], [0.0] * 3, [], 0.0], (3, 2),
+                          c.params({"m1": 0.0, "m2": 0.0, "m3": 0.0}))
+    assert status == -1
+    header = next(tmp_path.glob("four_bar.h")).read_text()
+    assert "#define FOUR_BAR_NC 2" in header and "lambda = (lambda_closure_1, lambda_closure_2)" in header
+    assert "int four_bar_assemble(const double *q_guess, double t, const four_bar_params *p, double *q" in header
+
+
+# -- the reduced equations and linearize ------------------------------------------------------------
+
+def _reduced_rates(equations, reduced, values):
+    """(q, q_i', u, t) -> (q_i'', q'') from the reduced equations at the parameters `values`:
+    D_r nu' = B_r u - k_r - G_r - F_r with q' = S nu + s, w written in q'."""
+    model = equations.model
+    kept = [model.coordinates.index(x) for x in reduced.independent]
+    nu = sp.Matrix([model.velocities[k] for k in kept])
+    u = sp.Matrix([i.symbol for i in model.inputs])
+    t = sp.Symbol("t", real=True)
+    rates = reduced.S * nu + reduced.s
+    w = [reduced.w[model.coordinates.index(x)] for x in reduced.dependent]
+    forces = (reduced.B * u if model.inputs else sp.zeros(len(kept), 1)) - reduced.k - reduced.G - reduced.F
+    parts = [reduced.D, forces.xreplace(dict(zip(reduced.accelerations, w))), reduced.S, rates,
+             sp.Matrix(w)]
+    function = sp.lambdify([model.coordinates, list(nu), list(u), t],
+                           [p.xreplace(dict(zip(model.velocities, rates))).xreplace(values) for p in parts], "numpy")
+
+    def solve(q, nu_value, u_value=(), time=0.0):
+        D_r, f, S, qd, w_value = (np.array(x, dtype=float) for x in function(q, nu_value, u_value, time))
+        independent = np.linalg.solve(D_r, f.ravel())
+        qdd = S @ independent
+        qdd[[model.coordinates.index(x) for x in reduced.dependent]] += w_value.ravel()
+        return independent, qdd, qd.ravel()
+
+    return solve
+
+
+@pytest.mark.parametrize("text, independent", [(FOUR_BAR, ("q1",)), (SLIDER_CRANK, ("theta",)),
+                                               (FIVE_BAR, ("a1", "a2")), (KNIFE_EDGE, ("x", "theta")),
+                                               (DRIVEN_PIVOT, ("x",)), (CARTESIAN_PENDULUM, ("x",))],
+                         ids=["four_bar", "slider_crank", "five_bar", "knife_edge", "driven_pivot", "cartesian"])
+def test_the_reduced_equations_move_as_the_multiplier_equations(text, independent, write_spec, tmp_path):
+    """q'' of the reduced equations (in the independent coordinates the tool chose, the earliest
+    it can) equals the generated constrained_dynamics' (against LagrangesMethod above) at
+    consistent states, for holonomic, nonholonomic and moving constraints."""
+    from lagrangegen.derive.reduced import reduced_equations
+    equations = derive_for_people(load_spec(write_spec(text)))
+    reduced = reduced_equations(equations)
+    assert tuple(x.name for x in reduced.independent) == independent and reduced.chosen
+    values = {p.symbol: p.default for p in equations.model.parameters}
+    solve = _reduced_rates(equations, reduced, values)
+    module = _module(write_spec, text, tmp_path)
+    rng = np.random.default_rng(5)
+    n = len(equations.model.coordinates)
+    kept = [equations.model.coordinates.index(x) for x in reduced.independent]
+    tried = 0
+    for _ in range(40):
+        t = float(rng.uniform(0, 1))
+        try:
+            q = module.assemble(rng.uniform(-1.5, 1.5, n), t=t, keep=kept)
+        except ValueError:
+            continue
+        nu = rng.uniform(-1, 1, len(kept))
+        u = rng.uniform(-1, 1, len(equations.model.inputs))
+        independent_dd, qdd, qd = solve(q, nu, u, t)
+        assert np.abs(module.constraint_rate(q, qd, t=t)).max() < 1e-10  # q' = S nu + s keeps the constraints
+        expected, _ = module.constrained_dynamics(q, qd, u, t=t)
+        assert np.allclose(qdd, expected, rtol=1e-9, atol=1e-9), (qdd, expected)
+        tried += 1
+        if tried == 5:
+            break
+    assert tried == 5
+
+
+def test_the_four_bar_text_and_latex_show_its_one_reduced_equation(write_spec, run_cli):
+    path = write_spec(FOUR_BAR + "    independent: [q1]\n")
+    status, out, err = run_cli("derive", path)
+    assert status == 0, err
+    assert "The reduced equations in the independent coordinates q1;" in out and "nu = (q1')" in out
+    assert "S21 = -l1*sin(q1 - q3)/(l2*sin(q2 - q3))" in out and "Dr11 = " in out and "Gr1 = " in out
+    status, out, err = run_cli("derive", write_spec(FOUR_BAR), "-f", "latex")
+    assert status == 0, err
+    assert "chosen by lagrangegen" in out and r"D_r(q)\,\dot{\nu} + k_r + G_r(q) = 0" in out
+    assert (r"S_{21} &= - \frac{l_{1} \sin{\left(q_{1} - q_{3} \right)}}{l_{2} \sin{\left(q_{2} - q_{3} \right)}}"
+            in out)
+
+
+def test_linearize_of_a_constrained_system_is_in_its_independent_coordinates(write_spec, run_cli, tmp_path):
+    """The four-bar about a point on its closure, in (q1, q1'): f0 and A against central
+    differences of the generated constrained_dynamics along the constraint (q2, q3 assembled)."""
+    from lagrangegen.linearize import linearized
+    equations = derive_for_people(load_spec(write_spec(FOUR_BAR)))
+    found = linearized(equations, "q1=1.0, q2=0.5, q3=1.5, q1'=0.3")
+    assert [x.name for x in found.coordinates] == ["q1"] and found.A.shape == (2, 2)
+    module = _module(write_spec, FOUR_BAR, tmp_path)
+
+    def f(q1, w1):
+        q = module.assemble([q1, 0.5, 1.5], keep=[0])
+        A = module.constraint_jacobian(q)
+        qd = np.concatenate([[w1], np.linalg.solve(A[:, 1:], -A[:, :1] @ [w1])])
+        return module.constrained_dynamics(q, qd)[0][0]
+
+    h = 1e-6
+    expected = [(f(1.0 + h, 0.3) - f(1.0 - h, 0.3)) / (2 * h), (f(1.0, 0.3 + h) - f(1.0, 0.3 - h)) / (2 * h)]
+    A = np.array(found.A, dtype=float)
+    assert np.allclose(A[0], [0, 1]) and np.allclose(A[1], expected, rtol=1e-6, atol=1e-6)
+    assert np.isclose(float(found.drift[1]), f(1.0, 0.3), rtol=1e-12)
+    status, out, err = run_cli("linearize", write_spec(FOUR_BAR), "--at", "q1=1.0, q2=0.5, q3=1.5")
+    assert status == 0 and "x = (q1, q1')" in out and "In the independent coordinates (q1)" in out, out + err
+    status, _, err = run_cli("linearize", write_spec(FOUR_BAR), "--at", "q1=1.0, q2'=1")
+    assert status == 2 and "q2' follows from the constraints" in err
+    status, _, err = run_cli("linearize", write_spec(KNIFE_EDGE))
+    assert status == 2 and "velocity constraints is not built" in err
+
+
+def test_the_energy_balance_finds_rates_off_the_constraints(write_spec):
+    """The finding fails where it should: rates that break A q' = 0 let the multipliers work."""
+    from dataclasses import replace
+
+    from lagrangegen.check import TOLERANCE, _Numeric
+    from lagrangegen.check_constraints import assembled_states, energy_balance
+    equations = derive_for_people(load_spec(write_spec(FOUR_BAR)))
+    values = {p.symbol: p.default for p in equations.model.parameters}
+    rng = np.random.default_rng(1)
+    states = assembled_states(equations, values, rng.uniform(-2, 2, (6, 3)), rng.uniform(-1, 1, (6, 3)))
+    numeric = _Numeric(equations, values)
+    assert energy_balance(equations, values, states, numeric, TOLERANCE)[1]
+    name, ok, detail = energy_balance(equations, values, replace(states, qd=states.qd + 0.1), numeric, TOLERANCE)
+    assert not ok and "the multipliers do work" in detail

@@ -24,7 +24,7 @@ def _symbols(equations, *names):
 def test_the_cart_pole_about_upright_as_a_textbook_has_it():
     """D0 = [[M + m, m l], [m l, I + m l^2]] at theta = 0; dG/dtheta = -m g l; F = b x'."""
     eq = derive_for_people(load_spec(SPECS / "cart_pole.yaml"))
-    A, B, _, _ = linearized(eq, "theta=0, x=0")
+    A, B, *_ = linearized(eq, "theta=0, x=0")
     M, m, l, I, b, g = _symbols(eq, "M", "m", "l", "I", "b", "g")
     p = I * (M + m) + M * m * l**2  # det D0
     expected_A = sp.Matrix([[0, 0, 1, 0], [0, 0, 0, 1],
@@ -38,7 +38,7 @@ def test_the_cart_pole_about_upright_as_a_textbook_has_it():
 def test_the_inverted_double_pendulum():
     """Absolute angles from hanging: upright at pi; A's lower left is D0^-1 diag(g (m1 + m2) l1, g m2 l2)."""
     eq = derive_for_people(load_spec(SPECS / "double_pendulum.yaml"))
-    A, B, _, _ = linearized(eq, "theta1=pi, theta2=pi")
+    A, B, *_ = linearized(eq, "theta1=pi, theta2=pi")
     m1, m2, l1, l2, g = _symbols(eq, "m1", "m2", "l1", "l2", "g")
     D0 = sp.Matrix([[l1**2 * (m1 + m2), l1 * l2 * m2], [l1 * l2 * m2, l2**2 * m2]])
     stiffness = sp.diag(g * (m1 + m2) * l1, g * m2 * l2)
@@ -54,7 +54,7 @@ def test_linearize_equals_central_differences_of_forward_dynamics(path, tmp_path
     module = import_python(code_equations_of(path), tmp_path)
     n, m = len(eq.model.coordinates), len(eq.model.inputs)
     point = ", ".join(f"{q.name}=pi/{k + 2}" for k, q in enumerate(eq.model.coordinates))
-    A, B, _, _ = linearized(eq, point)
+    A, B, *_ = linearized(eq, point)
     values = {p.symbol: p.default for p in eq.model.parameters}
     A, B = (np.array(M.xreplace(values).evalf(), dtype=float).reshape(M.shape) for M in (A, B))
     q0 = np.array([np.pi / (k + 2) for k in range(n)])

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import Assignment, CodeNames, Output, Routine, coordinate_parents, routines
+from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, composes_linearize, coordinate_parents,
+                                   routines)
 from lagrangegen.emit.functions import COMPOSED
-from lagrangegen.emit.header import header_facts, identification_facts
+from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
 
@@ -28,8 +29,8 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
         functions=[_function(r) for r in made],
-        linearize=({"doc": COMPOSED["linearize"].c_doc} if any(r.name == "inverse_dynamics_derivatives" for r in made)
-                   else None),
+        linearize={"doc": COMPOSED["linearize"].c_doc} if composes_linearize(equations, made) else None,
+        constraints=constraint_facts(equations),
         **_elimination(coordinate_parents(equations)),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
@@ -83,11 +84,13 @@ def _function(routine: Routine) -> dict:
     return {
         "name": routine.name,
         "arguments": arguments,
+        # the time t is one number; the vectors are arrays
+        "declarations": ["double t" if a == "t" else f"const double *{a}" for a in arguments],
+        "inputs": [(local, "t" if argument == "t" else f"{argument}[{index}]") for local, argument, index in routine.inputs],
         "results": declared.results,
         "doc": declared.c_doc,
         "solves": declared.solves,
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
-        "inputs": routine.inputs,
         "parameters": routine.parameters,
         "zeros": zeros,
         "cleared": cleared,

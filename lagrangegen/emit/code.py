@@ -231,6 +231,13 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
     return tuple(chosen)
 
 
+def composes_linearize(equations: Equations, made) -> bool:
+    """Whether the templates write `linearize` (from the derivatives of inverse dynamics, so in
+    the recursive formulation): not with constraints, whose linearization is in the independent
+    coordinates (the `linearize` command)."""
+    return not equations.model.constraints and any(r.name == "inverse_dynamics_derivatives" for r in made)
+
+
 def _plan(equations: Equations, names: CodeNames, identification: bool):
     """(equations, [(generated function, {output: engine matrix} or None)] one for each generated
     function (emit/functions.py) in its order, None where these equations do not give it; the
@@ -261,6 +268,7 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
         "F": {"F": F},
         "B": {"B": B},
         "forward_dynamics": {"D": upper, "rhs": rhs},
+        "unconstrained_forward_dynamics": {"D": upper, "rhs": rhs},  # its name where there are constraints
         "inverse_dynamics": {"tau": tau},
         "energy": {"T": E.Matrix([kinetic]), "V": E.Matrix([to_engine(model.potential) + model.weights])},
     }

@@ -7,7 +7,7 @@ expressions in code.py. Pure data: the description's checks import it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 
 @dataclass(frozen=True)
@@ -143,6 +143,16 @@ CONSTRAINT_FUNCTIONS = (
 )
 
 
+# With constraints, forward_dynamics is theirs (written in the templates from the functions above);
+# the accelerations without them keep this name.
+UNCONSTRAINED_FORWARD_DYNAMICS = replace(
+    next(f for f in FUNCTIONS if f.name == "forward_dynamics"), name="unconstrained_forward_dynamics",
+    python_doc="Accelerations q'' without the constraints, solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"
+               "    Raises ValueError where D(q) is not positive definite.",
+    c_doc="Accelerations qdd[NQ] without the constraints, solving D qdd = B u - C qd - G - F by an LDL^T\n"
+          " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
+          " * (qdd is then left unspecified).")
+
 COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
 
 
@@ -150,7 +160,9 @@ def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
                  constrained: bool = False) -> tuple[GeneratedFunction, ...]:
     """The generated functions of a system with these named frames (and, from the recursive
     formulation, the regressor and derivatives; with constraints, theirs), in order."""
-    return (FUNCTIONS + tuple(f for frame in frames for f in frame_functions(frame))
+    plain = tuple(UNCONSTRAINED_FORWARD_DYNAMICS if constrained and f.name == "forward_dynamics" else f
+                  for f in FUNCTIONS)
+    return (plain + tuple(f for frame in frames for f in frame_functions(frame))
             + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ())
             + (CONSTRAINT_FUNCTIONS if constrained else ()))
 

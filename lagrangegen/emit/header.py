@@ -8,6 +8,7 @@ from lagrangegen import __version__
 from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION
 from lagrangegen.derive import Equations
 from lagrangegen.derive.regressor import BASE_TOLERANCE
+from lagrangegen.model.constraints import TIME
 
 
 def header_facts(equations: Equations) -> dict:
@@ -32,3 +33,18 @@ def identification_facts(equations: Equations) -> dict | None:
         return None
     return {"names": found.names, "kept": base.kept, "base_names": base.names, "states": base.states,
             "tolerance": BASE_TOLERANCE, "combination": [[repr(float(k)) for k in row] for row in base.combination]}
+
+
+def constraint_facts(equations: Equations) -> dict | None:
+    """What the templates' constrained functions need (None: no constraints): the multipliers,
+    which rows are holonomic (the others velocity rows), the coordinates `assemble` keeps."""
+    model = equations.model
+    if not model.constraints:
+        return None
+    holonomic = [k for k, r in enumerate(model.constraints) if r.holonomic]
+    n = len(model.coordinates)
+    return {"multipliers": [r.multiplier.name for r in model.constraints], "holonomic": holonomic,
+            "independent": list(model.independent), "c": len(model.constraints),
+            "free": [k for k in range(n) if k not in model.independent],
+            "timed": any(r.residual is not None and r.residual.has(TIME) or r.rest.has(TIME) or
+                         any(a.has(TIME) for a in r.row) for r in model.constraints)}

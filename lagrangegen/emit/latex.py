@@ -10,7 +10,7 @@ from sympy.printing.latex import LatexPrinter
 
 from lagrangegen.derive import Equations
 from lagrangegen.emit.header import header_facts
-from lagrangegen.emit.presentation import Block, presented
+from lagrangegen.emit.presentation import Block, presented, reduced_facts
 from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.templating import render
@@ -33,8 +33,18 @@ TITLES = {
     "phi": r"Holonomic constraints $\varphi(q,t) = 0$:",
     "A": r"Constraint Jacobian $A(q,t)$, a row per multiplier:",
     "bias": r"Constraint bias $\gamma = \dot{A}\,\dot{q}$ and the time terms, so that $A\,\ddot{q} + \gamma = 0$:",
+    "S": r"Rates from the independent ones, $\dot{q} = S(q)\,\nu + s$:",
+    "s": r"The rates' offset $s$ (terms without rates, and time):",
+    "w": r"The dependent accelerations at $\dot{\nu} = 0$, $w = -A_d^{-1} \gamma$ (with $\dot{q}_d$ from $S$):",
+    "Dr": r"Reduced inertia matrix $D_r = S^{T} D S$, symmetric:",
+    "kr": r"Reduced velocity terms $k_r = S^{T} (D w + C \dot{q})$:",
+    "Gr": r"Reduced gravity and spring forces $G_r = S^{T} G$:",
+    "Fr": r"Reduced dissipative forces $F_r = S^{T} F$:",
+    "Br": r"Reduced input matrix $B_r = S^{T} B$:",
 }
-_LETTERS = {"phi": r"\varphi", "bias": r"\gamma"}  # a block's entries' letter, where not its symbol lower-cased
+# a block's entries' letter, where not its symbol lower-cased
+_LETTERS = {"phi": r"\varphi", "bias": r"\gamma", "S": "S", "Dr": "d^{r}", "kr": "k^{r}", "Gr": "g^{r}", "Fr": "f^{r}",
+            "Br": "b^{r}"}
 
 
 class _Printer(LatexPrinter):
@@ -219,7 +229,8 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
     count = block.shape[0] * block.shape[1]
     shown = sum(2 if block.symbol == "D" and e.row != e.column else 1 for e in block.entries)
     letter = _LETTERS.get(block.symbol, block.symbol.lower())
-    others = f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in ("D", "C", "B", "A") else f"{letter}_{{i}}"
+    others = (f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in ("D", "C", "B", "A", "S", "Dr", "Br")
+              else f"{letter}_{{i}}")
     return {"symbol": block.symbol, "title": TITLES[block.symbol], "displays": _in_displays(rows), "others": others,
             "others_zero": 0 < shown < count, "all_zero": not block.entries, "empty": count == 0}
 
@@ -252,6 +263,8 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
             partial = (rf"\frac{{\partial L}}{{\partial {_dotted(x.name, 1)}}}" if row.kind != "dq"
                        else rf"\frac{{\partial L}}{{\partial {names[x]}}}")
             return (r"\frac{d}{dt}" + partial) if row.kind == "dp" else partial
+        if row.kind in ("phi", "rate"):
+            return (r"\varphi_{" if row.kind == "phi" else r"(A \dot{q} + b)_{") + row.subject + "}"
         return f"T_{{{body(row.subject)}}}" if row.kind == "T_body" else row.kind
 
     def vector(row, axis):
@@ -295,6 +308,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         right_side=(r"B(q)\,u" if u else "0") if not model.constraints else
                    (r"B(q)\,u + " if u else "") + r"A(q,t)^{T} \lambda",
         multipliers=symbols([r.multiplier for r in model.constraints]),
+        reduced=reduced_facts(shown.reduced, printer.doprint, lambda x: _dotted(x.name, 1)),
         listed=_in_displays([{"label": label, "lines": _listed(names, end)}
                              for label, names, end in (("q", q, "," if u else "."), ("u", u, ".")) if names]),
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],

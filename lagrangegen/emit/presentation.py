@@ -11,6 +11,7 @@ import sympy as sp
 from lagrangegen.derive import Equations
 from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
+from lagrangegen.derive.reduced import ReducedEquations, reduced_equations
 from lagrangegen.model.constraints import constraint_matrices
 from lagrangegen.progress import no_progress
 
@@ -37,6 +38,24 @@ class Presentation:
     blocks: tuple[Block, ...]
     # (name, (x, y, z)): the named frames' origins in world axes, in the expanded formulation
     frames: tuple[tuple[str, tuple[sp.Expr, ...]], ...] = ()
+    reduced: ReducedEquations | None = None  # a constrained system's, where they are shown (its blocks follow)
+
+
+# The reduced equations of constrained systems are shown up to this size (their entries are
+# brought to lowest terms one by one: seconds for the four-bar)
+REDUCED_UP_TO = 4
+
+
+def _reduced(equations: Equations):
+    model = equations.model
+    if not model.constraints or equations.formulation != "expanded" or len(model.coordinates) > REDUCED_UP_TO:
+        return None, {}
+    reduced = reduced_equations(equations)
+    if reduced is None:
+        return None, {}
+    shown = {"S": reduced.S, "s": reduced.s, "w": reduced.w, "Dr": reduced.D, "kr": reduced.k, "Gr": reduced.G,
+             "Fr": reduced.F, "Br": reduced.B}
+    return reduced, {k: M for k, M in shown.items() if k not in ("s", "Fr") or any(e != 0 for e in M)}
 
 
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
@@ -50,7 +69,10 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
         named_quantities, meanings, matrices = shown.quantities, shown.meanings, shown.matrices
     shown_constraints = constraint_matrices(model)
     matrices = {**matrices, **{k: shown_constraints[k] for k in ("phi", "A", "bias") if k in shown_constraints}}
-    upper = {"D"}  # of D, symmetric, the upper triangle
+    step("the reduced equations")
+    reduced, reduced_blocks = _reduced(equations)
+    matrices.update(reduced_blocks)
+    upper = {"D", "Dr"}  # of D, symmetric, the upper triangle
     places = {symbol: [(i, j) for i in range(M.shape[0]) for j in range(M.shape[1])
                        if M[i, j] != 0 and (symbol not in upper or j >= i)] for symbol, M in matrices.items()}
     total = len(named_quantities) + sum(map(len, places.values()))
@@ -70,10 +92,10 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
               "G": "Gravity and spring forces G(q) = dV/dq", "F": "Dissipative forces F(q, q') = dR/dq'",
               "B": "Input matrix B(q)", "phi": "Holonomic constraints phi(q, t) = 0",
               "A": "Constraint Jacobian A(q, t), a row per multiplier", "bias": "Constraint bias A' q' + time terms "
-              "(A q'' + bias = 0)"}
+              "(A q'' + bias = 0)", **REDUCED_TITLES}
     blocks = []
     for symbol, M in matrices.items():
-        vector = symbol in ("G", "F", "phi", "bias")
+        vector = symbol in VECTORS
         entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities))
                         for i, j in places[symbol])
         blocks.append(Block(symbol, titles[symbol], entries, M.shape))
@@ -81,4 +103,22 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
     if equations.formulation == "expanded":  # (large systems' frame positions are read in the code)
         frames = tuple((frame.name, tuple(tidy(model.symbols.to_sympy(e)) for e in frame.position))
                        for frame in model.frames)
-    return Presentation(quantities, meanings, tuple(blocks), frames)
+    return Presentation(quantities, meanings, tuple(blocks), frames, reduced)
+
+
+VECTORS = ("G", "F", "phi", "bias", "s", "w", "kr", "Gr", "Fr")
+REDUCED_TITLES = {
+    "S": "Rates from the independent ones, q' = S(q) nu + s", "s": "The rates' offset s (terms without rates, time)",
+    "w": "The dependent accelerations at nu' = 0, w = -A_d^-1 bias (q_d' from S)",
+    "Dr": "Reduced inertia matrix Dr = S^T D S, symmetric", "kr": "Reduced velocity terms kr = S^T (D w + C q')",
+    "Gr": "Reduced gravity and spring forces Gr = S^T G", "Fr": "Reduced dissipative forces Fr = S^T F",
+    "Br": "Reduced input matrix Br = S^T B"}
+
+
+def reduced_facts(reduced, name, rate) -> dict | None:
+    """What the templates say of the reduced equations, the names written by `name` and `rate`."""
+    if reduced is None:
+        return None
+    return {"independent": ", ".join(map(name, reduced.independent)), "dependent": ", ".join(map(name, reduced.dependent)),
+            "rates": ", ".join(map(rate, reduced.independent)), "chosen": reduced.chosen,
+            "friction": any(e != 0 for e in reduced.F)}

@@ -8,9 +8,9 @@ both and call their functions through the namespace `fn` chosen on entry.
 from __future__ import annotations
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import Assignment, CodeNames, Routine, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Routine, composes_linearize, routines
 from lagrangegen.emit.functions import COMPOSED
-from lagrangegen.emit.header import header_facts, identification_facts
+from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
 
@@ -27,13 +27,8 @@ def render_python(equations: Equations) -> str:
     made = routines(equations, names)
     c = len(model.constraints)
     functions = [_function(r, n, m, c) for r in made]
-    if c:  # the accelerations without the constraints keep a name of their own; forward_dynamics keeps them
-        for f in functions:
-            if f["name"] == "forward_dynamics":
-                f["name"] = "unconstrained_forward_dynamics"
-                f["doc"] = f["doc"].replace("Accelerations q''", "Accelerations q'' without the constraints,")
     linearize = ({"doc": COMPOSED["linearize"].python_doc.format(n=n, m=m, n2=2 * n)}
-                 if any(r.name == "inverse_dynamics_derivatives" for r in made) else None)
+                 if composes_linearize(equations, made) else None)
     called = sorted(set().union(*(f["called"] for f in functions)))
     return render(
         "python/module.py.j2",
@@ -50,18 +45,8 @@ def render_python(equations: Equations) -> str:
         one_state={f: _ONE_STATE.get(f, f"math.{f}") for f in called},
         batch={f: _BATCH.get(f, f"np.{f}") for f in called},
         uses_math=any(_ONE_STATE.get(f, "math.").startswith("math.") for f in called),
-        constraints=_constraint_facts(model),
+        constraints=constraint_facts(equations),
     )
-
-
-def _constraint_facts(model) -> dict | None:
-    """What the template's constrained functions need: the multipliers, which rows are
-    holonomic, the coordinates `assemble` keeps."""
-    if not model.constraints:
-        return None
-    return {"multipliers": [r.multiplier.name for r in model.constraints],
-            "holonomic": [k for k, r in enumerate(model.constraints) if r.holonomic],
-            "independent": list(model.independent), "c": len(model.constraints)}
 
 
 def _function(routine: Routine, n: int, m: int, c: int = 0) -> dict:

@@ -23,8 +23,10 @@ MAX_COORDINATES = 4
 
 @dataclass(frozen=True)
 class Row:
-    kind: str  # "position", "velocity", "angular", "T_body", "T", "V", "R", "L", "p", "dp", "dq", "EL"
-    subject: str  # the body's or coordinate's name ("" for T, V, R, L)
+    # "position", "velocity", "angular", "T_body", "T", "V", "R", "L", "p", "dp", "dq", "EL",
+    # "phi" and "rate" (a holonomic and a velocity constraint's row)
+    kind: str
+    subject: str  # the body's or coordinate's name ("" for T, V, R, L; a constraint row's number)
     value: sp.Expr  # (for "EL": the left side; the right side is `right`)
     right: sp.Expr | None = None
 
@@ -76,6 +78,13 @@ def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
     steps += [Step("Energies", tuple(energies) + tuple(totals)), Step("The Lagrangian", (Row("L", "", tidy(lagrangian)),))]
     inputs = sp.Matrix([u.symbol for u in model.inputs]) if model.inputs else None
     forces = equations.B * inputs if inputs is not None else sp.zeros(n, 1)
+    if model.constraints:  # each row's multiplier pushes along its row of A: A^T lambda joins the forces
+        steps.append(Step("The constraints", tuple(
+            Row("phi", str(k), tidy(r.residual)) if r.holonomic else
+            Row("rate", str(k), tidy(sum((a * v for a, v in zip(r.row, qd)), r.rest)))
+            for k, r in enumerate(model.constraints, start=1))))
+        forces += sp.Matrix([sum((r.row[i] * r.multiplier for r in model.constraints), sp.Integer(0))
+                             for i in range(n)])
     for i, (x, v) in enumerate(zip(q, qd)):
         momentum = sp.diff(lagrangian, v)
         derivative = rate(momentum) + sum((sp.diff(momentum, a) * b for a, b in zip(qd, qdd)), sp.Integer(0))

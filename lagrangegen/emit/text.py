@@ -8,7 +8,7 @@ from sympy.printing.str import StrPrinter
 from lagrangegen.derive import Equations
 from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.errors import SpecError
-from lagrangegen.emit.presentation import presented
+from lagrangegen.emit.presentation import presented, reduced_facts
 from lagrangegen.emit.readable import DIGITS, decimal_text, decimals
 from lagrangegen.emit.templating import render
 from lagrangegen.progress import no_progress
@@ -62,7 +62,7 @@ def _fitted(text: str) -> str:
 
 
 _TEXT_LABELS = {"T_body": "T_{s}", "T": "T", "V": "V", "R": "R", "L": "L", "p": "dL/d{s}'",
-                "dp": "d/dt dL/d{s}'", "dq": "dL/d{s}"}
+                "dp": "d/dt dL/d{s}'", "dq": "dL/d{s}", "phi": "phi{s}", "rate": "(A q' + b){s}"}
 _TEXT_VECTORS = {"position": "{axis}_{s}", "velocity": "{axis}_{s}'", "velocity_axes": "v{axis}_{s} (in its frame's axes)",
                  "angular": "w{axis}_{s} (in its own axes)"}
 
@@ -94,7 +94,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
     shown = presented(equations, digits, step)
     derivation = [{"title": s["title"], "lines": [t for label, value in s["rows"] for t in line(label, value)]}
                   for s in (_text_steps(equations, digits) if steps else [])]
-    blocks = [{"title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
+    blocks = [{"symbol": b.symbol, "title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
                "empty": b.shape[0] * b.shape[1] == 0} for b in shown.blocks]
     return _fitted(render(
         "text/equations.txt.j2",
@@ -109,6 +109,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
                     for p in model.parameters],
         multipliers=[r.multiplier.name for r in model.constraints],
+        reduced=reduced_facts(shown.reduced, lambda x: x.name, lambda x: x.name + "'"),
     ))
 
 
