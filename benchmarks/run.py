@@ -1,6 +1,6 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
-    python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification]
+    python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -25,7 +25,13 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      end to end, the operations of inverse dynamics (Newton-Euler), the regressor and the
      inverse dynamics' derivatives, and the generated C per call of inverse dynamics, the regressor
      and linearize next to Pinocchio's C++ rnea, computeJointTorqueRegressor and
-     computeABADerivatives.
+     computeABADerivatives;
+  7. constrained mechanisms (`--constraints`: this section alone): the four-bar, the slider-crank,
+     the five-bar and the Delta-like robot of specs/: `derive --format c` end to end, and the
+     generated C constrained_dynamics per call at states on the constraints, next to Pinocchio's
+     C++ constraintDynamics (3-D point constraints, g++ -O2) on the same mechanisms and states,
+     and next to a numpy KKT solve of our own D, C, G, A and bias (for the slider-crank, in
+     absolute coordinates, which Pinocchio's joints do not express).
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -292,6 +298,19 @@ HARNESS = HARNESS_START + """
 }}
 """
 
+# Section 7: the constrained accelerations and multipliers, per call (zero inputs, t = 0).
+CONSTRAINED_HARNESS = HARNESS_START + """
+    static double qdd[{NAME}_NQ], lambda[{NAME}_NC];
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        sink += {name}_constrained_dynamics(q[s], qd[s], u, 0.0, &p, qdd, lambda) + qdd[0] + lambda[0]; }}
+    double t1 = now(), calls = (double)repeat * count;
+    printf("%.6e %g\\n", (t1 - t0) / calls, sink);
+    return 0;
+}}
+"""
+CONSTRAINED = ("four_bar", "slider_crank", "five_bar", "delta")  # section 7's, from specs/
+
 # Section 6: inverse dynamics, the regressor and linearize, per call (qdd of a state: the next
 # state's qd, as the Pinocchio timing takes it).
 IDENTIFICATION_HARNESS = HARNESS_START + """
@@ -378,14 +397,19 @@ def built_pinocchio_timing(cpp: tuple[subprocess.Popen, Path] | None) -> Path | 
 def build_pinocchio_timing(folder: Path, native: bool = False) -> tuple[subprocess.Popen, Path] | None:
     """Start g++ -O2 on benchmarks/pinocchio_timing.cpp (header-only Pinocchio takes minutes);
     `native`: with -march=native, as section 6 compiles our C a second time."""
+    binary = folder / ("pinocchio_timing_native" if native else "pinocchio_timing")
+    build = _pinocchio_build("pinocchio_timing.cpp", binary, native)
+    return None if build is None else (build, binary)
+
+
+def _pinocchio_build(source: str, binary: Path, native: bool, flags=()) -> subprocess.Popen | None:
+    """g++ -O2 of benchmarks/SOURCE against the `pin` wheel's headers, started (None: no headers)."""
     prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include"
     if not (prefix / "pinocchio").is_dir() or not (prefix / "eigen3").is_dir():
         return None
-    binary = folder / ("pinocchio_timing_native" if native else "pinocchio_timing")
-    command = ["g++", "-O2", *(["-march=native"] if native else []), "-std=c++17", *PINOCCHIO_DEFINES,
-               "-I", str(prefix), "-I", str(prefix / "eigen3"),
-               str(ROOT / "benchmarks" / "pinocchio_timing.cpp"), "-o", str(binary)]
-    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True), binary
+    command = ["g++", "-O2", *(["-march=native"] if native else []), "-std=c++17", *PINOCCHIO_DEFINES, *flags,
+               "-I", str(prefix), "-I", str(prefix / "eigen3"), str(ROOT / "benchmarks" / source), "-o", str(binary)]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
 def write_pinocchio_model(model, path: Path) -> None:
@@ -467,11 +491,15 @@ def main() -> None:
     parser.add_argument("--people", action="store_true", help="only section 5 (text, LaTeX, check, start-up)")
     parser.add_argument("--identification", action="store_true",
                         help="only section 6 (inverse dynamics, regressor, linearize; builds Pinocchio's C++)")
+    parser.add_argument("--constraints", action="store_true",
+                        help="only section 7 (constrained mechanisms; builds Pinocchio's C++ constraintDynamics)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
         return reference_derivation(*options.reference)
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
+    if options.constraints:
+        return constrained(work, options.quick)
     limit = 30 if options.quick else 120  # seconds for each reference derivation
     cpp = None if options.quick or options.no_pinocchio_cpp or options.people else build_pinocchio_timing(work)
     cpp_native = None if cpp is None else build_pinocchio_timing(work, native=True)  # (section 6)
@@ -588,6 +616,91 @@ def main() -> None:
     for_people([(label, path) for label, path in systems if label in PEOPLE], work, options.quick)
     identification([(label, path) for label, path in systems if label in IDENTIFICATION], work, (cpp, cpp_native),
                    options.quick)
+
+
+def constrained(work: Path, quick: bool) -> None:
+    """Section 7: the constrained mechanisms of specs/, derived, then their C per call next to
+    Pinocchio's C++ constraintDynamics and a numpy KKT solve, at states on the constraints."""
+    import importlib.util
+
+    from lagrangegen.examples import pinocchio_mechanism
+    print("== 7. Constrained mechanisms: derive --format c, and constrained_dynamics per call ==")
+    print(f"{'system':13} {'n':>3} {'c':>3} {'derive C [s]':>12} {'C [us]':>8} {'pin C++ [us]':>12} {'C/pin':>6}"
+          f" {'numpy KKT [us]':>14} {'C/KKT':>7}")
+    binary = work / "pinocchio_constrained"
+    build = _pinocchio_build("pinocchio_constrained.cpp", binary, False, ["-Wno-deprecated-declarations"])
+    for label in CONSTRAINED:
+        path, folder = SPECS / f"{label}.yaml", work / label
+        folder.mkdir()
+        seconds_taken, _ = our_derivation(path, folder, 600)
+        module_path = folder / f"{label}.py"
+        subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(path), "--format", "python", "--output",
+                        str(module_path), "--no-cache"], check=True)
+        spec = importlib.util.spec_from_file_location(label, module_path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        states = _states_on_the_constraints(module, label, 64)
+        lines = [f"{len(states)} {len(module.COORDINATES)}"] + [" ".join(f"{x:.17g}" for x in (*q, *qd))
+                                                                 for q, qd in states]
+        (folder / "states.txt").write_text("\n".join(lines) + "\n")
+        repeat = 200 if quick else 5000
+        ours = harness_times(CONSTRAINED_HARNESS, label, folder, folder / "states.txt", repeat, 600)[0][0]
+        kkt = _numpy_kkt_time(module, states, 20 if quick else 200)
+        if label != "slider_crank":  # (absolute coordinates: no joints for Pinocchio)
+            model, loops, order = pinocchio_mechanism(path)
+            write_pinocchio_model(model, folder / "model.txt")
+            (folder / "loops.txt").write_text("".join(
+                f"{loop.joint1_id} {' '.join(map(repr, loop.joint1_placement.translation))} {loop.joint2_id} "
+                f"{' '.join(map(repr, loop.joint2_placement.translation))}\n" for loop in loops))
+            inverse = np.argsort(order)  # Pinocchio's order
+            (folder / "pin_states.txt").write_text("\n".join(
+                [lines[0]] + [" ".join(f"{x:.17g}" for x in (*np.asarray(q)[inverse], *np.asarray(qd)[inverse]))
+                              for q, qd in states]) + "\n")
+        print(f"{label:13} {len(module.COORDINATES):3} {len(module.CONSTRAINTS):3} {seconds(seconds_taken, 600):>12}"
+              f" {ours * 1e6:8.3f}", end="", flush=True)
+        pinocchio = _pinocchio_constrained_time(build, binary, folder, repeat) if label != "slider_crank" else None
+        print(f" {(pinocchio or float('nan')) * 1e6:12.3f} {ratio(ours, pinocchio):>6} {kkt * 1e6:14.1f}"
+              f" {ratio(ours, kkt):>7}", flush=True)
+    print("(states: 64 on the constraints, assembled from random guesses, rates projected; Pinocchio with proximal "
+          "settings 1e-12, mu 1e-12: a planar loop's z row is redundant in its 3-D point constraint)")
+
+
+def _states_on_the_constraints(module, label: str, count: int) -> list:
+    rng = np.random.default_rng(0)
+    n, states = len(module.COORDINATES), []
+    while len(states) < count:
+        guess = rng.uniform(-1, 1, n)
+        if label == "delta":  # the platform below the base, arms and forearms down
+            guess[:9], guess[9:] = rng.uniform(-0.3, 0.3, 9) + [0.5, 0, 0.6] * 3, [*rng.uniform(-0.05, 0.05, 2), -0.45]
+        try:
+            states.append(module.project(module.assemble(guess), rng.uniform(-1, 1, n)))
+        except ValueError:
+            continue
+    return states
+
+
+def _numpy_kkt_time(module, states, repeat: int) -> float:
+    """Seconds per state of solving [[D, -A^T], [A, 0]] [q'', lambda] = [-(C q' + G + F), -bias]
+    with numpy from the generated Python's D, C, G, F, A and bias, one state at a time."""
+    def solve(q, qd):
+        D, A = module.D(q), module.constraint_jacobian(q)
+        h = module.C(q, qd) @ qd + module.G(q) + module.F(q, qd)
+        n, c = D.shape[0], A.shape[0]
+        kkt = np.block([[D, -A.T], [A, np.zeros((c, c))]])
+        return np.linalg.solve(kkt, np.concatenate([-h, -module.constraint_bias(q, qd)]))
+    start = time.perf_counter()
+    for _ in range(repeat):
+        for q, qd in states[:8]:
+            solve(q, qd)
+    return (time.perf_counter() - start) / (repeat * 8)
+
+
+def _pinocchio_constrained_time(build, binary: Path, folder: Path, repeat: int) -> float | None:
+    if build is None or build.wait() != 0:
+        return None
+    out = subprocess.run([str(binary), str(folder / "model.txt"), str(folder / "loops.txt"),
+                          str(folder / "pin_states.txt"), str(repeat)], capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[0])
 
 
 def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: bool) -> None:

@@ -14,7 +14,8 @@ import numpy as np
 from lagrangegen.model.constraints import TIME, constraint_matrices, constraint_outputs
 from lagrangegen.numeric import Program
 
-ITERATIONS = 60
+ITERATIONS = 100
+MAX_STEP = 0.5  # of a Newton step in any coordinate
 RESIDUAL = 1e-11  # of an assembled configuration's holonomic equations
 RANK = 1e-9  # a singular value below this times the largest counts as zero
 
@@ -27,9 +28,11 @@ class ConstrainedStates:
     residual: float  # the smallest residual of a guess that did not converge (inf: all did)
 
 
-def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.ndarray) -> ConstrainedStates:
-    """The guesses (P x n) moved onto phi(q, 0) = 0 by Gauss-Newton (those that converge), their
-    rates onto A q' + b = 0 (the nearest, in the Euclidean metric)."""
+def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.ndarray,
+                     kept: tuple[int, ...] = ()) -> ConstrainedStates:
+    """The guesses (P x n) moved onto phi(q, 0) = 0 by Gauss-Newton on the coordinates not `kept`
+    (those that converge; each step at most MAX_STEP in any coordinate, so that a far guess does
+    not wander off), their rates onto A q' + b = 0 (the nearest, in the Euclidean metric)."""
     model = equations.model
     outputs = constraint_outputs(model)
     n, rows = len(model.coordinates), model.constraints
@@ -44,12 +47,15 @@ def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.nda
         return out[:, :c], out[:, c:c + c * n].reshape(-1, c, n), out[:, c + c * n:]
 
     q, qd = guesses.copy(), rates.copy()
+    moving = [k for k in range(n) if k not in kept]
     for _ in range(ITERATIONS):
         residual, jacobian, _ = evaluate(q, qd)
         if not holonomic:
             break
-        step = np.linalg.pinv(jacobian[:, holonomic, :]) @ residual[:, holonomic, None]
-        q = q - np.where(np.isfinite(step[..., 0]), step[..., 0], 0.0)
+        step = (np.linalg.pinv(jacobian[:, holonomic][..., moving]) @ residual[:, holonomic, None])[..., 0]
+        step = np.where(np.isfinite(step), step, 0.0)
+        longest = np.abs(step).max(axis=1, keepdims=True)
+        q[:, moving] -= step * np.minimum(1.0, MAX_STEP / np.maximum(longest, 1e-300))
     residual, jacobian, velocity = evaluate(q, qd)
     error = np.abs(residual[:, holonomic]).max(axis=1) if holonomic else np.zeros(len(q))
     ok = np.isfinite(error) & (error < RESIDUAL)

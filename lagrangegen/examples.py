@@ -286,3 +286,56 @@ def pinocchio_frame(model, data, q, v, name: str):
     pin.computeJointJacobians(model, data, q)
     jacobian = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED).reshape(6, model.nv)  # (6,) where nv = 1
     return placement.translation.copy(), placement.rotation.copy(), jacobian.copy(), acceleration.copy()
+
+
+def _rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """URDF's fixed-axis roll-pitch-yaw: Rz(yaw) Ry(pitch) Rx(roll)."""
+    c, s = np.cos(pitch), np.sin(pitch)
+    return rot("z", yaw) @ np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]) @ rot("x", roll)
+
+
+def pinocchio_mechanism(path):
+    """Pinocchio's model of the bodies on revolute and prismatic joints in `path` (each body's
+    frame its joint's: URDF's meaning), with its loops as 3-D point constraints between the
+    joints (RigidConstraintModel, world axes). Returns (model, constraint models, order): q of
+    ours = q_pinocchio[order] (Pinocchio orders the joints as they are added, parents first)."""
+    import pinocchio as pin
+
+    spec = load_spec(path)
+    defaults = {p.name.text: p.default for p in spec.parameters if p.default is not None}
+    value = lambda expr, default=0.0: number(expr, default, defaults)
+    vector = lambda exprs, default=(0.0, 0.0, 0.0): np.array([value(e) for e in exprs]) if exprs else np.array(default)
+    model, joint_of = pin.Model(), {"world": 0}
+    pending = list(spec.bodies)
+    coordinates = []
+    while pending:  # parents first
+        body = next(b for b in pending if b.parent.text in joint_of)
+        pending.remove(body)
+        joint = body.joint
+        if joint.type not in ("revolute", "continuous", "prismatic") or body.rotation is not None:
+            raise AssertionError(f"pinocchio_mechanism: {body.name.text}: revolute and prismatic joints only")
+        axis = vector(joint.axis, (1.0, 0.0, 0.0))
+        axis = axis / np.linalg.norm(axis)
+        placement = se3(_rpy(*vector(joint.rpy)), vector(joint.xyz))
+        kind = (pin.JointModelRevoluteUnaligned(axis) if joint.type != "prismatic"
+                else pin.JointModelPrismaticUnaligned(axis))
+        index = model.addJoint(joint_of[body.parent.text], kind, placement, body.name.text)
+        joint_of[body.name.text] = index
+        coordinates.append(joint.coordinate.text)
+        mass = value(body.mass)
+        com = vector(body.com)
+        tensor = inertia_tensor(body.inertia, value) if body.inertia else np.zeros((3, 3))
+        if body.inertia_about == "origin":
+            tensor = tensor - mass * (com @ com * np.eye(3) - np.outer(com, com))
+        model.appendBodyToJoint(index, pin.Inertia(mass, com, tensor), se3())
+    model.gravity.linear = np.array([value(e) for e in spec.gravity] + [0.0] * (3 - len(spec.gravity)))
+    constraints = []
+    for constraint in spec.constraints:
+        if constraint.kind != "loop":
+            raise AssertionError("pinocchio_mechanism: loops only")
+        a, b = constraint.loop
+        constraints.append(pin.RigidConstraintModel(
+            pin.ContactType.CONTACT_3D, model, joint_of[a.body.text], se3(translation=vector(a.point)),
+            joint_of[b.body.text], se3(translation=vector(b.point)), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+    order = [coordinates.index(c.text) for c in spec.coordinates]
+    return model, constraints, order

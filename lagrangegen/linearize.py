@@ -92,15 +92,13 @@ def _point(model, at: str, inputs: str, values: dict | None) -> tuple[dict, set]
     return point, given
 
 
-ASSEMBLY_TOLERANCE = 1e-13  # of the holonomic equations at the point found
-
-
 def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -> Linearization:
     """A constrained system's linearization in its independent coordinates q_i and rates nu,
     about a point on the constraints (the dependent coordinates assembled from the values given,
     their guesses), numerically at the parameters' defaults: the reduced equations
     (derive/reduced.py) D_r nu' = B_r u - k_r - G_r - F_r with q' = S nu, differentiated in nu, and
     in q_i along the constraints (d/dq_i + the sum over dependent q_d of S_di d/dq_d)."""
+    from lagrangegen.check_constraints import assembled_states
     from lagrangegen.derive.reduced import reduced_equations
     from lagrangegen.model.constraints import TIME, constraint_matrices
 
@@ -132,8 +130,15 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
         if rate in given:
             raise SpecError(None, f"linearize: {rate.name.rstrip(chr(39))}' follows from the constraints; give the "
                                   f"rates of the independent coordinates ({', '.join(x.name for x in reduced.independent)})")
-    configuration = _assembled(matrices["phi"].xreplace(values), matrices["A"].xreplace(values), q,
-                               [float(point[x]) for x in q], dependent)
+    guess = np.array([[float(point[x]) for x in q]])
+    found = assembled_states(equations, {p.symbol: p.default for p in model.parameters}, guess, np.zeros_like(guess),
+                             kept=tuple(kept))
+    if not len(found.q):
+        shown = ", ".join(f"{x.name} = {v:.6g}" for x, v in zip(q, guess[0]))
+        raise SpecError(None, f"linearize: no configuration satisfies the constraints near the point ({shown}; the "
+                              f"independent coordinates kept; residual {found.residual:.3g}): give guesses of the "
+                              "others in --at")
+    configuration = found.q[0]
     state = dict(zip(q, (sp.Float(v, 17) for v in configuration)))
     nu = sp.Matrix([model.velocities[k] for k in kept])
     accelerations = dict(zip(reduced.accelerations, [reduced.w[k] for k in dependent]))
@@ -164,22 +169,6 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
     drift = sp.Matrix.vstack(nu.xreplace(here), acceleration)
     clean = lambda M: M.applyfunc(lambda e: sp.Float(e, 15) if abs(e) > 1e-14 else sp.Integer(0))
     return Linearization(clean(A), clean(B), shown, clean(drift), tuple(reduced.independent))
-
-
-def _assembled(phi: sp.Matrix, A: sp.Matrix, q: list, guess: list[float], dependent: list[int]) -> list[float]:
-    """The configuration on phi = 0 by Newton's method on the dependent coordinates from `guess`."""
-    residual, jacobian = (sp.lambdify([q], M, "numpy") for M in (phi, A[:, dependent]))
-    x = np.array(guess, dtype=float)
-    for _ in range(50):
-        r = np.array(residual(x), dtype=float).ravel()
-        if np.all(np.abs(r) <= ASSEMBLY_TOLERANCE):
-            return x.tolist()
-        step = np.linalg.lstsq(np.array(jacobian(x), dtype=float), r, rcond=None)[0]
-        x[dependent] -= step
-    shown = ", ".join(f"{s.name} = {v:.6g}" for s, v in zip(q, guess))
-    raise SpecError(None, f"linearize: no configuration satisfies the constraints near the point ({shown}; the "
-                          f"independent coordinates kept; residual {np.abs(r).max():.3g}): give guesses of the others "
-                          "in --at")
 
 
 def _entries(M: sp.Matrix):

@@ -15,7 +15,10 @@ from lagrangegen.spec import load_spec
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
-ALL_SPECS = sorted(SPECS.glob("*.yaml"))
+# The open trees (the loops over every spec test what they have: inverse dynamics, linearize, the
+# regressor); the mechanisms with constraints are tested in test_constraints.
+CONSTRAINED_SPECS = sorted(p for p in SPECS.glob("*.yaml") if "\nconstraints:" in p.read_text())
+ALL_SPECS = sorted(p for p in SPECS.glob("*.yaml") if p not in CONSTRAINED_SPECS)
 # The expanded equations of the Panda and of the RX-90 (78 symbolic parameters) take minutes to
 # print and lambdify: they are left out of the per-spec loops that need them; their generated code
 # (seconds to derive) has its own tests in test_chains and test_formulations.

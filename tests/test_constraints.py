@@ -825,3 +825,52 @@ def test_the_energy_balance_finds_rates_off_the_constraints(write_spec):
     assert energy_balance(equations, values, states, numeric, TOLERANCE)[1]
     name, ok, detail = energy_balance(equations, values, replace(states, qd=states.qd + 0.1), numeric, TOLERANCE)
     assert not ok and "the multipliers do work" in detail
+
+
+# -- against Pinocchio's constraintDynamics ----------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["four_bar", "five_bar", "delta", "spatial_chain"])
+def test_the_mechanisms_agree_with_pinocchio(name, write_spec, tmp_path):
+    """specs/four_bar, five_bar and delta (planar and spatial loops between bodies on joints) and
+    the skew spatial chain pinned to a world point, as Pinocchio's models with 3-D point
+    constraints (RigidConstraintModel): its constraintDynamics gives the same q'' and the same
+    forces (lambda, the force on point a in world axes; a planar loop's z row is Pinocchio's
+    redundant one, its force 0) at consistent random states, to 1e-10."""
+    pin = pytest.importorskip("pinocchio")
+    from conftest import SPECS
+    from lagrangegen.examples import pinocchio_mechanism
+    if name == "spatial_chain":
+        path = write_spec(SPATIAL_CHAIN.format(name="chain", extra="""    constraints:
+      - {name: pin, loop: {a: {body: l4, point: [0.2, 0, 0]}, b: {body: world, point: [0.3, 0.2, 0.1]}}}
+"""))
+    else:
+        path = SPECS / f"{name}.yaml"
+    model, loops, order = pinocchio_mechanism(path)
+    data = model.createData()
+    models, datas = pin.StdVec_RigidConstraintModel(), pin.StdVec_RigidConstraintData()
+    for loop in loops:
+        models.append(loop)
+        datas.append(loop.createData())
+    pin.initConstraintDynamics(model, data, models, datas)
+    settings = pin.ProximalSettings(1e-14, 1e-12, 50)
+    module = _module(write_spec, path.read_text(), tmp_path)
+    n = model.nq
+    rng = np.random.default_rng(2)
+    compared = 0
+    while compared < 4:
+        guess = rng.uniform(-1, 1, n)
+        if name == "delta":  # the platform below the base, the arms down, the forearms down
+            guess[:9], guess[9:] = rng.uniform(-0.3, 0.3, 9) + [0.5, 0, 0.6] * 3, [0.02, -0.03, -0.45]
+        try:
+            q, qd = module.project(module.assemble(guess), rng.uniform(-1, 1, n))
+        except ValueError:
+            continue
+        u = rng.uniform(-1, 1, len(module.INPUTS))
+        qdd, lam = module.constrained_dynamics(q, qd, u)
+        to_pinocchio = lambda x: np.array(x)[np.argsort(order)]  # (ours = theirs[order])
+        theirs = pin.constraintDynamics(model, data, to_pinocchio(q), to_pinocchio(qd), to_pinocchio(module.B(q) @ u),
+                                        models, datas, settings)
+        assert np.allclose(qdd, theirs[order], rtol=1e-10, atol=1e-10)
+        forces = np.concatenate([d.contact_force.linear[:len(lam) // len(loops)] for d in datas])
+        assert np.allclose(lam, forces, rtol=1e-10, atol=1e-10)
+        compared += 1

@@ -25,9 +25,9 @@ import sympy as sp
 
 from lagrangegen.derive.equations import Equations
 from lagrangegen.model.constraints import constraint_matrices
+from lagrangegen.trig import recombine_angle_sums
 
 TRIGSIMP_UP_TO_OPERATIONS = 40  # trigsimp's time grows fast with the size (a second at 100 operations)
-TIDY_UP_TO_OPERATIONS = 2000  # larger entries are left as computed
 CHOICE_STATES = 8  # assembled states at which a choice of independent coordinates must work
 RANK = 1e-8  # |det A_d| below this times the product of its columns' norms counts as singular
 
@@ -51,13 +51,24 @@ class ReducedEquations:
 
 
 def tidy(e: sp.Expr) -> sp.Expr:
-    """A scalar in lowest terms where that is quick: trigsimp for a small one (the determinant of
-    A_d, the entries of S: sin(q2 - q3) of products), else cancel and factor with the sines and
-    cosines as they are (an entry in the entries of S then reads in them)."""
-    e = sp.cancel(e)
+    """A scalar in lowest terms where that is quick: cancelled, its numerator's and denominator's
+    products of sines and cosines recombined into those of sums of angles (sin(a1 + b1 - a2 - b2)),
+    the result trigsimp'd if it is small (the determinant of A_d, the entries of S), else its
+    common factors drawn out (factor's polynomial factoring takes seconds an entry on the five-bar)."""
+    top, bottom = sp.fraction(sp.cancel(e))
+    e = sp.cancel(_pythagoras(recombine_angle_sums(top)) / _pythagoras(recombine_angle_sums(bottom)))
     if sp.count_ops(e) <= TRIGSIMP_UP_TO_OPERATIONS:
         return sp.factor(sp.trigsimp(e))
-    return sp.factor(e) if sp.count_ops(e) <= TIDY_UP_TO_OPERATIONS else e
+    return sp.factor_terms(e)
+
+
+def _pythagoras(e: sp.Expr) -> sp.Expr:
+    """sin(x)^2 as 1 - cos(x)^2, angle by angle, where that makes the sum shorter (sin^2 + cos^2)."""
+    for square in sorted((p for p in e.atoms(sp.Pow) if p.exp == 2 and isinstance(p.base, sp.sin)), key=sp.default_sort_key):
+        other = sp.expand(e.xreplace({square: 1 - sp.cos(square.base.args[0])**2}))
+        if sp.count_ops(other) < sp.count_ops(e):
+            e = other
+    return e
 
 
 def independent_coordinates(equations: Equations) -> tuple[tuple[int, ...], bool] | None:
@@ -117,8 +128,8 @@ def reduced_equations(equations: Equations) -> ReducedEquations | None:
     q, qd = sp.Matrix(model.coordinates), sp.Matrix(model.velocities)
     dependent = [k for k in range(n) if k not in kept]
     matrices = constraint_matrices(model)
-    A = matrices["A"]
-    rest = matrices["rate"] - A * qd  # b
+    A = matrices["A"].applyfunc(recombine_angle_sums)  # (a loop's rows: products of each joint's sines)
+    rest = matrices["rate"] - matrices["A"] * qd  # b
     A_d, A_i = A[:, dependent], A[:, list(kept)]
     determinant = tidy(A_d.det())
     adjugate = A_d.adjugate()

@@ -90,6 +90,7 @@ def _function(routine: Routine) -> dict:
         "results": declared.results,
         "doc": declared.c_doc,
         "solves": declared.solves,
+        "internal": declared.internal,
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
         "parameters": routine.parameters,
         "zeros": zeros,

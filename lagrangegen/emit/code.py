@@ -298,6 +298,8 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
         outputs["inverse_dynamics_derivatives"] = {"dtau_dq": of_tau, "dtau_dqd": C * 2 + of_friction}
         outputs["input_jacobian"] = {"dBu_dq": of_forces}
     outputs.update(constraint_outputs(model))
+    if "constrained_terms" in outputs:  # D's upper triangle and the forces, in the C's names
+        outputs["constrained_terms"] = {"L": upper, "qdd": rhs, **outputs["constrained_terms"]}
     functions = functions_of(tuple(frame.name for frame in model.frames), identification, bool(model.constraints))
     return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
 

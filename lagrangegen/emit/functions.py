@@ -21,6 +21,7 @@ class GeneratedFunction:
     # written in the templates from the other functions (linearize), not from expressions of its own
     composed: bool = False
     scalars: bool = False  # its results are numbers, not vectors or matrices (Python returns floats)
+    internal: bool = False  # a step of the C's composed functions: static there, not in the header nor the Python
 
 
 FUNCTIONS = (
@@ -153,6 +154,13 @@ UNCONSTRAINED_FORWARD_DYNAMICS = replace(
           " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
           " * (qdd is then left unspecified).")
 
+# The C's constrained_dynamics from one CSE of all it needs (each routine computes its own sines and
+# cosines: the four-bar's three routines took 40 % longer than this one)
+CONSTRAINED_TERMS = GeneratedFunction(
+    "constrained_terms", ("q", "qd", "u", "t"), ("L", "qdd", "A", "bias"), "",
+    "D's upper triangle in L[NQ*NQ] (its lower one zero), B u - C qd - G - F in qdd[NQ], A[NC*NQ] and bias[NC].",
+    internal=True)
+
 COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
 
 
@@ -164,7 +172,7 @@ def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
                   for f in FUNCTIONS)
     return (plain + tuple(f for frame in frames for f in frame_functions(frame))
             + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ())
-            + (CONSTRAINT_FUNCTIONS if constrained else ()))
+            + (CONSTRAINT_FUNCTIONS + (CONSTRAINED_TERMS,) if constrained else ()))
 
 
 # the names every system's code uses, whatever its frames

@@ -96,7 +96,9 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
     blocks = []
     for symbol, M in matrices.items():
         vector = symbol in VECTORS
-        entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities))
+        # (the reduced equations' entries come in lowest terms: regrouping them would take long)
+        entries = tuple(Entry(i + 1, None if vector else j + 1, tidy(M[i, j], model.masses, model.velocities,
+                                                                    symbol not in reduced_blocks))
                         for i, j in places[symbol])
         blocks.append(Block(symbol, titles[symbol], entries, M.shape))
     frames = ()

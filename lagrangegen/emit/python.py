@@ -26,7 +26,7 @@ def render_python(equations: Equations) -> str:
     n, m = len(model.coordinates), len(model.inputs)
     made = routines(equations, names)
     c = len(model.constraints)
-    functions = [_function(r, n, m, c) for r in made]
+    functions = [_function(r, n, m, c) for r in made if not r.function.internal]
     linearize = ({"doc": COMPOSED["linearize"].python_doc.format(n=n, m=m, n2=2 * n)}
                  if composes_linearize(equations, made) else None)
     called = sorted(set().union(*(f["called"] for f in functions)))

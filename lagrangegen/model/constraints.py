@@ -123,4 +123,5 @@ def constraint_outputs(model) -> dict:
     if not matrices:
         return {}
     return {"constraint": {"phi": matrices["phi"]}, "constraint_jacobian": {"A": matrices["A"]},
-            "constraint_rate": {"rate": matrices["rate"]}, "constraint_bias": {"bias": matrices["bias"]}}
+            "constraint_rate": {"rate": matrices["rate"]}, "constraint_bias": {"bias": matrices["bias"]},
+            "constrained_terms": {"A": matrices["A"], "bias": matrices["bias"]}}  # (with D and rhs: emit/code.py)
