@@ -18,4 +18,5 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 
 python3 -m pip install -q --disable-pip-version-check -e '.[test]'
-exec python3 -m pytest -q "$@"
+# On every core (pytest-xdist; 2 here: 7 minutes in place of 13)
+exec python3 -m pytest -q -n auto "$@"

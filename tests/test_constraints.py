@@ -239,6 +239,32 @@ def test_a_loop_between_bodies_on_joints_is_the_four_bar(write_spec):
         assert np.allclose(lam, theirs[6:], rtol=1e-9, atol=1e-9)
 
 
+def test_the_four_bar_in_relative_angles_is_the_same_motion(write_spec):
+    """The third way: explicit bodies in relative angles (the coupler at q1 + q2 to the x axis),
+    closed by two holonomic equations: the same q'' (q2'' relative) and the same multipliers as
+    LagrangesMethod's in absolute angles."""
+    ours = _numeric_kkt(derive_for_people(load_spec(write_spec("""
+        name: four_bar_relative
+        coordinates: [q1, q2, q3]
+        parameters: {m1: 1.0, m2: 0.7, m3: 1.3, l1: 0.4, l2: 1.0, l3: 0.8, d: 0.9, g: 9.81}
+        bodies:
+          crank: {mass: m1, com: [l1/2*cos(q1), l1/2*sin(q1)], angle: q1, inertia: m1*l1**2/12}
+          coupler: {mass: m2, com: [l1*cos(q1) + l2/2*cos(q1 + q2), l1*sin(q1) + l2/2*sin(q1 + q2)], angle: q1 + q2,
+                    inertia: m2*l2**2/12}
+          rocker: {mass: m3, com: [d + l3/2*cos(q3), l3/2*sin(q3)], angle: q3, inertia: m3*l3**2/12}
+        gravity: [0, -g]
+        constraints:
+          - {name: closure, holonomic: [l1*cos(q1) + l2*cos(q1 + q2) - d - l3*cos(q3),
+                                        l1*sin(q1) + l2*sin(q1 + q2) - l3*sin(q3)]}
+    """))))
+    reference, _, _ = _four_bar_reference()
+    for q, qd in _consistent_states(3, seed=9):
+        qdd, lam = ours(np.array([q[0], q[1] - q[0], q[2]]), np.array([qd[0], qd[1] - qd[0], qd[2]]))
+        theirs = np.array(reference(*q, *qd), dtype=float)
+        assert np.allclose(qdd, [theirs[3], theirs[4] - theirs[3], theirs[5]], rtol=1e-10, atol=1e-10)
+        assert np.allclose(lam, theirs[6:], rtol=1e-10, atol=1e-10)
+
+
 @pytest.mark.parametrize("constraints, message, line", [
     ("  - {name: c, holonomic: [x + zz]}\n", "undefined name 'zz'", 8),
     ("  - {name: c, velocity: [dot(x)**2]}\n", "must be linear in the rates", 8),
@@ -829,23 +855,40 @@ def test_the_energy_balance_finds_rates_off_the_constraints(write_spec):
 
 # -- against Pinocchio's constraintDynamics ----------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["four_bar", "five_bar", "delta", "spatial_chain"])
+@pytest.mark.parametrize("name", ["four_bar", "five_bar", "delta", "spatial_chain", "ur5"])
 def test_the_mechanisms_agree_with_pinocchio(name, write_spec, tmp_path):
-    """specs/four_bar, five_bar and delta (planar and spatial loops between bodies on joints) and
-    the skew spatial chain pinned to a world point, as Pinocchio's models with 3-D point
-    constraints (RigidConstraintModel): its constraintDynamics gives the same q'' and the same
-    forces (lambda, the force on point a in world axes; a planar loop's z row is Pinocchio's
-    redundant one, its force 0) at consistent random states, to 1e-10."""
+    """specs/four_bar, five_bar and delta (planar and spatial loops between bodies on joints), the
+    skew spatial chain and the UR5's URDF (a loop on its last link) pinned to a world point, as
+    Pinocchio's models with 3-D point constraints (RigidConstraintModel): its constraintDynamics
+    gives the same q'' and the same forces (lambda, the force on point a in world axes; a planar
+    loop's z row is Pinocchio's redundant one, its force 0) at consistent random states, to 1e-10."""
     pin = pytest.importorskip("pinocchio")
     from conftest import SPECS
-    from lagrangegen.examples import pinocchio_mechanism
+    from lagrangegen.examples import pinocchio_mechanism, robots_folder, se3
     if name == "spatial_chain":
         path = write_spec(SPATIAL_CHAIN.format(name="chain", extra="""    constraints:
       - {name: pin, loop: {a: {body: l4, point: [0.2, 0, 0]}, b: {body: world, point: [0.3, 0.2, 0.1]}}}
 """))
+    elif name == "ur5":
+        robots = robots_folder()
+        if robots is None:
+            pytest.skip("example-robot-data is not installed")
+        urdf = robots / "ur_description/urdf/ur5_robot.urdf"
+        path = write_spec(f"""
+            urdf: {urdf}
+            constraints:
+              - {{name: tool, loop: {{a: {{body: wrist_3_link, point: [0, 0.1, 0]}}, b: {{body: world, point: [0.4, 0.2, 0.3]}}}}}}
+        """)
     else:
         path = SPECS / f"{name}.yaml"
-    model, loops, order = pinocchio_mechanism(path)
+    if name == "ur5":  # Pinocchio's own URDF reader; a link's frame is its joint's, q in the same order
+        model = pin.buildModelFromUrdf(str(urdf))
+        loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, model.getJointId("wrist_3_joint"),
+                                          se3(translation=(0, 0.1, 0)), 0, se3(translation=(0.4, 0.2, 0.3)),
+                                          pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)]
+        order = list(range(model.nq))
+    else:
+        model, loops, order = pinocchio_mechanism(path)
     data = model.createData()
     models, datas = pin.StdVec_RigidConstraintModel(), pin.StdVec_RigidConstraintData()
     for loop in loops:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ALL_SPECS, SPECS, equations_of, require_tool
+from conftest import ALL_SPECS, CONSTRAINED_SPECS, SPECS, equations_of, require_tool
 from lagrangegen.derive import derive_for_people
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
@@ -80,10 +80,10 @@ ARTIFACTS = Path(__file__).resolve().parent.parent / "artifacts"  # page 1 of so
 
 def _systems():
     import textwrap
-    from test_constraints import CARTESIAN_PENDULUM, FOUR_BAR  # with multipliers (issue 24)
-    return [(p.stem, p) for p in ALL_SPECS] + [("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS),
-                                                ("four_bar", textwrap.dedent(FOUR_BAR)),
-                                                ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
+    from test_constraints import CARTESIAN_PENDULUM  # with multipliers (issue 24), as the specs' mechanisms
+    return [(p.stem, p) for p in ALL_SPECS + CONSTRAINED_SPECS] + [
+        ("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS),
+        ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
 
 
 @pytest.mark.parametrize("name, source", _systems(), ids=lambda x: x if isinstance(x, str) and "\n" not in x else "")

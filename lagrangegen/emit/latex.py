@@ -21,6 +21,7 @@ from lagrangegen.spec.typeset import GREEK
 LINE_WIDTH = 55  # visible characters of mathematics per line, a label included
 DISPLAY_LINES = 1000  # lines of one align* display at most (pdflatex held 4,700, not 30,000)
 EQUATION_WIDTH = 45  # visible characters of D(q) q'' + C(q, q') q' + G(q) + F(q, q') = B(q) u, spaces included
+MULTIPLIERS_WIDTH = 11  # of " + A(q, t)^T lambda"
 LABEL_ALLOWANCE = 5  # visible characters of a label that LINE_WIDTH leaves room for (d_{12} = d_{21})
 MATRIX_ROWS = 30  # entries of q or u that a column vector may have (an 11pt article's page holds about 35)
 
@@ -297,8 +298,9 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     widest = lambda names: max(map(_visible_width, names), default=0)
     # q and u beside the equation where they fit, else in a display of their own, or one each
     room = LINE_WIDTH + LABEL_ALLOWANCE
+    equation = EQUATION_WIDTH + (MULTIPLIERS_WIDTH if model.constraints else 0)
     vectors = ("listed" if max(len(q), len(u)) > MATRIX_ROWS else
-               "beside" if widest(q) + widest(u) + EQUATION_WIDTH <= room else
+               "beside" if widest(q) + widest(u) + equation <= room else
                "apart" if widest(q) + widest(u) + 8 <= room else "each")
     context = dict(
         header_facts(equations),

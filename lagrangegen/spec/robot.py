@@ -33,7 +33,7 @@ from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec,
 from lagrangegen.spec.source import read_file
 
 ROBOT_KEYS = ("name", "description", "urdf", "parameters", "gravity", "root", "tip", "motors", "damping", "coulomb",
-              "coulomb_smoothing", "symbolic", "frames", "right_angles")
+              "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -116,7 +116,7 @@ def robot_description(reader, top: dict, digest: str, right_angles: bool) -> Spe
                    parameters=tuple(parameters.values()), bodies=tuple(bodies),
                    dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
                    files=(read,), frames=reader.frames(top["frames"]) if "frames" in top else ())
-    return validate(spec)
+    return validate(reader.with_constraints(top, spec))
 
 
 def _symbolic(body, where):

@@ -469,6 +469,14 @@ class _Reader:
             default_inputs=bool(chain) and "inputs" not in top,
         )
         spec = replace(spec, frames=self.frames(top["frames"])) if "frames" in top else spec
+        spec = self.with_constraints(top, spec)
+        self.check_unique(spec)
+        self.check_frames(spec)
+        return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
+
+    def with_constraints(self, top: dict, spec: Spec) -> Spec:
+        """The description's `constraints:` and `independent:` (contract section 7), checked
+        against its names and bodies: a robot's (spec.robot) as well as one written out."""
         if "constraints" in top:
             spec = replace(spec, constraints=self.listed(top, "constraints", self.constraint))
         if "independent" in top:
@@ -476,10 +484,8 @@ class _Reader:
                 self.fail(top["independent"], "independent: goes with constraints (the coordinates they leave free)")
             spec = replace(spec, independent=tuple(self.name_reference(item, "independent")
                                                    for item in self.sequence(top["independent"], "independent")))
-        self.check_unique(spec)
         self.check_constraints(spec)
-        self.check_frames(spec)
-        return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
+        return spec
 
     def frames(self, node: yaml.Node) -> tuple[FrameSpec, ...]:
         """`frames: {tool: {body: link7, position: [0, 0, 0.1], rotation: ...}}`."""
