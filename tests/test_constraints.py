@@ -154,18 +154,32 @@ def test_the_four_bar_agrees_with_sympy_mechanics(write_spec):
         assert np.allclose(lam, theirs[6:], rtol=1e-10, atol=1e-10)
 
 
+KNIFE_EDGE = """
+    name: knife_edge
+    coordinates: [x, y, theta]
+    parameters: {m: 2.0, J: 0.3}
+    bodies:
+      sled: {mass: m, com: [x, y], angle: theta, inertia: J}
+    constraints:
+      - {name: edge, velocity: [-sin(theta)*dot(x) + cos(theta)*dot(y)]}
+"""
+
+DRIVEN_PIVOT = """
+    name: driven_pivot
+    coordinates: [x, y]
+    parameters: {m: 1.0, l: 0.5, g: 9.81, a: 0.1, w: 3.0}
+    bodies:
+      bob: {mass: m, com: [x, y]}
+    gravity: [0, -g]
+    constraints:
+      - {name: rod, holonomic: [(x - a*sin(w*t))**2 + y**2 - l**2]}
+"""
+
+
 def test_a_knife_edge_rolls_on_its_heading(write_spec):
     """Nonholonomic: a sled at (x, y) heading theta slides only along its heading. Without forces
     its speed v and turning rate stay constant; the constraint force m v theta' is sideways."""
-    equations, qdd, lam = _solved(write_spec, """
-        name: knife_edge
-        coordinates: [x, y, theta]
-        parameters: {m: 2.0, J: 0.3}
-        bodies:
-          sled: {mass: m, com: [x, y], angle: theta, inertia: J}
-        constraints:
-          - {name: edge, velocity: [-sin(theta)*dot(x) + cos(theta)*dot(y)]}
-    """)
+    equations, qdd, lam = _solved(write_spec, KNIFE_EDGE)
     x, y, theta = equations.model.coordinates
     xd, yd, thetad = equations.model.velocities
     m = equations.model.parameters[0].symbol
@@ -180,16 +194,7 @@ def test_a_knife_edge_rolls_on_its_heading(write_spec):
 def test_a_pendulum_on_a_pivot_driven_in_time(write_spec):
     """The pivot moves as s(t) = a sin(w t) along x: the constraint moves with t, and the bob
     follows theta'' = -(g sin(theta) + s'' cos(theta)) / l."""
-    equations, qdd, _ = _solved(write_spec, """
-        name: driven_pivot
-        coordinates: [x, y]
-        parameters: {m: 1.0, l: 0.5, g: 9.81, a: 0.1, w: 3.0}
-        bodies:
-          bob: {mass: m, com: [x, y]}
-        gravity: [0, -g]
-        constraints:
-          - {name: rod, holonomic: [(x - a*sin(w*t))**2 + y**2 - l**2]}
-    """)
+    equations, qdd, _ = _solved(write_spec, DRIVEN_PIVOT)
     x, y = equations.model.coordinates
     xd, yd = equations.model.velocities
     _, l, g, a, w = (p.symbol for p in equations.model.parameters)
@@ -635,28 +640,6 @@ def test_a_spatial_closed_chain_stays_closed_and_keeps_its_energy(write_spec, ru
 
 
 # -- generated C ---------------------------------------------------------------------------------
-
-KNIFE_EDGE = """
-    name: knife_edge
-    coordinates: [x, y, theta]
-    parameters: {m: 2.0, J: 0.3}
-    bodies:
-      sled: {mass: m, com: [x, y], angle: theta, inertia: J}
-    constraints:
-      - {name: edge, velocity: [-sin(theta)*dot(x) + cos(theta)*dot(y)]}
-"""
-
-DRIVEN_PIVOT = """
-    name: driven_pivot
-    coordinates: [x, y]
-    parameters: {m: 1.0, l: 0.5, g: 9.81, a: 0.1, w: 3.0}
-    bodies:
-      bob: {mass: m, com: [x, y]}
-    gravity: [0, -g]
-    constraints:
-      - {name: rod, holonomic: [(x - a*sin(w*t))**2 + y**2 - l**2]}
-"""
-
 
 def _both(write_spec, text, tmp_path):
     """The generated Python and the generated C (compiled) of one description."""
