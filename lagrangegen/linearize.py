@@ -1,6 +1,7 @@
 """`lagrangegen linearize SPEC --at ...`: A and B of x' = f(x, u), x = (q, q'), about a point,
 symbolically in the parameters, for systems small enough to read (the expanded formulation, at
-most steps.MAX_COORDINATES coordinates): the cart-pole about upright as a textbook has it.
+most LINEARIZE_UP_TO coordinates): the cart-pole about upright as a textbook has it, the quadrotor
+about hover.
 
 f = (q', D^-1 (B u - C q' - G - F)); at the point the entries are rational in the parameters,
 brought to lowest terms entry by entry (`cancel`, `factor`), never `simplify`. A point that is not
@@ -15,11 +16,11 @@ import numpy as np
 import sympy as sp
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.steps import MAX_COORDINATES
 from lagrangegen.errors import SpecError
 from lagrangegen.simulate import Names, assignments, parsed
 
 TIDY_UP_TO_OPERATIONS = 400
+LINEARIZE_UP_TO = 6  # coordinates (a free body's six: the quadrotor), in the expanded formulation
 
 
 class Linearization(NamedTuple):
@@ -37,8 +38,8 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> Linearization
     n = len(model.coordinates)
     if model.constraints:
         return _linearized_on_the_constraints(equations, at, inputs)
-    if equations.formulation != "expanded" or n > MAX_COORDINATES:
-        raise SpecError(None, f"linearize shows A and B of systems of at most {MAX_COORDINATES} coordinates in "
+    if equations.formulation != "expanded" or n > LINEARIZE_UP_TO:
+        raise SpecError(None, f"linearize shows A and B of systems of at most {LINEARIZE_UP_TO} coordinates in "
                               f"the expanded form; {model.name} has {n} coordinates (its generated Python and C "
                               "give them as numbers at any state: linearize(q, qd, u))")
     point, _ = _point(model, at, inputs, None)

@@ -201,7 +201,7 @@ def test_description_text_cannot_inject_latex():
 LECTURE_SPECS = ["spring_mass", "belt_drive_rigid", "belt_drive_flexible", "single_link_gearbox", "two_link_planar"]
 
 
-@pytest.mark.parametrize("name", LECTURE_SPECS + ["cart_pole", "double_pendulum", "spherical_pendulum"])
+@pytest.mark.parametrize("name", LECTURE_SPECS + ["cart_pole", "double_pendulum", "spherical_pendulum", "quadrotor"])
 def test_the_derivation_step_by_step_is_lagranges_and_fits_the_page(name, tmp_path):
     """--steps derives T, V, R, L and each Euler-Lagrange equation from the bodies, the long way:
     its equations must be D q'' + C q' + G + F = B u, and its LaTeX must fit the page."""
@@ -228,7 +228,8 @@ def test_the_derivation_step_by_step_is_lagranges_and_fits_the_page(name, tmp_pa
 
 def test_steps_beyond_the_limit_say_so(run_cli):
     status, _, err = run_cli("derive", SPECS / "panda.yaml", "--steps")
-    assert status == 2 and "at most 4 coordinates" in err
+    from lagrangegen.emit.steps import MAX_COORDINATES
+    assert status == 2 and f"at most {MAX_COORDINATES} coordinates" in err
     status, _, err = run_cli("derive", SPECS / "two_link_planar.yaml", "--steps", "--format", "c", "-o", "/tmp/x/")
     assert status == 2 and "--steps" in err
     status, out, _ = run_cli("derive", SPECS / "two_link_planar.yaml", "--steps")

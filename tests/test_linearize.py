@@ -11,8 +11,7 @@ import sympy as sp
 from conftest import ALL_SPECS, SPECS, code_equations_of
 from generated import import_python
 from lagrangegen.derive import derive_for_people
-from lagrangegen.emit.steps import MAX_COORDINATES
-from lagrangegen.linearize import linearized
+from lagrangegen.linearize import LINEARIZE_UP_TO, linearized
 from lagrangegen.spec import load_spec
 
 
@@ -77,4 +76,4 @@ def test_the_command_and_its_errors(run_cli):
         status, _, err = run_cli("linearize", SPECS / "cart_pole.yaml", *arguments)
         assert status == 2 and message in err, err
     status, _, err = run_cli("linearize", SPECS / "panda.yaml")
-    assert status == 2 and f"at most {MAX_COORDINATES} coordinates" in err
+    assert status == 2 and f"at most {LINEARIZE_UP_TO} coordinates" in err

@@ -256,9 +256,16 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
     coordinate = {q.name: q for q in equations.model.coordinates}
     body = lambda name: r"\mathrm{" + latex_text(name) + "}"
 
+    forces = {}  # a wide generalized force's label Q_i -> its value, shown on a row of its own first
+
     def scalar(row):
         if row.kind == "EL":
-            return printer.doprint(row.right)
+            force = printer.doprint(row.right)
+            if _visible_width(force) <= LINE_WIDTH // 3:
+                return force
+            label = rf"Q_{{{names[coordinate[row.subject]]}}}"  # (a wide label pushes every line right)
+            forces[label] = row.right
+            return label
         if row.kind in ("p", "dp", "dq"):
             x = coordinate[row.subject]
             partial = (rf"\frac{{\partial L}}{{\partial {_dotted(x.name, 1)}}}" if row.kind != "dq"
@@ -273,10 +280,13 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
                 "angular": rf"\omega_{{{axis}}}" if axis else r"\omega"}[row.kind]
         return f"{head}^{{{body(row.subject)}}}" if row.kind in ("velocity_axes", "angular") else f"{head}_{{{body(row.subject)}}}"
 
+    steps = labelled(derivation_steps(equations, digits), scalar, vector)
+    rows = lambda s: [row for label, value in s["rows"]
+                      for row in ([(label, forces[label])] if label in forces else []) + [(label, value)]]
     return [{"title": latex_text(s["title"]) + ":",
              "displays": _in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
-                                       for label, value in s["rows"]])}
-            for s in labelled(derivation_steps(equations, digits), scalar, vector)]
+                                       for label, value in rows(s)])}
+            for s in steps]
 
 
 def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,

@@ -18,7 +18,7 @@ from lagrangegen.errors import SpecError
 from lagrangegen.model.namespace import acceleration_symbol
 from lagrangegen.trig import canonical
 
-MAX_COORDINATES = 4
+MAX_COORDINATES = 6  # (a free body: the quadrotor, the satellite)
 
 
 @dataclass(frozen=True)

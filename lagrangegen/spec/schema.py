@@ -88,6 +88,9 @@ class JointSpec:
     # here in 3-D: turning about z, its plane z = 0.
     planar: bool = False
     motor: MotorSpec | None = None  # a rotor turning at ratio times the coordinate's rate
+    # A floating joint's (type "floating", orientation "zyx"; expanded by the reader into six
+    # one-coordinate joints): x, y, z, roll, pitch, yaw
+    coordinates: tuple[Name, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -303,6 +306,33 @@ def validate(spec: Spec) -> Spec:
     reader.check_unique(spec)
     reader.check_frames(spec)
     return spec
+
+
+FLOATING_STEPS = (("x", "prismatic", 0, 0), ("y", "prismatic", 1, 1), ("z", "prismatic", 2, 2),
+                  ("yaw", "revolute", 5, 2), ("pitch", "revolute", 4, 1))  # (suffix, kind, coordinate, axis)
+
+
+def floating_chain(body: BodySpec) -> list[BodySpec]:
+    """A body on a floating zyx joint as the chain of six one-coordinate joints it is: slides along
+    the parent's x, y, z, then turns about z (yaw), the new y (pitch) and the newest x (roll), so
+    R = Rz(yaw) Ry(pitch) Rx(roll); the five frames between are massless bodies <body>_x, ... The
+    recursions, the code and the checks then treat it as any tree of joints."""
+    joint = body.joint
+    if body.parent is not None and body.parent.text != "world":
+        raise SpecError(joint.where, f"body {body.name.text!r}: a floating joint moves a body in the world: its "
+                                     f"parent must be the world, not {body.parent.text!r}")
+    where = joint.where
+    unit = lambda k: tuple(Expr("1" if i == k else "0", where) for i in range(3))
+    chain, parent = [], body.parent
+    for step, (suffix, kind, coordinate, axis) in enumerate(FLOATING_STEPS):
+        name = Name(f"{body.name.text}_{suffix}", body.name.where)
+        chain.append(BodySpec(name=name, frame=None, mass=Expr("0", where), com=None, angle=None, rotation=None,
+                              inertia=None, inertia_where=None, parent=parent,
+                              joint=JointSpec(where, kind, joint.coordinates[coordinate], unit(axis),
+                                              joint.xyz if step == 0 else None, joint.rpy if step == 0 else None)))
+        parent = name
+    roll = JointSpec(where, "revolute", joint.coordinates[3], unit(0), None, None)
+    return chain + [replace(body, parent=parent, joint=roll)]
 
 
 class _Reader:
@@ -567,8 +597,11 @@ class _Reader:
         )
 
     def bodies(self, node: yaml.Node) -> tuple[BodySpec, ...]:
-        return tuple(self.body(self.name(key, "body"), value)
-                     for _, (key, value) in self.entries(node, "bodies").items())
+        out = []
+        for _, (key, value) in self.entries(node, "bodies").items():
+            body = self.body(self.name(key, "body"), value)
+            out.extend(floating_chain(body) if body.joint is not None and body.joint.type == "floating" else [body])
+        return tuple(out)
 
     def body(self, name: Name, node: yaml.Node) -> BodySpec:
         what = f"body {name.text!r}"
@@ -625,11 +658,18 @@ class _Reader:
 
     def joint(self, node: yaml.Node, what: str) -> JointSpec:
         what = f"{what}: joint"
-        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin", "motor"), required=("type",))
+        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin", "motor", "orientation", "coordinates"),
+                            required=("type",))
         kind = self.text(keys["type"], f"{what} type")
-        if kind not in ("revolute", "continuous", "prismatic", "fixed"):
-            self.fail(keys["type"], f"{what}: type must be revolute, continuous, prismatic or fixed, not {kind!r}")
+        if kind not in ("revolute", "continuous", "prismatic", "fixed", "floating"):
+            self.fail(keys["type"], f"{what}: type must be revolute, continuous, prismatic, fixed or floating, not "
+                                    f"{kind!r}")
         kind = "revolute" if kind == "continuous" else kind
+        if kind == "floating":
+            return self.floating_joint(node, keys, what)
+        for key in ("orientation", "coordinates"):
+            if key in keys:
+                self.fail(keys[key], f"{what}: '{key}' belongs to a floating joint")
         if kind == "fixed":
             for key in ("coordinate", "axis", "motor"):
                 if key in keys:
@@ -664,6 +704,35 @@ class _Reader:
             coordinate=self.name_reference(keys["coordinate"], f"{what} coordinate") if "coordinate" in keys else None,
             axis=axis, xyz=xyz, rpy=rpy, planar=planar,
             motor=self.motor(keys["motor"], what) if "motor" in keys else None)
+
+    def floating_joint(self, node: yaml.Node, keys: dict, what: str) -> JointSpec:
+        """`joint: {type: floating, orientation: zyx, coordinates: [x, y, z, roll, pitch, yaw]}`: six
+        degrees of freedom, the body frame's origin in the parent's axes and its roll-pitch-yaw
+        angles (R = Rz(yaw) Ry(pitch) Rx(roll), URDF's rpy), the classical Lagrangian's coordinates."""
+        for key in ("coordinate", "axis", "motor"):
+            if key in keys:
+                self.fail(keys[key], f"{what}: a floating joint has no {key}" + (
+                    ": it has six (coordinates: [x, y, z, roll, pitch, yaw])" if key == "coordinate" else ""))
+        if "orientation" not in keys:
+            self.fail(node, f"{what}: the free-flyer with a unit quaternion (contract section 7: NQ = n + 7) is not "
+                            "built yet; orientation: zyx gives roll-pitch-yaw angles as coordinates (singular at "
+                            "pitch +-pi/2)")
+        orientation = self.text(keys["orientation"], f"{what} orientation")
+        if orientation != "zyx":
+            self.fail(keys["orientation"], f"{what}: orientation must be zyx (roll, pitch, yaw), not {orientation!r}")
+        if "coordinates" not in keys:
+            self.fail(node, f"{what}: a floating joint needs 'coordinates: [x, y, z, roll, pitch, yaw]'")
+        items = self.sequence(keys["coordinates"], f"{what} coordinates")
+        if len(items) != 6:
+            self.fail(keys["coordinates"], f"{what}: coordinates are six: x, y, z, roll, pitch, yaw (of the body "
+                                           f"frame), not {len(items)}")
+        xyz = rpy = None
+        if "origin" in keys:  # the reference placement the six coordinates move the body from
+            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy"))
+            xyz = self.exprs(origin["xyz"], f"{what}: origin xyz", (3,)) if "xyz" in origin else None
+            rpy = self.exprs(origin["rpy"], f"{what}: origin rpy", (3,)) if "rpy" in origin else None
+        return JointSpec(where=location(self.path, node), type="floating", coordinate=None, axis=None, xyz=xyz,
+                         rpy=rpy, coordinates=tuple(self.name_reference(item, f"{what} coordinates") for item in items))
 
     def planar_on_joint(self, body: BodySpec, node: yaml.Node, keys: dict, what: str) -> BodySpec:
         """A body on a joint given in 2-D (its com [x, y], inertia a scalar, or a planar joint),
