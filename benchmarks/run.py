@@ -685,7 +685,7 @@ def _numpy_kkt_time(module, states, repeat: int) -> float:
     def solve(q, qd):
         D, A = module.D(q), module.constraint_jacobian(q)
         h = module.C(q, qd) @ qd + module.G(q) + module.F(q, qd)
-        n, c = D.shape[0], A.shape[0]
+        c = A.shape[0]
         kkt = np.block([[D, -A.T], [A, np.zeros((c, c))]])
         return np.linalg.solve(kkt, np.concatenate([-h, -module.constraint_bias(q, qd)]))
     start = time.perf_counter()

@@ -111,15 +111,16 @@ def null_space_inertia(states: ConstrainedStates, D: np.ndarray) -> tuple[str, b
 
 
 
-def energy_balance(equations, values: dict, states: ConstrainedStates, numeric, tolerance: float) -> tuple[str, bool, str]:
+def energy_balance(equations, values: dict, states: ConstrainedStates, numeric,
+                   tolerance: float) -> tuple[str, bool, str]:
     """Along the constrained motion, at each assembled state with random inputs: dE/dt (from D's
     rate and V's gradient by central differences: independent of C and G) equals the power of the
     inputs and dissipative forces, q'^T (B u - F), plus the multipliers' power lambda^T A q', which
     is zero unless a constraint moves with t; q'' and lambda solved from the KKT system."""
     model = equations.model
     c = len(model.constraints)
-    bias_of = Program([*model.coordinates, *model.velocities], list(constraint_outputs(model)["constraint_bias"]["bias"]),
-                      (), {**values, TIME: 0})
+    bias = constraint_outputs(model)["constraint_bias"]["bias"]
+    bias_of = Program([*model.coordinates, *model.velocities], list(bias), (), {**values, TIME: 0})
     q, qd = states.q, states.qd
     here = numeric.at(q, qd)
     bias = bias_of(np.concatenate([q, qd], axis=1).T).T
@@ -143,7 +144,8 @@ def energy_balance(equations, values: dict, states: ConstrainedStates, numeric, 
     for p in range(len(q)):
         scale = max(1.0, abs(rate[p]), abs(power[p]))
         if not abs(rate[p] - power[p]) <= tolerance * scale:
-            return name, False, f"dE/dt = {rate[p]:.6g} but the power is {power[p]:.6g} at q = {np.round(q[p], 4).tolist()}"
+            return name, False, (f"dE/dt = {rate[p]:.6g} but the power is {power[p]:.6g} at "
+                                 f"q = {np.round(q[p], 4).tolist()}")
         if not moving and not abs(work[p]) <= tolerance * scale:
             return name, False, f"the multipliers do work ({work[p]:.3g}) at q = {np.round(q[p], 4).tolist()}"
     return name, True, ""

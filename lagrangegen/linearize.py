@@ -129,8 +129,9 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
     for k in dependent:
         rate = model.velocities[k]
         if rate in given:
+            independent = ", ".join(x.name for x in reduced.independent)
             raise SpecError(None, f"linearize: {rate.name.rstrip(chr(39))}' follows from the constraints; give the "
-                                  f"rates of the independent coordinates ({', '.join(x.name for x in reduced.independent)})")
+                                  f"rates of the independent coordinates ({independent})")
     guess = np.array([[float(point[x]) for x in q]])
     found = assembled_states(equations, {p.symbol: p.default for p in model.parameters}, guess, np.zeros_like(guess),
                              kept=tuple(kept))
@@ -147,7 +148,8 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
     fix = lambda M: M.xreplace(accelerations).xreplace(rates).xreplace(values)
     inertia, S = fix(reduced.D), reduced.S.xreplace(values)
     u = sp.Matrix([i.symbol for i in model.inputs])
-    forces = (fix(reduced.B) * u if model.inputs else sp.zeros(len(kept), 1)) - fix(reduced.k) - fix(reduced.G) - fix(reduced.F)
+    inputs = fix(reduced.B) * u if model.inputs else sp.zeros(len(kept), 1)
+    forces = inputs - fix(reduced.k) - fix(reduced.G) - fix(reduced.F)
     here = {**state, **{model.velocities[k]: point[model.velocities[k]] for k in kept},
             **{s: point[s] for s in u}}
     at_point = lambda M: M.xreplace(here).evalf(17)

@@ -64,7 +64,8 @@ def tidy(e: sp.Expr) -> sp.Expr:
 
 def _pythagoras(e: sp.Expr) -> sp.Expr:
     """sin(x)^2 as 1 - cos(x)^2, angle by angle, where that makes the sum shorter (sin^2 + cos^2)."""
-    for square in sorted((p for p in e.atoms(sp.Pow) if p.exp == 2 and isinstance(p.base, sp.sin)), key=sp.default_sort_key):
+    squares = (p for p in e.atoms(sp.Pow) if p.exp == 2 and isinstance(p.base, sp.sin))
+    for square in sorted(squares, key=sp.default_sort_key):
         other = sp.expand(e.xreplace({square: 1 - sp.cos(square.base.args[0])**2}))
         if sp.count_ops(other) < sp.count_ops(e):
             e = other
@@ -125,7 +126,7 @@ def reduced_equations(equations: Equations) -> ReducedEquations | None:
     kept, chosen = found
     model = equations.model
     n = len(model.coordinates)
-    q, qd = sp.Matrix(model.coordinates), sp.Matrix(model.velocities)
+    qd = sp.Matrix(model.velocities)
     dependent = [k for k in range(n) if k not in kept]
     matrices = constraint_matrices(model)
     A = matrices["A"].applyfunc(recombine_angle_sums)  # (a loop's rows: products of each joint's sines)

@@ -86,7 +86,8 @@ def _function(routine: Routine) -> dict:
         "arguments": arguments,
         # the time t is one number; the vectors are arrays
         "declarations": ["double t" if a == "t" else f"const double *{a}" for a in arguments],
-        "inputs": [(local, "t" if argument == "t" else f"{argument}[{index}]") for local, argument, index in routine.inputs],
+        "inputs": [(local, "t" if argument == "t" else f"{argument}[{index}]")
+                   for local, argument, index in routine.inputs],
         "results": declared.results,
         "doc": declared.c_doc,
         "solves": declared.solves,

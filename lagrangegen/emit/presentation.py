@@ -121,6 +121,7 @@ def reduced_facts(reduced, name, rate) -> dict | None:
     """What the templates say of the reduced equations, the names written by `name` and `rate`."""
     if reduced is None:
         return None
-    return {"independent": ", ".join(map(name, reduced.independent)), "dependent": ", ".join(map(name, reduced.dependent)),
-            "rates": ", ".join(map(rate, reduced.independent)), "chosen": reduced.chosen,
+    return {"independent": ", ".join(map(name, reduced.independent)),
+            "dependent": ", ".join(map(name, reduced.dependent)), "rates": ", ".join(map(rate, reduced.independent)),
+            "chosen": reduced.chosen,
             "friction": any(e != 0 for e in reduced.F)}

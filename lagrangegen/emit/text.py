@@ -94,7 +94,8 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
     shown = presented(equations, digits, step)
     derivation = [{"title": s["title"], "lines": [t for label, value in s["rows"] for t in line(label, value)]}
                   for s in (_text_steps(equations, digits) if steps else [])]
-    blocks = [{"symbol": b.symbol, "title": b.title, "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
+    blocks = [{"symbol": b.symbol, "title": b.title,
+               "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
                "empty": b.shape[0] * b.shape[1] == 0} for b in shown.blocks]
     return _fitted(render(
         "text/equations.txt.j2",
