@@ -508,3 +508,15 @@ def test_a_kinetic_term_too_large_to_expand_is_located(write_spec, run_cli):
     for args in ((), ("-f", "c", "-o", f"{path.parent}/c/")):
         status, _, err = run_cli("derive", path, *args)
         assert status == 2 and f"{path}:6:12: this kinetic energy term expands to more than 50,000 terms" in err, err
+
+
+def test_sign_in_a_potential_is_differentiated_almost_everywhere(tmp_path, run_cli):
+    """atan2(x, x) is pi/4 or -3 pi/4 (a sign(x) to SymEngine): its force is 0 wherever it is
+    defined, never Derivative(sign(x), x), which nothing evaluates (an internal error in C before)."""
+    path = tmp_path / "hostile.yaml"
+    path.write_text("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n"
+                    'potential: ["atan2(x, x) + m*y"]\n')
+    status, out, err = run_cli("derive", path)
+    assert status == 0 and "G2 = m" in out and "G1" not in out and "Derivative" not in out, out + err
+    status, _, err = run_cli("derive", path, "-f", "c", "-o", tmp_path / "out/")
+    assert status == 0 and (tmp_path / "out" / "hostile.c").exists(), err
