@@ -151,3 +151,34 @@ def test_the_quadrotor_about_hover_as_a_textbook_has_it(run_cli):
     expected_B[9, 1], expected_B[9, 3], expected_B[10, 0], expected_B[10, 2] = l / Jx, -l / Jx, -l / Jy, l / Jy
     assert (A - expected_A).applyfunc(sp.cancel) == sp.zeros(12, 12) and all(e == 0 for e in drift)
     assert (B - expected_B).applyfunc(sp.cancel) == sp.zeros(12, 4)
+
+
+REACTION_WHEEL = """
+    name: wheel_satellite
+    coordinates: [x, y, z, phi, theta, psi, w]
+    parameters: {m: 50.0, Ixx: 4.0, Iyy: 5.0, Izz: 6.0, mw: 2.0, Jt: 0.01, Ja: 0.02}
+    bodies:
+      bus: {parent: world, joint: {type: floating, orientation: zyx, coordinates: [x, y, z, phi, theta, psi]},
+            mass: m, inertia: [Ixx, Iyy, Izz]}
+      wheel: {parent: bus, joint: {type: revolute, coordinate: w, axis: [0, 0, 1]}, mass: mw, inertia: [Jt, Jt, Ja]}
+    inputs:
+      tau: w            # the motor between bus and wheel
+"""
+
+
+def test_a_satellite_with_a_reaction_wheel_against_its_hand_derivation(write_spec, tmp_path):
+    """Body axes: h = (I + diag(Jt, Jt, Ja)) w + Ja w' e_z is conserved, h' + w x h = 0, and the
+    motor spins the wheel: Ja (w_z' + w'') = tau."""
+    _, module = _derived(write_spec, REACTION_WHEEL, tmp_path)
+    total = np.diag([4.0 + 0.01, 5.0 + 0.01, 6.0 + 0.02])
+    Ja = 0.02
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        q, qd, tau = rng.uniform(-1.2, 1.2, 7), rng.uniform(-2, 2, 7), rng.uniform(-1, 1, 1)
+        qdd = module.forward_dynamics(q, qd, tau)
+        w, dw = _body_rates(q[3:6], qd[3:6], qdd[3:6])
+        h = total @ w + Ja * qd[6] * np.array([0, 0, 1.0])
+        dh = total @ dw + Ja * qdd[6] * np.array([0, 0, 1.0])
+        assert np.allclose(dh + np.cross(w, h), 0, atol=1e-10)
+        assert np.isclose(Ja * (dw[2] + qdd[6]), tau[0], atol=1e-12)
+        assert np.allclose(qdd[:3], 0, atol=1e-12)
