@@ -261,14 +261,6 @@ def derivatives(expressions, variables, intermediates, tape: Tape) -> list[list]
     return rows
 
 
-def diff_almost_everywhere(value, variable):
-    """d value / d variable with sign and abs differentiated almost everywhere (d sign(x) = 0,
-    d |x| = sign(x) dx): a description's atan2(x, x) or sign(x) in a potential has no Dirac delta
-    (SymEngine would leave Derivative(sign(x), x), which nothing can evaluate)."""
-    smooth, restore = _without_sign_and_abs(value)
-    return replaced(smooth.diff(variable), restore) if restore else value.diff(variable)
-
-
 def _without_sign_and_abs(value):
     """(the value with each sign(u) a symbol and each |u| that symbol times u, {symbol: sign(u)}):
     differentiable, with the derivatives almost everywhere of the original."""

@@ -161,7 +161,7 @@ def test_standard_inertial_parameters_of_a_body_on_a_joint(write_spec, tmp_path)
     (("parent: arm", "parent: nothing"), "parent 'nothing' is not 'world'"),
     (("coordinate: q2, axis: [1, 0, 0]", "coordinate: q3, axis: [1, 0, 0]"), "'q3' is not among the coordinates"),
     (("axis: [1, 0, 0]", "axis: [0, 0, 0]"), "the axis is zero"),
-    (("type: continuous", "type: floating"), "type must be revolute"),
+    (("type: continuous", "type: spherical"), "type must be revolute"),
     (("coordinate: q2, axis: [1, 0, 0], ", ""), "needs the key 'coordinate'"),
     (("    parent: arm\n", "    parent: pendulum\n"), "cycle"),
     (("com: [0, 0, -lc2]", "com: [0, 0, -lc2*cos(q1)]"), "com must not depend on the coordinates"),

@@ -414,7 +414,8 @@ def test_check_of_a_constrained_system(write_spec, run_cli):
     assert "ok    D positive definite on the null space of A at 20 assembled states" in out
     assert "ok    energy balance dE/dt = q'^T (B u - F) (the multipliers do no work) at 20 assembled states" in out
     status, out, err = run_cli("check", write_spec(DRIVEN_PIVOT))
-    assert status == 0 and "ok    energy balance dE/dt = q'^T (B u - F) + the moving constraints' work" in out, out + err
+    assert status == 0, out + err
+    assert "ok    energy balance dE/dt = q'^T (B u - F) + the moving constraints' work" in out
     status, out, _ = run_cli("check", write_spec(REDUNDANT))
     assert status == 1 and "the row of lambda_rod_2 depends on those of lambda_rod_1 (rank A = 1)" in out
     assert out.startswith("redundant: 2 degrees of freedom")
@@ -860,7 +861,8 @@ def test_the_mechanisms_agree_with_pinocchio(name, write_spec, tmp_path):
         path = write_spec(f"""
             urdf: {urdf}
             constraints:
-              - {{name: tool, loop: {{a: {{body: wrist_3_link, point: [0, 0.1, 0]}}, b: {{body: world, point: [0.4, 0.2, 0.3]}}}}}}
+              - {{name: tool, loop: {{a: {{body: wrist_3_link, point: [0, 0.1, 0]}},
+                                      b: {{body: world, point: [0.4, 0.2, 0.3]}}}}}}
         """)
     else:
         path = SPECS / f"{name}.yaml"

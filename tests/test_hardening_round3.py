@@ -510,13 +510,17 @@ def test_a_kinetic_term_too_large_to_expand_is_located(write_spec, run_cli):
         assert status == 2 and f"{path}:6:12: this kinetic energy term expands to more than 50,000 terms" in err, err
 
 
-def test_sign_in_a_potential_is_differentiated_almost_everywhere(tmp_path, run_cli):
-    """atan2(x, x) is pi/4 or -3 pi/4 (a sign(x) to SymEngine): its force is 0 wherever it is
-    defined, never Derivative(sign(x), x), which nothing evaluates (an internal error in C before)."""
-    path = tmp_path / "hostile.yaml"
-    path.write_text("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n"
-                    'potential: ["atan2(x, x) + m*y"]\n')
-    status, out, err = run_cli("derive", path)
-    assert status == 0 and "G2 = m" in out and "G1" not in out and "Derivative" not in out, out + err
-    status, _, err = run_cli("derive", path, "-f", "c", "-o", tmp_path / "out/")
-    assert status == 0 and (tmp_path / "out" / "hostile.c").exists(), err
+def test_a_sign_hidden_in_an_expression_is_refused_as_sign_is(tmp_path, run_cli):
+    """atan2(x, x) is a sign(x) to SymEngine (pi/4 or -3 pi/4): in a potential, a position or a
+    mass it has no derivative, and is refused, located, as sign(x) and abs(x) are (it was an
+    internal error in derive --format c: Derivative(sign(x), x), which nothing evaluates)."""
+    for where, text in [("potential", 'potential: ["atan2(x, x) + m*y"]\n'), ("com", "")]:
+        path = tmp_path / f"{where}.yaml"
+        com = '["atan2(x, x)", y]' if where == "com" else "[x, y]"
+        path.write_text("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n"
+                        f"  b: {{mass: m, com: {com}}}\n" + text)
+        for command in (("derive",), ("derive", "-f", "c", "-o", str(tmp_path / "out/"))):
+            status, _, err = run_cli(*command[:1], path, *command[1:])
+            assert status == 2 and "sign(...) of the coordinates cannot be differentiated (the expression" in err
+            assert f"{path}:{6 if where == 'potential' else 5}:" in err, err
+        assert not (tmp_path / "out").exists()

@@ -23,7 +23,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from lagrangegen.algebra import E, Tape, diff_almost_everywhere, replaced, terms, to_engine, written_out
+from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.regressor import regressor, sampled_base_parameters
 from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, frame_kinematics,
                                         inertia_and_christoffel_matrices, newton_euler_forces)
@@ -125,7 +125,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     if chain is not None and model.chain_gravity is not None:  # the links' weights, carried down the tree
         G = newton_euler_forces(chain, [E.Integer(0)] * n, n, model.chain_gravity, keep)
     else:
-        G = E.Matrix([form(diff_almost_everywhere(potential, x)) for x in q])
+        G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
         extra_C = coriolis_matrix(extra_inertia, q, qd)  # of the description's own kinetic terms
@@ -143,12 +143,12 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         C = coriolis_forces.jacobian(E.Matrix(qd)) / 2  # see newton_euler_coriolis_forces
         bias = coriolis_forces + G
     step("deriving F and B")
-    F = E.Matrix([form(diff_almost_everywhere(dissipation, v)) + to_engine(f) for v, f in zip(qd, model.friction)])
+    F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
     B = E.zeros(n, m)
     for j, given in enumerate(model.inputs):
         on = to_engine(given.on) if given.on is not None else None
         for k in range(n):
-            B[k, j] = form(diff_almost_everywhere(on, q[k]) if on is not None else given.column[k])
+            B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
     qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
     # the forces of the description's own kinetic terms, D_own q'' + C_own q'
     own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
@@ -161,7 +161,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     if not model.expanded:
         step("deriving the regressor")
         own_potential = to_engine(model.potential)  # springs and the description's terms (bodies: weights)
-        rest = own_kinetic + E.Matrix([diff_almost_everywhere(own_potential, x) for x in q])
+        rest = own_kinetic + E.Matrix([own_potential.diff(x) for x in q])
         standard = regressor(model, qd, qdd, keep, rest)
     frames = model.frames
     if chain is not None and frames:  # the links' kinematics of the recursions, on the tape
@@ -220,8 +220,7 @@ def _extra_inertia(model: Model, qd):
     if model.extra_kinetic == 0:
         return E.zeros(len(qd), len(qd))
     kinetic = to_engine(model.extra_kinetic)
-    return E.Matrix(len(qd), len(qd), [diff_almost_everywhere(diff_almost_everywhere(kinetic, a), b)
-                                       for a in qd for b in qd])
+    return E.Matrix(len(qd), len(qd), [kinetic.diff(a).diff(b) for a in qd for b in qd])
 
 
 def _add_upper(terms, matrix) -> None:

@@ -33,7 +33,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from lagrangegen.algebra import E, diff_almost_everywhere, to_engine
+from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _pair,
                                         joint_kinematics, joint_motions, tree_parents)
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
@@ -141,7 +141,7 @@ def _body(body, model, qd, qdd, columns, names, values) -> None:
         jacobian = body.linear_jacobian
         column = jacobian.T * (jacobian * qdd_column + linear_acceleration(body, q, qd))
         if body.height is not None:
-            column = column - E.Matrix([diff_almost_everywhere(body.height, x) for x in q])
+            column = column - E.Matrix([body.height.diff(x) for x in q])
         columns.append(column)
         names.append(f"{body.name}.m")
         values.append(body.mass)

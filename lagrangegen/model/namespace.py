@@ -12,7 +12,7 @@ from typing import Callable
 
 import sympy as sp
 
-from lagrangegen.algebra import Symbols, to_engine
+from lagrangegen.algebra import E, Symbols, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.model.kinematics import Form
@@ -119,12 +119,17 @@ class SymbolTable:
         """Positions and kinetic terms are differentiated by the coordinates: abs and sign of an
         expression that moves with them have no derivative there (the engine would leave it
         unevaluated, and no code could be printed)."""
-        for call in value.atoms(sp.Abs, sp.sign):
-            if call.free_symbols & set(self.coordinates):
-                name = "abs" if isinstance(call, sp.Abs) else "sign"
-                raise SpecError(expr.where, f"{what}: {name}(...) of the coordinates cannot be differentiated; "
-                                            "use it for parameters only (a smooth form such as sqrt(x**2 + eps**2) "
-                                            "or tanh(x/eps) can stand in)")
+        # (the engine's form too: it writes atan2(x, x) as a sign(x))
+        engine = to_engine(value)
+        calls = [(call, type(call).__name__ == "Abs", True) for call in engine.atoms(E.Function)
+                 if type(call).__name__ in ("Abs", "sign")]
+        for call, is_abs, reduced in [*((c, isinstance(c, sp.Abs), False) for c in value.atoms(sp.Abs, sp.sign)),
+                                      *calls]:
+            if {str(s) for s in call.free_symbols} & {c.name for c in self.coordinates}:
+                raise SpecError(expr.where, f"{what}: {'abs' if is_abs else 'sign'}(...) of the coordinates cannot be "
+                                            f"differentiated{f' (the expression reduces to {call})' if reduced else ''}"
+                                            "; use it for parameters only (a smooth form such as "
+                                            "sqrt(x**2 + eps**2) or tanh(x/eps) can stand in)")
 
     def engine_position(self, expr: Expr, what: str):
         return to_engine(self.parse_position(expr, what))
