@@ -52,13 +52,17 @@ def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.nda
         residual, jacobian, _ = evaluate(q, qd)
         if not holonomic:
             break
-        step = (np.linalg.pinv(jacobian[:, holonomic][..., moving]) @ residual[:, holonomic, None])[..., 0]
+        rows, values = jacobian[:, holonomic][..., moving], residual[:, holonomic]
+        finite = np.all(np.isfinite(rows), axis=(1, 2)) & np.all(np.isfinite(values), axis=1)  # (outside a domain: NaN)
+        step = np.zeros((len(q), len(moving)))
+        if finite.any():
+            step[finite] = (np.linalg.pinv(rows[finite]) @ values[finite][..., None])[..., 0]
         step = np.where(np.isfinite(step), step, 0.0)
         longest = np.abs(step).max(axis=1, keepdims=True)
         q[:, moving] -= step * np.minimum(1.0, MAX_STEP / np.maximum(longest, 1e-300))
     residual, jacobian, velocity = evaluate(q, qd)
     error = np.abs(residual[:, holonomic]).max(axis=1) if holonomic else np.zeros(len(q))
-    ok = np.isfinite(error) & (error < RESIDUAL)
+    ok = np.isfinite(error) & (error < RESIDUAL) & np.all(np.isfinite(jacobian), axis=(1, 2))
     q, qd, jacobian, velocity = q[ok], qd[ok], jacobian[ok], velocity[ok]
     qd = qd - (np.linalg.pinv(jacobian) @ velocity[..., None])[..., 0]
     failed = error[~ok]

@@ -326,13 +326,18 @@ def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.nd
     given = {name for name, _, _ in assignments(initial, "--initial")}
     keep = [k for k, c in enumerate(model.coordinates) if c.name in given] or list(module.INDEPENDENT)
     try:
-        q = module.assemble(start[:n], params, 0.0, keep=keep)
+        with np.errstate(all="ignore"):
+            q = module.assemble(start[:n], params, 0.0, keep=keep)
     except ValueError as error:
         shown = ", ".join(c.name for c in model.coordinates if c.name in given) or "none"
         raise SpecError(Location("--initial", 1, 1), f"--initial: {error} (the coordinates given: {shown})") from None
     kept_rates = [k for k, c in enumerate(model.coordinates) if c.name + "'" in given]
     qd = start[n:].copy()
-    A, rate = module.constraint_jacobian(q, 0.0, params), module.constraint_rate(q, qd, 0.0, params)
+    with np.errstate(all="ignore"):
+        A, rate = module.constraint_jacobian(q, 0.0, params), module.constraint_rate(q, qd, 0.0, params)
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(rate))):
+        raise SpecError(Location("--initial", 1, 1), f"--initial: the constraints' rows are not finite at the "
+                                                     f"initial configuration {_shown(q)} (outside their domain)")
     free = [k for k in range(n) if k not in kept_rates]
     qd[free] -= np.linalg.lstsq(A[:, free], rate, rcond=None)[0]  # the other rates: A q' + b = 0
     return np.concatenate([q, qd])

@@ -902,3 +902,18 @@ def test_the_mechanisms_agree_with_pinocchio(name, write_spec, tmp_path):
         forces = np.concatenate([d.contact_force.linear[:len(lam) // len(loops)] for d in datas])
         assert np.allclose(lam, forces, rtol=1e-10, atol=1e-10)
         compared += 1
+
+
+@pytest.mark.parametrize("row, message", [
+    ('{name: c, velocity: ["(1/x)*dot(x) + dot(y)"]}', "the constraints' rows are not finite at the initial"),
+    ('{name: c, holonomic: ["log(x)"]}', "assemble: the constraints are not finite near the guess"),
+])
+def test_constraints_outside_their_domain_are_said_not_crashed(row, message, write_spec, run_cli, tmp_path):
+    """(The fuzzer's: an SVD of NaN rows was an internal error in simulate and check.)"""
+    path = write_spec("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n"
+                      f"gravity: [0, -9.81]\nconstraints:\n  - {row}\n")
+    status, _, err = run_cli("simulate", path, "--duration", "0.2", "-o", tmp_path / "run.csv")
+    assert status == 2 and message in err and "--initial:1:1:" in err, err
+    assert not (tmp_path / "run.csv").exists()
+    status, out, err = run_cli("check", path)
+    assert status in (0, 1) and "Traceback" not in err, out + err

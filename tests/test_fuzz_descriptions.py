@@ -55,8 +55,8 @@ def run_command(arguments: list[str]) -> tuple[int, str]:
 
 
 @st.composite
-def mutated(draw):
-    lines = draw(st.sampled_from(SOURCES)).splitlines()
+def mutated_from(draw, sources):
+    lines = draw(st.sampled_from(sources)).splitlines()
     for _ in range(draw(st.integers(1, 3))):
         index = draw(st.integers(0, len(lines) - 1))
         kind = draw(st.sampled_from(["drop", "misspell", "value", "truncate", "duplicate", "indent"]))
@@ -78,6 +78,10 @@ def mutated(draw):
         if not lines:
             lines = [""]
     return "\n".join(lines) + "\n"
+
+
+def mutated():
+    return mutated_from(SOURCES)
 
 
 @given(text=mutated())
@@ -271,3 +275,44 @@ def test_hostile_linearize_options_never_crash(at, inputs, format):
     status, err = run_command(["linearize", str(SPECS / "cart_pole.yaml"), "--at", at, "--input", inputs, "-f", format])
     assert status in (0, 2), (at, inputs, err)
     assert "Traceback" not in err and "internal error" not in err
+
+
+CONSTRAINED_SOURCES = [(SPECS / f"{name}.yaml").read_text() for name in ("four_bar", "slider_crank", "five_bar")]
+
+
+@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(expression=hostile_expression(), kind=st.sampled_from(["holonomic", "velocity", "point"]),
+       command=st.sampled_from(["text", "c", "check", "simulate", "linearize"]))
+def test_hostile_constraints_never_crash(expression, kind, command, tmp_path):
+    """Constraints (issue 24) with expressions at the edges, in a holonomic row, a velocity row
+    (with rates) or a loop's point, through derive (text, C), check, simulate and linearize: exit
+    0, 1 (check) or 2, never an internal error."""
+    rows = {"holonomic": f'  - {{name: c, holonomic: ["{expression}"]}}\n',
+            "velocity": f'  - {{name: c, velocity: ["({expression})*dot(x) + dot(y)"]}}\n',
+            "point": f'  - {{name: c, loop: {{a: {{body: b, point: ["{expression}", 0]}}, '
+                     f'b: {{body: world, point: [1, 0]}}}}, axes: [x]}}\n'}
+    path = tmp_path / "hostile.yaml"
+    path.write_text("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0, k: 2.0}\nbodies:\n"
+                    "  b: {mass: m, com: [x, y]}\ngravity: [0, -9.81]\nconstraints:\n" + rows[kind])
+    arguments = {"text": ["derive", str(path)], "c": ["derive", str(path), "-f", "c", "-o", f"{tmp_path}/out/"],
+                 "check": ["check", str(path)],
+                 "simulate": ["simulate", str(path), "--duration", "0.2", "--time-limit", "20", "-o",
+                              f"{tmp_path}/run.csv"],
+                 "linearize": ["linearize", str(path), "--at", "x=0.3"]}[command]
+    status, err = run_command(arguments)
+    assert status in ((0, 1, 2) if command == "check" else (0, 2)), (arguments, expression, err)
+    assert "Traceback" not in err
+
+
+@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 12)
+@given(text=mutated_from(CONSTRAINED_SOURCES))
+def test_mutated_mechanisms_fail_cleanly(text, tmp_path):
+    """The mechanisms of specs/ mutated as the open trees are above (each a derivation of seconds:
+    few cases here, more with HYPOTHESIS_PROFILE=long)."""
+    path = tmp_path / "mutated.yaml"
+    path.write_text(text, encoding="utf-8")
+    status, err = run(str(path))
+    assert status in (0, 2), (status, err, text)
+    if status == 2:
+        assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), err
