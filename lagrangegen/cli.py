@@ -285,6 +285,8 @@ def simulate(
     spec: Path = typer.Argument(..., help="The system description (YAML) or a URDF robot."),
     duration: float = typer.Option(10.0, "--duration", help="Seconds to simulate."),
     initial: str = typer.Option("", "--initial", help="Initial values, e.g. \"q1=0.3, q2'=0\" (others 0)."),
+    guess: str = typer.Option("", "--guess", help="With constraints: where assembling the rest of the initial "
+                                                  "state starts, e.g. \"q2=0.5\" (not kept, as --initial's values are)."),
     inputs: list[str] = typer.Option([], "--input", help="An input as an expression of t, q, dot(q) and the "
                                                           "parameters, e.g. 'u1=0.5*sin(t)' (others 0)."),
     parameters: list[str] = typer.Option([], "--param", help="A parameter's value, e.g. 'm1=2' (else its default)."),
@@ -306,7 +308,7 @@ def simulate(
     from lagrangegen.simulate import Settings
 
     given = {"method": method, "rtol": rtol, "atol": atol, "time_limit": time_limit}  # (defaults: simulate's)
-    settings = Settings(duration, initial, tuple(inputs), tuple(parameters), samples=samples,
+    settings = Settings(duration, initial, tuple(inputs), tuple(parameters), samples=samples, guess=guess,
                         **{key: value for key, value in given.items() if value is not None})
     for option, value, suffixes in (("--plot", plot, (".png", ".svg", ".pdf")), ("--animate", animate, (".gif", ".mp4"))):
         if value is not None and Path(value).suffix.lower() not in suffixes:

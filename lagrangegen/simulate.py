@@ -47,6 +47,7 @@ class Settings:
     atol: float = ATOL
     samples: int | None = None  # output rows; SAMPLES_PER_SECOND * duration + 1 by default
     time_limit: float = TIME_LIMIT  # seconds of integration at most
+    guess: str = ""  # "q2=0.5": where a constrained system's assembly starts (not kept, unlike initial)
 
     @property
     def rows(self) -> int:
@@ -204,10 +205,16 @@ def prepare(equations, settings: Settings):
     state = np.zeros(2 * n)
     slots = {q.name: k for k, q in enumerate(model.coordinates)}
     slots.update({q.name + "'": n + k for k, q in enumerate(model.coordinates)})
-    for name, text, where in assignments(settings.initial, "--initial"):
-        if name not in slots:
-            raise SpecError(where, f"--initial: {name!r} is neither a coordinate nor one's rate (q or q')")
-        state[slots[name]] = _number(parsed(text, where, Names(model, values, False, "--initial")), where, "--initial")
+    seen: dict = {}  # (a name in --initial and --guess is given twice)
+    for option, text_of in (("--initial", settings.initial), ("--guess", settings.guess)):
+        if text_of.strip() and option == "--guess" and not model.constraints:
+            raise SpecError(Location("--guess", 1, 1), "--guess: the assembly's starting values go with constraints; "
+                                                       "give initial values with --initial")
+        for name, text, where in assignments(text_of, option, seen):
+            if name not in slots or (option == "--guess" and name.endswith("'")):
+                raise SpecError(where, f"{option}: {name!r} is neither a coordinate nor one's rate (q or q')"
+                                if name not in slots else f"--guess: {name!r} is a rate; guesses are of coordinates")
+            state[slots[name]] = _number(parsed(text, where, Names(model, values, False, option)), where, option)
     inputs = {u.symbol.name: k for k, u in enumerate(model.inputs)}
     functions: list = [None] * len(model.inputs)
     names = Names(model, values, True, "--input")

@@ -147,12 +147,13 @@ def require_expandable(expr) -> None:
 def _reduce_term(term, pythagoras):
     """sin**k -> sin**(k mod 2) * (1 - cos**2)**(k div 2) in one product of powers."""
     factors = powers(term)
-    if not any(base in pythagoras and exponent >= 2 for base, exponent in factors):
+    whole = lambda exponent: exponent.is_Number and exponent >= 2 and int(exponent) == exponent  # (sin(x)**x: no)
+    if not any(base in pythagoras and whole(exponent) for base, exponent in factors):
         return term
     out = []
     for base, exponent in factors:
         cosine = pythagoras.get(base)
-        if cosine is not None and exponent >= 2 and int(exponent) == exponent:
+        if cosine is not None and whole(exponent):
             k = int(exponent)
             out.append(base ** (k % 2) * (1 - cosine**2) ** (k // 2))
         else:

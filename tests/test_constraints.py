@@ -917,3 +917,25 @@ def test_constraints_outside_their_domain_are_said_not_crashed(row, message, wri
     assert not (tmp_path / "run.csv").exists()
     status, out, err = run_cli("check", path)
     assert status in (0, 1) and "Traceback" not in err, out + err
+
+
+def test_guess_picks_the_branch_the_mechanism_starts_in(run_cli, tmp_path):
+    """The four-bar closes two ways at a crank angle: --guess (not kept, unlike --initial) starts
+    the assembly near the other one; a guess without constraints, or of a rate, is refused."""
+    from conftest import SPECS
+    branches = []
+    for guess in ("q2=-0.5, q3=1.3", "q2=-2.3, q3=-2.2"):
+        status, _, err = run_cli("simulate", SPECS / "four_bar.yaml", "--initial", "q1=1.0", "--guess", guess,
+                                 "--duration", "0.1", "-o", tmp_path / "run.csv")
+        assert status == 0, err
+        run = np.genfromtxt(tmp_path / "run.csv", delimiter=",", names=True)
+        branches.append((run["q1"][0], run["q2"][0], run["q3"][0]))
+    assert branches[0][0] == branches[1][0] == 1.0
+    assert np.allclose(branches[0][1:], [-0.5518306, 1.2956337], atol=1e-6)
+    assert np.allclose(branches[1][1:], [-2.3629059, -2.2103702], atol=1e-6)
+    status, _, err = run_cli("simulate", SPECS / "quadrotor.yaml", "--guess", "x=1", "--duration", "0.1")
+    assert status == 2 and "--guess: the assembly's starting values go with constraints" in err
+    status, _, err = run_cli("simulate", SPECS / "four_bar.yaml", "--guess", "q2'=1", "--duration", "0.1")
+    assert status == 2 and "guesses are of coordinates" in err and "--guess:1:5:" in err
+    status, _, err = run_cli("simulate", SPECS / "four_bar.yaml", "--initial", "q1=1", "--guess", "q1=2")
+    assert status == 2 and "'q1' is given twice" in err

@@ -524,3 +524,19 @@ def test_a_sign_hidden_in_an_expression_is_refused_as_sign_is(tmp_path, run_cli)
             assert status == 2 and "sign(...) of the coordinates cannot be differentiated (the expression" in err
             assert f"{path}:{6 if where == 'potential' else 5}:" in err, err
         assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("line, status, message", [
+    ('potential: ["sin(sin((0)**(x)))"]', 2, "its derivative in x is not finite (as of 0**x)"),
+    ('potential: ["sin((sin(x))**(x))"]', 0, ""),  # a trigonometric base to a symbolic power: no internal error
+    ('constraints:\n  - {name: c, holonomic: ["abs(x)"]}', 2, "constraint 'c': abs(...) of the coordinates"),
+    ('constraints:\n  - {name: c, velocity: ["sign(x)*dot(x) + dot(y)"]}', 2, "constraint 'c': sign(...)"),
+])
+def test_what_the_fuzzers_found_next(line, status, message, tmp_path, run_cli):
+    path = tmp_path / "hostile.yaml"
+    path.write_text("name: hostile\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n"
+                    + line + "\n")
+    found, _, err = run_cli("derive", path, "-f", "c", "-o", tmp_path / "out/")
+    assert found == status and message in err, err
+    if status:
+        assert f"{path}:6:" in err or f"{path}:7:" in err, err

@@ -63,6 +63,8 @@ def build_constraints(spec: Spec, table, point_of) -> tuple[ConstraintRow, ...]:
         multipliers = [sp.Symbol(m, real=True) for m in constraint.multipliers(planar)]
         if constraint.kind == "holonomic":
             residuals = [(_position(parse_expression(e, names), qd, e, what), e.where) for e in constraint.equations]
+            for (phi, _), e in zip(residuals, constraint.equations):  # (A is its derivative, the bias A's)
+                table.require_differentiable(phi, e, what)
         elif constraint.kind == "loop":
             a, b = constraint.loop
             ends = [point_of(end.body.text, end.point, f"{what}: loop") for end in (a, b)]
@@ -77,6 +79,7 @@ def build_constraints(spec: Spec, table, point_of) -> tuple[ConstraintRow, ...]:
             continue
         for e, multiplier in zip(constraint.equations, multipliers):
             value = sp.expand(parse_expression(e, names))
+            table.require_differentiable(value, e, what)
             row = tuple(sp.diff(value, v) for v in qd)
             if any(entry.free_symbols & set(qd) for entry in row):
                 raise SpecError(e.where, f"{what}: a velocity constraint must be linear in the rates (a(q, t) q' + "

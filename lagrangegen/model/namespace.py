@@ -119,6 +119,10 @@ class SymbolTable:
         """Positions and kinetic terms are differentiated by the coordinates: abs and sign of an
         expression that moves with them have no derivative there (the engine would leave it
         unevaluated, and no code could be printed)."""
+        for x in value.free_symbols & set(self.coordinates):  # 0**x: its derivative is 0**x log(0)
+            if sp.diff(value, x).has(sp.zoo, sp.nan):
+                raise SpecError(expr.where, f"{what}: its derivative in {x.name} is not finite (as of 0**{x.name}): it "
+                                            "cannot be differentiated")
         # (the engine's form too: it writes atan2(x, x) as a sign(x))
         engine = to_engine(value)
         calls = [(call, type(call).__name__ == "Abs", True) for call in engine.atoms(E.Function)
