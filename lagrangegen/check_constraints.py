@@ -36,7 +36,7 @@ def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.nda
     model = equations.model
     outputs = constraint_outputs(model)
     n, rows = len(model.coordinates), model.constraints
-    holonomic = [k for k, r in enumerate(rows) if r.holonomic]
+    holonomic = [k for k, row in enumerate(rows) if row.holonomic]
     phi, A, rate = outputs["constraint"]["phi"], outputs["constraint_jacobian"]["A"], outputs["constraint_rate"]["rate"]
     program = Program([*model.coordinates, *model.velocities], [*phi, *A, *rate], (),
                       {**values, TIME: 0})
@@ -52,11 +52,11 @@ def assembled_states(equations, values: dict, guesses: np.ndarray, rates: np.nda
         residual, jacobian, _ = evaluate(q, qd)
         if not holonomic:
             break
-        rows, values = jacobian[:, holonomic][..., moving], residual[:, holonomic]
-        finite = np.all(np.isfinite(rows), axis=(1, 2)) & np.all(np.isfinite(values), axis=1)  # (outside a domain: NaN)
+        J, r = jacobian[:, holonomic][..., moving], residual[:, holonomic]  # (the loop's, not the model's rows)
+        finite = np.all(np.isfinite(J), axis=(1, 2)) & np.all(np.isfinite(r), axis=1)  # (outside a domain: NaN)
         step = np.zeros((len(q), len(moving)))
         if finite.any():
-            step[finite] = (np.linalg.pinv(rows[finite]) @ values[finite][..., None])[..., 0]
+            step[finite] = (np.linalg.pinv(J[finite]) @ r[finite][..., None])[..., 0]
         step = np.where(np.isfinite(step), step, 0.0)
         longest = np.abs(step).max(axis=1, keepdims=True)
         q[:, moving] -= step * np.minimum(1.0, MAX_STEP / np.maximum(longest, 1e-300))
@@ -112,7 +112,6 @@ def null_space_inertia(states: ConstrainedStates, D: np.ndarray) -> tuple[str, b
         if not smallest > 1e-12 * max(1.0, np.abs(inertia).max()):
             return name, False, f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {smallest:.6g}"
     return name, True, ""
-
 
 
 def energy_balance(equations, values: dict, states: ConstrainedStates, numeric,

@@ -234,3 +234,22 @@ def _identities(f1, f2):
         s, c = (a, b) if isinstance(f1, sp.sin) else (b, a)
         yield sp.cos(s), sp.sin(c), 1, sp.sin(s + c), 1
         yield sp.cos(s), sp.sin(c), -1, sp.sin(s - c), 1
+
+
+def shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
+    """cos(x)**2 written as 1 - sin(x)**2 where that is shorter (m l^2 sin^2 q, not m l^2 - m l^2 cos^2 q)."""
+    for cosine in sorted(expr.atoms(sp.cos), key=sp.default_sort_key):
+        if not expr.has(cosine**2):
+            continue
+        sine = sp.sin(cosine.args[0])
+        alternative = sp.expand(expr.subs(cosine**2, 1 - sine**2))
+        if reading_cost(alternative) < reading_cost(expr):
+            expr = alternative
+    return expr
+
+
+def reading_cost(expr: sp.Expr) -> tuple[int, ...]:
+    """Fewer operations (an overall sign is free), then fewer sums that open with a minus."""
+    ops = sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)
+    text = str(expr)
+    return ops, text.count("(-"), text.count("-"), len(text)

@@ -25,11 +25,11 @@ import sympy as sp
 
 from lagrangegen.derive.equations import Equations
 from lagrangegen.model.constraints import constraint_matrices
-from lagrangegen.trig import recombine_angle_sums
+from lagrangegen.trig import recombine_angle_sums, shorter_pythagoras
 
 TRIGSIMP_UP_TO_OPERATIONS = 40  # trigsimp's time grows fast with the size (a second at 100 operations)
 CHOICE_STATES = 8  # assembled states at which a choice of independent coordinates must work
-RANK = 1e-8  # |det A_d| below this times the product of its columns' norms counts as singular
+RANK = 1e-8  # a singular value of A_d below this times A's largest entry (at least 1) counts as zero
 
 
 @dataclass(frozen=True)
@@ -56,20 +56,10 @@ def tidy(e: sp.Expr) -> sp.Expr:
     the result trigsimp'd if it is small (the determinant of A_d, the entries of S), else its
     common factors drawn out (factor's polynomial factoring takes seconds an entry on the five-bar)."""
     top, bottom = sp.fraction(sp.cancel(e))
-    e = sp.cancel(_pythagoras(recombine_angle_sums(top)) / _pythagoras(recombine_angle_sums(bottom)))
+    e = sp.cancel(shorter_pythagoras(recombine_angle_sums(top)) / shorter_pythagoras(recombine_angle_sums(bottom)))
     if sp.count_ops(e) <= TRIGSIMP_UP_TO_OPERATIONS:
         return sp.factor(sp.trigsimp(e))
     return sp.factor_terms(e)
-
-
-def _pythagoras(e: sp.Expr) -> sp.Expr:
-    """sin(x)^2 as 1 - cos(x)^2, angle by angle, where that makes the sum shorter (sin^2 + cos^2)."""
-    squares = (p for p in e.atoms(sp.Pow) if p.exp == 2 and isinstance(p.base, sp.sin))
-    for square in sorted(squares, key=sp.default_sort_key):
-        other = sp.expand(e.xreplace({square: 1 - sp.cos(square.base.args[0])**2}))
-        if sp.count_ops(other) < sp.count_ops(e):
-            e = other
-    return e
 
 
 def independent_coordinates(equations: Equations) -> tuple[tuple[int, ...], bool] | None:

@@ -9,7 +9,7 @@ import mpmath
 import sympy as sp
 
 from lagrangegen.algebra import to_engine
-from lagrangegen.trig import expanded_size, recombine_angle_sums
+from lagrangegen.trig import expanded_size, reading_cost, recombine_angle_sums, shorter_pythagoras
 
 
 # Past this many terms an entry is shown as derived: regrouping it would take long and read no better.
@@ -58,7 +58,7 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
     expr = sp.expand(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
-    expr = _shorter_double_angles(_shorter_pythagoras(recombine_angle_sums(expr)))
+    expr = _shorter_double_angles(shorter_pythagoras(recombine_angle_sums(expr)))
     candidates = []
     if masses:
         candidates.append(sp.collect(expr, list(masses)))
@@ -66,7 +66,7 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
     candidates.append(_grouped(expr, factors))
     candidates.append(-_grouped(-expr, factors))  # -a (b + c) rather than a (-b - c)
     candidates.append(sp.factor_terms(expr))
-    return min(candidates, key=_cost)
+    return min(candidates, key=reading_cost)
 
 
 def _grouped(expr: sp.Expr, factors: list[sp.Expr]) -> sp.Expr:
@@ -76,18 +76,6 @@ def _grouped(expr: sp.Expr, factors: list[sp.Expr]) -> sp.Expr:
     groups = sp.collect(expr, factors, evaluate=False, exact=False)
     combined = sp.Add(*(sp.factor_terms(c) * k for k, c in groups.items()))
     return sp.factor_terms(combined)
-
-
-def _shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
-    """cos(x)**2 written as 1 - sin(x)**2 where that is shorter (m l^2 sin^2 q, not m l^2 - m l^2 cos^2 q)."""
-    for cosine in sorted(expr.atoms(sp.cos), key=sp.default_sort_key):
-        if not expr.has(cosine**2):
-            continue
-        sine = sp.sin(cosine.args[0])
-        alternative = sp.expand(expr.subs(cosine**2, 1 - sine**2))
-        if _cost(alternative) < _cost(expr):
-            expr = alternative
-    return expr
 
 
 def _shorter_double_angles(expr: sp.Expr) -> sp.Expr:
@@ -100,12 +88,5 @@ def _shorter_double_angles(expr: sp.Expr) -> sp.Expr:
             continue
         halved = sp.expand(expr.subs(sine * cosine, sp.sin(2 * x) / 2))
         doubled = sp.expand(halved.subs({cosine**2: (1 + sp.cos(2 * x)) / 2, sine**2: (1 - sp.cos(2 * x)) / 2}))
-        expr = min((expr, halved, doubled), key=_cost)
+        expr = min((expr, halved, doubled), key=reading_cost)
     return expr
-
-
-def _cost(expr: sp.Expr) -> tuple[int, ...]:
-    """Fewer operations (an overall sign is free), then fewer sums that open with a minus."""
-    ops = sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)
-    text = str(expr)
-    return ops, text.count("(-"), text.count("-"), len(text)
