@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lagrangegen.model.constraints import TIME, constraint_matrices, constraint_outputs
+from lagrangegen.model.constraints import TIME, constraint_outputs
 from lagrangegen.numeric import Program
 
 ITERATIONS = 100
@@ -119,7 +119,8 @@ def energy_balance(equations, values: dict, states: ConstrainedStates, numeric,
     """Along the constrained motion, at each assembled state with random inputs: dE/dt (from D's
     rate and V's gradient by central differences: independent of C and G) equals the power of the
     inputs and dissipative forces, q'^T (B u - F), plus the multipliers' power lambda^T A q', which
-    is zero unless a constraint moves with t; q'' and lambda solved from the KKT system."""
+    is zero unless a constraint moves (b != 0 in A q' + b = 0: with t, or at a prescribed rate); q''
+    and lambda solved from the KKT system."""
     model = equations.model
     c = len(model.constraints)
     bias = constraint_outputs(model)["constraint_bias"]["bias"]
@@ -141,7 +142,7 @@ def energy_balance(equations, values: dict, states: ConstrainedStates, numeric,
             + np.einsum("pi,pi->p", grad_V, qd))
     work = np.einsum("pk,pkj,pj->p", lam, states.A, qd)
     power = np.einsum("pi,pi->p", qd, inputs - here.F) + work
-    moving = constraint_matrices(model)["rate"].has(TIME)
+    moving = any(row.rest != 0 for row in model.constraints)  # A q' + b = 0 with b != 0: the constraint does work
     work_said = " + the moving constraints' work" if moving else " (the multipliers do no work)"
     name = f"energy balance dE/dt = q'^T (B u - F){work_said} at {len(q)} assembled states"
     for p in range(len(q)):

@@ -413,6 +413,10 @@ def test_check_of_a_constrained_system(write_spec, run_cli):
     assert "ok    constraints independent (rank A = 2) at 20 assembled states" in out
     assert "ok    D positive definite on the null space of A at 20 assembled states" in out
     assert "ok    energy balance dE/dt = q'^T (B u - F) (the multipliers do no work) at 20 assembled states" in out
+    status, out, err = run_cli("check", write_spec(  # pulled at a constant rate against gravity: that work counts
+        "name: pulled\ncoordinates: [x, y]\nparameters: {m: 1.0}\nbodies:\n  b: {mass: m, com: [x, y]}\n"
+        'gravity: [-9.81, 0]\nconstraints:\n  - {name: c, holonomic: ["x - 0.5*t"]}\n'))
+    assert status == 0 and "ok    energy balance dE/dt = q'^T (B u - F) + the moving constraints' work" in out, out
     status, out, err = run_cli("check", write_spec(DRIVEN_PIVOT))
     assert status == 0, out + err
     assert "ok    energy balance dE/dt = q'^T (B u - F) + the moving constraints' work" in out

@@ -42,9 +42,7 @@ def constraint_facts(equations: Equations) -> dict | None:
     if not model.constraints:
         return None
     holonomic = [k for k, r in enumerate(model.constraints) if r.holonomic]
-    n = len(model.coordinates)
     return {"multipliers": [r.multiplier.name for r in model.constraints], "holonomic": holonomic,
             "independent": list(model.independent), "c": len(model.constraints),
-            "free": [k for k in range(n) if k not in model.independent],
             "timed": any(r.residual is not None and r.residual.has(TIME) or r.rest.has(TIME) or
                          any(a.has(TIME) for a in r.row) for r in model.constraints)}
