@@ -122,15 +122,28 @@ def _read_description(spec_path: Path) -> bytes:
     return read_bounded(spec_path, str(spec_path))
 
 
-def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None):
+def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None,
+               floating_base: bool = False):
     """(the description, the equations in the formulation derive.formulation chooses for code or
     for people)."""
     from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
-    spec = load_spec(spec_path, right_angles, data)
+    spec = load_spec(spec_path, right_angles, data, floating_base)
     return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
+
+
+def _require_no_free_flyer(spec, what: str) -> None:
+    """A command not built yet for a free-flyer (contract section 7): refused where its joint is."""
+    from lagrangegen.spec.schema import free_flyer_body
+
+    body = free_flyer_body(spec)
+    if body is not None:
+        raise SpecError(body.joint.where, f"{what} of a system with a free-flyer (body {body.name.text!r} on a floating "
+                                          "joint with a quaternion) is not built yet: derive --format python or c "
+                                          "gives its equations, integrate and state_derivative; orientation: zyx "
+                                          "(roll-pitch-yaw coordinates) takes every command")
 
 
 def _require_no_constraints(spec, what: str) -> None:
@@ -147,6 +160,8 @@ def _inputs_of(spec_path: Path, read) -> list:
     return [spec_path, *(r.path for r in read.files)]
 
 
+FLOATING_BASE_HELP = ("A URDF robot: its root link on a free-flyer (position and unit quaternion, Pinocchio's "
+                      "JointModelFreeFlyer) instead of fixed to the world.")
 NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
 SUFFIXES = {"text": (".txt",), "latex": (".tex",), "python": (".py",), "c": (".h", ".c")}  # the files each writes
 
@@ -166,6 +181,7 @@ def derive(
                                                       "shows it (systems of up to 4 coordinates)."),
     regressor: bool = typer.Option(False, "--regressor", help="Text: the regressor's standard parameters and the "
                                                               "base parameters as combinations of them."),
+    floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
@@ -180,7 +196,7 @@ def derive(
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
-         f"steps={steps}", f"regressor={regressor}"], spec, data)
+         f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}"], spec, data)
     found = cache.load(entry, _valid_entry(SUFFIXES[format.value]))
     if found is not None:
         files = found["files"]
@@ -191,7 +207,7 @@ def derive(
 
         with progress() as step, _interruptible():
             read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
-                                          right_angles=right_angles, data=data)
+                                          right_angles=right_angles, data=data, floating_base=floating_base)
             if regressor:
                 _require_no_constraints(read, "--regressor")
             step(f"generating {format.value}")
@@ -260,6 +276,7 @@ def _checked(spec: Path, right_angles: bool, data: bytes):
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles, data=data)
+        _require_no_free_flyer(read, "check")
         report = check_equations(equations, step)
     notes = _say_notes(read.notes)
     n, m = report.degrees_of_freedom, len(report.inputs)
@@ -323,6 +340,7 @@ def simulate(
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, for_code=True, right_angles=right_angles)
+        _require_no_free_flyer(read, "simulate")
         simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):
@@ -362,6 +380,7 @@ def linearize(
         raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
+        _require_no_free_flyer(read, "linearize")
         found = linearized(equations, at, inputs)
     _say_notes(read.notes)
     _say((linearization_text if format is Format.text else linearization_latex)(equations, found))

@@ -83,6 +83,8 @@ def template_identifiers() -> frozenset[str]:
     words: set[str] = set()
     for folder in ("python", "c"):
         for template in sorted((template_folder() / folder).glob("*.j2")):
+            if template.name.startswith("free_flyer."):  # self-contained functions, their locals their own
+                continue
             literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", " ", template.read_text(), flags=re.S)
             # (a letter after a digit is a number's exponent, 1e-12, or a format's type, .3g: no name)
             words.update(re.findall(r"(?<![0-9])[A-Za-z][A-Za-z0-9_]*", literal))
@@ -92,7 +94,7 @@ def template_identifiers() -> frozenset[str]:
 def header_macros(prefix: str) -> tuple[str, ...]:
     """The macros the generated header defines (tests/test_names_in_code.py keeps this true)."""
     upper = prefix.upper()
-    return (f"{upper}_H", f"{upper}_NQ", f"{upper}_NU", f"{upper}_NPI", f"{upper}_NBASE")
+    return (f"{upper}_H", f"{upper}_NQ", f"{upper}_NV", f"{upper}_NU", f"{upper}_NPI", f"{upper}_NBASE")
 
 
 def _compiler_macros() -> list[str]:

@@ -25,10 +25,10 @@ import sympy as sp
 
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.regressor import regressor, sampled_base_parameters
-from lagrangegen.derive.spatial import (as_is, composite_inertia_matrix, frame_kinematics,
+from lagrangegen.derive.spatial import (as_is, centroidal_quantities, composite_inertia_matrix, frame_kinematics,
                                         inertia_and_christoffel_matrices, newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross
-from lagrangegen.model.namespace import acceleration_symbol
+from lagrangegen.model.namespace import rate_symbol
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
 from lagrangegen.model.frames import NamedFrame
 from lagrangegen.model.system import Model
@@ -54,6 +54,9 @@ class EngineMatrices:
     # Y(q, q', q'') pi = inverse dynamics (derive.regressor), in the recursive formulation; else None
     regressor: object = None
     frames: tuple = ()  # the named frames' kinematics (model.frames.NamedFrame), in these equations' form
+    # with a free-flyer (model.free_flyer): (mass, centre of mass, A_G, A_G' v), see
+    # derive.spatial.centroidal_quantities; else None
+    centroidal: tuple | None = None
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
     labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
@@ -109,9 +112,10 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     """The equations of the model (D, if given, is its inertia matrix, already derived). With a
     tape, the recursions of a chain or tree name their intermediate quantities on it (for code)."""
     keep = tape.keep if tape is not None else as_is
-    q = [to_engine(s) for s in model.coordinates]
+    # per velocity, the coordinate it is the rate of (a free-flyer's six rates are none's: 0 below)
+    q = [to_engine(s) if s is not None else E.Symbol("_no_coordinate") for s in model.rate_coordinates()]
     qd = [to_engine(s) for s in model.velocities]
-    n, m = len(q), len(model.inputs)
+    n, m = len(qd), len(model.inputs)
     form = canonical if model.expanded else as_built
     chain = model.joints if not model.expanded else None  # the recursions of derive.spatial apply
     step("deriving the inertia matrix D")
@@ -124,6 +128,10 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     potential, dissipation = to_engine(model.potential) + model.weights, to_engine(model.dissipation)
     if chain is not None and model.chain_gravity is not None:  # the links' weights, carried down the tree
         G = newton_euler_forces(chain, [E.Integer(0)] * n, n, model.chain_gravity, keep)
+    elif model.free_flyer is not None:  # the weights by the recursion (in v), the springs' by their gradient
+        weights = (newton_euler_forces(chain, [E.Integer(0)] * n, n, model.joints_gravity, keep)
+                   if model.joints_gravity is not None else E.zeros(n, 1))
+        G = weights + E.Matrix([form(to_engine(model.potential).diff(x)) for x in q])
     else:
         G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
@@ -149,7 +157,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         on = to_engine(given.on) if given.on is not None else None
         for k in range(n):
             B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
-    qdd = [to_engine(acceleration_symbol(x)) for x in model.coordinates]
+    qdd = [to_engine(rate_symbol(v)) for v in model.velocities]
     # the forces of the description's own kinetic terms, D_own q'' + C_own q'
     own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
     inverse = None
@@ -158,7 +166,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         links = newton_euler_forces(chain, qd, n, model.chain_gravity, keep, qdd)
         inverse = links + motors + own_kinetic + F + (G if model.chain_gravity is None else E.zeros(n, 1))
     standard = None
-    if not model.expanded:
+    if not model.expanded and model.free_flyer is None:  # (a free-flyer's: not built yet)
         step("deriving the regressor")
         own_potential = to_engine(model.potential)  # springs and the description's terms (bodies: weights)
         rest = own_kinetic + E.Matrix([own_potential.diff(x) for x in q])
@@ -167,10 +175,14 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     if chain is not None and frames:  # the links' kinematics of the recursions, on the tape
         step("deriving the frames' kinematics")
         frames = _on_the_tape(frames, chain, model, qd, keep)
+    centroidal = None
+    if model.free_flyer is not None:
+        step("deriving the centre of mass and the centroidal map")
+        centroidal = centroidal_quantities(chain, qd, n, keep)
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
-    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, intermediates,
-                                           labels))
+    return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, centroidal,
+                                           intermediates, labels))
 
 
 def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:

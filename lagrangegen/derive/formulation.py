@@ -52,6 +52,8 @@ def _derived(spec: Spec, limit: int | None, step, both: bool) -> Equations:
     recursive = None
     if recursive_model.joints is not None or both:
         recursive = derive(recursive_model, step, tape=Tape())
+    if recursive_model.free_flyer is not None:  # its rates are not the coordinates' q': the recursions only
+        return recursive
     if recursive_model.joints is None or expanded_bound(recursive) <= EXPAND_FOR_CODE_UP_TO_TERMS:
         expanded = _expanded(spec, limit, step)
         if expanded is not None:

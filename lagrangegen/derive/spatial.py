@@ -87,21 +87,22 @@ def composite_inertia_matrix(joints: tuple[Joint, ...], n: int, keep=as_is):
                              joints, parents, _inertia_in_parent, keep, COMPOSITE)
     D = E.zeros(n, n)
     for k, joint in enumerate(joints):
-        if joint.index is None:
-            continue
-        force = keep(_inertia_times(composites[k], *_subspace(joint)))  # moves link k and its subtree by a unit q'_k
-        D[joint.index, joint.index] += _pair(_subspace(joint), force) + joint.armature
-        for ancestor, below in _ancestors(parents, k):
-            force = keep(_force_in_parent(force, joints[below]))
-            if joints[ancestor].index is None:
-                continue
-            entry = _pair(_subspace(joints[ancestor]), force)
-            D[joint.index, joints[ancestor].index] += entry
-            D[joints[ancestor].index, joint.index] += entry
+        for index, twist in columns(joint):
+            force = keep(_inertia_times(composites[k], *twist))  # moves link k and its subtree by a unit rate
+            for other, other_twist in columns(joint):  # the joint's own block (one entry but for a free joint)
+                D[other, index] += _pair(other_twist, force)
+            D[index, index] += joint.armature
+            for ancestor, below in _ancestors(parents, k):
+                force = keep(_force_in_parent(force, joints[below]))
+                for other, axis in columns(joints[ancestor]):
+                    entry = _pair(axis, force)
+                    D[index, other] += entry
+                    D[other, index] += entry
     return D
 
 
-def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, keep=as_is, qdd=None):
+def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, keep=as_is, qdd=None,
+                        totals_only: bool = False):
     """C q' (n x 1): the joint forces of the chain moving at q' with q'' = 0; with `gravity` (in
     the base's axes), C q' + G, the base accelerating upwards instead of gravity pulling down;
     with `qdd`, the links' part of D q'' too (the recursive Newton-Euler inverse dynamics; the
@@ -130,10 +131,12 @@ def newton_euler_forces(joints: tuple[Joint, ...], qd, n: int, gravity=None, kee
         forces.append(keep((rotational * turning + cross(angular, rotational * angular) + cross(moment, linear),
                             linear * mass + rates * moment), _labels(FORCE, k)))
     totals = _composites(forces, joints, parents, _force_in_parent, keep, SUBTREE_FORCE)  # of each subtree, in its link's axes
+    if totals_only:
+        return totals
     out = E.zeros(n, 1)
     for joint, total in zip(joints, totals):
-        if joint.index is not None:
-            out[joint.index] += _pair(_subspace(joint), total)
+        for index, twist in columns(joint):
+            out[index] += _pair(twist, total)
     return out
 
 
@@ -147,13 +150,12 @@ def _classical_motion(parent, joint: Joint, qd, qdd):
     angular, turning = transpose * angular, transpose * turning
     if joint.index is None:
         return angular, turning, linear
-    axis, slide = _subspace(joint)
-    spin, push = axis * qd[joint.index], slide * qd[joint.index]
+    spin, push = relative_twist(joint, qd)
     turning = turning + cross(angular, spin)
-    linear = linear + cross(angular, push) * 2 + cross(spin, push)
+    linear = linear + cross(angular, push) * 2 + cross(spin, push)  # a free joint's: w x v, as it should
     if qdd is not None:
-        turning = turning + axis * qdd[joint.index]
-        linear = linear + slide * qdd[joint.index]
+        turn, slide = relative_twist(joint, qdd)
+        turning, linear = turning + turn, linear + slide
     return angular + spin, turning, linear
 
 
@@ -170,10 +172,10 @@ def joint_kinematics(joints: tuple[Joint, ...], qd, gravity=None, keep=as_is, qd
         velocity = keep(_twist_in_link(velocities[parent] if parent >= 0 else base, joint))
         acceleration = _twist_in_link(accelerations[parent] if parent >= 0 else base_acceleration, joint)
         if joint.index is not None:
-            relative = _scaled(_subspace(joint), qd[joint.index])
+            relative = relative_twist(joint, qd)
             acceleration = _added(acceleration, _motion_cross(velocity, relative))
             if qdd is not None:
-                acceleration = _added(acceleration, _scaled(_subspace(joint), qdd[joint.index]))
+                acceleration = _added(acceleration, relative_twist(joint, qdd))
             velocity = _added(velocity, relative)
         velocities.append(keep(velocity, _labels(VELOCITY, k)))
         accelerations.append(keep(acceleration, _labels(ACCELERATION, k)))
@@ -188,8 +190,7 @@ def joint_motions(joints: tuple[Joint, ...], keep=as_is) -> list[list]:
     for k, joint in enumerate(joints):
         above = motions[parents[k]] if parents[k] >= 0 else []
         motion = [(index, keep(_twist_in_link(twist, joint))) for index, twist in above]
-        if joint.index is not None:
-            motion.append((joint.index, _subspace(joint)))
+        motion.extend(columns(joint))
         motions.append(motion)
     return motions
 
@@ -228,6 +229,42 @@ def frame_kinematics(joints: tuple[Joint, ...], n: int, qd, base, frames, keep=a
     return out
 
 
+def centroidal_quantities(joints: tuple[Joint, ...], qd, n: int, keep=as_is):
+    """(mass, centre of mass (3 x 1), A_G (6 x n), A_G' v (6 x 1)) of the tree, in world axes, as
+    Pinocchio's centerOfMass and computeCentroidalMap(TimeVariation): A_G v the momentum, linear
+    then angular about the centre of mass. From the composites of the composite-rigid-body
+    algorithm: joint k's column is its subtree's momentum per unit rate, Ic_k s, carried to the
+    world and the centre of mass; A_G' v the total force that moves the tree at q'' = 0 without
+    gravity (the rate of its momentum: about the moving centre of mass too, as c' x M c' = 0)."""
+    parents = tree_parents(joints)
+    placements = link_placements(joints, (E.eye(3), E.zeros(3, 1)), keep)
+    composites = _composites([keep(joint.inertia, _labels(INERTIA, k)) for k, joint in enumerate(joints)],
+                             joints, parents, _inertia_in_parent, keep, COMPOSITE)
+    roots = [k for k in range(len(joints)) if parents[k] < 0]
+    mass, moment = E.Integer(0), E.zeros(3, 1)
+    for k in roots:
+        rotation, origin = placements[k]
+        mass += composites[k][0]
+        moment += rotation * composites[k][1] + origin * composites[k][0]
+    com = keep(moment / mass)
+
+    def about_com(k, force):  # (torque, force) in link k's axes about its origin -> (force, torque about c), world axes
+        rotation, origin = placements[k]
+        linear = rotation * force[1]
+        return list(linear) + list(rotation * force[0] + cross(origin - com, linear))
+
+    AG = E.zeros(6, n)
+    for k, joint in enumerate(joints):
+        for index, twist in columns(joint):
+            for row, value in enumerate(about_com(k, keep(_inertia_times(composites[k], *twist)))):
+                AG[row, index] = value
+    totals = newton_euler_forces(joints, qd, n, None, keep, totals_only=True)
+    rate = E.zeros(6, 1)
+    for k in roots:
+        rate += E.Matrix(about_com(k, totals[k]))
+    return mass, com, AG, rate
+
+
 def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep=as_is):
     """(D, C), n x n each: D of the chain's links and motors, and their Christoffel C, from the
     same composites (for code computing both at once; D alone is cheaper by
@@ -248,7 +285,7 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep
         parent = parents[k]
         velocity = _twist_in_link(velocities[parent] if parent >= 0 else (E.zeros(3, 1), E.zeros(3, 1)), joint)
         if joint.index is not None:  # the link's, in its axes
-            velocity = _added(velocity, _scaled(_subspace(joint), qd[joint.index]))
+            velocity = _added(velocity, relative_twist(joint, qd))
         velocity = keep(velocity, _labels(VELOCITY, k))
         velocities.append(velocity)
         angular, linear = velocity
@@ -268,33 +305,45 @@ def inertia_and_christoffel_matrices(joints: tuple[Joint, ...], qd, n: int, keep
     momenta = _composites(momenta, joints, parents, _force_in_parent, keep)
     D, C = E.zeros(n, n), E.zeros(n, n)
     for j in range(len(joints) - 1, -1, -1):
-        if joints[j].index is None:
-            continue
-        twist = _subspace(joints[j])
-        driven = keep(_inertia_times(inertia_rates[j], *twist))  # Ic' s_j / 2 (a rate has no mass)
-        turned = keep(_force_cross(twist, momenta[j]))  # s_j x* hc / 2 = (hc xbar*) s_j / 2
-        pushed = keep(_added(_inertia_times(inertias[j], *_motion_cross(velocities[j], twist)), _added(driven, turned)))
-        carried = keep(_inertia_times(inertias[j], *twist))
-        reflected = keep(_added(driven, _scaled(turned, -1)))  # Bc^T s_j
-        index = joints[j].index
-        D[index, index] += _pair(twist, carried) + joints[j].armature
-        C[index, index] += _pair(twist, pushed)
-        for i, below in _ancestors(parents, j):
-            pushed, carried, reflected = (keep(_force_in_parent(f, joints[below])) for f in (pushed, carried, reflected))
-            if joints[i].index is None:
-                continue
-            ancestor, axis = joints[i].index, _subspace(joints[i])
-            entry = _pair(axis, carried)
-            D[ancestor, index] += entry
-            D[index, ancestor] += entry
-            C[ancestor, index] += _pair(axis, pushed)
-            C[index, ancestor] += _pair(_motion_cross(velocities[i], axis), carried) + _pair(axis, reflected)
+        own = columns(joints[j])
+        for index, twist in own:
+            driven = keep(_inertia_times(inertia_rates[j], *twist))  # Ic' s_j / 2 (a rate has no mass)
+            turned = keep(_force_cross(twist, momenta[j]))  # s_j x* hc / 2 = (hc xbar*) s_j / 2
+            pushed = keep(_added(_inertia_times(inertias[j], *_motion_cross(velocities[j], twist)),
+                                 _added(driven, turned)))
+            carried = keep(_inertia_times(inertias[j], *twist))
+            reflected = keep(_added(driven, _scaled(turned, -1)))  # Bc^T s_j
+            for other, other_twist in own:  # C[i][j] = s_i . (Ic s_j' + Bc s_j) within the joint too
+                D[other, index] += _pair(other_twist, carried)
+                C[other, index] += _pair(other_twist, pushed)
+            D[index, index] += joints[j].armature
+            for i, below in _ancestors(parents, j):
+                pushed, carried, reflected = (keep(_force_in_parent(f, joints[below])) for f in (pushed, carried, reflected))
+                for ancestor, axis in columns(joints[i]):
+                    entry = _pair(axis, carried)
+                    D[ancestor, index] += entry
+                    D[index, ancestor] += entry
+                    C[ancestor, index] += _pair(axis, pushed)
+                    C[index, ancestor] += _pair(_motion_cross(velocities[i], axis), carried) + _pair(axis, reflected)
     return D, C
 
 
-def _subspace(joint: Joint):
-    """The joint's twist per unit rate, in link axes, as (angular, linear)."""
-    return joint.subspace[:3, 0], joint.subspace[3:, 0]
+def columns(joint: Joint) -> list[tuple]:
+    """[(velocity index, the joint's twist per unit rate of it, in link axes, as (angular,
+    linear))]: one for a joint of one coordinate, six for a free-flyer (model.free_flyer), none for
+    a fixed joint."""
+    if joint.index is None:
+        return []
+    subspace = joint.subspace
+    return [(joint.index + c, (subspace[:3, c], subspace[3:, c])) for c in range(subspace.shape[1])]
+
+
+def relative_twist(joint: Joint, rates) -> tuple:
+    """The link's twist relative to its parent, (angular, linear) in link axes, at these rates."""
+    twist = (E.zeros(3, 1), E.zeros(3, 1))
+    for index, column in columns(joint):
+        twist = _added(twist, _scaled(column, rates[index]))
+    return twist
 
 
 def _inertia_in_parent(inertia, joint: Joint):

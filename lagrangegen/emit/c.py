@@ -17,13 +17,11 @@ def render_c(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     made = routines(equations, names)
-    n, m = len(model.coordinates), len(model.inputs)
     context = dict(
         header_facts(equations),
         prefix=model.name,
         macro=model.name.upper(),
-        n=n,
-        m=m,
+        m=len(model.inputs),
         parameters=[{"field": names.field_of[p.symbol], "local": names.of[p.symbol],
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}

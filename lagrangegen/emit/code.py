@@ -16,10 +16,10 @@ from lagrangegen import reserved
 from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derive import Equations
-from lagrangegen.derive.spatial import tree_parents as spatial_parents
+from lagrangegen.derive.spatial import columns, tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.constraints import TIME, constraint_outputs
-from lagrangegen.model.namespace import acceleration_symbol
+from lagrangegen.model.namespace import rate_symbol
 
 # Names the code uses that the templates do not spell out (outputs, arguments, helpers): with
 # the templates' own identifiers, Python's builtins and C's macros and functions (see
@@ -92,11 +92,11 @@ class CodeNames:
         declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
         for symbol in declared:
             self.of[symbol] = self.fresh(symbol.name)
-        for q, v in zip(model.coordinates, model.velocities):
-            self.of[v] = self.fresh(q.name + "_dot")
-        self.accelerations = tuple(acceleration_symbol(q) for q in model.coordinates)
-        for q, a in zip(model.coordinates, self.accelerations):
-            self.of[a] = self.fresh(q.name + "_ddot")
+        for q, v in zip(model.rate_coordinates(), model.velocities):  # (a free-flyer's rates: their own names)
+            self.of[v] = self.fresh(q.name + "_dot" if q is not None else v.name)
+        self.accelerations = tuple(rate_symbol(v) for v in model.velocities)
+        for q, v, a in zip(model.rate_coordinates(), model.velocities, self.accelerations):
+            self.of[a] = self.fresh(q.name + "_ddot" if q is not None else v.name + "_dot")
         self.of[TIME] = self.fresh("time")  # the argument t's value (constraints that move)
         self.engine_of = {to_engine(s): name for s, name in self.of.items()}  # the same, by engine symbol
         self.code_names = {name for s, name in self.of.items() if s in model.coordinates}
@@ -298,9 +298,17 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
         outputs["inverse_dynamics_derivatives"] = {"dtau_dq": of_tau, "dtau_dqd": C * 2 + of_friction}
         outputs["input_jacobian"] = {"dBu_dq": of_forces}
     outputs.update(constraint_outputs(model))
+    if equations.engine.centroidal is not None:  # a free-flyer's
+        mass, com, AG, rate = equations.engine.centroidal
+        outputs["nonlinear_effects"] = {"nle": bias + F}
+        outputs["center_of_mass"] = {"com": com}
+        outputs["center_of_mass_jacobian"] = {"Jcom": AG[:3, :] / mass}
+        outputs["centroidal_map"] = {"AG": AG}
+        outputs["centroidal_map_dot_v"] = {"dAG_v": rate}
     if "constrained_terms" in outputs:  # D's upper triangle and the forces, in the C's names
         outputs["constrained_terms"] = {"L": upper, "qdd": rhs, **outputs["constrained_terms"]}
-    functions = functions_of(tuple(frame.name for frame in model.frames), identification, bool(model.constraints))
+    functions = functions_of(tuple(frame.name for frame in model.frames), identification, bool(model.constraints),
+                             model.free_flyer is not None)
     return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
 
 
@@ -332,22 +340,25 @@ def coordinate_parents(equations: Equations) -> list[int]:
     with a coordinate of its own; -1 at a root), where D is zero between coordinates on different
     branches and every parent comes before its children; else the chain k - 1, which fits any D.
     The factorization of D in generated C visits only the pairs on each path."""
-    n = len(equations.model.coordinates)
+    n = len(equations.model.velocities)
     chain = list(range(-1, n - 1))
     joints = equations.model.joints
-    indices = [joint.index for joint in joints or ()]
-    moving = [k for k in indices if k is not None]
+    moving = [index for joint in joints or () for index, _ in columns(joint)]
     if joints is None or sorted(moving) != list(range(n)):  # no tree, or coordinates shared (mimic)
         return chain
     parents = spatial_parents(joints)
     of_coordinate = [-1] * n
     for k, joint in enumerate(joints):
-        if joint.index is None:
+        own = [index for index, _ in columns(joint)]
+        if not own:
             continue
         above = parents[k]
         while above >= 0 and joints[above].index is None:  # through fixed joints
             above = parents[above]
-        of_coordinate[joint.index] = joints[above].index if above >= 0 else -1
+        # a free-flyer's six rates are a chain of their own, below the nearest ancestor's last
+        of_coordinate[own[0]] = [index for index, _ in columns(joints[above])][-1] if above >= 0 else -1
+        for before, index in zip(own, own[1:]):
+            of_coordinate[index] = before
     if any(parent >= child for child, parent in enumerate(of_coordinate)):
         return chain
     D = equations.engine.D
@@ -362,7 +373,7 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias")
+VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias", "nle", "com", "dAG_v")
 
 
 def numbers_distributed(expr):

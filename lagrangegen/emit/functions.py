@@ -26,28 +26,28 @@ class GeneratedFunction:
 
 FUNCTIONS = (
     GeneratedFunction("D", ("q",), ("D",), "Inertia matrix D(q), shape (..., {n}, {n}).",
-                      "Inertia matrix D(q): D[NQ*NQ], row-major."),
+                      "Inertia matrix D(q): D[NV*NV], row-major."),
     GeneratedFunction("C", ("q", "qd"), ("C",), "Coriolis and centrifugal matrix C(q, q'), shape (..., {n}, {n}).",
-                      "Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major."),
+                      "Coriolis and centrifugal matrix C(q, qd): C[NV*NV], row-major."),
     GeneratedFunction("G", ("q",), ("G",), "Gravity and spring forces G(q) = dV/dq, shape (..., {n}).",
-                      "Gravity and spring forces G(q) = dV/dq: G[NQ]."),
+                      "Gravity and spring forces G(q) = dV/dq: G[NV]."),
     GeneratedFunction("DCG", ("q", "qd"), ("D", "C", "G"),
                       "(D, C, G) in one call: the values of D(q), C(q, q'), G(q), in less time than the three\n"
                       "    calls (sin, cos and the kinematics they share are computed once).",
-                      "D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in\n"
+                      "D[NV*NV], C[NV*NV] and G[NV] in one call: the values of the three functions above, in\n"
                       " * less time than the three calls (sin, cos and the kinematics they share are computed once)."),
     GeneratedFunction("F", ("q", "qd"), ("F",), "Dissipative forces F(q, q') = dR/dq', shape (..., {n}).",
-                      "Dissipative forces F(q, qd) = dR/dqd: F[NQ]."),
+                      "Dissipative forces F(q, qd) = dR/dqd: F[NV]."),
     GeneratedFunction("B", ("q",), ("B",), "Input matrix B(q), shape (..., {n}, {m}).",
-                      "Input matrix B(q): B[NQ*NU], row-major."),
+                      "Input matrix B(q): B[NV*NU], row-major."),
     GeneratedFunction("forward_dynamics", ("q", "qd", "u"), ("qdd",),
                       "Accelerations q'' solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"
                       "    Raises ValueError where D(q) is not positive definite.",
-                      "Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T\n"
+                      "Accelerations qdd[NV] solving D qdd = B u - C qd - G - F by an LDL^T\n"
                       " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
                       " * (qdd is then left unspecified).", solves=True),
     GeneratedFunction("inverse_dynamics", ("q", "qd", "qdd"), ("tau",), "Forces D q'' + C q' + G + F, shape (..., {n}).",
-                      "Forces tau[NQ] = D qdd + C qd + G + F."),
+                      "Forces tau[NV] = D qdd + C qd + G + F."),
     GeneratedFunction("energy", ("q", "qd"), ("T", "V"),
                       "(T, V): the kinetic energy q'^T D q' / 2 and the potential energy (gravity, springs,\n"
                       "    potential terms; zero where the description puts it), each of shape (...).",
@@ -67,7 +67,7 @@ def frame_functions(frame: str) -> tuple[GeneratedFunction, ...]:
         GeneratedFunction(f"jacobian_{frame}", ("q",), ("J",),
                           f"Jacobian of frame {frame!r}, shape (..., 6, {{n}}): rows 0-2 the linear velocity of its origin,\n"
                           "    rows 3-5 its angular velocity, both in world axes (Pinocchio's LOCAL_WORLD_ALIGNED).",
-                          f"Jacobian J[6*NQ] of frame {frame!r}, row-major: rows 0-2 the linear velocity of its origin,\n"
+                          f"Jacobian J[6*NV] of frame {frame!r}, row-major: rows 0-2 the linear velocity of its origin,\n"
                           " * rows 3-5 its angular velocity, both in world axes (Pinocchio's LOCAL_WORLD_ALIGNED)."),
         GeneratedFunction(f"jacobian_dot_qd_{frame}", ("q", "qd"), ("a",),
                           f"J' q' of frame {frame!r}, shape (..., 6): its classical acceleration at q'' = 0 (linear\n"
@@ -122,6 +122,36 @@ DERIVATIVE_FUNCTIONS = (
 )
 
 
+# A free-flyer's (model/free_flyer.py): the functions of legged control, from the recursions;
+# integrate, difference and normalize (the configuration space's) are written in the templates.
+FREE_FLYER_FUNCTIONS = (
+    GeneratedFunction("nonlinear_effects", ("q", "qd"), ("nle",),
+                      "The nonlinear effects C v + G + F, shape (..., {n}): the forces at v' = 0 (Pinocchio's\n"
+                      "    nonLinearEffects), so that D v' + nonlinear_effects = B u.",
+                      "The nonlinear effects nle[NV] = C v + G + F: the forces at v' = 0 (Pinocchio's\n"
+                      " * nonLinearEffects), so that D v' + nle = B u."),
+    GeneratedFunction("center_of_mass", ("q",), ("com",),
+                      "The centre of mass of the whole system in the world, shape (..., 3).",
+                      "The centre of mass com[3] of the whole system in the world."),
+    GeneratedFunction("center_of_mass_jacobian", ("q",), ("Jcom",),
+                      "The centre of mass' Jacobian, shape (..., 3, {n}): its velocity is Jcom @ v (world axes).",
+                      "The centre of mass' Jacobian Jcom[3*NV], row-major: its velocity is Jcom v (world axes)."),
+    GeneratedFunction("centroidal_map", ("q",), ("AG",),
+                      "The centroidal momentum matrix A_G, shape (..., 6, {n}): A_G @ v is the momentum, linear\n"
+                      "    (rows 0-2) then angular about the centre of mass (rows 3-5), world axes (Pinocchio's\n"
+                      "    computeCentroidalMap).",
+                      "The centroidal momentum matrix AG[6*NV], row-major: AG v is the momentum, linear (rows\n"
+                      " * 0-2) then angular about the centre of mass (rows 3-5), world axes."),
+    GeneratedFunction("centroidal_map_dot_v", ("q", "qd"), ("dAG_v",),
+                      "A_G' v, shape (..., 6): the rate of the centroidal momentum at v' = 0 (gravity left\n"
+                      "    out), so that its rate is centroidal_map(q) @ v' + this.",
+                      "dAG_v[6] = AG' v: the rate of the centroidal momentum at v' = 0 (gravity left out); its\n"
+                      " * rate is AG v' + dAG_v."),
+)
+# written in the templates (the exponential map is no expression of the table's kind)
+CONFIGURATION_FUNCTIONS = ("integrate", "difference", "normalize", "configuration_rate")
+
+
 # A constrained system's (model/constraints.py): A q' + b = 0 row by row, {c} of them; the
 # functions that solve with them (constrained_dynamics, assemble, project) are written in the
 # templates from these and D, C, G, F, B.
@@ -150,7 +180,7 @@ UNCONSTRAINED_FORWARD_DYNAMICS = replace(
     next(f for f in FUNCTIONS if f.name == "forward_dynamics"), name="unconstrained_forward_dynamics",
     python_doc="Accelerations q'' without the constraints, solving D q'' = B u - C q' - G - F, shape (..., {n}).\n\n"
                "    Raises ValueError where D(q) is not positive definite.",
-    c_doc="Accelerations qdd[NQ] without the constraints, solving D qdd = B u - C qd - G - F by an LDL^T\n"
+    c_doc="Accelerations qdd[NV] without the constraints, solving D qdd = B u - C qd - G - F by an LDL^T\n"
           " * factorisation on the stack. Returns 0, or -1 where D is not positive definite\n"
           " * (qdd is then left unspecified).")
 
@@ -165,15 +195,18 @@ COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in
 
 
 def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
-                 constrained: bool = False) -> tuple[GeneratedFunction, ...]:
+                 constrained: bool = False, free_flyer: bool = False) -> tuple[GeneratedFunction, ...]:
     """The generated functions of a system with these named frames (and, from the recursive
-    formulation, the regressor and derivatives; with constraints, theirs), in order."""
+    formulation, the regressor and derivatives; with constraints, theirs; with a free-flyer, its),
+    in order."""
     plain = tuple(UNCONSTRAINED_FORWARD_DYNAMICS if constrained and f.name == "forward_dynamics" else f
                   for f in FUNCTIONS)
     return (plain + tuple(f for frame in frames for f in frame_functions(frame))
             + (REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS if identification else ())
-            + (CONSTRAINT_FUNCTIONS + (CONSTRAINED_TERMS,) if constrained else ()))
+            + (CONSTRAINT_FUNCTIONS + (CONSTRAINED_TERMS,) if constrained else ())
+            + (FREE_FLYER_FUNCTIONS if free_flyer else ()))
 
 
 # the names every system's code uses, whatever its frames
-ALL_RESULTS = frozenset(r for f in functions_of(("F",), True, True) for r in (f.name, *f.results, *f.arguments))
+ALL_RESULTS = frozenset({r for f in functions_of(("F",), True, True, True) for r in (f.name, *f.results, *f.arguments)}
+                        | set(CONFIGURATION_FUNCTIONS))

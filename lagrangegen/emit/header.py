@@ -22,8 +22,48 @@ def header_facts(equations: Equations) -> dict:
         "source": Path(model.source).name,
         "digest": model.digest,
         "coordinates": [q.name for q in model.coordinates],
+        "velocities": [v.name for v in model.velocities],
         "inputs": [u.symbol.name for u in model.inputs],
+        "n": len(model.velocities),  # NV: the size of v (q' where there is no free-flyer), D, C, ...
+        "nq": len(model.coordinates),  # NQ: the size of q
+        "free_flyer": free_flyer_facts(equations),
+        "velocities_comment": ("v: the free-flyer's rates, then the joints' q' (NV = NQ - 1)" if model.free_flyer
+                               else "v = q'"),
     }
+
+
+# What every generated file of a system with a free-flyer says of its conventions (contract
+# section 7), the same words in each language's comments.
+FREE_FLYER_CONVENTIONS = """The floating base {body} is Pinocchio's free-flyer (JointModelFreeFlyer): q starts with the
+position x, y, z of its frame's origin in the world and the unit quaternion qx, qy, qz, qw of its
+rotation (w last), then the joints: NQ = NV + 1. v starts with the base's linear velocity, then
+its angular velocity, both in the base's own axes (Pinocchio's LOCAL), then the joint rates; D,
+C, F, B and everything else that takes rates take v. Every function accepts an unnormalised
+quaternion and means the rotation it points to (normalize() returns it unit; Pinocchio itself
+expects it unit). Frame Jacobians are LOCAL_WORLD_ALIGNED (world axes at the frame's origin).
+integrate(q, v, dt) is Pinocchio's integrate(q, v dt) (the exponential map of SE(3)),
+difference(q0, q1) its difference (log of q0^-1 q1); v' is the rate of v, not q''."""
+
+
+def free_flyer_facts(equations: Equations) -> dict | None:
+    free = equations.model.free_flyer
+    if free is None:
+        return None
+    text = FREE_FLYER_CONVENTIONS.format(body=repr(free.body))
+    velocities = ", ".join(v.name for v in equations.model.velocities)
+    n = len(equations.model.velocities)
+    c_text = f"    v = ({velocities}), NV = {n}\n\n{text}"
+    return {"body": free.body, "text": text, "c_doc": "\n".join((" * " + line).rstrip() for line in c_text.splitlines()),
+            "python_velocities": f"    v = ({velocities})",
+            "python_usage": PYTHON_USAGE.format(nq=len(equations.model.coordinates), n=n)}
+
+
+PYTHON_USAGE = """\
+    q = model.integrate(q, v, dt)                   # the exponential map: q moved at v for dt
+    M = model.centroidal_map(q)                     # A_G: M @ v is the centroidal momentum
+
+Every function takes a batch: q of shape (..., {nq}), the rates v (the arguments named qd and qdd
+as for every system) of shape (..., {n}), give one result per state."""
 
 
 def identification_facts(equations: Equations) -> dict | None:

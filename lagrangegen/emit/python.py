@@ -23,7 +23,7 @@ _BATCH = {"asin": "np.arcsin", "acos": "np.arccos", "atan": "np.arctan", "atan2"
 def render_python(equations: Equations) -> str:
     names = CodeNames(equations)
     model = equations.model
-    n, m = len(model.coordinates), len(model.inputs)
+    n, m = len(model.velocities), len(model.inputs)
     made = routines(equations, names)
     c = len(model.constraints)
     functions = [_function(r, n, m, c) for r in made if not r.function.internal]
@@ -33,7 +33,6 @@ def render_python(equations: Equations) -> str:
     return render(
         "python/module.py.j2",
         **header_facts(equations),
-        n=n,
         parameters=[{"name": p.symbol.name, "default": "None" if p.default is None else repr(float(p.default))}
                     for p in model.parameters],
         parameter_keys={names.of[p.symbol]: p.symbol.name for p in model.parameters},

@@ -14,6 +14,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.errors import SpecError
+from lagrangegen.model import free_flyer
 from lagrangegen.model.inertia import about_origin, com_form, moved
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, cross, point_height, point_jacobian,
                                           point_rate, rate, tidy, world_frame)
@@ -146,6 +147,8 @@ def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
     coordinate about or along its axis (URDF's joint)."""
     position = lambda exprs, part: (E.Matrix([table.engine_position(e, f"{what}: {part}") for e in exprs])
                                     if exprs is not None else E.zeros(3, 1))
+    if joint.type == "free":  # its placement is its coordinates (model.free_flyer): first in q
+        return (*free_flyer.placement(table.q[:free_flyer.NQ_BASE]), None)
     xyz, rpy = position(joint.xyz, "origin xyz"), position(joint.rpy, "origin rpy")
     rotation = elementary_rotation("z", rpy[2]) * elementary_rotation("y", rpy[1]) * elementary_rotation("x", rpy[0])
     if joint.type == "fixed":
@@ -168,6 +171,8 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
     order = [name for name in placements]  # frame_of placed parents before children
     position = {name: k for k, name in enumerate(order)}
     joints = []
+    # with a free-flyer, v has 6 base rates where q has 7 base coordinates
+    shift = 1 if any(s.joint.type == "free" for s in specs) else 0
     for name in order:
         placement, body, spec = placements[name], by_name[name], spec_of[name]
         index = coordinate = None
@@ -175,7 +180,7 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
             moving = [q for q in table.q if q in placement.coordinate.free_symbols]
             if len(moving) != 1:
                 return None
-            coordinate, index = moving[0], table.q.index(moving[0])
+            coordinate, index = moving[0], table.q.index(moving[0]) - shift
         com = (E.Matrix([table.engine_constant(e, f"body {name!r}: com") for e in spec.com]) if spec.com
                else E.zeros(3, 1))
         turn = rotation_matrix(spec.rotation, table, f"body {name!r}") if spec.rotation is not None else E.eye(3)
@@ -193,8 +198,11 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
         if spec.joint.motor is not None and index is not None:  # J (d rotor angle / dq)^2
             rotor_body = by_name[f"motor_{spec.joint.coordinate.text}"]
             armature = rotor_body.inertia[0, 0] * rotor_body.angular_jacobian[0, index]**2
-        joints.append(spatial_joint(index, coordinate, placement.rotation, placement.offset, inertia, armature,
-                                    parent=position.get(placement.parent, -1), name=name, com_form=given))
+        joint = spatial_joint(index, coordinate, placement.rotation, placement.offset, inertia, armature,
+                              parent=position.get(placement.parent, -1), name=name, com_form=given)
+        if spec.joint.type == "free":  # six rates, the first of v
+            joint = replace(joint, index=0, subspace=free_flyer.subspace())
+        joints.append(joint)
     return _offsets_along_axes_moved(joints)
 
 
@@ -208,7 +216,7 @@ def _offsets_along_axes_moved(joints: list) -> tuple:
     joints = list(joints)
     for k, joint in enumerate(joints):
         angular, linear = joint.subspace[:3, 0], joint.subspace[3:, 0]
-        if joint.index is None or any(e != 0 for e in linear):
+        if joint.index is None or joint.subspace.shape[1] != 1 or any(e != 0 for e in linear):
             continue
         direction = joint.rotation * angular  # the axis in the parent's frame: constant for a turn about it
         unit = [i for i, e in enumerate(direction) if e != 0]

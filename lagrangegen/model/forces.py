@@ -12,7 +12,7 @@ from __future__ import annotations
 from lagrangegen.algebra import E
 from lagrangegen.errors import SpecError
 from lagrangegen.model.bodies import Body, elementary_rotation, rotation_matrix
-from lagrangegen.model.kinematics import Frame, point_jacobian
+from lagrangegen.model.kinematics import Frame, cross, point_jacobian
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import InputSpec, Spec
 
@@ -46,6 +46,37 @@ def input_column(given: InputSpec, spec: Spec, bodies: dict[str, Body], frames: 
         point = com if at is None else _placed(at, 3, where, what)
         return point_jacobian(frame, point, table.form).T * in_frame
     return _world_body_column(given, body_spec, bodies[name], direction, at, kind, where, what, table)
+
+
+def tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable):
+    """The input's column of B (NV x 1) from the recursions' own kinematics (derive.spatial): the
+    wrench (r x f, f), or (tau, 0), on its body's link in the link's axes, paired with the motion
+    of every joint below it (for a free-flyer's v, whose rates are not the coordinates' q')."""
+    from lagrangegen.derive.spatial import _pair, joint_motions, link_placements  # (derive imports the model)
+
+    name = given.body.text
+    what = f"input {given.name.text!r}"
+    kind = "torque" if given.torque is not None else "force"
+    where = (given.torque or given.force)[0].where
+    direction = _vector(given.torque if kind == "torque" else given.force, table, f"{what}: {kind}")
+    _require_length(direction, 3, where, what, kind)
+    body_spec = next((b for b in spec.bodies if b.name.text == name), None)
+    if body_spec is None:
+        raise SpecError(given.body.where, f"{what}: there is no body {name!r}")
+    link = next(k for k, joint in enumerate(joints) if joint.name == name)
+    rotation, origin = joints[link].body_frame or (E.eye(3), E.zeros(3, 1))  # the body's frame in the link's
+    world_rotation = link_placements(joints, (E.eye(3), E.zeros(3, 1)))[link][0]  # world-from-link
+    in_link = rotation * direction if given.axes == "body" else world_rotation.T * direction
+    if kind == "torque":
+        wrench = (in_link, E.zeros(3, 1))
+    else:
+        at = _vector(given.at, table, f"{what}: at") if given.at is not None else _com(body_spec, table, what)
+        point = origin + rotation * _placed(at, 3, where, what)
+        wrench = (cross(point, in_link), in_link)
+    column = E.zeros(len(table.q) - 1, 1)  # NV: the free-flyer's 6 rates for its 7 coordinates
+    for index, twist in joint_motions(joints)[link]:
+        column[index] += _pair(twist, wrench)
+    return column
 
 
 def _world_body_column(given, body_spec, body: Body, direction, at, kind, where, what, table: SymbolTable):

@@ -16,7 +16,7 @@ from lagrangegen.algebra import E, Symbols, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.model.kinematics import Form
-from lagrangegen.spec.schema import Expr, Spec
+from lagrangegen.spec.schema import Expr, Spec, free_flyer_body
 from lagrangegen.trig import canonical, expanded_trig
 
 
@@ -39,6 +39,11 @@ def acceleration_symbol(coordinate: sp.Symbol) -> sp.Symbol:
     return sp.Symbol(coordinate.name + "''", real=True)
 
 
+def rate_symbol(velocity: sp.Symbol) -> sp.Symbol:
+    """The rate of a velocity: q'' of q', and of a free-flyer's rate (model.free_flyer) its own."""
+    return sp.Symbol(velocity.name + "'", real=True)
+
+
 class SymbolTable:
     def __init__(self, spec: Spec, form: Form = canonical):
         self.form = form  # applied to the kinematics computed (see model.kinematics)
@@ -52,6 +57,8 @@ class SymbolTable:
         self._symbols = {s.name: s for s in self.coordinates + self.parameters}
         self._velocity_of = dict(zip(self.coordinates, self.velocities))
         self._kinds = {n.text: kind for kind, n in spec.declared_names()}
+        free = free_flyer_body(spec)  # its coordinates are its placement's alone (model.free_flyer)
+        self._free_flyer = {n.text: free.name.text for n in free.joint.coordinates} if free is not None else {}
         # Names whose value is another expression, computed on first use.
         self._pending: dict[str, Callable[[], sp.Expr]] = {}
         for definition in spec.definitions:
@@ -150,6 +157,10 @@ class SymbolTable:
     # -- Namespace protocol -------------------------------------------------------------------
 
     def value(self, name: str, where: Location) -> sp.Expr:
+        if name in self._free_flyer:
+            raise SpecError(where, f"{name!r} is a coordinate of body {self._free_flyer[name]!r}'s free-flyer (its "
+                                   "position and quaternion), which no expression may use: forces on the body go "
+                                   "in inputs (force, torque), its placement in frames")
         if name in self._symbols:
             return self._symbols[name]
         if name in self._pending:
@@ -162,6 +173,8 @@ class SymbolTable:
         raise SpecError(where, f"undefined name {name!r}: declare it as a coordinate, parameter or definition")
 
     def time_derivative(self, name: str, where: Location) -> sp.Expr:
+        if name in self._free_flyer:
+            self.value(name, where)  # (says why not)
         if name in self._symbols and self._symbols[name] in self._velocity_of:
             return self._velocity_of[self._symbols[name]]
         if name in self._pending:

@@ -10,14 +10,15 @@ import sympy as sp
 from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
-from lagrangegen.model.forces import input_column
+from lagrangegen.model.forces import input_column, tree_input_column
 from lagrangegen.model.frames import NamedFrame, named_frames
+from lagrangegen.model.free_flyer import FreeFlyer, velocity_symbols
 from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
 from lagrangegen.model.constraints import ConstraintRow, build_constraints
 from lagrangegen.spec.names import IDENTIFIER
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
-from lagrangegen.spec.schema import Spec
+from lagrangegen.spec.schema import Spec, free_flyer_body
 from lagrangegen.trig import MAX_EXPANDED_TERMS, canonical, expanded_size, require_expandable
 
 
@@ -74,6 +75,15 @@ class Model:
     joints_base: tuple = (E.eye(3), E.zeros(3, 1))  # with joints: (world-from-base rotation, base origin)
     constraints: tuple[ConstraintRow, ...] = ()  # rows of A q' + b = 0 with their multipliers (model.constraints)
     independent: tuple[int, ...] = ()  # the coordinates (indices) that assembling keeps (`independent:`)
+    # A floating base with a quaternion (model.free_flyer): q starts with its 7 coordinates and the
+    # velocities v (NV = NQ - 1) with its 6 rates; else None, and the velocities are q'
+    free_flyer: FreeFlyer | None = None
+
+    def rate_coordinates(self) -> tuple:
+        """Per velocity, the coordinate it is the rate of (None for the free-flyer's six)."""
+        if self.free_flyer is None:
+            return self.coordinates
+        return (None,) * len(self.free_flyer.velocities) + self.coordinates[len(self.free_flyer.coordinates):]
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -147,8 +157,13 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
 
     by_name = {body.name: body for body in own_bodies}
     constraints = build_constraints(spec, table, _point_finder(spec, table, frames)) if spec.constraints else ()
+    free = _free_flyer(spec, table)
+    if free is not None and spec.constraints:
+        raise SpecError(spec.constraints[0].name.where, "constraints on a system with a free-flyer (a floating joint with a "
+                                                   "quaternion) are not built yet; orientation: zyx takes them")
     inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}")) if i.on is not None
-                   else Input(symbol, None, input_column(i, spec, by_name, frames, table))
+                   else Input(symbol, None, tree_input_column(i, spec, tree, table) if free is not None
+                              else input_column(i, spec, by_name, frames, table))
                    for symbol, i in zip(table.inputs, spec.inputs))
     return Model(
         name=spec.name.text,
@@ -156,7 +171,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         source=spec.path,
         digest=spec.digest,
         coordinates=table.coordinates,
-        velocities=table.velocities,
+        velocities=table.velocities if free is None else free.velocities + table.velocities[len(free.coordinates):],
         parameters=tuple(Parameter(s, p.default) for s, p in zip(table.parameters, spec.parameters)),
         inputs=inputs,
         bodies=bodies,
@@ -165,7 +180,8 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         weights=E.Integer(0) if expanded else E.Add(*[body.potential for body in bodies]),
         dissipation=_total(dissipation),
         friction=tuple(friction),
-        symbols=symbols,
+        symbols=symbols if free is None else Symbols(table.coordinates + table.velocities + free.velocities
+                                                     + table.parameters),
         expanded=expanded,
         joints=chain.joints if chain and not spec.bodies else tree,
         moving_values=tuple(table.moving_values.values()),
@@ -178,7 +194,15 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         independent=tuple(table.coordinates.index(table.value(n.text, n.where)) for n in spec.independent),
         joints_gravity=(chain.base_gravity if chain is not None and not spec.bodies
                         else in_space(gravity) if tree is not None and gravity is not None else None),
+        free_flyer=free,
     )
+
+
+def _free_flyer(spec: Spec, table: SymbolTable) -> FreeFlyer | None:
+    body = free_flyer_body(spec)
+    if body is None:
+        return None
+    return FreeFlyer(body.name.text, table.coordinates[:7], velocity_symbols(body.name.text))
 
 
 def _recursion_gravity(spec: Spec, chain, tree, gravity):

@@ -4,6 +4,7 @@
     urdf: ur5_robot.urdf            # relative to this description
     parameters: {g: 9.81, J_m: 1e-4}
     gravity: [0, 0, -g]             # default: (0, 0, -g), g = 9.81
+    base: floating                  # the root link on a free-flyer (default: fixed to the world)
     root: base_link                 # a sub-tree: from this link (fixed where it is at zero angles)
     tip: [wrist_3_link]             # ... to these links (default: everything below the root)
     motors: {shoulder_pan_joint: {inertia: J_m, ratio: 100}}   # rotor inertia reflected: ratio^2 J
@@ -32,8 +33,8 @@ from lagrangegen.errors import SpecError
 from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec, location, validate
 from lagrangegen.spec.source import read_file
 
-ROBOT_KEYS = ("name", "description", "urdf", "parameters", "gravity", "root", "tip", "motors", "damping", "coulomb",
-              "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent")
+ROBOT_KEYS = ("name", "description", "urdf", "base", "parameters", "gravity", "root", "tip", "motors", "damping",
+              "coulomb", "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -60,8 +61,16 @@ def robot_description(reader, top: dict, digest: str, right_angles: bool) -> Spe
         node = top["tip"]
         items = reader.sequence(node, "tip") if isinstance(node, yaml.SequenceNode) else [node]
         tips = tuple(reader.name_reference(item, "tip") for item in items)
+    floating = False
+    if "base" in top:
+        base = reader.text(top["base"], "base")
+        if base not in ("floating", "fixed"):
+            reader.fail(top["base"], f"base must be floating (a free-flyer, contract section 7) or fixed, not {base!r}")
+        if base == "floating" and root is not None:
+            reader.fail(top["base"], "base: floating moves the robot's own root link: give no root")
+        floating = base == "floating"
     data, read = read_file(file, str(file))
-    robot = load_urdf(file, right_angles, root, tips, data)
+    robot = load_urdf(file, right_angles, root, tips, data, floating)
     coordinates = {c.text for c in robot.coordinates}
 
     def per_joint(key: str) -> dict:

@@ -89,7 +89,8 @@ class JointSpec:
     planar: bool = False
     motor: MotorSpec | None = None  # a rotor turning at ratio times the coordinate's rate
     # A floating joint's (type "floating", orientation "zyx"; expanded by the reader into six
-    # one-coordinate joints): x, y, z, roll, pitch, yaw
+    # one-coordinate joints): x, y, z, roll, pitch, yaw. A free-flyer's (type "free": `floating`
+    # with a unit quaternion, model.free_flyer): x, y, z, qx, qy, qz, qw, named after its body.
     coordinates: tuple[Name, ...] = ()
 
 
@@ -287,14 +288,20 @@ TOP_LEVEL_KEYS = (
 )
 
 
-def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None = None) -> Spec:
+def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None = None,
+              floating_base: bool = False) -> Spec:
     """Read and validate a description file: YAML, or a URDF robot (ROBOT.urdf; `right_angles`:
-    its rpy angles written as rounded right angles read as exact ones, see spec.urdf.right_angle).
+    its rpy angles written as rounded right angles read as exact ones, see spec.urdf.right_angle;
+    `floating_base`: its root link on a free-flyer, `--floating-base`).
     `data`: the file's bytes, where the caller has read them (they are what is parsed)."""
     path = Path(path)
     if path.suffix.lower() == ".urdf":
         from lagrangegen.spec.urdf import load_urdf
-        return load_urdf(path, right_angles, data=data)
+        return load_urdf(path, right_angles, data=data, floating=floating_base)
+    if floating_base:
+        raise SpecError(Location(str(path), 1, 1), "--floating-base goes with a URDF robot (ROBOT.urdf); a description "
+                                                   "says it itself: 'base: floating' beside 'urdf:', or a body's "
+                                                   "joint: {type: floating}")
     root, digest = compose_file(path, data)
     return _Reader(str(path), right_angles).spec(root, digest)
 
@@ -302,10 +309,60 @@ def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None =
 def validate(spec: Spec) -> Spec:
     """The checks across a whole description (names unique, frames and trees sound), for a spec
     made from another format."""
+    spec = with_free_flyer(spec)
     reader = _Reader(spec.path)
     reader.check_unique(spec)
     reader.check_frames(spec)
     return spec
+
+
+# A free-flyer's coordinates (model.free_flyer), after its body's name: BODY_x, ..., BODY_qw
+FREE_FLYER_COORDINATES = ("x", "y", "z", "qx", "qy", "qz", "qw")
+
+
+def free_flyer_names(body: str) -> tuple[str, ...]:
+    return tuple(f"{body}_{suffix}" for suffix in FREE_FLYER_COORDINATES)
+
+
+def free_flyer_body(spec: Spec) -> BodySpec | None:
+    """The body on the free-flyer joint (a floating joint with a quaternion), or None."""
+    return next((b for b in spec.bodies if b.joint is not None and b.joint.type == "free"), None)
+
+
+def with_free_flyer(spec: Spec) -> Spec:
+    """The description with its free-flyer's 7 coordinates first among the coordinates
+    (model.free_flyer): one free-flyer at most, on a body whose parent is the world."""
+    free = [b for b in spec.bodies if b.joint is not None and b.joint.type == "free"]
+    if not free:
+        return spec
+    if len(free) > 1:
+        raise SpecError(free[1].joint.where, f"body {free[1].name.text!r}: a second free-flyer (body "
+                                             f"{free[0].name.text!r} has one): one floating base per system")
+    body = free[0]
+    if body.parent is not None and body.parent.text != "world":
+        raise SpecError(body.joint.where, f"body {body.name.text!r}: a floating joint moves a body in the world: its "
+                                          f"parent must be the world, not {body.parent.text!r}")
+    if spec.chain is not None or not spec.is_tree:
+        raise SpecError(body.joint.where, f"body {body.name.text!r}: a free-flyer (floating joint with a quaternion) "
+                                          "goes with bodies on joints only, no chain and no body in world "
+                                          "coordinates (orientation: zyx takes any)")
+    names = body.joint.coordinates
+    if spec.coordinates[:len(names)] == names:
+        return spec  # (done already)
+    return replace(spec, coordinates=names + spec.coordinates)
+
+
+def _has_free_flyer(bodies: yaml.Node | None) -> bool:
+    """Whether the YAML of `bodies:` puts a body on a floating joint with no orientation (before it is read)."""
+    if not isinstance(bodies, yaml.MappingNode):
+        return False
+    for _, body in bodies.value:
+        for key, value in body.value if isinstance(body, yaml.MappingNode) else ():
+            if getattr(key, "value", None) == "joint" and isinstance(value, yaml.MappingNode):
+                keys = {getattr(k, "value", None): v for k, v in value.value}
+                if getattr(keys.get("type"), "value", None) == "floating" and "orientation" not in keys:
+                    return True
+    return False
 
 
 FLOATING_STEPS = (("x", "prismatic", 0, 0), ("y", "prismatic", 1, 1), ("z", "prismatic", 2, 2),
@@ -446,7 +503,7 @@ class _Reader:
                           f"{key} has {len(node.value)} entries; the limit is {limit}")
         chain = self.chain(top["chain"]) if "chain" in top else None
         if "coordinates" in top:
-            coordinates = self.coordinates(top["coordinates"])
+            coordinates = self.coordinates(top["coordinates"], _has_free_flyer(top.get("bodies")))
             if chain:
                 listed = {c.text for c in coordinates}
                 for link in chain.links:
@@ -455,8 +512,10 @@ class _Reader:
                                                                "is not among the coordinates")
         elif chain:
             coordinates = tuple(link.coordinate for link in chain.links)
-        else:
+        elif not _has_free_flyer(top.get("bodies")):  # (a free-flyer's coordinates are its own)
             self.fail(root, "the description needs the key 'coordinates' (or a 'chain')")
+        else:
+            coordinates = ()
         if len(coordinates) > MAX_COORDINATES:
             raise SpecError(coordinates[MAX_COORDINATES].where,
                             f"{len(coordinates)} coordinates; the limit is {MAX_COORDINATES}")
@@ -499,6 +558,7 @@ class _Reader:
             default_inputs=bool(chain) and "inputs" not in top,
         )
         spec = replace(spec, frames=self.frames(top["frames"])) if "frames" in top else spec
+        spec = with_free_flyer(spec)
         spec = self.with_constraints(top, spec)
         self.check_unique(spec)
         self.check_frames(spec)
@@ -544,9 +604,9 @@ class _Reader:
             out.append((text, checked_latex(self.text(value, f"latex: {text}"), location(self.path, value), text)))
         return tuple(out)
 
-    def coordinates(self, node: yaml.Node) -> tuple[Name, ...]:
+    def coordinates(self, node: yaml.Node, may_be_empty: bool = False) -> tuple[Name, ...]:
         items = self.sequence(node, "coordinates")
-        if not items:
+        if not items and not may_be_empty:
             self.fail(node, "coordinates must name at least one coordinate")
         return tuple(self.name(item, "coordinate") for item in items)
 
@@ -600,6 +660,9 @@ class _Reader:
         out = []
         for _, (key, value) in self.entries(node, "bodies").items():
             body = self.body(self.name(key, "body"), value)
+            if body.joint is not None and body.joint.type == "free":  # its coordinates are named after it
+                names = tuple(Name(n, body.joint.where) for n in free_flyer_names(body.name.text))
+                body = replace(body, joint=replace(body.joint, coordinates=names))
             out.extend(floating_chain(body) if body.joint is not None and body.joint.type == "floating" else [body])
         return tuple(out)
 
@@ -713,10 +776,15 @@ class _Reader:
             if key in keys:
                 self.fail(keys[key], f"{what}: a floating joint has no {key}" + (
                     ": it has six (coordinates: [x, y, z, roll, pitch, yaw])" if key == "coordinate" else ""))
-        if "orientation" not in keys:
-            self.fail(node, f"{what}: the free-flyer with a unit quaternion (contract section 7: NQ = n + 7) is not "
-                            "built yet; orientation: zyx gives roll-pitch-yaw angles as coordinates (singular at "
-                            "pitch +-pi/2)")
+        if "orientation" not in keys:  # the free-flyer: position and unit quaternion (model.free_flyer)
+            for key in ("coordinates", "origin"):
+                if key in keys:
+                    self.fail(keys[key], f"{what}: a floating joint with a quaternion has no {key}: its 7 "
+                                         "coordinates are named after its body (BODY_x, ..., BODY_qw), its origin is "
+                                         "the world's (give coordinates and orientation: zyx for roll-pitch-yaw "
+                                         "angles)")
+            return JointSpec(where=location(self.path, node), type="free", coordinate=None, axis=None, xyz=None,
+                             rpy=None)
         orientation = self.text(keys["orientation"], f"{what} orientation")
         if orientation != "zyx":
             self.fail(keys["orientation"], f"{what}: orientation must be zyx (roll, pitch, yaw), not {orientation!r}")

@@ -33,7 +33,8 @@ import defusedxml.ElementTree as SafeElementTree
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.spec.names import name_problem, system_name_problem
 from lagrangegen.spec.schema import (DECIMAL, MAX_ENTRIES, BodySpec, DamperSpec, DefinitionSpec, ElementaryRotation, Expr,
-                                     InputSpec, JointSpec, Name, ParameterSpec, RotationSpec, Spec, validate)
+                                     InputSpec, JointSpec, Name, ParameterSpec, RotationSpec, Spec, free_flyer_names,
+                                     validate)
 from lagrangegen.spec.source import MAX_NODES, read_bounded
 
 
@@ -126,11 +127,14 @@ def right_angles_note(shown: str, changed: list[tuple[str, str]], applied: bool)
             "code) at the price of that difference from the file")
 
 
-def load_urdf(path: Path, right_angles: bool = False, root_link=None, tips=(), data: bytes | None = None) -> Spec:
+def load_urdf(path: Path, right_angles: bool = False, root_link=None, tips=(), data: bytes | None = None,
+              floating: bool = False) -> Spec:
     """A URDF robot as a description (its bytes `data`, where the caller has read them); angles
     as written, or with `right_angles` rounded right angles as exact ones (`right_angle`). With
     `root_link` and `tips` (Names of links), the sub-tree from that link (held fixed where it is
-    at zero joint angles) to those links (default: all below it)."""
+    at zero joint angles) to those links (default: all below it). `floating`: the root link on a
+    free-flyer (model.free_flyer) instead of fixed to the world, as a URDF's own floating joint
+    from its root link puts its child."""
     shown = str(path)
     if data is None:
         data = read_bounded(path, shown)
@@ -149,7 +153,7 @@ def load_urdf(path: Path, right_angles: bool = False, root_link=None, tips=(), d
                         f"{type(exc).__name__.replace('Forbidden', '')} not allowed in a URDF (nothing is read from "
                         "outside the file)") from None
     robot = _Robot(shown, builder.where, right_angles)
-    spec = robot.spec(root, hashlib.sha256(data).hexdigest(), root_link, tips)
+    spec = robot.spec(root, hashlib.sha256(data).hexdigest(), root_link, tips, floating)
     note = right_angles_note(shown, robot.right_angles_found, right_angles)
     return replace(spec, notes=spec.notes + (note,)) if note else spec
 
@@ -257,7 +261,7 @@ class _Robot:
             value = f"{multiplier}*({value}) + {offset}"
         return value
 
-    def spec(self, root, digest: str, root_link=None, tips=()) -> Spec:
+    def spec(self, root, digest: str, root_link=None, tips=(), floating: bool = False) -> Spec:
         if root.tag != "robot":
             self.fail(root, f"the root element must be <robot>, not <{root.tag}>")
         name = _made_identifier(root.get("name") or "robot", "robot_")
@@ -284,9 +288,9 @@ class _Robot:
             if joint_name in joints:
                 self.fail(joint, f"joint {joint_name!r} appears twice")
             kind = joint.get("type")
-            if kind in ("floating", "planar"):
-                self.fail(joint, f"joint {joint_name!r}: {kind} joints are not supported yet (a fixed base only)")
-            if kind not in ("revolute", "continuous", "prismatic", "fixed"):
+            if kind == "planar":
+                self.fail(joint, f"joint {joint_name!r}: planar joints are not supported yet")
+            if kind not in ("revolute", "continuous", "prismatic", "fixed", "floating"):
                 self.fail(joint, f"joint {joint_name!r}: unknown type {kind!r}")
             for end in ("parent", "child"):
                 element = joint.find(end)
@@ -317,6 +321,15 @@ class _Robot:
             stack.extend(j.find("child").get("link") for j in reversed(children[link_name]))
         if len(order) != len(links):
             self.fail(root, "some links are not reachable from the root (a cycle?)")
+        free = [j for j in joints.values() if j.get("type") == "floating"]
+        if free:  # the floating joint from the root link (often "world") moves its child freely
+            if len(free) > 1 or free[0].find("parent").get("link") != roots[0] or root_link is not None:
+                self.fail(free[-1], f"joint {free[-1].get('name')!r}: a floating joint goes from the root link to "
+                                    "the floating base, once (its other uses are not supported)")
+            base = free[0].find("child").get("link")
+            order = [link for link in order if link != roots[0]]  # (welded to the world: nothing moves it)
+            del child_of[base]
+            floating = True
         order, held = _sub_tree(order, child_of, root_link, tips)
         for link in held:
             joint = child_of[link]
@@ -346,7 +359,7 @@ class _Robot:
                 if value("damping") or value("friction"):  # viscous, and Coulomb friction on the joint
                     dampers.append(DamperSpec(value("damping"), Expr(coordinate_of[joint.get("name")], self.at(dynamics)),
                                               value("friction")))
-        bodies = [self.body(link_name, links[link_name], body_names, child_of.get(link_name), coordinate_of)
+        bodies = [self.body(link_name, links[link_name], body_names, child_of.get(link_name), coordinate_of, floating)
                   for link_name in order]
         where = self.at(root)
         return validate(Spec(
@@ -359,7 +372,7 @@ class _Robot:
             potential=(), kinetic=(),
         ))
 
-    def body(self, link_name: str, link, body_names: dict, joint, coordinate_of: dict) -> BodySpec:
+    def body(self, link_name: str, link, body_names: dict, joint, coordinate_of: dict, floating: bool = False) -> BodySpec:
         where = self.at(link)
         inertial = link.find("inertial")
         mass = com = rotation = inertia = None
@@ -378,10 +391,12 @@ class _Robot:
             tensor = inertial.find("inertia")
             if tensor is not None:
                 inertia = tuple(self.number(tensor, k) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
-        if joint is None:  # the root link: fixed to the world
+        if joint is None:  # the root link: fixed to the world, or on a free-flyer
+            fixed = JointSpec(where, "fixed", None, None, None, None)
+            free = JointSpec(where, "free", None, None, None, None,
+                             coordinates=tuple(Name(n, where) for n in free_flyer_names(body_names[link_name])))
             return BodySpec(Name(body_names[link_name], where), None, mass, com, None, rotation, inertia,
-                            where if inertia else None, Name("world", where),
-                            JointSpec(where, "fixed", None, None, None, None))
+                            where if inertia else None, Name("world", where), free if floating else fixed)
         origin = joint.find("origin")
         kind = {"continuous": "revolute"}.get(joint.get("type"), joint.get("type"))
         axis = joint.find("axis")

@@ -41,14 +41,14 @@ static int two_link_planar_ldlt_factor(double *A)
     return 0;
 }
 
-/* Solves A X = B in place (X holds B, NQ x k row-major) with A factored by ldlt_factor: a column
+/* Solves A X = B in place (X holds B, NV x k row-major) with A factored by ldlt_factor: a column
  * at a time, its entries in locals, each diagonal entry inverted once. */
 static void two_link_planar_ldlt_substitute(const double *A, double *X, int k)
 {
-    double inverse[TWO_LINK_PLANAR_NQ];
+    double inverse[TWO_LINK_PLANAR_NV];
     int c;
-    for (c = 0; c < TWO_LINK_PLANAR_NQ; ++c) {
-        inverse[c] = 1.0 / A[c * TWO_LINK_PLANAR_NQ + c];
+    for (c = 0; c < TWO_LINK_PLANAR_NV; ++c) {
+        inverse[c] = 1.0 / A[c * TWO_LINK_PLANAR_NV + c];
     }
     for (c = 0; c < k; ++c) {
         double x0 = X[0 * k + c];
@@ -218,7 +218,7 @@ return two_link_planar_ldlt_solve(L, qdd);
 
 int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd)
 {
-    double L[TWO_LINK_PLANAR_NQ * TWO_LINK_PLANAR_NQ] = {0.0};  /* D; only its upper triangle is set and read */
+    double L[TWO_LINK_PLANAR_NV * TWO_LINK_PLANAR_NV] = {0.0};  /* D; only its upper triangle is set and read */
     return two_link_planar_forward_dynamics_factored(q, qd, u, p, qdd, L);
 }
 
@@ -552,7 +552,7 @@ void two_link_planar_input_jacobian(const double *q, const double *u, const two_
 
 int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B)
 {
-    enum { n = TWO_LINK_PLANAR_NQ, m = TWO_LINK_PLANAR_NU, k = 2 * TWO_LINK_PLANAR_NQ + TWO_LINK_PLANAR_NU };
+    enum { n = TWO_LINK_PLANAR_NV, m = TWO_LINK_PLANAR_NU, k = 2 * TWO_LINK_PLANAR_NV + TWO_LINK_PLANAR_NU };
     double qdd[n], dtau_dq[n * n], dtau_dqd[n * n], dBu_dq[n * n], L[n * n] = {0.0};
     double X[n * k];  /* D X = [d(B u)/dq - dtau/dq, -dtau/dqd, B]: the columns of dqdd/dx and dqdd/du */
     double inputs[n * m];

@@ -14,7 +14,7 @@
  *
  *     two_link_planar_params p;
  *     two_link_planar_default_params(&p);      then change fields as needed
- *     double qdd[TWO_LINK_PLANAR_NQ];
+ *     double qdd[TWO_LINK_PLANAR_NV];
  *     if (two_link_planar_forward_dynamics(q, qd, u, &p, qdd) != 0) { D(q) is not positive definite }
  *     two_link_planar_DCG(q, qd, &p, D, C, G);  D, C and G at once, faster than three calls
  *     two_link_planar_regressor(q, qd, qdd, &p, Y);  Y pi = inverse dynamics, pi from two_link_planar_parameter_vector
@@ -31,6 +31,7 @@ extern "C" {
 #endif
 
 #define TWO_LINK_PLANAR_NQ 2
+#define TWO_LINK_PLANAR_NV 2  /* v = q' */
 #define TWO_LINK_PLANAR_NU 2
 #define TWO_LINK_PLANAR_NPI 4    /* standard parameters (NAME_regressor) */
 #define TWO_LINK_PLANAR_NBASE 4  /* base parameters (NAME_base_regressor) */
@@ -68,31 +69,31 @@ typedef struct {
 /* Sets every parameter to its default; those without one to NAN. */
 void two_link_planar_default_params(two_link_planar_params *p);
 
-/* Inertia matrix D(q): D[NQ*NQ], row-major. */
+/* Inertia matrix D(q): D[NV*NV], row-major. */
 void two_link_planar_D(const double *q, const two_link_planar_params *p, double *D);
 
-/* Coriolis and centrifugal matrix C(q, qd): C[NQ*NQ], row-major. */
+/* Coriolis and centrifugal matrix C(q, qd): C[NV*NV], row-major. */
 void two_link_planar_C(const double *q, const double *qd, const two_link_planar_params *p, double *C);
 
-/* Gravity and spring forces G(q) = dV/dq: G[NQ]. */
+/* Gravity and spring forces G(q) = dV/dq: G[NV]. */
 void two_link_planar_G(const double *q, const two_link_planar_params *p, double *G);
 
-/* D[NQ*NQ], C[NQ*NQ] and G[NQ] in one call: the values of the three functions above, in
+/* D[NV*NV], C[NV*NV] and G[NV] in one call: the values of the three functions above, in
  * less time than the three calls (sin, cos and the kinematics they share are computed once). */
 void two_link_planar_DCG(const double *q, const double *qd, const two_link_planar_params *p, double *D, double *C, double *G);
 
-/* Dissipative forces F(q, qd) = dR/dqd: F[NQ]. */
+/* Dissipative forces F(q, qd) = dR/dqd: F[NV]. */
 void two_link_planar_F(const double *q, const double *qd, const two_link_planar_params *p, double *F);
 
-/* Input matrix B(q): B[NQ*NU], row-major. */
+/* Input matrix B(q): B[NV*NU], row-major. */
 void two_link_planar_B(const double *q, const two_link_planar_params *p, double *B);
 
-/* Accelerations qdd[NQ] solving D qdd = B u - C qd - G - F by an LDL^T
+/* Accelerations qdd[NV] solving D qdd = B u - C qd - G - F by an LDL^T
  * factorisation on the stack. Returns 0, or -1 where D is not positive definite
  * (qdd is then left unspecified). */
 int two_link_planar_forward_dynamics(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *qdd);
 
-/* Forces tau[NQ] = D qdd + C qd + G + F. */
+/* Forces tau[NV] = D qdd + C qd + G + F. */
 void two_link_planar_inverse_dynamics(const double *q, const double *qd, const double *qdd, const two_link_planar_params *p, double *tau);
 
 /* The kinetic energy T[0] = qd^T D qd / 2 and the potential energy V[0] (gravity, springs,
@@ -103,7 +104,7 @@ void two_link_planar_energy(const double *q, const double *qd, const two_link_pl
  * rotation R[9], row-major. */
 void two_link_planar_frame_elbow(const double *q, const two_link_planar_params *p, double *pos, double *R);
 
-/* Jacobian J[6*NQ] of frame 'elbow', row-major: rows 0-2 the linear velocity of its origin,
+/* Jacobian J[6*NV] of frame 'elbow', row-major: rows 0-2 the linear velocity of its origin,
  * rows 3-5 its angular velocity, both in world axes (Pinocchio's LOCAL_WORLD_ALIGNED). */
 void two_link_planar_jacobian_elbow(const double *q, const two_link_planar_params *p, double *J);
 

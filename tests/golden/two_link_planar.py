@@ -31,6 +31,8 @@ import numpy as np
 
 NAME = 'two_link_planar'
 COORDINATES = ('q1', 'q2')
+VELOCITIES = ("q1'", "q2'")  # v = q'
+NQ, NV = 2, 2  # the sizes of q and of VELOCITIES
 INPUTS = ('tau1', 'tau2')
 FRAMES = ('elbow',)  # each with frame_F(q), jacobian_F(q), jacobian_dot_qd_F(q, qd)
 PARAMETERS = {

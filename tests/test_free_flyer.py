@@ -1,0 +1,244 @@
+"""The free-flyer (a floating base with a unit quaternion, contract section 7): legged robots and
+a humanoid against Pinocchio's JointModelFreeFlyer, a satellite against Euler's equations, the
+configuration space (integrate, difference, normalize), the generated C against the Python, and
+bad input."""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+import pytest
+
+from generated import CModel, import_python
+from lagrangegen.derive import derive_for_code
+from lagrangegen.examples import robots_folder
+from lagrangegen.spec import load_spec
+
+pin = pytest.importorskip("pinocchio")
+
+ROBOTS = {  # quadrupeds and a humanoid of example-robot-data, each with its feet
+    "solo12": "solo_description/robots/solo12.urdf",
+    "anymal": "anymal_b_simple_description/robots/anymal.urdf",
+    "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
+    "talos": "talos_data/robots/talos_reduced.urdf",
+}
+
+
+def _robot(key: str):
+    folder = robots_folder()
+    if folder is None:
+        pytest.skip("example-robot-data is not installed")
+    return str(folder / ROBOTS[key])
+
+
+@pytest.fixture(scope="module")
+def derived(tmp_path_factory):
+    cache = {}
+
+    def get(key: str):
+        if key not in cache:
+            path = _robot(key)
+            equations = derive_for_code(load_spec(path, floating_base=True))
+            cache[key] = (path, equations, import_python(equations, tmp_path_factory.mktemp(key)))
+        return cache[key]
+
+    return get
+
+
+def _states(model, rng, count=3):
+    for _ in range(count):
+        q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+        q[:3] = rng.normal(size=3)
+        yield q, rng.normal(size=model.nv), rng.normal(size=model.nv)
+
+
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_the_floating_robots_agree_with_pinocchio(key, derived):
+    path, equations, module = derived(key)
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    data = model.createData()
+    assert (module.NQ, module.NV) == (model.nq, model.nv)
+    # our joints in Pinocchio's order (both depth first; joint names made identifiers)
+    assert [c.replace("_", "") for c in module.COORDINATES[7:]] == [
+        n.replace("_", "").replace("-", "") for n in model.names[2:]]
+    rng = np.random.default_rng(7)
+    for q, v, a in _states(model, rng):
+        scale = lambda x: 1e-10 * max(1.0, np.abs(x).max())
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T  # (Pinocchio fills the upper triangle)
+        assert np.abs(module.D(q) - M).max() < scale(M)
+        # Pinocchio leaves the URDF's <dynamics damping> out (HyQ has it): F, which it is here
+        damping = module.F(q, v)
+        nle = pin.nonLinearEffects(model, data, q, v)
+        assert np.abs(module.nonlinear_effects(q, v) - damping - nle).max() < scale(nle)
+        gravity = pin.computeGeneralizedGravity(model, data, q)
+        assert np.abs(module.G(q) - gravity).max() < scale(gravity)
+        tau = pin.rnea(model, data, q, v, a)
+        assert np.abs(module.inverse_dynamics(q, v, a) - damping - tau).max() < scale(tau)
+        torques = rng.normal(size=model.nv - 6)  # the joints' inputs; the base unactuated
+        assert module.B(q).shape == (model.nv, model.nv - 6)
+        acceleration = pin.aba(model, data, q, v, np.r_[np.zeros(6), torques])
+        ours = module.forward_dynamics(q, v, torques + damping[6:])
+        assert np.abs(ours - acceleration).max() < scale(acceleration)
+        assert np.abs(module.center_of_mass(q) - pin.centerOfMass(model, data, q)).max() < 1e-12
+        assert np.abs(module.center_of_mass_jacobian(q) - pin.jacobianCenterOfMass(model, data, q)).max() < 1e-12
+        AG = pin.computeCentroidalMap(model, data, q)
+        assert np.abs(module.centroidal_map(q) - AG).max() < scale(AG)
+        rate = pin.computeCentroidalMapTimeVariation(model, data, q, v) @ v
+        assert np.abs(module.centroidal_map_dot_v(q, v) - rate).max() < scale(rate)
+        moved = pin.integrate(model, q, v * 0.3)
+        ours = module.integrate(q, v, 0.3)
+        sign = np.sign(ours[3:7] @ moved[3:7])  # a quaternion and its negative are one rotation
+        assert np.abs(ours[:3] - moved[:3]).max() < 1e-12 and np.abs(ours[7:] - moved[7:]).max() < 1e-12
+        assert np.abs(sign * ours[3:7] - moved[3:7]).max() < 1e-12
+        assert np.abs(module.difference(q, moved) - pin.difference(model, q, moved)).max() < 1e-10
+        # the feet (leaf links' frames), LOCAL_WORLD_ALIGNED
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for frame in module.FRAMES:
+            found = [k for k, f in enumerate(model.frames) if f.name.replace("-", "_") == frame]
+            if not found:
+                continue
+            J = pin.getFrameJacobian(model, data, found[0], pin.LOCAL_WORLD_ALIGNED)
+            assert np.abs(getattr(module, f"jacobian_{frame}")(q) - J).max() < 1e-10
+            position, _ = getattr(module, f"frame_{frame}")(q)
+            assert np.abs(position - data.oMf[found[0]].translation).max() < 1e-12
+
+
+def test_an_unnormalised_quaternion_means_the_rotation_it_points_to(derived):
+    path, _, module = derived("solo12")
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    q, v, _ = next(_states(model, np.random.default_rng(3), 1))
+    scaled = q.copy()
+    scaled[3:7] *= 2.5
+    assert np.abs(module.D(scaled) - module.D(q)).max() < 1e-12
+    assert np.abs(module.nonlinear_effects(scaled, v) - module.nonlinear_effects(q, v)).max() < 1e-11
+    assert np.abs(module.normalize(scaled) - q).max() < 1e-15
+
+
+def test_the_generated_c_equals_the_python(derived, tmp_path):
+    path, equations, module = derived("solo12")
+    c = CModel(equations, tmp_path)
+    params = c.params()
+    rng = np.random.default_rng(5)
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    nq, nv = model.nq, model.nv
+    header = (tmp_path / "solo.h").read_text()
+    assert "#define SOLO_NQ 19" in header and "#define SOLO_NV 18" in header and "LOCAL_WORLD_ALIGNED" in header
+    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    for q, v, a in _states(model, rng):
+        u = rng.normal(size=nv - 6)
+        for name, arguments, size, expected in [
+                ("D", [q], nv * nv, module.D(q).ravel()),
+                ("nonlinear_effects", [q, v], nv, module.nonlinear_effects(q, v)),
+                ("inverse_dynamics", [q, v, a], nv, module.inverse_dynamics(q, v, a)),
+                ("forward_dynamics", [q, v, u], nv, module.forward_dynamics(q, v, u)),
+                ("centroidal_map", [q], 6 * nv, module.centroidal_map(q).ravel()),
+                ("centroidal_map_dot_v", [q, v], 6, module.centroidal_map_dot_v(q, v)),
+                ("center_of_mass", [q], 3, module.center_of_mass(q))]:
+            status, out = c.call(name, arguments, size, params)
+            assert status in (0, None) or name != "forward_dynamics"
+            assert np.abs(out - expected).max() < 1e-9 * max(1.0, np.abs(expected).max()), name
+        out = np.full(nq, np.nan)
+        c.lib.solo_integrate(pointer(q), pointer(v), ctypes.c_double(0.2), pointer(out))
+        assert np.abs(out - module.integrate(q, v, 0.2)).max() < 1e-13
+        rates = np.full(nv, np.nan)
+        c.lib.solo_difference(pointer(q), pointer(out), pointer(rates))
+        assert np.abs(rates - module.difference(q, out)).max() < 1e-12
+        c.lib.solo_configuration_rate(pointer(q), pointer(v), pointer(out))
+        assert np.abs(out - module.configuration_rate(q, v)).max() < 1e-13
+
+
+SATELLITE = """
+name: satellite
+coordinates: []
+parameters: {m: 3.0, Jx: 1.0, Jy: 2.0, Jz: 3.5, g: 9.81}
+gravity: [0, 0, -g]
+bodies:
+  hub: {joint: {type: floating}, mass: m, com: [0.1, -0.2, 0.3],
+        inertia: [Jx, Jy, Jz, 0.1, -0.05, 0.2]}
+inputs:
+  tx: {torque: [1, 0, 0], body: hub, axes: body}
+  fz: {force: [0, 0, 1], body: hub, at: [0.5, 0, 0]}
+"""
+
+
+def test_a_satellite_moves_by_newton_and_euler(tmp_path, write_spec):
+    """One free body: about its centre of mass, J w' + w x J w = torque and m a = force + m g, with
+    the body's frame away from the centre of mass (the recursions see an origin that is not it)."""
+    equations = derive_for_code(load_spec(write_spec(SATELLITE)))
+    module = import_python(equations, tmp_path)
+    assert module.COORDINATES == ("hub_x", "hub_y", "hub_z", "hub_qx", "hub_qy", "hub_qz", "hub_qw")
+    assert module.VELOCITIES == ("hub_vx", "hub_vy", "hub_vz", "hub_wx", "hub_wy", "hub_wz")
+    rng = np.random.default_rng(11)
+    m, c = 3.0, np.array([0.1, -0.2, 0.3])
+    J = np.array([[1.0, 0.1, -0.05], [0.1, 2.0, 0.2], [-0.05, 0.2, 3.5]])  # about the com, body axes
+    for _ in range(4):
+        quaternion = rng.normal(size=4)
+        q = np.r_[rng.normal(size=3), quaternion / np.linalg.norm(quaternion)]
+        v, u = rng.normal(size=6), rng.normal(size=2)
+        qdd = module.forward_dynamics(q, v, u)
+        R = module._rotation(q[3:7])
+        w, wd = v[3:], qdd[3:]
+        # the com's acceleration in body axes: a_origin + w' x c + w x (w x c), a_origin = v_lin' + w x v_lin
+        com_acceleration = qdd[:3] + np.cross(w, v[:3]) + np.cross(wd, c) + np.cross(w, np.cross(w, c))
+        force = R.T @ np.array([0, 0, u[1]])  # fz in world axes, at (0.5, 0, 0)
+        torque = np.array([u[0], 0, 0]) + np.cross(np.array([0.5, 0, 0]) - c, force)
+        weight = R.T @ np.array([0, 0, -9.81 * m])
+        assert np.abs(m * com_acceleration - force - weight).max() < 1e-12
+        assert np.abs(J @ wd + np.cross(w, J @ w) - torque).max() < 1e-12
+        # the energy and the momentum agree with the same body
+        T, _ = module.energy(q, v)
+        velocity = v[:3] + np.cross(w, c)
+        assert abs(T - (m * velocity @ velocity + w @ J @ w) / 2) < 1e-12
+        assert np.abs(module.centroidal_map(q) @ v - np.r_[R @ (m * velocity), R @ (J @ w)]).max() < 1e-12
+
+
+@pytest.fixture(scope="module")
+def satellite(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("satellite")
+    (folder / "satellite.yaml").write_text(SATELLITE)
+    equations = derive_for_code(load_spec(folder / "satellite.yaml"))
+    return import_python(equations, folder)
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-9, 1e-4, 1e-3, 0.5, 3.0, np.pi - 1e-6])
+def test_integrate_and_difference_undo_each_other(satellite, angle):
+    rng = np.random.default_rng(int(angle * 1e6) % 1000)
+    quaternion = rng.normal(size=4)
+    q = np.r_[rng.normal(size=3), quaternion / np.linalg.norm(quaternion)]
+    axis = rng.normal(size=3)
+    v = np.r_[rng.normal(size=3), axis / np.linalg.norm(axis) * angle]
+    moved = satellite.integrate(q, v)
+    assert abs(np.linalg.norm(moved[3:7]) - 1) < 1e-15
+    assert np.abs(satellite.difference(q, moved) - v).max() < 1e-12
+    # q' = configuration_rate(q, v): one small step of integrate agrees with it
+    step = 1e-7
+    rate = (satellite.integrate(q, v, step) - satellite.integrate(q, v, -step)) / (2 * step)
+    assert np.abs(rate - satellite.configuration_rate(q, v)).max() < 1e-6
+
+
+def test_bad_floating_bases_are_located(tmp_path, write_spec, run_cli):
+    path = write_spec("""
+        name: bad
+        coordinates: [a]
+        parameters: {m: 1.0}
+        bodies:
+          base: {joint: {type: revolute, coordinate: a}, mass: m, inertia: [1, 1, 1]}
+          top: {parent: base, joint: {type: floating}, mass: m, inertia: [1, 1, 1]}
+        """)
+    status, out, err = run_cli("derive", path, "-f", "python", "-o", tmp_path / "bad.py")
+    assert status == 2 and "parent must be the world" in err and ":6:" in err, err
+    path = write_spec(SATELLITE.replace("mass: m, com", "mass: m*hub_z, com"))
+    status, out, err = run_cli("derive", path, "-f", "python", "-o", tmp_path / "bad.py")
+    assert status == 2 and "free-flyer" in err and "no expression" in err, err
+    status, out, err = run_cli("derive", write_spec(SATELLITE), "--floating-base", "-f", "python",
+                               "-o", tmp_path / "bad.py")
+    assert status == 2 and "--floating-base goes with a URDF" in err, err
+    status, out, err = run_cli("derive", write_spec(SATELLITE.replace("{type: floating}", "{type: floating, origin: {xyz: [0, 0, 1]}}")))
+    assert status == 2 and "has no origin" in err, err
+    for command in ("check", "simulate", "linearize"):  # not built yet: said where the free-flyer is
+        status, out, err = run_cli(command, write_spec(SATELLITE))
+        assert status == 2 and "not built yet" in err and ":6:" in err, (command, err)
+    assert not list(tmp_path.glob("bad*"))
