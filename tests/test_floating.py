@@ -110,7 +110,8 @@ def test_the_textbook_form_reads_as_one_and_checks(write_spec, run_cli):
 
 
 @pytest.mark.parametrize("joint, message", [
-    ("{type: floating, coordinates: [x, y, z, phi, theta, psi]}", "the free-flyer with a unit quaternion"),
+    # (without orientation it is the free-flyer, whose coordinates are its own: tests/test_free_flyer.py)
+    ("{type: floating, coordinates: [x, y, z, phi, theta, psi]}", "a floating joint with a quaternion has no coordinates"),
     ("{type: floating, orientation: xyz, coordinates: [x, y, z, phi, theta, psi]}", "orientation must be zyx"),
     ("{type: floating, orientation: zyx, coordinates: [x, y, z]}", "coordinates are six"),
     ("{type: floating, orientation: zyx, coordinate: x}", "a floating joint has no coordinate"),

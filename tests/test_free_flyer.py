@@ -242,3 +242,22 @@ def test_bad_floating_bases_are_located(tmp_path, write_spec, run_cli):
         status, out, err = run_cli(command, write_spec(SATELLITE))
         assert status == 2 and "not built yet" in err and ":6:" in err, (command, err)
     assert not list(tmp_path.glob("bad*"))
+
+
+def test_three_ways_to_float_a_urdf_give_one_robot(derived, tmp_path, write_spec):
+    """--floating-base, `base: floating` in a description, and the URDF's own floating joint from
+    a massless root link (world) to the base: the same equations."""
+    path, _, module = derived("solo12")
+    text = open(path).read()
+    start = text.index(">", text.index("<robot")) + 1
+    own = tmp_path / "solo_world.urdf"
+    own.write_text(text[:start] + '\n  <link name="world"/>\n  <joint name="float" type="floating">'
+                   '<parent link="world"/><child link="base_link"/></joint>' + text[start:])
+    described = write_spec(f"urdf: {path}\nbase: floating\n", "solo.yaml")
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    q, v, a = next(_states(model, np.random.default_rng(17), 1))
+    for source in (own, described):
+        other = import_python(derive_for_code(load_spec(source)), tmp_path)
+        assert other.COORDINATES == module.COORDINATES
+        assert np.abs(other.D(q) - module.D(q)).max() < 1e-12
+        assert np.abs(other.inverse_dynamics(q, v, a) - module.inverse_dynamics(q, v, a)).max() < 1e-10

@@ -249,8 +249,11 @@ def test_coordinates_keep_their_joints_names_when_a_link_has_the_same_name(tmp_p
      '<child link="b"/><axis xyz="0 0 0"/></joint>\n</robot>\n', 3, "the axis is zero"),
     ('<robot name="r">\n  <link name="a"/>\n  <link name="b"><inertial><mass value="-1"/></inertial></link>\n'
      '  <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>\n</robot>\n', 3, "mass is negative"),
-    ('<robot name="r">\n  <link name="a"/><link name="b"/>\n  <joint name="j" type="floating"><parent link="a"/>'
-     '<child link="b"/></joint>\n</robot>\n', 3, "floating joints are not supported"),
+    ('<robot name="r">\n  <link name="a"/><link name="b"/><link name="c"/>\n  <joint name="j" type="revolute"><parent link="a"/>'
+     '<child link="b"/></joint>\n  <joint name="f" type="floating"><parent link="b"/><child link="c"/></joint>\n</robot>\n',
+     4, "a floating joint goes from the root link"),
+    ('<robot name="r">\n  <link name="a"/>\n  <link name="b"/>\n  <joint name="j" type="planar"><parent link="a"/>'
+     '<child link="b"/></joint>\n</robot>\n', 4, "planar joints are not supported"),
     ('<robot name="r">\n  <link name="a">\n</robot>\n', 3, "XML syntax error"),
     ('<?xml version="1.0"?>\n<robot name="r">\n  <!-- ur3.urdf of example-robot-data, all of it -->\n</robot>\n', 2,
      "the robot has no <link>"),
