@@ -261,3 +261,16 @@ def test_three_ways_to_float_a_urdf_give_one_robot(derived, tmp_path, write_spec
         assert other.COORDINATES == module.COORDINATES
         assert np.abs(other.D(q) - module.D(q)).max() < 1e-12
         assert np.abs(other.inverse_dynamics(q, v, a) - module.inverse_dynamics(q, v, a)).max() < 1e-10
+
+
+def test_the_configuration_functions_take_batches(satellite):
+    """A batch of configurations with one v: each row as the function gives it alone."""
+    rng = np.random.default_rng(23)
+    q = satellite.normalize(rng.normal(size=(5, 7)))
+    v = rng.normal(size=6)
+    moved = satellite.integrate(q, v, 0.2)
+    assert moved.shape == (5, 7)
+    assert np.abs(moved - np.array([satellite.integrate(row, v, 0.2) for row in q])).max() < 1e-15
+    assert np.abs(satellite.difference(q, moved) - 0.2 * v).max() < 1e-12
+    rates = satellite.configuration_rate(q, v)
+    assert np.abs(rates - np.array([satellite.configuration_rate(row, v) for row in q])).max() < 1e-15

@@ -123,7 +123,8 @@ DERIVATIVE_FUNCTIONS = (
 
 
 # A free-flyer's (model/free_flyer.py): the functions of legged control, from the recursions;
-# integrate, difference and normalize (the configuration space's) are written in the templates.
+# integrate, difference, normalize and configuration_rate (the configuration space's) are written
+# in the templates (templates/*/free_flyer.*.j2).
 FREE_FLYER_FUNCTIONS = (
     GeneratedFunction("nonlinear_effects", ("q", "qd"), ("nle",),
                       "The nonlinear effects C v + G + F, shape (..., {n}): the forces at v' = 0 (Pinocchio's\n"

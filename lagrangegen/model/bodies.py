@@ -171,8 +171,8 @@ def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTa
     order = [name for name in placements]  # frame_of placed parents before children
     position = {name: k for k, name in enumerate(order)}
     joints = []
-    # with a free-flyer, v has 6 base rates where q has 7 base coordinates
-    shift = 1 if any(s.joint.type == "free" for s in specs) else 0
+    # with a free-flyer (first in q and v), v has 6 base rates where q has 7 base coordinates
+    shift = free_flyer.NQ_BASE - free_flyer.NV_BASE if any(s.joint.type == "free" for s in specs) else 0
     for name in order:
         placement, body, spec = placements[name], by_name[name], spec_of[name]
         index = coordinate = None

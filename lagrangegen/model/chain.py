@@ -29,7 +29,9 @@ class Joint:
     index: int | None  # of its coordinate; None for a fixed joint (it carries, and adds no entries)
     rotation: object  # 3 x 3: link-to-parent
     offset: object  # 3 x 1: the link's origin in parent axes
-    subspace: object  # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes
+    # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes; a
+    # free-flyer's 6 x 6, one column per rate from `index` on (derive.spatial.columns)
+    subspace: object
     inertia: tuple  # (mass, first moment m c, rotational inertia about the origin), link axes (model.inertia)
     armature: object  # the motor's ratio^2 * inertia (0 without a motor)
     parent: int = -2  # the position of its parent among the joints, -1 for the base; -2: the one before

@@ -12,6 +12,7 @@ from __future__ import annotations
 from lagrangegen.algebra import E
 from lagrangegen.errors import SpecError
 from lagrangegen.model.bodies import Body, elementary_rotation, rotation_matrix
+from lagrangegen.model.free_flyer import NQ_BASE, NV_BASE
 from lagrangegen.model.kinematics import Frame, cross, point_jacobian
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import InputSpec, Spec
@@ -73,7 +74,7 @@ def tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable):
         at = _vector(given.at, table, f"{what}: at") if given.at is not None else _com(body_spec, table, what)
         point = origin + rotation * _placed(at, 3, where, what)
         wrench = (cross(point, in_link), in_link)
-    column = E.zeros(len(table.q) - 1, 1)  # NV: the free-flyer's 6 rates for its 7 coordinates
+    column = E.zeros(len(table.q) - NQ_BASE + NV_BASE, 1)  # NV: the free-flyer's 6 rates for its 7 coordinates
     for index, twist in joint_motions(joints)[link]:
         column[index] += _pair(twist, wrench)
     return column

@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.algebra import E
-from lagrangegen.spec.schema import FREE_FLYER_COORDINATES, free_flyer_names  # x, y, z, qx, qy, qz, qw: w last, as Pinocchio
+from lagrangegen.spec.schema import FREE_FLYER_COORDINATES  # x, y, z, qx, qy, qz, qw: w last, as Pinocchio
 
 VELOCITY = ("vx", "vy", "vz", "wx", "wy", "wz")  # linear, then angular, body axes
-NQ_BASE, NV_BASE = 7, 6
+NQ_BASE, NV_BASE = len(FREE_FLYER_COORDINATES), len(VELOCITY)
 
 
 def velocity_symbols(body: str) -> tuple[sp.Symbol, ...]:

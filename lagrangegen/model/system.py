@@ -12,7 +12,7 @@ from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column, tree_input_column
 from lagrangegen.model.frames import NamedFrame, named_frames
-from lagrangegen.model.free_flyer import FreeFlyer, velocity_symbols
+from lagrangegen.model.free_flyer import NQ_BASE, FreeFlyer, velocity_symbols
 from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
 from lagrangegen.model.constraints import ConstraintRow, build_constraints
 from lagrangegen.spec.names import IDENTIFIER
@@ -202,7 +202,7 @@ def _free_flyer(spec: Spec, table: SymbolTable) -> FreeFlyer | None:
     body = free_flyer_body(spec)
     if body is None:
         return None
-    return FreeFlyer(body.name.text, table.coordinates[:7], velocity_symbols(body.name.text))
+    return FreeFlyer(body.name.text, table.coordinates[:NQ_BASE], velocity_symbols(body.name.text))
 
 
 def _recursion_gravity(spec: Spec, chain, tree, gravity):
