@@ -195,6 +195,13 @@ def test_a_satellite_moves_by_newton_and_euler(tmp_path, write_spec):
         assert np.abs(module.centroidal_map(q) @ v - np.r_[R @ (m * velocity), R @ (J @ w)]).max() < 1e-12
 
 
+def test_the_text_says_the_equations_are_in_v(write_spec, run_cli):
+    status, out, err = run_cli("derive", write_spec(SATELLITE))
+    assert status == 0, err
+    assert "D(q) v' + C(q, v) v + G(q) + F(q, v) = B(q) u" in out and "q'' " not in out
+    assert "v = (hub_vx, hub_vy, hub_vz, hub_wx, hub_wy, hub_wz)" in out and "LOCAL_WORLD_ALIGNED" in out
+
+
 @pytest.fixture(scope="module")
 def satellite(tmp_path_factory):
     folder = tmp_path_factory.mktemp("satellite")
