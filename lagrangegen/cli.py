@@ -340,7 +340,6 @@ def simulate(
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, for_code=True, right_angles=right_angles)
-        _require_no_free_flyer(read, "simulate")
         simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):

@@ -51,9 +51,10 @@ def plot(run: Run, path: Path) -> None:
         axes_list[3].set_ylabel("multipliers")
     for name in run.coordinates:
         positions.plot(t, run.column(name), label=name)
-        rates.plot(t, run.column(name + "'"), label=name + "'")
+    for name in run.rates:
+        rates.plot(t, run.column(name), label=name)
     positions.set_ylabel("q")
-    rates.set_ylabel("q'")
+    rates.set_ylabel("q'" if all(name.endswith("'") for name in run.rates) else "v")  # (a free-flyer's)
     total = run.column("T") + run.column("V")
     if run.conservative:
         scale = max(abs(total[0]), np.abs(run.column("T")).max(), np.abs(run.column("V")).max(), 1e-300)

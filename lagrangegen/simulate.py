@@ -60,7 +60,7 @@ class Stopped(Exception):
 
 @dataclass(frozen=True)
 class Run:
-    names: tuple[str, ...]  # the columns: t, each q, each q', each u, T, V, then the multipliers
+    names: tuple[str, ...]  # the columns: t, each q, each velocity (rate_names), each u, T, V, the multipliers
     table: np.ndarray  # one row per sample time
     coordinates: tuple[str, ...]
     conservative: bool  # no damping, friction nor input: the energy is constant
@@ -68,9 +68,21 @@ class Run:
     points: np.ndarray  # (rows, points, 3): the bodies' reference points, for animations
     solution: object  # solve_ivp's result, with dense output
     multipliers: tuple[str, ...] = ()  # a constrained system's (the forces of its constraints)
+    rates: tuple[str, ...] = ()  # the velocities' columns (rate_names): q1', ..., or a free-flyer's hub_vx, ...
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
+
+
+def rate_names(model) -> tuple[str, ...]:
+    """Each velocity's name on the command line and in the table: `q1'` for a coordinate's rate,
+    a free-flyer's own names for its six (hub_vx, ..., hub_wz: they are no coordinate's rate)."""
+    return tuple(v.name if q is None else q.name + "'" for q, v in zip(model.rate_coordinates(), model.velocities))
+
+
+def _quaternion_slice(model) -> slice | None:
+    """Where a free-flyer's quaternion is in the state x = (q, v) (model.free_flyer), else None."""
+    return slice(3, 7) if model.free_flyer is not None else None
 
 
 class Names:
@@ -90,6 +102,10 @@ class Names:
                 if self.allow_state:
                     return q
                 raise SpecError(where, f"{self.option}: {name!r} is a coordinate: give a number")
+        if self.model.free_flyer is not None and name in (v.name for v in self.model.free_flyer.velocities):
+            if self.allow_state:  # (a free-flyer's rates are no coordinate's: they go by their own names)
+                return next(v for v in self.model.free_flyer.velocities if v.name == name)
+            raise SpecError(where, f"{self.option}: {name!r} is a velocity: give a number")
         for p in self.model.parameters:
             if p.symbol.name == name:
                 if self.values is None:
@@ -98,12 +114,13 @@ class Names:
                 if value is None:
                     raise SpecError(where, f"{self.option}: parameter {name!r} has no value: set it with --param")
                 return sp.Rational(repr(float(value)))
-        known = "t, the coordinates, dot(q) and the parameters" if self.allow_state else "the parameters"
+        known = ("t, the coordinates, dot(q)" + (", the free-flyer's velocities" if self.model.free_flyer else "")
+                 + " and the parameters") if self.allow_state else "the parameters"
         raise SpecError(where, f"{self.option}: unknown name {name!r} (allowed: {known})")
 
     def time_derivative(self, name: str, where: Location) -> sp.Expr:
-        for q, v in zip(self.model.coordinates, self.model.velocities):
-            if q.name == name and self.allow_state:
+        for q, v in zip(self.model.rate_coordinates(), self.model.velocities):
+            if q is not None and q.name == name and self.allow_state:
                 return v
         raise SpecError(where, f"{self.option}: dot() takes a coordinate, not {name!r}")
 
@@ -202,9 +219,12 @@ def prepare(equations, settings: Settings):
     if missing:
         raise SpecError(Location("--param", 1, 1), f"--param: parameter {missing[0]!r} has no default: give it a value")
     n = len(model.coordinates)
-    state = np.zeros(2 * n)
+    state = np.zeros(n + len(model.velocities))
+    quaternion = _quaternion_slice(model)
+    if quaternion is not None:
+        state[quaternion.stop - 1] = 1.0  # the free-flyer at rest in the world's axes: qw = 1
     slots = {q.name: k for k, q in enumerate(model.coordinates)}
-    slots.update({q.name + "'": n + k for k, q in enumerate(model.coordinates)})
+    slots.update({name: n + k for k, name in enumerate(rate_names(model))})
     seen: dict = {}  # (a name in --initial and --guess is given twice)
     for option, text_of in (("--initial", settings.initial), ("--guess", settings.guess)):
         if text_of.strip() and option == "--guess" and not model.constraints:
@@ -212,9 +232,16 @@ def prepare(equations, settings: Settings):
                                                        "give initial values with --initial")
         for name, text, where in assignments(text_of, option, seen):
             if name not in slots or (option == "--guess" and name.endswith("'")):
-                raise SpecError(where, f"{option}: {name!r} is neither a coordinate nor one's rate (q or q')"
+                rates = "one's rate (q or q')" + (" nor a free-flyer's velocity" if quaternion is not None else "")
+                raise SpecError(where, f"{option}: {name!r} is neither a coordinate nor {rates}"
                                 if name not in slots else f"--guess: {name!r} is a rate; guesses are of coordinates")
             state[slots[name]] = _number(parsed(text, where, Names(model, values, False, option)), where, option)
+    if quaternion is not None:  # given as any nonzero multiple of the unit quaternion it means
+        norm = float(np.linalg.norm(state[quaternion]))
+        if norm == 0 or not math.isfinite(norm):
+            raise SpecError(Location("--initial", 1, 1), "--initial: the free-flyer's quaternion "
+                                                         f"({', '.join(c.name for c in model.free_flyer.coordinates[3:])}) is zero")
+        state[quaternion] /= norm
     inputs = {u.symbol.name: k for k, u in enumerate(model.inputs)}
     functions: list = [None] * len(model.inputs)
     names = Names(model, values, True, "--input")
@@ -279,7 +306,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             except ValueError as error:  # D not positive definite at a state the run reached
                 raise Stopped(f"at t = {t:.6g}: {error}") from None
         if not np.all(np.isfinite(rates)):
-            rates_named = [*(f"{q.name}'" for q in model.coordinates), *(f"{q.name}''" for q in model.coordinates)]
+            rates_named = [*(f"{q.name}'" for q in model.coordinates), *(f"{v}'" for v in rate_names(model))]
             which = [name for name, ok in zip(rates_named, np.isfinite(rates)) if not ok]
             raise Stopped(f"{', '.join(which[:3])} {'is' if len(which) == 1 else 'are'} not finite at t = {t:.6g} "
                           f"(the state {_shown(x)}): an overflow? Smaller initial values or parameters would stay "
@@ -306,6 +333,11 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     if not solution.success:
         raise SpecError(None, f"the simulation stopped at t = {reached[0]:.6g}: {solution.message}")
     q, qd = solution.y[:n].T, solution.y[n:].T
+    if model.free_flyer is not None:
+        # Every function reads a quaternion as the rotation it points to, so its norm (kept by
+        # q' = q (x) (w, 0) / 2 but for the integrator's rounding) never moves the body: the rows
+        # show it unit.
+        q = module.normalize(q)
     with np.errstate(all="ignore"):
         try:
             u = np.array([inputs(t, a, b) for t, a, b in zip(solution.t, q, qd)]).reshape(len(solution.t), m)
@@ -313,7 +345,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             raise SpecError(None, f"the simulation stopped: {stop}") from None
         kinetic, potential, power = _energies(equations, module, params, values, q, qd, u)
         work = np.concatenate([[0.0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(solution.t))])
-    names = ("t", *(s.name for s in model.coordinates), *(s.name + "'" for s in model.coordinates),
+    names = ("t", *(s.name for s in model.coordinates), *rate_names(model),
              *(i.symbol.name for i in model.inputs), "T", "V", *(r.multiplier.name for r in model.constraints))
     columns = [solution.t, q, qd, u, kinetic, potential]
     if model.constraints:  # the multipliers at each row (the constraint forces), after T and V
@@ -322,7 +354,8 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     table = np.column_stack(columns)
     conservative = m == 0 and not np.any(power)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
-               _points(equations, values, q), solution, tuple(r.multiplier.name for r in model.constraints))
+               _points(equations, values, q), solution, tuple(r.multiplier.name for r in model.constraints),
+               rate_names(model))
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:

@@ -12,13 +12,16 @@ import pytest
 from lagrangegen.derive import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
+from lagrangegen.spec.schema import free_flyer_body
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 # The open trees (the loops over every spec test what they have: inverse dynamics, linearize, the
 # regressor); the mechanisms with constraints are tested in test_constraints.
 CONSTRAINED_SPECS = sorted(p for p in SPECS.glob("*.yaml") if "\nconstraints:" in p.read_text())
-ALL_SPECS = sorted(p for p in SPECS.glob("*.yaml") if p not in CONSTRAINED_SPECS)
+# Free-flyers (a quaternion, the equations in v: no expanded formulation, no regressor) in test_free_flyer
+FREE_FLYER_SPECS = sorted(p for p in SPECS.glob("*.yaml") if free_flyer_body(load_spec(p)) is not None)
+ALL_SPECS = sorted(p for p in SPECS.glob("*.yaml") if p not in CONSTRAINED_SPECS + FREE_FLYER_SPECS)
 # The expanded equations of the Panda and of the RX-90 (78 symbolic parameters) take minutes to
 # print and lambdify: they are left out of the per-spec loops that need them; their generated code
 # (seconds to derive) has its own tests in test_chains and test_formulations.

@@ -10,6 +10,7 @@ import ctypes
 import numpy as np
 import pytest
 
+from conftest import SPECS
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.examples import robots_folder
@@ -245,7 +246,7 @@ def test_bad_floating_bases_are_located(tmp_path, write_spec, run_cli):
     assert status == 2 and "--floating-base goes with a URDF" in err, err
     status, out, err = run_cli("derive", write_spec(SATELLITE.replace("{type: floating}", "{type: floating, origin: {xyz: [0, 0, 1]}}")))
     assert status == 2 and "has no origin" in err, err
-    for command in ("check", "simulate", "linearize"):  # not built yet: said where the free-flyer is
+    for command in ("check", "linearize"):  # not built yet: said where the free-flyer is
         status, out, err = run_cli(command, write_spec(SATELLITE))
         assert status == 2 and "not built yet" in err and ":6:" in err, (command, err)
     assert not list(tmp_path.glob("bad*"))
@@ -281,3 +282,44 @@ def test_the_configuration_functions_take_batches(satellite):
     assert np.abs(satellite.difference(q, moved) - 0.2 * v).max() < 1e-12
     rates = satellite.configuration_rate(q, v)
     assert np.abs(rates - np.array([satellite.configuration_rate(row, v) for row in q])).max() < 1e-15
+
+
+def test_a_spinning_racket_turns_over_and_keeps_its_energy_and_momentum(tmp_path, run_cli):
+    """simulate of a free body spun about its intermediate axis: T and |L| constant to 1e-9 over
+    20 s, the quaternion unit to 1e-12 at every row, and the spin about y reverses (the flip)."""
+    path = SPECS / "tennis_racket.yaml"
+    status, out, err = run_cli("simulate", path, "--duration", "20", "--initial",
+                               "racket_wx=0.05, racket_wy=10, racket_wz=0.01", "--plot", tmp_path / "flip.png",
+                               "-o", tmp_path)
+    assert status == 0, err
+    assert (tmp_path / "flip.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rows = np.genfromtxt(tmp_path / "tennis_racket.csv", delimiter=",", names=True)
+    module = import_python(derive_for_code(load_spec(path)), tmp_path)
+    q = np.column_stack([rows[name] for name in module.COORDINATES])
+    v = np.column_stack([rows[name] for name in module.VELOCITIES])
+    assert len(rows) == 2001 and np.abs(np.linalg.norm(q[:, 3:7], axis=1) - 1).max() < 1e-12
+    T = np.einsum("pi,pij,pj->p", v, module.D(q), v) / 2
+    assert np.abs(T - rows["T"]).max() < 1e-12 and np.abs(T / T[0] - 1).max() < 1e-9
+    momentum = np.einsum("pij,pj->pi", module.centroidal_map(q), v)  # (linear, angular about the com), world
+    L = np.linalg.norm(momentum[:, 3:], axis=1)
+    assert np.abs(L / L[0] - 1).max() < 1e-9 and np.abs(momentum[:, :3]).max() < 1e-12
+    assert np.abs(momentum[:, 3:] - momentum[0, 3:]).max() < 1e-9 * L[0]  # the vector, in the world's axes
+    flips = np.count_nonzero(np.diff(np.sign(rows["racket_wy"])))
+    assert flips >= 4 and rows["racket_wy"].min() < -9.9  # turned right over, again and again
+
+
+def test_simulate_reads_a_free_flyers_velocities_and_refuses_a_zero_quaternion(write_spec, run_cli):
+    path = SPECS / "tennis_racket.yaml"
+    status, out, err = run_cli("simulate", path, "--duration", "0.1", "--initial",
+                               "racket_qw=2, racket_qx=2, racket_x=1, racket_vz=0.5")
+    assert status == 0, err
+    header, first, *_, last = out.splitlines()
+    start, end = dict(zip(header.split(","), map(float, first.split(",")))), dict(
+        zip(header.split(","), map(float, last.split(","))))
+    assert abs(start["racket_qw"] - 0.5**0.5) < 1e-15 and start["racket_qx"] == start["racket_qw"]
+    # the body moves along its own z axis, which the quaternion (a quarter turn about x) turned to -y
+    assert abs(end["racket_y"] + 0.05) < 1e-12 and abs(end["racket_x"] - 1) < 1e-12
+    for initial, expected in (("racket_qw=0", "quaternion"), ("racket_wq=1", "free-flyer's velocity"),
+                              ("racket_x'=1", "neither a coordinate")):
+        status, out, err = run_cli("simulate", path, "--initial", initial)
+        assert status == 2 and expected in err and "Traceback" not in err, (initial, err)
