@@ -3,8 +3,8 @@
 // prints the seconds per call of constraintDynamics (with its initConstraintDynamics done once).
 // MODEL_FILE: as benchmarks/pinocchio_model.hpp reads it. LOOPS_FILE: one loop per line,
 // "joint_a  point_a(3)  joint_b  point_b(3)": the two joints' points (in their frames) that
-// coincide, a 3-D point constraint (CONTACT_3D, world axes). STATES_FILE: "N nq", then N lines of
-// q and qd (nq numbers each), on the constraints. Proximal settings: accuracy 1e-12, mu 1e-12
+// coincide, a 3-D point constraint (CONTACT_3D, world axes). STATES_FILE: as
+// pinocchio_model.hpp reads it, on the constraints. Proximal settings: accuracy 1e-12, mu 1e-12
 // (a planar loop written in 3-D has a redundant row, which mu = 0 cannot factor), 20 iterations.
 #include "pinocchio_model.hpp"
 #include <pinocchio/algorithm/constrained-dynamics.hpp>

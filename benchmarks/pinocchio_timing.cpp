@@ -3,7 +3,7 @@
 // prints the seconds per call of crba + computeCoriolisMatrix + computeGeneralizedGravity, of aba,
 // of rnea, of computeJointTorqueRegressor, of computeABADerivatives and of computeRNEADerivatives.
 // MODEL_FILE: as pinocchio_model.hpp reads it.
-// STATES_FILE: "N nq", then N lines of q (nq numbers) and qd (nq numbers).
+// STATES_FILE: as pinocchio_model.hpp reads it.
 #include "pinocchio_model.hpp"
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>

@@ -1,6 +1,7 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
+                             [--floating]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -31,7 +32,11 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      generated C constrained_dynamics per call at states on the constraints, next to Pinocchio's
      C++ constraintDynamics (3-D point constraints, g++ -O2) on the same mechanisms and states,
      and next to a numpy KKT solve of our own D, C, G, A and bias (for the slider-crank, in
-     absolute coordinates, which Pinocchio's joints do not express).
+     absolute coordinates, which Pinocchio's joints do not express);
+  8. floating base (`--floating`: this section alone): Solo12, ANYmal, HyQ and the Talos humanoid
+     on a free-flyer: `derive --format c` end to end, gcc -O2's time, and the generated C per call
+     of D + nonlinear_effects, forward_dynamics and centroidal_map next to Pinocchio's C++ crba +
+     nonLinearEffects, aba and computeCentroidalMap (g++ -O2), on the same models and states.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -256,7 +261,8 @@ def for_people(systems: list[tuple[str, Path]], work: Path, quick: bool) -> None
 # -- generated and Pinocchio code per call -----------------------------------------------------
 
 # The start of every C harness: the generated header, a clock, the states read from a file
-# (count, nq, then q and qd of each), zero inputs and the default parameters.
+# (count, nq, nv, then q and v of each: v is q' but for a free-flyer), zero inputs and the default
+# parameters.
 HARNESS_START = """
 #include <stdio.h>
 #include <stdlib.h>
@@ -265,14 +271,15 @@ HARNESS_START = """
 static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
 int main(int argc, char **argv) {{
     enum {{ MAX = 1024 }};
-    static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NQ], u[{NAME}_NU + 1];
+    static double q[MAX][{NAME}_NQ], qd[MAX][{NAME}_NV], u[{NAME}_NU + 1];
     double sink = 0.0;
-    int count, nq, repeat = argc > 2 ? atoi(argv[2]) : 0;
+    int count, nq, nv, repeat = argc > 2 ? atoi(argv[2]) : 0;
     FILE *f = fopen(argv[1], "r");
-    if (!f || fscanf(f, "%d %d", &count, &nq) != 2 || nq != {NAME}_NQ || count > MAX) return 2;
+    if (!f || fscanf(f, "%d %d %d", &count, &nq, &nv) != 3 || nq != {NAME}_NQ || nv != {NAME}_NV || count > MAX)
+        return 2;
     for (int s = 0; s < count; ++s) {{
         for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &q[s][i]) != 1) return 2;
-        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
+        for (int i = 0; i < nv; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
     fclose(f);
     for (int i = 0; i <= {NAME}_NU; ++i) u[i] = 0.0;
     {name}_params p;
@@ -310,6 +317,28 @@ CONSTRAINED_HARNESS = HARNESS_START + """
 }}
 """
 CONSTRAINED = ("four_bar", "slider_crank", "five_bar", "delta")  # section 7's, from specs/
+
+# Section 8: a robot on a free-flyer: D + nonlinear effects, forward dynamics, the centroidal map.
+FLOATING_HARNESS = HARNESS_START + """
+    static double D[{NAME}_NV * {NAME}_NV], h[{NAME}_NV], qdd[{NAME}_NV], AG[6 * {NAME}_NV];
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_D(q[s], &p, D); {name}_nonlinear_effects(q[s], qd[s], &p, h); sink += D[0] + h[0]; }}
+    double t1 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        sink += {name}_forward_dynamics(q[s], qd[s], u, &p, qdd) + qdd[0]; }}
+    double t2 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_centroidal_map(q[s], &p, AG); sink += AG[0]; }}
+    double t3 = now(), calls = (double)repeat * count;
+    printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
+    return 0;
+}}
+"""
+# Section 8's robots of example-robot-data: three quadrupeds and a humanoid of 32 joints.
+FLOATING = [("solo12", "solo_description/robots/solo12.urdf"),
+            ("anymal", "anymal_b_simple_description/robots/anymal.urdf"),
+            ("hyq", "hyq_description/robots/hyq_no_sensors.urdf"), ("talos", "talos_data/robots/talos_reduced.urdf")]
 
 # Section 6: inverse dynamics, the regressor and linearize, per call (qdd of a state: the next
 # state's qd, as the Pinocchio timing takes it).
@@ -361,12 +390,17 @@ def identification_times(name: str, folder: Path, states: Path, repeat: int, nat
     return tuple(harness_times(IDENTIFICATION_HARNESS, name, folder, states, repeat, 600, native)[0])
 
 
-def write_states(path: Path, nq: int, count: int = 64) -> None:
+def write_states(path: Path, nq: int, count: int = 64, nv: int | None = None) -> None:
+    """`count` random states (q, v) in the harnesses' format; with nv = nq - 1 a free-flyer's
+    (q[3:7] a unit quaternion)."""
     rng = np.random.default_rng(0)
-    lines = [f"{count} {nq}"]
+    nv = nq if nv is None else nv
+    lines = [f"{count} {nq} {nv}"]
     for _ in range(count):
-        lines.append(" ".join(f"{x:.17g}" for x in np.concatenate([rng.uniform(-np.pi, np.pi, nq),
-                                                                   rng.uniform(-2, 2, nq)])))
+        q = rng.uniform(-np.pi, np.pi, nq)
+        if nv != nq:
+            q[3:7] /= np.linalg.norm(q[3:7])
+        lines.append(" ".join(f"{x:.17g}" for x in np.concatenate([q, rng.uniform(-2, 2, nv)])))
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -429,6 +463,8 @@ def _kind_and_axis(joint) -> tuple[str, list[float]]:
     """("R" or "P", the axis in joint axes) of a one-degree-of-freedom Pinocchio joint (a
     continuous joint, RUBX..Z in Pinocchio, turns as a revolute one)."""
     name = joint.shortname()
+    if name == "JointModelFreeFlyer":
+        return "F", [0.0, 0.0, 0.0]
     if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
         return name[10], list(joint.extract().axis)
     letter = name[-1]
@@ -493,6 +529,8 @@ def main() -> None:
                         help="only section 6 (inverse dynamics, regressor, linearize; builds Pinocchio's C++)")
     parser.add_argument("--constraints", action="store_true",
                         help="only section 7 (constrained mechanisms; builds Pinocchio's C++ constraintDynamics)")
+    parser.add_argument("--floating", action="store_true",
+                        help="only section 8 (robots on a free-flyer; builds Pinocchio's C++ crba, aba, centroidal map)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
@@ -500,6 +538,8 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
     if options.constraints:
         return constrained(work, options.quick)
+    if options.floating:
+        return floating(work, options.quick)
     limit = 30 if options.quick else 120  # seconds for each reference derivation
     cpp = None if options.quick or options.no_pinocchio_cpp or options.people else build_pinocchio_timing(work)
     cpp_native = None if cpp is None else build_pinocchio_timing(work, native=True)  # (section 6)
@@ -640,7 +680,7 @@ def constrained(work: Path, quick: bool) -> None:
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         states = _states_on_the_constraints(module, label, 64)
-        lines = [f"{len(states)} {len(module.COORDINATES)}"] + [" ".join(f"{x:.17g}" for x in (*q, *qd))
+        lines = [f"{len(states)} {len(module.COORDINATES)} {len(module.COORDINATES)}"] + [" ".join(f"{x:.17g}" for x in (*q, *qd))
                                                                  for q, qd in states]
         (folder / "states.txt").write_text("\n".join(lines) + "\n")
         repeat = 200 if quick else 5000
@@ -663,6 +703,51 @@ def constrained(work: Path, quick: bool) -> None:
               f" {ratio(ours, kkt):>7}", flush=True)
     print("(states: 64 on the constraints, assembled from random guesses, rates projected; Pinocchio with proximal "
           "settings 1e-12, mu 1e-12: a planar loop's z row is redundant in its 3-D point constraint)")
+
+
+def floating(work: Path, quick: bool) -> None:
+    """Section 8: legged robots and a humanoid on a free-flyer (URDFs of example-robot-data):
+    derive --format c end to end and gcc's time, then the C per call next to Pinocchio's C++."""
+    import pinocchio as pin
+    print("== 8. Floating base: derive --format c, gcc -O2, and the C per call vs Pinocchio C++ ==")
+    print(f"{'robot':8} {'nv':>3} {'derive C [s]':>12} {'gcc [s]':>8} {'D+nle [us]':>10} {'fwd [us]':>9}"
+          f" {'A_G [us]':>9} {'pin crba+nle':>12} {'pin aba':>8} {'pin A_G':>8} {'D+nle/pin':>9} {'fwd/aba':>8}"
+          f" {'A_G/pin':>8}")
+    robots = robots_folder()
+    if robots is None:
+        return print("(example-robot-data is not installed)")
+    binary = work / "pinocchio_floating"
+    build = _pinocchio_build("pinocchio_floating.cpp", binary, False)
+    for label, robot in FLOATING[:1] if quick else FLOATING:
+        folder = work / label
+        folder.mkdir()
+        urdf = folder / f"{label}.urdf"  # right angles as the nearest doubles, which Pinocchio's C++ reads
+        urdf.write_text(right_angles_written_out((robots / robot).read_text()))
+        description = folder / f"{label}_floating.yaml"
+        description.write_text(f"urdf: {urdf.name}\nbase: floating\nright_angles: true\n")
+        wall, _ = our_derivation(description, folder, 600)
+        name = next(folder.glob("*.h")).stem
+        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+        write_states(folder / "states.txt", model.nq, 64, model.nv)
+        repeat = 20 if quick else 500
+        measured = harness_times(FLOATING_HARNESS, name, folder, folder / "states.txt", repeat, 600)
+        if measured is None:
+            print(f"{label:8} gcc -O2 took more than 600 s")
+            continue
+        (ours_dnle, ours_fwd, ours_ag), compiled = measured
+        reference = (None, None, None)
+        if build is not None and build.wait() == 0:
+            write_pinocchio_model(model, folder / "model.txt")
+            out = subprocess.run([str(binary), str(folder / "model.txt"), str(folder / "states.txt"), str(repeat)],
+                                 capture_output=True, text=True, check=True).stdout.split()
+            reference = tuple(float(x) for x in out[:3])
+        us = lambda x: (x or float("nan")) * 1e6
+        print(f"{label:8} {model.nv:3} {seconds(wall, 600):>12} {compiled:8.1f} {us(ours_dnle):10.3f} {us(ours_fwd):9.3f}"
+              f" {us(ours_ag):9.3f} {us(reference[0]):12.3f} {us(reference[1]):8.3f} {us(reference[2]):8.3f}"
+              + "".join(f" {ratio(a, b):>{w}}" for a, b, w in zip((ours_dnle, ours_fwd, ours_ag), reference, (9, 8, 8))),
+              flush=True)
+    print("(64 random states, unit quaternions; derive C: a new process, --no-cache; gcc: -O2 of NAME.c and the "
+          "harness; Pinocchio's C++ g++ -O2, its model from its own URDF parser with a JointModelFreeFlyer)")
 
 
 def _states_on_the_constraints(module, label: str, count: int) -> list:

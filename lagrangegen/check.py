@@ -15,6 +15,7 @@ import sympy as sp
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.equations import coriolis_is_expanded
+from lagrangegen.model.free_flyer import NV_BASE, rate_map
 from lagrangegen.numeric import Program
 from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
@@ -22,6 +23,27 @@ from lagrangegen.trig import canonical
 SAMPLES = 20
 STEP = 1e-5  # of the central differences
 TOLERANCE = 1e-6  # of a numeric comparison, relative to the larger of 1 and the values compared
+
+
+@dataclass(frozen=True)
+class Samples:
+    """The states the numeric findings are checked at: q (P x NQ), v and v' (P x NV each; v is q'
+    but for a free-flyer's, whose quaternion is drawn unit)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.q)
+
+
+def sampled_states(model, rng: np.random.Generator, count: int = SAMPLES) -> Samples:
+    nq, nv = len(model.coordinates), len(model.velocities)
+    q, qd, qdd = (rng.uniform(-np.pi, np.pi, size=(count, size)) for size in (nq, nv, nv))
+    if model.free_flyer is not None:
+        q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+    return Samples(q, qd, qdd)
 
 
 @dataclass(frozen=True)
@@ -60,18 +82,17 @@ def sample_parameters(equations: Equations, rng: np.random.Generator) -> tuple[d
 
 def check(equations: Equations, step=no_progress) -> Report:
     model = equations.model
-    n = len(model.coordinates)
     rng = np.random.default_rng(0)
     values, sampled = sample_parameters(equations, rng)
     step("compiling the equations for numbers")
-    states = rng.uniform(-np.pi, np.pi, size=(SAMPLES, 3, n))  # q, q', q'' per sample
+    states = sampled_states(model, rng)
     numeric = _Numeric(equations, values)
-    freedom, constrained = n, []
+    freedom, constrained = numeric.n, []
     if model.constraints:  # D need be positive definite only where the constraints let the system move
         freedom, constrained = _constrained(equations, numeric, values, states)
         inertia = [lambda finding=finding: Finding(*finding) for finding in constrained]
     else:
-        inertia = [lambda: _positive_definite(numeric, states, [str(c) for c in equations.model.coordinates])]
+        inertia = [lambda: _positive_definite(numeric, states, list(model.rate_names()))]
     properties = (
         lambda: _real_values(equations, values, states),
         lambda: _physical_inertias(equations, values, sampled, states),
@@ -87,7 +108,8 @@ def check(equations: Equations, step=no_progress) -> Report:
             step("checking properties", k, len(properties))
             findings.append(finding())
         rank = _input_rank(numeric, states) if model.inputs else 0
-    return Report(freedom, tuple(q.name for q in model.coordinates), tuple(u.symbol.name for u in model.inputs),
+    shown = tuple(q.name for q in model.coordinates) if model.free_flyer is None else model.rate_names()
+    return Report(freedom, shown, tuple(u.symbol.name for u in model.inputs),
                   int(min(rank, freedom)), tuple(sampled), tuple(findings),
                   tuple(r.multiplier.name for r in model.constraints))
 
@@ -99,7 +121,7 @@ def _constrained(equations: Equations, numeric, values: dict, states) -> tuple[i
     model = equations.model
     multipliers = [r.multiplier.name for r in model.constraints]
     with np.errstate(all="ignore"):
-        found = assembled_states(equations, values, states[:, 0], states[:, 1])
+        found = assembled_states(equations, values, states.q, states.qd)
     if not len(found.q):
         return len(model.coordinates) - len(multipliers), [(
             "constraints satisfiable", False, f"no configuration satisfies the constraints near {len(states)} random "
@@ -119,7 +141,7 @@ def _symbolic(equations: Equations) -> bool:
 
 
 def _input_rank(numeric, states) -> int:
-    ranks = [np.linalg.matrix_rank(B) for B in numeric.at(states[:, 0]).B if np.all(np.isfinite(B))]
+    ranks = [np.linalg.matrix_rank(B) for B in numeric.at(states.q).B if np.all(np.isfinite(B))]
     return max(ranks, default=0)
 
 
@@ -153,16 +175,17 @@ class _Numeric:
 
     def __init__(self, equations: Equations, values: dict):
         model, engine = equations.model, equations.engine
-        self.n, self.m = len(model.coordinates), len(model.inputs)
+        self.n, self.m = len(model.velocities), len(model.inputs)  # (NV: a free-flyer's q has one more)
+        self.free_flyer = model.free_flyer is not None
         potential = to_engine(model.potential) + model.weights
         outputs = ([*engine.D, *engine.C, *engine.G, *engine.F, *engine.B, potential, to_engine(model.dissipation)]
                    + [to_engine(f) for f in model.friction])
         self.program = Program([*model.coordinates, *model.velocities], outputs, engine.intermediates, values)
 
     def at(self, q, qd=None) -> _Values:
-        """The values at the states q[p], qd[p] (P x n each; q' = 0 if not given)."""
+        """The values at the states q[p], qd[p] (P x NQ, P x NV; v = 0 if not given)."""
         q = np.atleast_2d(q)
-        qd = np.zeros_like(q) if qd is None else np.atleast_2d(qd)
+        qd = np.zeros((len(q), self.n)) if qd is None else np.atleast_2d(qd)
         out = self.program(np.concatenate([q, qd], axis=1).T).T  # P x outputs
         n, m, P = self.n, self.m, len(q)
         sizes = [n * n, n * n, n, n, n * m, 1, 1, n]
@@ -170,17 +193,26 @@ class _Numeric:
         shapes = [(P, n, n), (P, n, n), (P, n), (P, n), (P, n, m), (P,), (P,), (P, n)]
         return _Values(*(part.reshape(shape) for part, shape in zip(parts, shapes)))
 
+    def rate(self, q, qd) -> np.ndarray:
+        """q' at the velocities qd (P x NQ): qd itself but for a free-flyer's (free_flyer.rate_map)."""
+        if not self.free_flyer:
+            return qd
+        return np.concatenate([np.einsum("pij,pj->pi", rate_map(q), qd[:, :NV_BASE]), qd[:, NV_BASE:]], axis=1)
+
     def inertia_rates(self, q, qd) -> np.ndarray:
         """dD/dt = sum dD/dq_i q'_i: D's derivative along q', by a central difference (P x n x n)."""
         step = STEP / np.maximum(1.0, np.abs(qd).max(axis=1, keepdims=True))
-        ahead, behind = self.at(q + step * qd).D, self.at(q - step * qd).D
+        rate = self.rate(q, qd)
+        ahead, behind = self.at(q + step * rate).D, self.at(q - step * rate).D
         return (ahead - behind) / (2 * step[:, :, None])
 
     def gradients(self, q, qd):
-        """(dV/dq, dR/dq' (P x n each), [dD/dq_i] (n of P x n x n)) by central differences."""
+        """(dV/dq, dR/dq' (P x n each), [dD/dq_i] (n of P x n x n)) by central differences; for a
+        free-flyer, along each velocity's direction of motion (q' = W e_i: X_i V, X_i D)."""
         grad_V, grad_R, dD = [], [], []
         for e in STEP * np.eye(self.n):
-            ahead, behind = self.at(q + e, qd), self.at(q - e, qd)
+            along = self.rate(q, np.broadcast_to(e, (len(q), self.n)))
+            ahead, behind = self.at(q + along, qd), self.at(q - along, qd)
             grad_V.append((ahead.V - behind.V) / (2 * STEP))
             dD.append((ahead.D - behind.D) / (2 * STEP))
             grad_R.append((self.at(q, qd + e).R - self.at(q, qd - e).R) / (2 * STEP))
@@ -188,13 +220,22 @@ class _Numeric:
 
     def euler_lagrange(self, q, qd, qdd):
         """d/dt(dT/dq') - dT/dq + dV/dq + dR/dq' + friction (P x n), with T = q'^T D q' / 2, by
-        central differences of D, V and R only: independent of the derived C and G."""
+        central differences of D, V and R only: independent of the derived C and G. A free-flyer's
+        velocities are no coordinate's rates: these are then Hamel's equations (Kirchhoff's for
+        its six), the derivatives along each velocity's motion and, on the base's rows, with
+        (p, h) = D v's first six, the terms w x p and w x h + v x p of its body-axes velocities."""
         grad_V, grad_R, dD = self.gradients(q, qd)
         here = self.at(q, qd)
         D_dot = sum(d * v[:, None, None] for d, v in zip(dD, qd.T))
         dT_dq = np.stack([np.einsum("pi,pij,pj->p", qd, d, qd) / 2 for d in dD], axis=1)
-        return (np.einsum("pij,pj->pi", here.D, qdd) + np.einsum("pij,pj->pi", D_dot, qd) - dT_dq + grad_V + grad_R
-                + here.friction)
+        out = (np.einsum("pij,pj->pi", here.D, qdd) + np.einsum("pij,pj->pi", D_dot, qd) - dT_dq + grad_V + grad_R
+               + here.friction)
+        if self.free_flyer:
+            momentum = np.einsum("pij,pj->pi", here.D, qd)
+            p, h, linear, angular = momentum[:, :3], momentum[:, 3:6], qd[:, :3], qd[:, 3:6]
+            out[:, :3] += np.cross(angular, p)
+            out[:, 3:6] += np.cross(angular, h) + np.cross(linear, p)
+        return out
 
 
 def _real_values(equations: Equations, values: dict, states) -> Finding:
@@ -205,7 +246,7 @@ def _real_values(equations: Equations, values: dict, states) -> Finding:
     for located in model.moving_values:
         function = sp.lambdify([model.coordinates, model.velocities], _as_doubles(located.value.xreplace(values)),
                                "numpy")
-        for q, qd, _ in states:
+        for q, qd in zip(states.q, states.qd):
             try:
                 value = complex(function(q, qd))
             except (ValueError, TypeError, ZeroDivisionError, OverflowError):
@@ -248,10 +289,10 @@ def _physical_inertias(equations: Equations, values: dict, sampled: list[str], s
         return Finding(name, True)
     entries = [entry for _, inertia in inertias.values() for entry in inertia]
     program = Program([*model.coordinates], entries, equations.engine.intermediates, values)
-    at = program(states[:3, 0].T).T  # three sampled configurations
+    at = program(states.q[:3].T).T  # three sampled configurations
     coordinates = {to_engine(q) for q in model.coordinates}
     moving = any(set(to_engine(e).free_symbols) & coordinates for e in entries)
-    for q, row in zip(states[:3, 0], at):
+    for q, row in zip(states.q[:3], at):
         start = 0
         for body, (_, inertia) in inertias.items():
             size = inertia.shape[0]
@@ -279,16 +320,17 @@ def _symmetric(equations: Equations, numeric: _Numeric, states) -> Finding:
         bad = [(i + 1, j + 1) for i in range(n) for j in range(i) if sp.expand(D[i, j] - D[j, i]) != 0]
         return Finding("D symmetric", not bad, f"asymmetric entries {bad}" if bad else "")
     name = f"D symmetric at {len(states)} sampled states"
-    D = numeric.at(states[:, 0]).D
+    D = numeric.at(states.q).D
     asymmetry = np.abs(D - D.transpose(0, 2, 1)).max(axis=0)
     bad = [(i + 1, j + 1) for i in range(numeric.n) for j in range(i)
            if not asymmetry[i, j] <= TOLERANCE * max(1.0, np.abs(D).max())]
     return Finding(name, not bad, f"asymmetric entries {bad}" if bad else "")
 
 
-def _positive_definite(numeric: _Numeric, states, coordinates: list[str]) -> Finding:
+def _positive_definite(numeric: _Numeric, states, rates: list[str]) -> Finding:
+    """(`rates`: the velocities' names, Model.rate_names)"""
     name = f"D positive definite at {len(states)} sampled states"
-    for q, D in zip(states[:, 0], numeric.at(states[:, 0]).D):
+    for q, D in zip(states.q, numeric.at(states.q).D):
         if not np.all(np.isfinite(D)):
             return Finding(name, False, f"at q = {np.round(q, 4).tolist()} D is not finite")
         eigenvalues, vectors = np.linalg.eigh(D)
@@ -296,11 +338,12 @@ def _positive_definite(numeric: _Numeric, states, coordinates: list[str]) -> Fin
         if eigenvalues[0] <= 1e-12 * largest:
             where = f"at q = {np.round(q, 4).tolist()} the smallest eigenvalue is {eigenvalues[0]:.6g}"
             if eigenvalues[0] >= -1e-12 * largest:  # semi-definite: say which motion carries no inertia
-                moving = [(c, v) for c, v in zip(coordinates, vectors[:, 0]) if abs(v) > 0.1]
+                moving = [(c, v) for c, v in zip(rates, vectors[:, 0]) if abs(v) > 0.1]
                 first = np.sign(moving[0][1])  # (an eigenvector's sign is arbitrary: the first term positive)
-                motion = f"{abs(moving[0][1]):.3g} {moving[0][0]}'" + "".join(
-                    f" {'-' if v * first < 0 else '+'} {abs(v):.3g} {c}'" for c, v in moving[1:])
-                where += (f": D is singular, {moving[0][0]} moves no mass or inertia" if len(moving) == 1 else
+                motion = f"{abs(moving[0][1]):.3g} {moving[0][0]}" + "".join(
+                    f" {'-' if v * first < 0 else '+'} {abs(v):.3g} {c}" for c, v in moving[1:])
+                where += (f": D is singular, {moving[0][0].removesuffix(chr(39))} moves no mass or inertia"
+                          if len(moving) == 1 else
                           f": D is singular, the motion {motion} moves no mass or inertia")
             return Finding(name, False, where)
     return Finding(name, True)
@@ -320,7 +363,7 @@ def _skew(equations: Equations, numeric: _Numeric, states) -> Finding:
         N = D_dot - 2 * C
         bad = [(i + 1, j + 1) for i in range(n) for j in range(i, n) if canonical(N[i, j] + N[j, i]) != 0]
         return Finding(name, not bad, f"N + N^T is not zero at {bad}" if bad else "")
-    q, qd = states[:, 0], states[:, 1]
+    q, qd = states.q, states.qd
     D_dot = numeric.inertia_rates(q, qd)
     N = D_dot - 2 * numeric.at(q, qd).C
     for p in range(len(q)):
@@ -338,18 +381,21 @@ def _gravity_gradient(equations: Equations, numeric: _Numeric, states) -> Findin
         bad = [k + 1 for k, q in enumerate(model.coordinates)
                if canonical(equations.engine.G[k] - potential.diff(to_engine(q))) != 0]
         return Finding("G = dV/dq", not bad, f"differs in rows {bad}" if bad else "")
-    q = states[:, 0]
+    q = states.q
     G = numeric.at(q).G
-    grad_V = numeric.gradients(q, np.zeros_like(q))[0]
+    grad_V = numeric.gradients(q, np.zeros((len(q), numeric.n)))[0]
     scale = np.maximum(1.0, np.abs(grad_V).max(axis=1, keepdims=True))
     error = np.abs(G - grad_V) / scale
     bad = [k + 1 for k in range(numeric.n) if not np.all(error[:, k] <= TOLERANCE)]
-    return Finding(f"G = dV/dq at {len(states)} sampled states", not bad, f"differs in rows {bad}" if bad else "")
+    gradient = "G = dV/dq" if not numeric.free_flyer else "G = V's derivative along each velocity's motion"
+    return Finding(f"{gradient} at {len(states)} sampled states", not bad, f"differs in rows {bad}" if bad else "")
 
 
 def _euler_lagrange(numeric: _Numeric, states) -> Finding:
-    name = f"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq' at {len(states)} sampled states"
-    q, qd, qdd = states[:, 0], states[:, 1], states[:, 2]
+    name = (f"D q'' + C q' + G + F equals d/dt(dL/dq') - dL/dq + dR/dq' at {len(states)} sampled states"
+            if not numeric.free_flyer else
+            f"D v' + C v + G + F equals Hamel's equations of L = T - V and R (in v) at {len(states)} sampled states")
+    q, qd, qdd = states.q, states.qd, states.qdd
     here = numeric.at(q, qd)
     ours = (np.einsum("pij,pj->pi", here.D, qdd) + np.einsum("pij,pj->pi", here.C, qd) + here.G + here.F)
     reference = numeric.euler_lagrange(q, qd, qdd)

@@ -251,15 +251,17 @@ def _valid_notes(entry: dict) -> bool:
 def check(spec: Path = typer.Argument(..., help="The system description (YAML)."),
           right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
           exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP, hidden=True),
+          floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
           no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP)) -> None:
     """Validate a description and verify the properties of its equations."""
     from lagrangegen import cache
 
     data = _read_description(spec)
-    entry = None if no_cache else cache.key(["check", f"right-angles={right_angles}"], spec, data)
+    entry = None if no_cache else cache.key(["check", f"right-angles={right_angles}", f"floating-base={floating_base}"],
+                                            spec, data)
     found = cache.load(entry, _valid_report)
     if found is None:
-        reads, notes, report_text, ok = _checked(spec, right_angles, data)
+        reads, notes, report_text, ok = _checked(spec, right_angles, data, floating_base)
         found = {"files": {}, "report": report_text, "ok": ok, "notes": notes}
         cache.store(entry, found, reads)
     else:
@@ -269,14 +271,13 @@ def check(spec: Path = typer.Argument(..., help="The system description (YAML)."
         raise typer.Exit(1)
 
 
-def _checked(spec: Path, right_angles: bool, data: bytes):
+def _checked(spec: Path, right_angles: bool, data: bytes, floating_base: bool = False):
     """(the description's files, its notes, the report of `check`, whether every property holds)."""
     from lagrangegen.check import check as check_equations
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        read, equations = _equations(spec, step, right_angles=right_angles, data=data)
-        _require_no_free_flyer(read, "check")
+        read, equations = _equations(spec, step, right_angles=right_angles, data=data, floating_base=floating_base)
         report = check_equations(equations, step)
     notes = _say_notes(read.notes)
     n, m = report.degrees_of_freedom, len(report.inputs)
@@ -320,6 +321,7 @@ def simulate(
     animate: Optional[str] = typer.Option(None, "--animate", help="The motion drawn: .gif or .mp4."),
     right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
     exact_angles: bool = typer.Option(False, "--exact-angles", help=EXACT_ANGLES_HELP, hidden=True),
+    floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
 ) -> None:
     """Simulate the motion from the generated Python (scipy's solve_ivp), with a CSV, a plot and an animation."""
     from lagrangegen.simulate import Settings
@@ -339,7 +341,7 @@ def simulate(
     from lagrangegen.progress import progress
 
     with progress() as step, _interruptible():
-        read, equations = _equations(spec, step, for_code=True, right_angles=right_angles)
+        read, equations = _equations(spec, step, for_code=True, right_angles=right_angles, floating_base=floating_base)
         simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
         if animate is not None and not any(b.position is not None for b in equations.model.bodies):

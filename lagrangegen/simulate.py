@@ -74,12 +74,6 @@ class Run:
         return self.table[:, self.names.index(name)]
 
 
-def rate_names(model) -> tuple[str, ...]:
-    """Each velocity's name on the command line and in the table: `q1'` for a coordinate's rate,
-    a free-flyer's own names for its six (hub_vx, ..., hub_wz: they are no coordinate's rate)."""
-    return tuple(v.name if q is None else q.name + "'" for q, v in zip(model.rate_coordinates(), model.velocities))
-
-
 def _quaternion_slice(model) -> slice | None:
     """Where a free-flyer's quaternion is in the state x = (q, v) (model.free_flyer), else None."""
     return slice(3, 7) if model.free_flyer is not None else None
@@ -224,7 +218,7 @@ def prepare(equations, settings: Settings):
     if quaternion is not None:
         state[quaternion.stop - 1] = 1.0  # the free-flyer at rest in the world's axes: qw = 1
     slots = {q.name: k for k, q in enumerate(model.coordinates)}
-    slots.update({name: n + k for k, name in enumerate(rate_names(model))})
+    slots.update({name: n + k for k, name in enumerate(model.rate_names())})
     seen: dict = {}  # (a name in --initial and --guess is given twice)
     for option, text_of in (("--initial", settings.initial), ("--guess", settings.guess)):
         if text_of.strip() and option == "--guess" and not model.constraints:
@@ -306,7 +300,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             except ValueError as error:  # D not positive definite at a state the run reached
                 raise Stopped(f"at t = {t:.6g}: {error}") from None
         if not np.all(np.isfinite(rates)):
-            rates_named = [*(f"{q.name}'" for q in model.coordinates), *(f"{v}'" for v in rate_names(model))]
+            rates_named = [*(f"{q.name}'" for q in model.coordinates), *(f"{v}'" for v in model.rate_names())]
             which = [name for name, ok in zip(rates_named, np.isfinite(rates)) if not ok]
             raise Stopped(f"{', '.join(which[:3])} {'is' if len(which) == 1 else 'are'} not finite at t = {t:.6g} "
                           f"(the state {_shown(x)}): an overflow? Smaller initial values or parameters would stay "
@@ -345,7 +339,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             raise SpecError(None, f"the simulation stopped: {stop}") from None
         kinetic, potential, power = _energies(equations, module, params, values, q, qd, u)
         work = np.concatenate([[0.0], np.cumsum((power[1:] + power[:-1]) / 2 * np.diff(solution.t))])
-    names = ("t", *(s.name for s in model.coordinates), *rate_names(model),
+    names = ("t", *(s.name for s in model.coordinates), *model.rate_names(),
              *(i.symbol.name for i in model.inputs), "T", "V", *(r.multiplier.name for r in model.constraints))
     columns = [solution.t, q, qd, u, kinetic, potential]
     if model.constraints:  # the multipliers at each row (the constraint forces), after T and V
@@ -355,7 +349,7 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     conservative = m == 0 and not np.any(power)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
                _points(equations, values, q), solution, tuple(r.multiplier.name for r in model.constraints),
-               rate_names(model))
+               model.rate_names())
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:

@@ -246,9 +246,8 @@ def test_bad_floating_bases_are_located(tmp_path, write_spec, run_cli):
     assert status == 2 and "--floating-base goes with a URDF" in err, err
     status, out, err = run_cli("derive", write_spec(SATELLITE.replace("{type: floating}", "{type: floating, origin: {xyz: [0, 0, 1]}}")))
     assert status == 2 and "has no origin" in err, err
-    for command in ("check", "linearize"):  # not built yet: said where the free-flyer is
-        status, out, err = run_cli(command, write_spec(SATELLITE))
-        assert status == 2 and "not built yet" in err and ":6:" in err, (command, err)
+    status, out, err = run_cli("linearize", write_spec(SATELLITE))  # not built yet: said where the free-flyer is
+    assert status == 2 and "not built yet" in err and ":6:" in err, err
     assert not list(tmp_path.glob("bad*"))
 
 
@@ -323,3 +322,128 @@ def test_simulate_reads_a_free_flyers_velocities_and_refuses_a_zero_quaternion(w
                               ("racket_x'=1", "neither a coordinate")):
         status, out, err = run_cli("simulate", path, "--initial", initial)
         assert status == 2 and expected in err and "Traceback" not in err, (initial, err)
+
+
+def _rpy_matrix(roll, pitch, yaw):
+    """Rz(yaw) Ry(pitch) Rx(roll), the zyx form's rotation."""
+    c, s = np.cos, np.sin
+    Rx = np.array([[1, 0, 0], [0, c(roll), -s(roll)], [0, s(roll), c(roll)]])
+    Ry = np.array([[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]])
+    Rz = np.array([[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]])
+    return Rz @ Ry @ Rx
+
+
+def test_the_quadrotor_in_zyx_angles_and_with_a_quaternion_is_one_motion(tmp_path):
+    """specs/quadrotor.yaml (roll-pitch-yaw coordinates, q' the velocity) and the same quadrotor
+    on a free-flyer: at states matched by the map between their rates (v_linear = R^T p', the body
+    rates = E(roll, pitch) (roll', pitch', yaw')), the same energy, and under the same thrusts the
+    same motion for a second (the position and the rotation matrix to 1e-9)."""
+    from scipy.integrate import solve_ivp
+    from scipy.spatial.transform import Rotation
+
+    text = (SPECS / "quadrotor.yaml").read_text()
+    (tmp_path / "zyx").mkdir(), (tmp_path / "flyer").mkdir()
+    zyx = import_python(derive_for_code(load_spec(SPECS / "quadrotor.yaml")), tmp_path / "zyx")
+    quaternion_text = text.replace("coordinates: [x, y, z, phi, theta, psi]\n", "coordinates: []\n").replace(
+        "{type: floating, orientation: zyx, coordinates: [x, y, z, phi, theta, psi]}", "{type: floating}")
+    (tmp_path / "quadrotor.yaml").write_text(quaternion_text)
+    flyer = import_python(derive_for_code(load_spec(tmp_path / "quadrotor.yaml")), tmp_path / "flyer")
+    assert flyer.NQ == 7 and zyx.NQ == 6
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        q0, qd0 = np.r_[rng.normal(size=3), rng.uniform(-0.6, 0.6, size=3)], rng.normal(size=6)
+        roll, pitch, yaw = q0[3:]
+        R = _rpy_matrix(roll, pitch, yaw)
+        E = np.array([[1, 0, -np.sin(pitch)], [0, np.cos(roll), np.sin(roll) * np.cos(pitch)],
+                      [0, -np.sin(roll), np.cos(roll) * np.cos(pitch)]])
+        q, v = np.r_[q0[:3], Rotation.from_matrix(R).as_quat()], np.r_[R.T @ qd0[:3], E @ qd0[3:]]
+        assert abs(zyx.energy(q0, qd0)[0] - flyer.energy(q, v)[0]) < 1e-12
+        u = 1.2 * 9.81 / 4 + rng.normal(scale=0.3, size=4)
+        ends = []
+        for module, start in ((zyx, np.r_[q0, qd0]), (flyer, np.r_[q, v])):
+            run = solve_ivp(lambda t, x: module.state_derivative(t, x, u), (0, 1), start, method="DOP853",
+                            rtol=1e-12, atol=1e-12)
+            ends.append(run.y[:, -1])
+        end_zyx, end_flyer = ends
+        assert np.abs(end_zyx[:3] - end_flyer[:3]).max() < 1e-9
+        turned = Rotation.from_quat(end_flyer[3:7] / np.linalg.norm(end_flyer[3:7])).as_matrix()
+        assert np.abs(_rpy_matrix(*end_zyx[3:6]) - turned).max() < 1e-9
+        assert np.abs(turned.T @ end_zyx[6:9] - end_flyer[7:10]).max() < 1e-9  # the linear velocity
+
+
+def test_a_sole_point_and_the_forces_on_it_agree_with_pinocchio(tmp_path, write_spec):
+    """Solo12 on a free-flyer with a `frames:` point at a sole (below the foot link's frame) and a
+    contact force there as three world-axes inputs: the point's Jacobian is Pinocchio's of a frame
+    placed there (LOCAL_WORLD_ALIGNED), and the force's columns of B are its linear rows
+    transposed (J^T f, the generalized force of f at the point)."""
+    path = _robot("solo12")
+    spec = write_spec(f"""
+        urdf: {path}
+        base: floating
+        frames:
+          FL_sole: {{body: FL_FOOT, position: [0.01, -0.02, -0.016]}}
+        inputs:
+          f_x: {{force: [1, 0, 0], body: FL_FOOT, at: [0.01, -0.02, -0.016]}}
+          f_y: {{force: [0, 1, 0], body: FL_FOOT, at: [0.01, -0.02, -0.016]}}
+          f_z: {{force: [0, 0, 1], body: FL_FOOT, at: [0.01, -0.02, -0.016]}}
+        """, name="solo_contact.yaml")
+    module = import_python(derive_for_code(load_spec(spec)), tmp_path)
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    foot = model.frames[model.getFrameId("FL_FOOT")]
+    sole = pin.SE3(np.eye(3), np.array([0.01, -0.02, -0.016]))
+    model.addFrame(pin.Frame("FL_sole", foot.parentJoint, model.getFrameId("FL_FOOT"), foot.placement * sole,
+                             pin.FrameType.OP_FRAME))
+    data = model.createData()
+    assert module.INPUTS[-3:] == ("f_x", "f_y", "f_z") and module.B(pin.neutral(model)).shape == (18, 15)
+    for q, v, _ in _states(model, np.random.default_rng(3)):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        J = pin.getFrameJacobian(model, data, model.getFrameId("FL_sole"), pin.LOCAL_WORLD_ALIGNED)
+        assert np.abs(module.jacobian_FL_sole(q) - J).max() < 1e-10
+        assert np.abs(module.frame_FL_sole(q)[0] - data.oMf[model.getFrameId("FL_sole")].translation).max() < 1e-12
+        assert np.abs(module.B(q)[:, 12:] - J[:3].T).max() < 1e-10
+
+
+ARMED_SATELLITE = """
+name: armed
+coordinates: [a, b]
+parameters: {m: 1.5, g: 9.81}
+gravity: [0, 0, -g]
+bodies:
+  hub: {joint: {type: floating}, mass: 2*m, com: [0.1, 0, -0.1], inertia: [2, 2.5, 3, 0.1, 0, -0.2]}
+  arm: {parent: hub, joint: {type: revolute, coordinate: a, axis: [0, 1, 1]}, mass: m, com: [1, 0, 0],
+        inertia: [0.1, 0.2, 0.2]}
+  hand: {parent: arm, joint: {type: prismatic, coordinate: b, axis: [1, 0, 0], origin: {xyz: [1, 0, 0]}},
+         mass: m, com: [0.2, 0.1, 0], inertia: [0.1, 0.1, 0.1]}
+dampers:
+  - {on: a, coulomb: 0.5, coulomb_smoothing: 0.1}
+  - {on: b, coefficient: 0.3}
+"""
+
+
+def test_check_holds_for_a_free_flyer_and_finds_wrong_equations(write_spec, run_cli):
+    """check in v: D symmetric and positive definite, dD/dt - 2C skew along the motion, G the
+    derivative of V along each velocity's motion, and Hamel's equations (Kirchhoff's w x p terms on
+    the base's rows) computed from T, V and R alone; wrong C and G fail them."""
+    import dataclasses
+
+    from lagrangegen.check import check
+
+    equations = derive_for_code(load_spec(write_spec(ARMED_SATELLITE)))
+    report = check(equations)
+    assert report.ok and len(report.findings) == 7, report.findings
+    assert report.degrees_of_freedom == 8 and report.coordinates[-2:] == ("a'", "b'")
+    failed = lambda **matrices: {f.name.split(" at ")[0] for f in check(dataclasses.replace(
+        equations, engine=dataclasses.replace(equations.engine, **matrices))).findings if not f.ok}
+    C, G = equations.engine.C, equations.engine.G
+    hamel = "D v' + C v + G + F equals Hamel's equations of L = T - V and R (in v)"
+    assert failed(C=C * 2) == {"dD/dt - 2C skew-symmetric", hamel}
+    assert failed(C=C.T) == {hamel}  # skew still, but other forces
+    assert failed(G=G * 2) == {"G = V's derivative along each velocity's motion", hamel}
+    # the joints' friction is theirs (a free-flyer's 7 coordinates have 6 velocities)
+    module = import_python(equations, write_spec(ARMED_SATELLITE).parent)
+    v = np.r_[np.zeros(6), 0.05, 0.7]
+    assert np.abs(module.F(module.normalize(np.r_[np.zeros(3), 0, 0, 0, 1, 0.1, 0.2]), v)
+                  - np.r_[np.zeros(6), 0.5 * np.tanh(0.5), 0.21]).max() < 1e-15
+    status, out, err = run_cli("check", SPECS / "tennis_racket.yaml", "--no-cache")
+    assert status == 0 and "6 degrees of freedom (racket_vx, racket_vy" in out and "FAIL" not in out, out + err

@@ -40,14 +40,20 @@ class FreeFlyer:
 
 
 def quaternion_rotation(qx, qy, qz, qw):
-    """The rotation matrix of the quaternion divided by its norm (engine entries): with
-    s = 2 / |q|^2, R = 1 - s (...) as the unit formula, exact for any nonzero quaternion."""
+    """The rotation matrix of the quaternion divided by its norm (engine entries)."""
+    return E.Matrix(_rotation_rows(qx, qy, qz, qw))
+
+
+def _rotation_rows(qx, qy, qz, qw) -> list[list]:
+    """The rotation matrix's rows of the quaternion divided by its norm, for engine symbols or
+    numpy arrays alike: with s = 2 / |q|^2, R = 1 - s (...) as the unit formula, exact for any
+    nonzero quaternion."""
     s = 2 / (qx**2 + qy**2 + qz**2 + qw**2)
-    return E.Matrix([
+    return [
         [1 - s * (qy**2 + qz**2), s * (qx * qy - qz * qw), s * (qx * qz + qy * qw)],
         [s * (qx * qy + qz * qw), 1 - s * (qx**2 + qz**2), s * (qy * qz - qx * qw)],
         [s * (qx * qz - qy * qw), s * (qy * qz + qx * qw), 1 - s * (qx**2 + qy**2)],
-    ])
+    ]
 
 
 def placement(q) -> tuple:
@@ -65,3 +71,17 @@ def subspace():
         S[3 + c, c] = 1  # linear rates
         S[c, 3 + c] = 1  # angular rates
     return S
+
+
+def rate_map(q):
+    """The matrices W (P, 7, 6) with q' = W v for the free-flyer's coordinates at the
+    configurations q (P x NQ, numpy): the position's rate R v_linear, the quaternion's
+    q (x) (w, 0) / 2 (check's derivatives along the velocities, numerically)."""
+    import numpy as np
+
+    x, y, z, w = (q[:, k] for k in range(3, 7))
+    W = np.zeros((len(q), NQ_BASE, NV_BASE))
+    W[:, :3, :3] = np.stack([np.stack(row, -1) for row in _rotation_rows(x, y, z, w)], -2)
+    W[:, 3:6, 3:] = np.stack([np.stack([w, -z, y], -1), np.stack([z, w, -x], -1), np.stack([-y, x, w], -1)], -2) / 2
+    W[:, 6, 3:] = -np.stack([x, y, z], -1) / 2
+    return W

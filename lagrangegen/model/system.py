@@ -12,7 +12,7 @@ from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column, tree_input_column
 from lagrangegen.model.frames import NamedFrame, named_frames
-from lagrangegen.model.free_flyer import NQ_BASE, FreeFlyer, velocity_symbols
+from lagrangegen.model.free_flyer import NQ_BASE, NV_BASE, FreeFlyer, velocity_symbols
 from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
 from lagrangegen.model.constraints import ConstraintRow, build_constraints
 from lagrangegen.spec.names import IDENTIFIER
@@ -84,6 +84,11 @@ class Model:
         if self.free_flyer is None:
             return self.coordinates
         return (None,) * len(self.free_flyer.velocities) + self.coordinates[len(self.free_flyer.coordinates):]
+
+    def rate_names(self) -> tuple[str, ...]:
+        """Each velocity's name on the command line and in reports: `q1'` for a coordinate's rate,
+        a free-flyer's own names for its six (hub_vx, ..., hub_wz: they are no coordinate's rate)."""
+        return tuple(v.name if q is None else q.name + "'" for q, v in zip(self.rate_coordinates(), self.velocities))
 
     @property
     def total_potential(self) -> sp.Expr:
@@ -179,7 +184,8 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         potential=_total(potential),
         weights=E.Integer(0) if expanded else E.Add(*[body.potential for body in bodies]),
         dissipation=_total(dissipation),
-        friction=tuple(friction),
+        # (a free-flyer's 7 coordinates have 6 velocities: no friction acts on them)
+        friction=tuple(friction) if free is None else (sp.Integer(0),) * NV_BASE + tuple(friction[NQ_BASE:]),
         symbols=symbols if free is None else Symbols(table.coordinates + table.velocities + free.velocities
                                                      + table.parameters),
         expanded=expanded,

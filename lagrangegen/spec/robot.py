@@ -34,7 +34,8 @@ from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec,
 from lagrangegen.spec.source import read_file
 
 ROBOT_KEYS = ("name", "description", "urdf", "base", "parameters", "gravity", "root", "tip", "motors", "damping",
-              "coulomb", "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent")
+              "coulomb", "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent",
+              "inputs")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -124,7 +125,9 @@ def robot_description(reader, top: dict, digest: str, right_angles: bool) -> Spe
                                 else robot.description),
                    parameters=tuple(parameters.values()), bodies=tuple(bodies),
                    dampers=tuple(dampers.values()), gravity=gravity[0], gravity_where=gravity[1],
-                   files=(read,), frames=reader.frames(top["frames"]) if "frames" in top else ())
+                   files=(read,), frames=reader.frames(top["frames"]) if "frames" in top else (),
+                   # after the joint torques: forces and torques on links (contact forces at the feet)
+                   inputs=robot.inputs + (reader.inputs(top["inputs"]) if "inputs" in top else ()))
     return validate(reader.with_constraints(top, spec))
 
 
