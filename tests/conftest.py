@@ -28,6 +28,22 @@ ALL_SPECS = sorted(p for p in SPECS.glob("*.yaml") if p not in CONSTRAINED_SPECS
 EXPANDABLE_SPECS = [p for p in ALL_SPECS if p.stem not in ("panda", "rx90")]
 # Described by explicit bodies, small enough for sympy's simplify in an independent check.
 EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
+# A free-flyer with a revolute and a prismatic joint on it, gravity and friction (test_free_flyer, test_latex)
+ARMED_SATELLITE = """
+name: armed
+coordinates: [a, b]
+parameters: {m: 1.5, g: 9.81}
+gravity: [0, 0, -g]
+bodies:
+  hub: {joint: {type: floating}, mass: 2*m, com: [0.1, 0, -0.1], inertia: [2, 2.5, 3, 0.1, 0, -0.2]}
+  arm: {parent: hub, joint: {type: revolute, coordinate: a, axis: [0, 1, 1]}, mass: m, com: [1, 0, 0],
+        inertia: [0.1, 0.2, 0.2]}
+  hand: {parent: arm, joint: {type: prismatic, coordinate: b, axis: [1, 0, 0], origin: {xyz: [1, 0, 0]}},
+         mass: m, com: [0.2, 0.1, 0], inertia: [0.1, 0.1, 0.1]}
+dampers:
+  - {on: a, coulomb: 0.5, coulomb_smoothing: 0.1}
+  - {on: b, coefficient: 0.3}
+"""
 
 
 @lru_cache(maxsize=None)

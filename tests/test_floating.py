@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import SPECS
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.spec import load_spec
@@ -135,7 +136,6 @@ def test_a_floating_joint_moves_a_body_in_the_world_only(write_spec, run_cli):
 def test_the_quadrotor_about_hover_as_a_textbook_has_it(run_cli):
     """About hover (each rotor m g / 4): x'' = g theta, y'' = -g phi, z'' = sum(u)/m, the roll and
     pitch accelerations l (u2 - u4)/Jx and l (u3 - u1)/Jy; yaw is not driven by thrusts."""
-    from conftest import SPECS
     from lagrangegen.derive import derive_for_people
     from lagrangegen.linearize import linearized
     import sympy as sp
@@ -183,3 +183,16 @@ def test_a_satellite_with_a_reaction_wheel_against_its_hand_derivation(write_spe
         assert np.allclose(dh + np.cross(w, h), 0, atol=1e-10)
         assert np.isclose(Ja * (dw[2] + qdd[6]), tau[0], atol=1e-12)
         assert np.allclose(qdd[:3], 0, atol=1e-12)
+
+
+def test_the_quadrotors_derivation_step_by_step(run_cli):
+    """--steps of the textbook form: the Lagrangian, then each coordinate's Euler-Lagrange equation
+    with its thrusts, as lecture notes derive a quadrotor (z: the total thrust tilted by roll and
+    pitch against the weight); a free-flyer's equations, in v, are refused with the way to them."""
+    status, out, err = run_cli("derive", SPECS / "quadrotor.yaml", "--steps")
+    assert status == 0, err
+    assert "V = g*m*z" in out and "The Lagrangian:" in out
+    assert "(u1 + u2 + u3 + u4)*cos(phi)*cos(theta) = m*(g + z'')" in out
+    assert "l*(u2 - u4) = Jx*phi'' - Jx*psi'*theta'*cos(theta) - Jx*psi''*sin(theta)" in out
+    status, out, err = run_cli("derive", SPECS / "tennis_racket.yaml", "--steps")
+    assert status == 2 and "orientation: zyx" in err and "Traceback" not in err, err

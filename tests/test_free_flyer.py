@@ -10,7 +10,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import SPECS
+from conftest import ARMED_SATELLITE, SPECS
 from generated import CModel, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.examples import robots_folder
@@ -404,21 +404,6 @@ def test_a_sole_point_and_the_forces_on_it_agree_with_pinocchio(tmp_path, write_
         assert np.abs(module.B(q)[:, 12:] - J[:3].T).max() < 1e-10
 
 
-ARMED_SATELLITE = """
-name: armed
-coordinates: [a, b]
-parameters: {m: 1.5, g: 9.81}
-gravity: [0, 0, -g]
-bodies:
-  hub: {joint: {type: floating}, mass: 2*m, com: [0.1, 0, -0.1], inertia: [2, 2.5, 3, 0.1, 0, -0.2]}
-  arm: {parent: hub, joint: {type: revolute, coordinate: a, axis: [0, 1, 1]}, mass: m, com: [1, 0, 0],
-        inertia: [0.1, 0.2, 0.2]}
-  hand: {parent: arm, joint: {type: prismatic, coordinate: b, axis: [1, 0, 0], origin: {xyz: [1, 0, 0]}},
-         mass: m, com: [0.2, 0.1, 0], inertia: [0.1, 0.1, 0.1]}
-dampers:
-  - {on: a, coulomb: 0.5, coulomb_smoothing: 0.1}
-  - {on: b, coefficient: 0.3}
-"""
 
 
 def test_check_holds_for_a_free_flyer_and_finds_wrong_equations(write_spec, run_cli):

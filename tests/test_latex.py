@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ALL_SPECS, CONSTRAINED_SPECS, SPECS, equations_of, require_tool
+from conftest import ALL_SPECS, ARMED_SATELLITE, CONSTRAINED_SPECS, FREE_FLYER_SPECS, SPECS, equations_of, require_tool
 from lagrangegen.derive import derive_for_people
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
@@ -81,7 +81,8 @@ ARTIFACTS = Path(__file__).resolve().parent.parent / "artifacts"  # page 1 of so
 def _systems():
     import textwrap
     from test_constraints import CARTESIAN_PENDULUM  # with multipliers (issue 24), as the specs' mechanisms
-    return [(p.stem, p) for p in ALL_SPECS + CONSTRAINED_SPECS] + [
+    return [(p.stem, p) for p in ALL_SPECS + CONSTRAINED_SPECS + FREE_FLYER_SPECS] + [
+        ("armed_satellite", ARMED_SATELLITE),  # (in v, with the recursion's quantities)
         ("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS),
         ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
 
@@ -240,3 +241,13 @@ def test_every_kind_of_named_quantity_has_a_latex_head():
     from lagrangegen.derive.spatial import MEANINGS
     from lagrangegen.emit.latex import _HEADS
     assert set(MEANINGS) <= set(_HEADS)
+
+
+def test_a_free_flyer_reads_in_its_velocities():
+    """The tennis racket (a free body): the equations in v, written out as a textbook prints a
+    free body's (no recursion quantities), v's entries v_x ... omega_z, the titles in v."""
+    latex = render_latex(derive_for_people(load_spec(SPECS / "tennis_racket.yaml")))
+    assert r"D(q)\,\dot{v} + C(q,v)\,v + G(q) + F(q,v) = 0" in latex and r"\ddot{q}" not in latex
+    assert r"v = (v_{x},\allowbreak v_{y},\allowbreak v_{z},\allowbreak \omega_{x}" in latex
+    assert r"c_{12} &= - m \omega_{z}" in latex and "t_{1}" not in latex
+    assert r"Coriolis and centrifugal matrix $C(q,v)$" in latex and r"\dot{\mathit{racket}}" not in latex

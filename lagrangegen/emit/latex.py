@@ -43,6 +43,14 @@ TITLES = {
     "Fr": r"Reduced dissipative forces $F_r = S^{T} F$:",
     "Br": r"Reduced input matrix $B_r = S^{T} B$:",
 }
+# With a free-flyer (model.free_flyer) the equations are in v, which is not q': its titles
+FREE_FLYER_TITLES = {
+    "C": r"Coriolis and centrifugal matrix $C(q,v)$:",
+    "G": r"Gravity and spring forces $G(q)$, each $V$'s derivative along its velocity's motion:",
+    "F": r"Dissipative forces $F(q,v) = \partial R / \partial v$:",
+}
+FREE_FLYER_EQUATION = r"D(q)\,\dot{v} + C(q,v)\,v + G(q) + F(q,v)"
+EQUATION = r"D(q)\,\ddot{q} + C(q,\dot{q})\,\dot{q} + G(q) + F(q,\dot{q})"
 # a block's entries' letter, where not its symbol lower-cased
 _LETTERS = {"phi": r"\varphi", "bias": r"\gamma", "S": "S", "Dr": "d^{r}", "kr": "k^{r}", "Gr": "g^{r}", "Fr": "f^{r}",
             "Br": "b^{r}"}
@@ -220,7 +228,7 @@ def _listed(names: list[str], end: str) -> list[str]:
     return lines + [current]
 
 
-def _block(block: Block, printer: _Printer, wide: bool) -> dict:
+def _block(block: Block, printer: _Printer, wide: bool, titles: dict) -> dict:
     rows = []
     for entry in block.entries:
         label = _entry_label(block.symbol, entry.row, entry.column, wide)
@@ -232,7 +240,7 @@ def _block(block: Block, printer: _Printer, wide: bool) -> dict:
     letter = _LETTERS.get(block.symbol, block.symbol.lower())
     others = (f"{letter}_{{ij}}" if block.shape[1] > 1 or block.symbol in ("D", "C", "B", "A", "S", "Dr", "Br")
               else f"{letter}_{{i}}")
-    return {"symbol": block.symbol, "title": TITLES[block.symbol], "displays": _in_displays(rows), "others": others,
+    return {"symbol": block.symbol, "title": titles[block.symbol], "displays": _in_displays(rows), "others": others,
             "others_zero": 0 < shown < count, "all_zero": not block.entries, "empty": count == 0}
 
 
@@ -289,6 +297,11 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
             for s in steps]
 
 
+def _base_velocity_name(suffix: str) -> str:
+    """A free-flyer's velocity (model.free_flyer.VELOCITY: vx, ..., wz) as a textbook prints it."""
+    return ("v" if suffix[0] == "v" else r"\omega") + "_{" + suffix[1] + "}"
+
+
 def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,
                  step=no_progress, steps: bool = False) -> str:
     model = equations.model
@@ -297,8 +310,9 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     declared += [r.multiplier for r in model.constraints]
     given = dict(model.latex)  # the description's `latex:` key
     names = {s: given.get(s.name) or _latex_name(s.name) for s in declared}
-    names.update({v: rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
-                  for q, v in zip(model.coordinates, model.velocities)})
+    names.update({v: _base_velocity_name(v.name[len(model.free_flyer.body) + 1:]) if q is None else
+                  rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
+                  for q, v in zip(model.rate_coordinates(), model.velocities)})
     names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
     names.update({acceleration_symbol(q): _dotted(q.name, 2) for q in model.coordinates})
     printer = _Printer(names, digits)
@@ -326,7 +340,10 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
         quantities=_in_displays([{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                                  for q in shown.quantities]),
-        blocks=[_block(b, printer, wide) for b in shown.blocks],
+        blocks=[_block(b, printer, wide, TITLES | (FREE_FLYER_TITLES if model.free_flyer else {}))
+                for b in shown.blocks],
+        left_side=FREE_FLYER_EQUATION if model.free_flyer else EQUATION,
+        free_flyer_v=",\\allowbreak ".join(symbols(model.velocities)) if model.free_flyer else None,
         frames=_in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
                              for name, position in shown.frames
                              for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"),

@@ -58,9 +58,28 @@ def _reduced(equations: Equations):
     return reduced, {k: M for k, M in shown.items() if k not in ("s", "Fr") or any(e != 0 for e in M)}
 
 
+# A free-flyer's equations come from the recursions alone (they are in v, not q'): where their
+# intermediate quantities are few and the entries written out in them stay short, the entries are
+# shown written out (as a textbook prints a satellite's), not in the recursion's quantities.
+WRITTEN_OUT_QUANTITIES = 200
+WRITTEN_OUT_OPERATIONS = 400  # of the longest entry
+
+
+def _written_out(equations: Equations) -> dict | None:
+    """D, C, G, F, B with the intermediates written out, if they are short (see above); else None."""
+    if equations.model.free_flyer is None or len(equations.engine.intermediates) > WRITTEN_OUT_QUANTITIES:
+        return None
+    matrices = {"D": equations.D, "C": equations.C, "G": equations.G, "F": equations.F, "B": equations.B}
+    longest = max((sp.count_ops(e) for M in matrices.values() for e in M), default=0)
+    return matrices if longest <= WRITTEN_OUT_OPERATIONS else None
+
+
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
     model = equations.model
-    if equations.formulation == "expanded":
+    written_out = _written_out(equations) if equations.formulation != "expanded" else None
+    if written_out is not None:
+        named_quantities, meanings, matrices = (), (), written_out
+    elif equations.formulation == "expanded":
         named_quantities, meanings = (), ()
         matrices = {"D": equations.D, "C": equations.C, "G": equations.G, "F": equations.F, "B": equations.B}
     else:
@@ -93,6 +112,9 @@ def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> P
               "B": "Input matrix B(q)", "phi": "Holonomic constraints phi(q, t) = 0",
               "A": "Constraint Jacobian A(q, t), a row per multiplier", "bias": "Constraint bias A' q' + time terms "
               "(A q'' + bias = 0)", **REDUCED_TITLES}
+    if model.free_flyer is not None:  # (the equations are in v, which is not q')
+        titles.update({"C": "Coriolis and centrifugal matrix C(q, v)", "F": "Dissipative forces F(q, v) = dR/dv",
+                       "G": "Gravity and spring forces G(q), each V's derivative along its velocity's motion"})
     blocks = []
     for symbol, M in matrices.items():
         vector = symbol in VECTORS

@@ -40,6 +40,10 @@ class Step:
 def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
     model = equations.model
     n = len(model.coordinates)
+    if model.free_flyer is not None:  # (its velocities are no coordinate's rates)
+        raise SpecError(None, f"--steps shows Lagrange's equations in q and q'; {model.name}'s free-flyer has its "
+                              "equations in v, the base's velocity in its own axes: orientation: zyx (roll-pitch-yaw "
+                              "coordinates) gives the textbook derivation, step by step")
     if equations.formulation != "expanded" or n > MAX_COORDINATES:
         raise SpecError(None, f"--steps shows the derivation of systems of at most {MAX_COORDINATES} coordinates in "
                               f"the expanded form (a page each step); {model.name} has {n} coordinates"
