@@ -15,7 +15,7 @@ import sympy as sp
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derive import Equations
 from lagrangegen.derive.equations import coriolis_is_expanded
-from lagrangegen.model.free_flyer import NV_BASE, rate_map
+from lagrangegen.model.free_flyer import NV_BASE, QUATERNION, rate_map
 from lagrangegen.numeric import Program
 from lagrangegen.progress import no_progress
 from lagrangegen.trig import canonical
@@ -39,10 +39,13 @@ class Samples:
 
 
 def sampled_states(model, rng: np.random.Generator, count: int = SAMPLES) -> Samples:
+    """Uniform in [-pi, pi] each (the free-flyer's quaternion then made unit)."""
     nq, nv = len(model.coordinates), len(model.velocities)
+    if model.free_flyer is None:
+        q, qd, qdd = np.moveaxis(rng.uniform(-np.pi, np.pi, size=(count, 3, nv)), 1, 0)  # (as check always drew them)
+        return Samples(q, qd, qdd)
     q, qd, qdd = (rng.uniform(-np.pi, np.pi, size=(count, size)) for size in (nq, nv, nv))
-    if model.free_flyer is not None:
-        q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+    q[:, QUATERNION] /= np.linalg.norm(q[:, QUATERNION], axis=1, keepdims=True)
     return Samples(q, qd, qdd)
 
 

@@ -18,6 +18,7 @@ import numpy as np
 import sympy as sp
 
 from lagrangegen.errors import Location, SpecError
+from lagrangegen.model.free_flyer import QUATERNION
 from lagrangegen.progress import no_progress
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.spec.schema import Expr
@@ -60,7 +61,7 @@ class Stopped(Exception):
 
 @dataclass(frozen=True)
 class Run:
-    names: tuple[str, ...]  # the columns: t, each q, each velocity (rate_names), each u, T, V, the multipliers
+    names: tuple[str, ...]  # the columns: t, each q, each velocity (Model.rate_names), each u, T, V, the multipliers
     table: np.ndarray  # one row per sample time
     coordinates: tuple[str, ...]
     conservative: bool  # no damping, friction nor input: the energy is constant
@@ -68,15 +69,10 @@ class Run:
     points: np.ndarray  # (rows, points, 3): the bodies' reference points, for animations
     solution: object  # solve_ivp's result, with dense output
     multipliers: tuple[str, ...] = ()  # a constrained system's (the forces of its constraints)
-    rates: tuple[str, ...] = ()  # the velocities' columns (rate_names): q1', ..., or a free-flyer's hub_vx, ...
+    rates: tuple[str, ...] = ()  # the velocities' columns (Model.rate_names): q1', ..., or a free-flyer's hub_vx, ...
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
-
-
-def _quaternion_slice(model) -> slice | None:
-    """Where a free-flyer's quaternion is in the state x = (q, v) (model.free_flyer), else None."""
-    return slice(3, 7) if model.free_flyer is not None else None
 
 
 class Names:
@@ -214,7 +210,7 @@ def prepare(equations, settings: Settings):
         raise SpecError(Location("--param", 1, 1), f"--param: parameter {missing[0]!r} has no default: give it a value")
     n = len(model.coordinates)
     state = np.zeros(n + len(model.velocities))
-    quaternion = _quaternion_slice(model)
+    quaternion = QUATERNION if model.free_flyer is not None else None  # (where it is in x = (q, v))
     if quaternion is not None:
         state[quaternion.stop - 1] = 1.0  # the free-flyer at rest in the world's axes: qw = 1
     slots = {q.name: k for k, q in enumerate(model.coordinates)}

@@ -5,6 +5,8 @@ arms in test_chains, and in the random systems of test_fuzz_systems."""
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from conftest import SPECS, EXPANDABLE_SPECS, equations_of
@@ -123,7 +125,7 @@ def test_a_number_times_a_sum_is_multiplied_out_where_that_saves_an_operation():
     assert numbers_distributed(2 * (a + b)) == 2 * (a + b)  # would cost one more
 
 
-@pytest.mark.parametrize("seed", [6, 7])
+@pytest.mark.parametrize("seed", [6, 7] if os.environ.get("HYPOTHESIS_PROFILE") == "long" else [6])
 def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed, tmp_path):
     """A random arm as a standard-DH chain, a modified-DH chain, bodies on joints and a URDF:
     the same D, C, G at random states (against Pinocchio's model of the DH table too), and code

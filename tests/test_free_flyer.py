@@ -371,7 +371,7 @@ def test_the_quadrotor_in_zyx_angles_and_with_a_quaternion_is_one_motion(tmp_pat
         assert np.abs(turned.T @ end_zyx[6:9] - end_flyer[7:10]).max() < 1e-9  # the linear velocity
 
 
-def test_a_sole_point_and_the_forces_on_it_agree_with_pinocchio(tmp_path, write_spec):
+def test_a_sole_point_and_the_forces_on_it_agree_with_pinocchio(tmp_path, write_spec, run_cli):
     """Solo12 on a free-flyer with a `frames:` point at a sole (below the foot link's frame) and a
     contact force there as three world-axes inputs: the point's Jacobian is Pinocchio's of a frame
     placed there (LOCAL_WORLD_ALIGNED), and the force's columns of B are its linear rows
@@ -402,6 +402,10 @@ def test_a_sole_point_and_the_forces_on_it_agree_with_pinocchio(tmp_path, write_
         assert np.abs(module.jacobian_FL_sole(q) - J).max() < 1e-10
         assert np.abs(module.frame_FL_sole(q)[0] - data.oMf[model.getFrameId("FL_sole")].translation).max() < 1e-12
         assert np.abs(module.B(q)[:, 12:] - J[:3].T).max() < 1e-10
+    bad = write_spec(spec.read_text().replace("f_z: {force: [0, 0, 1], body: FL_FOOT", "f_z: {force: [0, 0, 1], body: FL_TOE"),
+                     name="bad_contact.yaml")
+    status, _, err = run_cli("derive", bad, "-f", "python", "-o", tmp_path / "bad.py")
+    assert status == 2 and "there is no body 'FL_TOE'" in err and ":8:33:" in err and not (tmp_path / "bad.py").exists(), err
 
 
 

@@ -66,7 +66,7 @@ def _compare_generated(equations, tmp_path) -> None:
     assert close(D, reference["D"](q)) and close(G, np.ravel(reference["G"](q)))
     qdd = module.forward_dynamics(q, qd, u)
     assert close(module.inverse_dynamics(q, qd, qdd), np.ravel(reference["B"](q) @ u), 1e-8)
-    compiled = CModel(equations, tmp_path)
+    compiled = CModel(equations, tmp_path, extra_flags=("-O0",))  # (gcc -O2 of 2,500 parameters: a minute)
     params = compiled.params()
     assert close(compiled.call("D", [q], n * n, params)[1].reshape(n, n), reference["D"](q))
     assert close(compiled.call("G", [q], n, params)[1], np.ravel(reference["G"](q)))

@@ -4,6 +4,7 @@ are written in first (emit.named); numbers from decimals as decimals (readable.d
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import sympy as sp
@@ -74,7 +75,21 @@ def _written_out(equations: Equations) -> dict | None:
     return matrices if longest <= WRITTEN_OUT_OPERATIONS else None
 
 
+# The presentations made, by (equations, digits): text and LaTeX of one system (a document and its
+# fragment, say) bring its entries to a readable form once (the PUMA's: half a minute). Equations
+# are immutable; an entry goes with its equations (weakref.finalize).
+_PRESENTED: dict[tuple[int, int], Presentation] = {}
+
+
 def presented(equations: Equations, digits: int = DIGITS, step=no_progress) -> Presentation:
+    key = (id(equations), digits)
+    if key not in _PRESENTED:
+        _PRESENTED[key] = _presentation(equations, digits, step)
+        weakref.finalize(equations, _PRESENTED.pop, key, None)
+    return _PRESENTED[key]
+
+
+def _presentation(equations: Equations, digits: int, step) -> Presentation:
     model = equations.model
     written_out = _written_out(equations) if equations.formulation != "expanded" else None
     if written_out is not None:

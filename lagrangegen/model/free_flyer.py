@@ -23,6 +23,7 @@ from lagrangegen.spec.schema import FREE_FLYER_COORDINATES  # x, y, z, qx, qy, q
 
 VELOCITY = ("vx", "vy", "vz", "wx", "wy", "wz")  # linear, then angular, body axes
 NQ_BASE, NV_BASE = len(FREE_FLYER_COORDINATES), len(VELOCITY)
+QUATERNION = slice(3, NQ_BASE)  # where qx, qy, qz, qw are in q
 
 
 def velocity_symbols(body: str) -> tuple[sp.Symbol, ...]:
@@ -79,7 +80,7 @@ def rate_map(q):
     q (x) (w, 0) / 2 (check's derivatives along the velocities, numerically)."""
     import numpy as np
 
-    x, y, z, w = (q[:, k] for k in range(3, 7))
+    x, y, z, w = q[:, QUATERNION].T
     W = np.zeros((len(q), NQ_BASE, NV_BASE))
     W[:, :3, :3] = np.stack([np.stack(row, -1) for row in _rotation_rows(x, y, z, w)], -2)
     W[:, 3:6, 3:] = np.stack([np.stack([w, -z, y], -1), np.stack([z, w, -x], -1), np.stack([-y, x, w], -1)], -2) / 2
