@@ -1,11 +1,13 @@
 // Pinocchio's C++ per call, on the model and states benchmarks/run.py writes:
 //   pinocchio_timing MODEL_FILE STATES_FILE REPEAT
 // prints the seconds per call of crba + computeCoriolisMatrix + computeGeneralizedGravity, of aba,
-// of rnea, of computeJointTorqueRegressor, of computeABADerivatives and of computeRNEADerivatives.
+// of rnea, of computeJointTorqueRegressor, of computeABADerivatives, of computeRNEADerivatives, of
+// crba + nonLinearEffects and of computeCentroidalMap (the model may start with a free-flyer).
 // MODEL_FILE: as pinocchio_model.hpp reads it.
 // STATES_FILE: as pinocchio_model.hpp reads it.
 #include "pinocchio_model.hpp"
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/compute-all-terms.hpp>
@@ -26,9 +28,9 @@ int main(int argc, char **argv) {
 
     std::vector<Eigen::VectorXd> q, v;
     read_states(argv[2], q, v);
-    const int count = int(q.size()), nq = model.nq;
+    const int count = int(q.size());
     const int repeat = std::stoi(argv[3]);
-    const Eigen::VectorXd tau = Eigen::VectorXd::Zero(nq);
+    const Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
     double sink = 0.0;
     auto t0 = std::chrono::steady_clock::now();
     for (int r = 0; r < repeat; ++r)
@@ -61,9 +63,18 @@ int main(int argc, char **argv) {
             sink += data.dtau_dq(0, 0);
         }
     auto t6 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s) {
+            pinocchio::crba(model, data, q[s]);
+            sink += data.M(0, 0) + pinocchio::nonLinearEffects(model, data, q[s], v[s])[0];
+        }
+    auto t7 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r)
+        for (int s = 0; s < count; ++s) sink += pinocchio::computeCentroidalMap(model, data, q[s])(0, 0);
+    auto t8 = std::chrono::steady_clock::now();
     const double calls = double(repeat) * count;
     auto per = [calls](auto a, auto b) { return std::chrono::duration<double>(b - a).count() / calls; };
-    std::printf("%.6e %.6e %.6e %.6e %.6e %.6e %g\n", per(t0, t1), per(t1, t2), per(t2, t3), per(t3, t4), per(t4, t5),
-                per(t5, t6), sink);
+    std::printf("%.6e %.6e %.6e %.6e %.6e %.6e %.6e %.6e %g\n", per(t0, t1), per(t1, t2), per(t2, t3), per(t3, t4),
+                per(t4, t5), per(t5, t6), per(t6, t7), per(t7, t8), sink);
     return 0;
 }

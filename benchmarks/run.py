@@ -716,8 +716,7 @@ def floating(work: Path, quick: bool) -> None:
     robots = robots_folder()
     if robots is None:
         return print("(example-robot-data is not installed)")
-    binary = work / "pinocchio_floating"
-    build = _pinocchio_build("pinocchio_floating.cpp", binary, False)
+    cpp, built, waited = build_pinocchio_timing(work), None, False  # (g++ runs while we derive)
     for label, robot in FLOATING[:1] if quick else FLOATING:
         folder = work / label
         folder.mkdir()
@@ -735,12 +734,12 @@ def floating(work: Path, quick: bool) -> None:
             print(f"{label:8} gcc -O2 took more than 600 s")
             continue
         (ours_dnle, ours_fwd, ours_ag), compiled = measured
-        reference = (None, None, None)
-        if build is not None and build.wait() == 0:
+        if not waited:
+            built, waited = built_pinocchio_timing(cpp), True
+        if built is not None:
             write_pinocchio_model(model, folder / "model.txt")
-            out = subprocess.run([str(binary), str(folder / "model.txt"), str(folder / "states.txt"), str(repeat)],
-                                 capture_output=True, text=True, check=True).stdout.split()
-            reference = tuple(float(x) for x in out[:3])
+        times = _pinocchio_times(built, folder / "model.txt", folder / "states.txt", repeat)
+        reference = (times[6], times[1], times[7])  # crba + nonLinearEffects, aba, computeCentroidalMap
         us = lambda x: (x or float("nan")) * 1e6
         print(f"{label:8} {model.nv:3} {seconds(wall, 600):>12} {compiled:8.1f} {us(ours_dnle):10.3f} {us(ours_fwd):9.3f}"
               f" {us(ours_ag):9.3f} {us(reference[0]):12.3f} {us(reference[1]):8.3f} {us(reference[2]):8.3f}"
@@ -813,7 +812,7 @@ def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: b
         if built is not None or built_native is not None:
             write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
         # rnea, the regressor, the ABA and RNEA derivatives
-        reference, reference_native = (_pinocchio_times(binary, folder / "model.txt", states, repeat)[2:]
+        reference, reference_native = (_pinocchio_times(binary, folder / "model.txt", states, repeat)[2:6]
                                        for binary in (built, built_native))
         ops = lambda function: sum(counts[function])
         print(f"{label:17} {seconds(wall, 600):>12} {ops('inverse_dynamics'):7} {ops('regressor'):7}"
@@ -831,12 +830,13 @@ def identification(systems: list[tuple[str, Path]], work: Path, builds, quick: b
 
 def _pinocchio_times(binary: Path | None, model: Path, states: Path, repeat: int) -> tuple:
     """Seconds per call of Pinocchio's crba + Coriolis + gravity, aba, rnea, regressor, ABA and
-    RNEA derivatives, as benchmarks/pinocchio_timing.cpp prints them (None each if not built)."""
+    RNEA derivatives, crba + nonLinearEffects and computeCentroidalMap, as
+    benchmarks/pinocchio_timing.cpp prints them (None each if not built)."""
     if binary is None:
-        return (None,) * 6
+        return (None,) * 8
     out = subprocess.run([str(binary), str(model), str(states), str(repeat)], capture_output=True, text=True,
                          check=True).stdout.split()
-    return tuple(float(x) for x in out[:6])
+    return tuple(float(x) for x in out[:8])
 
 
 if __name__ == "__main__":

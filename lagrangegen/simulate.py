@@ -112,6 +112,10 @@ class Names:
         for q, v in zip(self.model.rate_coordinates(), self.model.velocities):
             if q is not None and q.name == name and self.allow_state:
                 return v
+        free = self.model.free_flyer
+        if free is not None and name in (c.name for c in free.coordinates):
+            raise SpecError(where, f"{self.option}: {name!r} is the free-flyer's: its rates are no coordinate's; the "
+                                   f"velocities {', '.join(v.name for v in free.velocities)} (in its own axes) are")
         raise SpecError(where, f"{self.option}: dot() takes a coordinate, not {name!r}")
 
 

@@ -322,6 +322,20 @@ def test_simulate_reads_a_free_flyers_velocities_and_refuses_a_zero_quaternion(w
                               ("racket_x'=1", "neither a coordinate")):
         status, out, err = run_cli("simulate", path, "--initial", initial)
         assert status == 2 and expected in err and "Traceback" not in err, (initial, err)
+    path = write_spec("""
+        name: sat
+        coordinates: []
+        parameters: {m: 1.0}
+        bodies:
+          hub: {joint: {type: floating}, mass: m, inertia: [1, 2, 3]}
+        inputs:
+          tx: {torque: [1, 0, 0], body: hub, axes: body}
+        """)
+    status, out, err = run_cli("simulate", path, "--duration", "1", "--samples", "3", "--initial", "hub_wx=1",
+                               "--input", "tx=-hub_wx")  # feedback on a base velocity: w' = -w
+    assert status == 0 and abs(float(out.splitlines()[-1].split(",")[11]) - np.exp(-1)) < 1e-9, out + err
+    status, out, err = run_cli("simulate", path, "--input", "tx=dot(hub_x)")
+    assert status == 2 and "its rates are no coordinate's" in err and "hub_vx" in err, err
 
 
 def _rpy_matrix(roll, pitch, yaw):
