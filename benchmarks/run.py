@@ -729,13 +729,13 @@ def floating(work: Path, quick: bool) -> None:
         model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
         write_states(folder / "states.txt", model.nq, 64, model.nv)
         repeat = 20 if quick else 500
+        if not waited:  # (g++ of Pinocchio done before anything is timed: it would slow both)
+            built, waited = built_pinocchio_timing(cpp), True
         measured = harness_times(FLOATING_HARNESS, name, folder, folder / "states.txt", repeat, 600)
         if measured is None:
             print(f"{label:8} gcc -O2 took more than 600 s")
             continue
         (ours_dnle, ours_fwd, ours_ag), compiled = measured
-        if not waited:
-            built, waited = built_pinocchio_timing(cpp), True
         if built is not None:
             write_pinocchio_model(model, folder / "model.txt")
         times = _pinocchio_times(built, folder / "model.txt", folder / "states.txt", repeat)

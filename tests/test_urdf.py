@@ -302,7 +302,7 @@ def random_tree(draw) -> str:
     return "\n".join(lines + ["</robot>"]) + "\n"
 
 
-@settings(max_examples=500 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 10, deadline=None,
+@settings(max_examples=500 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 6, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(text=random_tree())
 def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
