@@ -231,11 +231,12 @@ def prepare(equations, settings: Settings):
                                 if name not in slots else f"--guess: {name!r} is a rate; guesses are of coordinates")
             state[slots[name]] = _number(parsed(text, where, Names(model, values, False, option)), where, option)
     if quaternion is not None:  # given as any nonzero multiple of the unit quaternion it means
-        norm = float(np.linalg.norm(state[quaternion]))
-        if norm == 0 or not math.isfinite(norm):
+        largest = float(np.abs(state[quaternion]).max())
+        if largest == 0:
             raise SpecError(Location("--initial", 1, 1), "--initial: the free-flyer's quaternion "
                                                          f"({', '.join(c.name for c in model.free_flyer.coordinates[3:])}) is zero")
-        state[quaternion] /= norm
+        state[quaternion] /= largest  # (first: 1e300 squared would overflow)
+        state[quaternion] /= np.linalg.norm(state[quaternion])
     inputs = {u.symbol.name: k for k, u in enumerate(model.inputs)}
     functions: list = [None] * len(model.inputs)
     names = Names(model, values, True, "--input")

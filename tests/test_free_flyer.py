@@ -318,6 +318,9 @@ def test_simulate_reads_a_free_flyers_velocities_and_refuses_a_zero_quaternion(w
     assert abs(start["racket_qw"] - 0.5**0.5) < 1e-15 and start["racket_qx"] == start["racket_qw"]
     # the body moves along its own z axis, which the quaternion (a quarter turn about x) turned to -y
     assert abs(end["racket_y"] + 0.05) < 1e-12 and abs(end["racket_x"] - 1) < 1e-12
+    status, out, err = run_cli("simulate", path, "--duration", "0.01", "--samples", "2", "--initial",
+                               "racket_qw=1e300, racket_qy=-1e300")  # (its square would overflow)
+    assert status == 0 and out.splitlines()[1].split(",")[5:8] == [repr(-0.5**0.5), "0.0", repr(0.5**0.5)], out + err
     for initial, expected in (("racket_qw=0", "quaternion"), ("racket_wq=1", "free-flyer's velocity"),
                               ("racket_x'=1", "neither a coordinate")):
         status, out, err = run_cli("simulate", path, "--initial", initial)
