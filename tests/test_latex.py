@@ -75,6 +75,12 @@ chain:
     - {joint: revolute, coordinate: q3, a: a3, mass: m3, com: [-a3/2, 0, 0], inertia: [J3, J3, J3],
        motor: {inertia: Jm, ratio: N3}}
 """
+# A free-flyer with eight joints of long names (its v breaks across lines)
+LONG_FREE_FLYER = "name: long_flyer\ncoordinates: [" + ", ".join(f"shoulder_pitch_joint_{k}" for k in range(8)) + "]\n" + \
+    "parameters: {m: 1.0}\nbodies:\n  hub: {joint: {type: floating}, mass: m, inertia: [1, 1.5, 2]}\n" + "".join(
+        f"  link{k}: {{parent: {'hub' if k == 0 else f'link{k - 1}'}, joint: {{type: revolute, coordinate: "
+        f"shoulder_pitch_joint_{k}, axis: [0, 1, 0], origin: {{xyz: [0.1, 0, 0]}}}}, mass: m, com: [0.05, 0, 0], "
+        f"inertia: [0.01, 0.01, 0.01]}}\n" for k in range(8))
 ARTIFACTS = Path(__file__).resolve().parent.parent / "artifacts"  # page 1 of some PDFs, kept by CI
 
 
@@ -83,6 +89,7 @@ def _systems():
     from test_constraints import CARTESIAN_PENDULUM  # with multipliers (issue 24), as the specs' mechanisms
     return [(p.stem, p) for p in ALL_SPECS + CONSTRAINED_SPECS + FREE_FLYER_SPECS] + [
         ("armed_satellite", ARMED_SATELLITE),  # (in v, with the recursion's quantities)
+        ("long_free_flyer", LONG_FREE_FLYER),  # (its v, long names, fills more than a line)
         ("furuta", FURUTA), ("heavy_top", TOP), ("arm3_motors", ARM_WITH_MOTORS),
         ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
 
@@ -248,6 +255,6 @@ def test_a_free_flyer_reads_in_its_velocities():
     free body's (no recursion quantities), v's entries v_x ... omega_z, the titles in v."""
     latex = render_latex(derive_for_people(load_spec(SPECS / "tennis_racket.yaml")))
     assert r"D(q)\,\dot{v} + C(q,v)\,v + G(q) + F(q,v) = 0" in latex and r"\ddot{q}" not in latex
-    assert r"v = (v_{x},\allowbreak v_{y},\allowbreak v_{z},\allowbreak \omega_{x}" in latex
+    assert r"$v = (v_{x},\allowbreak v_{y},\allowbreak v_{z},\allowbreak \omega_{x}" in latex  # (inline: it breaks)
     assert r"c_{12} &= - m \omega_{z}" in latex and "t_{1}" not in latex
     assert r"Coriolis and centrifugal matrix $C(q,v)$" in latex and r"\dot{\mathit{racket}}" not in latex
