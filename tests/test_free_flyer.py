@@ -201,6 +201,8 @@ def test_the_text_says_the_equations_are_in_v(write_spec, run_cli):
     assert status == 0, err
     assert "D(q) v' + C(q, v) v + G(q) + F(q, v) = B(q) u" in out and "q'' " not in out
     assert "v = (hub_vx, hub_vy, hub_vz, hub_wx, hub_wy, hub_wz)" in out and "LOCAL_WORLD_ALIGNED" in out
+    status, out, err = run_cli("derive", write_spec(SATELLITE), "-f", "python")  # its docstring too
+    assert status == 0 and "    D(q) v' + C(q, v) v + G(q) + F(q, v) = B(q) u\n" in out and "q''" not in out[:300], err
 
 
 @pytest.fixture(scope="module")

@@ -29,6 +29,9 @@ def header_facts(equations: Equations) -> dict:
         "free_flyer": free_flyer_facts(equations),
         "velocities_comment": ("v: the free-flyer's rates, then the joints' q' (NV = NQ - 1)" if model.free_flyer
                                else "v = q'"),
+        # the equations' left side in plain text (a free-flyer's are in v, which is not q')
+        "left_side_text": ("D(q) v' + C(q, v) v + G(q) + F(q, v)" if model.free_flyer
+                           else "D(q) q'' + C(q, q') q' + G(q) + F(q, q')"),
     }
 
 
