@@ -49,11 +49,27 @@ def input_column(given: InputSpec, spec: Spec, bodies: dict[str, Body], frames: 
     return _world_body_column(given, body_spec, bodies[name], direction, at, kind, where, what, table)
 
 
-def tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable):
-    """The input's column of B (NV x 1) from the recursions' own kinematics (derive.spatial): the
-    wrench (r x f, f), or (tau, 0), on its body's link in the link's axes, paired with the motion
-    of every joint below it (for a free-flyer's v, whose rates are not the coordinates' q')."""
-    from lagrangegen.derive.spatial import _pair, joint_motions, link_placements  # (derive imports the model)
+def tree_input_columns(spec: Spec, joints, table: SymbolTable):
+    """A function from an input (a force or torque on a body) to its column of B (NV x 1), from
+    the recursions' own kinematics (derive.spatial): the wrench (r x f, f), or (tau, 0), on its
+    body's link in the link's axes, paired with the motion of every joint below it (for a
+    free-flyer's v, whose rates are not the coordinates' q'). The links' placements and motions
+    are made at the first input, once for all."""
+    from lagrangegen.derive.spatial import joint_motions, link_placements  # (derive imports the model)
+
+    made = []
+
+    def column(given: InputSpec):
+        if not made:
+            rotations = [rotation for rotation, _ in link_placements(joints, (E.eye(3), E.zeros(3, 1)))]
+            made.append((rotations, joint_motions(joints)))  # (world-from-link rotations, motions)
+        return _tree_input_column(given, spec, joints, table, *made[0])
+
+    return column
+
+
+def _tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable, rotations, motions):
+    from lagrangegen.derive.spatial import _pair
 
     name = given.body.text
     what = f"input {given.name.text!r}"
@@ -66,8 +82,7 @@ def tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable):
         raise SpecError(given.body.where, f"{what}: there is no body {name!r}")
     link = next(k for k, joint in enumerate(joints) if joint.name == name)
     rotation, origin = joints[link].body_frame or (E.eye(3), E.zeros(3, 1))  # the body's frame in the link's
-    world_rotation = link_placements(joints, (E.eye(3), E.zeros(3, 1)))[link][0]  # world-from-link
-    in_link = rotation * direction if given.axes == "body" else world_rotation.T * direction
+    in_link = rotation * direction if given.axes == "body" else rotations[link].T * direction
     if kind == "torque":
         wrench = (in_link, E.zeros(3, 1))
     else:
@@ -75,7 +90,7 @@ def tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable):
         point = origin + rotation * _placed(at, 3, where, what)
         wrench = (cross(point, in_link), in_link)
     column = E.zeros(len(table.q) - NQ_BASE + NV_BASE, 1)  # NV: the free-flyer's 6 rates for its 7 coordinates
-    for index, twist in joint_motions(joints)[link]:
+    for index, twist in motions[link]:
         column[index] += _pair(twist, wrench)
     return column
 

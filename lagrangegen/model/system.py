@@ -10,7 +10,7 @@ import sympy as sp
 from lagrangegen.algebra import E, Symbols, matrix_to_engine, to_engine
 from lagrangegen.errors import Location, SpecError
 from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
-from lagrangegen.model.forces import input_column, tree_input_column
+from lagrangegen.model.forces import input_column, tree_input_columns
 from lagrangegen.model.frames import NamedFrame, named_frames
 from lagrangegen.model.free_flyer import NQ_BASE, NV_BASE, FreeFlyer, velocity_symbols
 from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
@@ -166,9 +166,10 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     if free is not None and spec.constraints:
         raise SpecError(spec.constraints[0].name.where, "constraints on a system with a free-flyer (a floating joint with a "
                                                    "quaternion) are not built yet; orientation: zyx takes them")
+    column = (tree_input_columns(spec, tree, table) if free is not None  # (forces and torques on bodies)
+              else lambda given: input_column(given, spec, by_name, frames, table))
     inputs = tuple(Input(symbol, table.parse_position(i.on, f"input {i.name.text!r}")) if i.on is not None
-                   else Input(symbol, None, tree_input_column(i, spec, tree, table) if free is not None
-                              else input_column(i, spec, by_name, frames, table))
+                   else Input(symbol, None, column(i))
                    for symbol, i in zip(table.inputs, spec.inputs))
     return Model(
         name=spec.name.text,

@@ -324,15 +324,20 @@ def free_flyer_names(body: str) -> tuple[str, ...]:
     return tuple(f"{body}_{suffix}" for suffix in FREE_FLYER_COORDINATES)
 
 
+def _free_flyer_bodies(spec: Spec) -> list[BodySpec]:
+    """The bodies on a free-flyer joint (a floating joint with a quaternion): one at most once read."""
+    return [b for b in spec.bodies if b.joint is not None and b.joint.type == "free"]
+
+
 def free_flyer_body(spec: Spec) -> BodySpec | None:
-    """The body on the free-flyer joint (a floating joint with a quaternion), or None."""
-    return next((b for b in spec.bodies if b.joint is not None and b.joint.type == "free"), None)
+    """The body on the free-flyer joint, or None."""
+    return next(iter(_free_flyer_bodies(spec)), None)
 
 
 def with_free_flyer(spec: Spec) -> Spec:
     """The description with its free-flyer's 7 coordinates first among the coordinates
     (model.free_flyer): one free-flyer at most, on a body whose parent is the world."""
-    free = [b for b in spec.bodies if b.joint is not None and b.joint.type == "free"]
+    free = _free_flyer_bodies(spec)
     if not free:
         return spec
     if len(free) > 1:
