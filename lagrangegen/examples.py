@@ -60,17 +60,18 @@ def frictionless(description: Path) -> str:
     return yaml.safe_dump(spec, sort_keys=False)
 
 
-def random_chain_description(seed: int, convention: str, links: int = 5) -> str:
+def random_chain_description(seed: int, convention: str, links: int = 5, general: bool = False) -> str:
     """`links` links (five by default), revolute or prismatic at random, with random lengths, twists of 0 or +-90
-    degrees, random masses, centres of mass and full (positive definite) inertia tensors. The
-    numbers have few digits: the derivation is exact, and long decimals only make it slower."""
+    degrees (`general`: any twist, in radians), random masses, centres of mass and full (positive
+    definite) inertia tensors, and half of them with a motor. The numbers have few digits: the
+    derivation is exact, and long decimals only make it slower."""
     rng = np.random.default_rng(seed)
     short = lambda x, digits=2: float(round(float(x), digits))
     rows = []
     for i in range(links):
         joint = "prismatic" if rng.random() < 0.4 else "revolute"
         moving = "theta" if joint == "prismatic" else "d"
-        alpha = ["0", "pi/2", "-pi/2"][rng.integers(3)]
+        alpha = ["0", "pi/2", "-pi/2"][rng.integers(3)] if not general else str(short(rng.uniform(-3.1, 3.1)))
         off = np.round(rng.uniform(-0.05, 0.05, 3), 3)
         diagonal = np.round(rng.uniform(0.05, 0.2, 3), 2)
         six = [*diagonal, *off]

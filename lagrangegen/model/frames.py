@@ -23,7 +23,8 @@ from lagrangegen.spec.schema import BodySpec, FrameSpec, Spec
 
 @dataclass(frozen=True, repr=False)
 class NamedFrame:
-    """A frame's kinematics, engine expressions of q (and q' for the last)."""
+    """A frame's kinematics, engine expressions of q (and q' for the last); None in a model whose
+    recursions build them (model.system.build_model)."""
 
     name: str
     position: object  # 3 x 1: its origin, world axes
@@ -38,9 +39,13 @@ class NamedFrame:
         return f"<NamedFrame {self.name!r}>"
 
 
-def named_frames(spec: Spec, table: SymbolTable, frames: dict[str, Frame], gravity) -> tuple[NamedFrame, ...]:
+def named_frames(spec: Spec, table: SymbolTable, frames: dict[str, Frame], gravity,
+                 kinematics: bool = True) -> tuple[NamedFrame, ...]:
     """The description's frames, then one at each leaf link (a chain's last link, a body on a
-    joint that carries none) not already named so, placed at the link's own frame."""
+    joint that carries none) not already named so, placed at the link's own frame. Without
+    `kinematics`, only where each frame is (its body, point and turn): the recursions build the
+    rest on their tape (derive.equations), and products of the links' rotations multiplied out
+    here grow without bound (a general 20-joint chain: 48 s)."""
     given = [(f.name.text, f.body.text, f) for f in spec.frames]
     named = {name for name, _, _ in given}
     parents = {b.parent.text for b in spec.bodies if b.joint is not None}
@@ -52,7 +57,8 @@ def named_frames(spec: Spec, table: SymbolTable, frames: dict[str, Frame], gravi
     leaves += [b.name.text for b in spec.bodies if b.joint is not None and b.name.text not in parents]
     given += [(leaf, leaf, None) for leaf in leaves if leaf not in named]
     specs = {b.name.text: b for b in spec.bodies}
-    return tuple(_named(name, body, _body_frame(body, specs, frames, table, gravity), given_frame, table)
+    return tuple(_named(name, body, _body_frame(body, specs, frames, table, gravity) if kinematics else None,
+                        given_frame, table)
                  for name, body, given_frame in given)
 
 
@@ -84,7 +90,7 @@ def _body_frame(name: str, specs: dict[str, BodySpec], frames: dict[str, Frame],
                  rate(angular * qd, table.q, table.qd), rate(linear * qd, table.q, table.qd), rotation, origin)
 
 
-def _named(name: str, body: str, frame: Frame, given: FrameSpec | None, table: SymbolTable) -> NamedFrame:
+def _named(name: str, body: str, frame: Frame | None, given: FrameSpec | None, table: SymbolTable) -> NamedFrame:
     from lagrangegen.model.bodies import rotation_matrix
 
     what = f"frame {name!r}"
@@ -96,6 +102,8 @@ def _named(name: str, body: str, frame: Frame, given: FrameSpec | None, table: S
         if any(s in e.free_symbols for s in table.q):
             raise SpecError(given.body.where, f"{what}: its position and rotation are fixed in the body: they "
                                               "cannot depend on the coordinates")
+    if frame is None:
+        return NamedFrame(name, None, None, None, None, body, point, turn)
     qd = E.Matrix(table.qd)
     form = table.form
     body_linear = frame.linear - skew(point) * frame.angular  # the point's velocity Jacobian, body axes

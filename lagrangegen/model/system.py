@@ -160,6 +160,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
                                         "with smaller powers of sums, or describe the motion by a body")
         extra_kinetic.append(value)
 
+    joints = chain.joints if chain and not spec.bodies else tree
     by_name = {body.name: body for body in own_bodies}
     constraints = build_constraints(spec, table, _point_finder(spec, table, frames)) if spec.constraints else ()
     free = _free_flyer(spec, table)
@@ -190,11 +191,11 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         symbols=symbols if free is None else Symbols(table.coordinates + table.velocities + free.velocities
                                                      + table.parameters),
         expanded=expanded,
-        joints=chain.joints if chain and not spec.bodies else tree,
+        joints=joints,
         moving_values=tuple(table.moving_values.values()),
         chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
         latex=spec.latex,
-        frames=named_frames(spec, table, frames, gravity),
+        frames=named_frames(spec, table, frames, gravity, kinematics=expanded or joints is None),
         friction_terms=tuple(friction_terms),
         joints_base=chain.base_placement if chain is not None else (E.eye(3), E.zeros(3, 1)),
         constraints=constraints,
