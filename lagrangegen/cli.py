@@ -123,15 +123,31 @@ def _read_description(spec_path: Path) -> bytes:
 
 
 def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None,
-               floating_base: bool = False):
+               floating_base: bool = False, selecting: bool = False, functions: tuple | None = None):
     """(the description, the equations in the formulation derive.formulation chooses for code or
-    for people)."""
+    for people). `selecting`: generated code, of the functions named by `functions` (from
+    --functions), else by the description's `functions:`, else all."""
     from lagrangegen.derive import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
     spec = load_spec(spec_path, right_angles, data, floating_base)
+    if selecting:
+        return spec, derive_for_code(spec, step, functions if functions is not None else spec.functions)
     return spec, (derive_for_code if for_code else derive_for_people)(spec, step)
+
+
+def _functions_option(text: str | None) -> tuple | None:
+    """--functions D,C,G: the names (spec.schema.Name, not located: the message names the option)."""
+    from lagrangegen.spec.schema import Name
+
+    if text is None:
+        return None
+    names = [part.strip() for part in text.split(",")]
+    if not all(names):
+        raise typer.BadParameter("give function names separated by commas, e.g. D,C,G,forward_dynamics",
+                                 param_hint="--functions")
+    return tuple(Name(name, None) for name in names)
 
 
 def _require_no_free_flyer(spec, what: str) -> None:
@@ -182,6 +198,10 @@ def derive(
     regressor: bool = typer.Option(False, "--regressor", help="Text: the regressor's standard parameters and the "
                                                               "base parameters as combinations of them."),
     floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
+    functions: Optional[str] = typer.Option(
+        None, "--functions", help="Python and C: only these generated functions (and those they are computed "
+                                  "from), by name, separated by commas, e.g. D,C,G,forward_dynamics; default all, "
+                                  "or the description's functions:."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
@@ -193,10 +213,15 @@ def derive(
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
     if regressor and (format is not Format.text or steps):
         raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
+    code = format in (Format.python, Format.c)
+    if functions is not None and not code:
+        raise typer.BadParameter("--functions goes with --format python or c", param_hint="--functions")
+    asked = _functions_option(functions)
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
-         f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}"], spec, data)
+         f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}", f"functions={functions}"],
+        spec, data)
     found = cache.load(entry, _valid_entry(SUFFIXES[format.value]))
     if found is not None:
         files = found["files"]
@@ -206,8 +231,8 @@ def derive(
         from lagrangegen.progress import progress
 
         with progress() as step, _interruptible():
-            read, equations = _equations(spec, step, for_code=format in (Format.python, Format.c) or regressor,
-                                          right_angles=right_angles, data=data, floating_base=floating_base)
+            read, equations = _equations(spec, step, for_code=code or regressor, right_angles=right_angles, data=data,
+                                          floating_base=floating_base, selecting=code, functions=asked)
             if regressor:
                 _require_no_constraints(read, "--regressor")
             step(f"generating {format.value}")

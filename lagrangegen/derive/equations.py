@@ -24,7 +24,9 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
+from lagrangegen.derive.articulated import applies, articulated_accelerations
 from lagrangegen.derive.regressor import regressor, sampled_base_parameters
+from lagrangegen.emit.functions import REGRESSOR_NAMES, frame_functions, wants
 from lagrangegen.derive.spatial import (as_is, centroidal_quantities, composite_inertia_matrix, frame_kinematics,
                                         inertia_and_christoffel_matrices, newton_euler_forces)
 from lagrangegen.model.kinematics import as_built, cross
@@ -57,6 +59,9 @@ class EngineMatrices:
     # with a free-flyer (model.free_flyer): (mass, centre of mass, A_G, A_G' v), see
     # derive.spatial.centroidal_quantities; else None
     centroidal: tuple | None = None
+    # (q'', pivots) by the articulated-body algorithm (derive.articulated), in the model's input
+    # symbols, where it applies; else None
+    articulated: tuple | None = None
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
     labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
@@ -73,6 +78,12 @@ class Equations:
     # the same equations in the other formulation, for code to take whichever is cheaper per
     # function (derive.formulation); None where only one was derived
     alternative: Equations | None = None
+    # the names of the generated functions to write (emit.functions.selected); None: all
+    functions: frozenset | None = None
+
+    def wants(self, *names: str) -> bool:
+        """Whether code is to be written for any of these generated functions."""
+        return wants(self.functions, *names)
 
     def __repr__(self) -> str:
         return f"<Equations of {self.model.name!r}, {self.formulation}, {len(self.model.coordinates)} coordinates>"
@@ -108,9 +119,13 @@ class Equations:
         return written_out(self.engine.intermediates)
 
 
-def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> Equations:
+def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
+           functions: frozenset | None = None) -> Equations:
     """The equations of the model (D, if given, is its inertia matrix, already derived). With a
-    tape, the recursions of a chain or tree name their intermediate quantities on it (for code)."""
+    tape, the recursions of a chain or tree name their intermediate quantities on it (for code).
+    `functions`: the generated functions wanted (None: all); the regressor and the frames'
+    kinematics are derived only for those."""
+    wanted = lambda *names: wants(functions, *names)
     keep = tape.keep if tape is not None else as_is
     # per velocity, the coordinate it is the rate of (a free-flyer's six rates are none's: 0 below)
     q = [to_engine(s) if s is not None else E.Symbol("_no_coordinate") for s in model.rate_coordinates()]
@@ -166,12 +181,12 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
         links = newton_euler_forces(chain, qd, n, model.chain_gravity, keep, qdd)
         inverse = links + motors + own_kinetic + F + (G if model.chain_gravity is None else E.zeros(n, 1))
     standard = None
-    if not model.expanded and model.free_flyer is None:  # (a free-flyer's: not built yet)
+    if not model.expanded and model.free_flyer is None and wanted(*REGRESSOR_NAMES):  # (a free-flyer's: not built yet)
         step("deriving the regressor")
         own_potential = to_engine(model.potential)  # springs and the description's terms (bodies: weights)
         rest = own_kinetic + E.Matrix([own_potential.diff(x) for x in q])
         standard = regressor(model, qd, qdd, keep, rest)
-    frames = model.frames
+    frames = tuple(f for f in model.frames if wanted(*(g.name for g in frame_functions(f.name))))
     if chain is not None and frames:  # the links' kinematics of the recursions, on the tape
         step("deriving the frames' kinematics")
         frames = _on_the_tape(frames, chain, model, qd, keep)
@@ -179,10 +194,17 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None) -> 
     if model.free_flyer is not None:
         step("deriving the centre of mass and the centroidal map")
         centroidal = centroidal_quantities(chain, qd, n, keep)
+    articulated = None
+    if (model.extra_kinetic == 0 and applies(chain, n)
+            and wanted("forward_dynamics", "unconstrained_forward_dynamics", "linearize")):
+        step("deriving the forward dynamics by the articulated-body algorithm")
+        inputs = B * E.Matrix([to_engine(i.symbol) for i in model.inputs]) if m else E.zeros(n, 1)
+        applied = inputs - F - (G if model.chain_gravity is None else E.zeros(n, 1))
+        articulated = articulated_accelerations(chain, qd, n, applied, model.chain_gravity, keep)
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, centroidal,
-                                           intermediates, labels))
+                                           articulated, intermediates, labels), functions=functions)
 
 
 def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:

@@ -12,8 +12,11 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from lagrangegen.algebra import Tape, terms, to_engine
 from lagrangegen.derive.equations import Equations, coriolis_is_expanded, derive, inertia_sums, symmetric
+from lagrangegen.emit.functions import selected
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.system import build_model
 from lagrangegen.progress import no_progress
@@ -31,10 +34,12 @@ EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
 SHOW_EXPANDED_UP_TO_TERMS = 400
 
 
-def derive_for_code(spec: Spec, step=no_progress) -> Equations:
+def derive_for_code(spec: Spec, step=no_progress, functions=None) -> Equations:
     """The recursive equations (their intermediates on a tape), with the expanded ones as their
-    `alternative` where expanding is affordable."""
-    return _derived(spec, None, step, both=True)
+    `alternative` where expanding is affordable. `functions`: the generated functions asked for
+    (spec.schema.Name each, from --functions or the description's `functions:`; None: all),
+    checked against the system's (emit.functions.selected); nothing else is derived."""
+    return _derived(spec, None, step, both=True, functions=functions)
 
 
 def derive_for_people(spec: Spec, step=no_progress) -> Equations:
@@ -43,25 +48,28 @@ def derive_for_people(spec: Spec, step=no_progress) -> Equations:
     return _derived(spec, SHOW_EXPANDED_UP_TO_TERMS, step, both=False)
 
 
-def _derived(spec: Spec, limit: int | None, step, both: bool) -> Equations:
+def _derived(spec: Spec, limit: int | None, step, both: bool, functions=None) -> Equations:
     """The expanded equations where they are affordable and D has at most `limit` terms (`both`:
     with the recursive ones, as `alternative`), else the recursive ones. A chain or tree's bound
     on the expansion comes from its recursive D, before anything is expanded."""
     step("building the model for the recursive formulation")
     recursive_model = build_model(spec, expanded=False)
+    model = recursive_model
+    wanted = selected(functions, tuple(f.name for f in model.frames), model.free_flyer is None,
+                      bool(model.constraints), model.free_flyer is not None)
     recursive = None
     if recursive_model.joints is not None or both:
-        recursive = derive(recursive_model, step, tape=Tape())
+        recursive = derive(recursive_model, step, tape=Tape(), functions=wanted)
     if recursive_model.free_flyer is not None:  # its rates are not the coordinates' q': the recursions only
         return recursive
     if recursive_model.joints is None or expanded_bound(recursive) <= EXPAND_FOR_CODE_UP_TO_TERMS:
-        expanded = _expanded(spec, limit, step)
+        expanded = _expanded(spec, limit, step, wanted)
         if expanded is not None:
-            return Equations(recursive.model, recursive.engine, alternative=expanded) if both else expanded
-    return recursive if recursive is not None else derive(recursive_model, step, tape=Tape())
+            return replace(recursive, alternative=expanded) if both else expanded
+    return recursive if recursive is not None else derive(recursive_model, step, tape=Tape(), functions=wanted)
 
 
-def _expanded(spec: Spec, limit: int | None, step) -> Equations | None:
+def _expanded(spec: Spec, limit: int | None, step, functions=None) -> Equations | None:
     """The expanded equations where D's expansion is affordable, D has at most `limit` terms and
     C expands too (left as sums of dD/dq, it is never cheaper nor more readable than the
     recursions); else None."""
@@ -77,7 +85,7 @@ def _expanded(spec: Spec, limit: int | None, step) -> Equations | None:
         if not coriolis_is_expanded(D) or limit is not None and sum(
                 len(terms(D[i, j])) for i in range(n) for j in range(i, n)) > limit:
             return None
-        return derive(model, step, D)
+        return derive(model, step, D, functions=functions)
     except TooLarge:
         return None  # too large to expand: the recursive formulation expands nothing
 

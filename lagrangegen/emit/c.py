@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, composes_linearize, coordinate_parents,
-                                   routines)
+from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, articulated, composes_linearize,
+                                   coordinate_parents, routines)
 from lagrangegen.emit.functions import COMPOSED
-from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts
+from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.templating import render
 
@@ -27,8 +27,13 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
         functions=[_function(r) for r in made],
+        # the factorization's helpers, written where something calls them
+        solves=any(r.function.solves and not articulated(r) for r in made),
+        factorizes=(any(r.function.solves and not articulated(r) for r in made) or composes_linearize(equations, made)
+                    or bool(model.constraints)),
         linearize={"doc": COMPOSED["linearize"].c_doc} if composes_linearize(equations, made) else None,
         constraints=constraint_facts(equations),
+        **written_facts(equations, made),
         **_elimination(coordinate_parents(equations)),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
@@ -89,6 +94,7 @@ def _function(routine: Routine) -> dict:
         "results": declared.results,
         "doc": declared.c_doc,
         "solves": declared.solves,
+        "articulated": articulated(routine),
         "internal": declared.internal,
         "unused": [a for a in arguments if a not in used] + ([] if routine.parameters else ["p"]),
         "parameters": routine.parameters,

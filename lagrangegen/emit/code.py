@@ -206,10 +206,13 @@ def _has_long_sum(expr) -> bool:
     return False
 
 
-def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
+def routines(equations: Equations, names: CodeNames, factorization_counts: bool = True) -> tuple[Routine, ...]:
     """The functions of the contract, each with its outputs; each made from whichever
-    formulation (the equations, or their `alternative`) gives it fewer operations."""
-    identification = equations.engine.regressor is not None  # (the recursive formulation's)
+    formulation (the equations, or their `alternative`) gives it fewer operations, and forward
+    dynamics by the articulated-body algorithm where that takes fewer than D, the right side and
+    D's factorization (`factorization_counts`: the factorization is the generated code's; False
+    where a library solves, numpy's)."""
+    identification = has_identification(equations)
     candidates = [_plan(equations, names, identification)]
     if equations.alternative is not None:
         candidates.append(_plan(equations.alternative, names, identification))
@@ -219,23 +222,45 @@ def routines(equations: Equations, names: CodeNames) -> tuple[Routine, ...]:
         if function.composed:
             continue  # written in the templates, from the others
         options = []  # (operations, not expanded, routine)
+        if not equations.wants(function.name):
+            continue  # not asked for (--functions)
         for formulation, plan, _ in candidates:
             if plan[k][1] is None:
                 continue  # not derived in this formulation (the regressor: in the recursive one)
             if options and unshared_operations(plan[k][1]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
             routine = _routine(function, plan[k][1], formulation, names, derived if formulation is equations else ())
-            options.append((sum(routine.operation_counts()), routine.formulation != "expanded", routine))
+            solving = factorization_operations(coordinate_parents(equations)) if function.solves else 0
+            options.append((sum(routine.operation_counts()) + solving * factorization_counts,
+                            routine.formulation != "expanded", routine))
+        if function.solves and equations.engine.articulated is not None:
+            qdd, pivots = equations.engine.articulated
+            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names)
+            options.append((sum(routine.operation_counts()), True, routine))
         # at equal cost the expanded form, which reads like the equations
-        chosen.append(min(options, key=lambda option: option[:2])[2])
+        if options:
+            chosen.append(min(options, key=lambda option: option[:2])[2])
     return tuple(chosen)
+
+
+def articulated(routine: Routine) -> bool:
+    """Whether a solving function's routine computes its accelerations by the articulated-body
+    algorithm (derive.articulated: q'' and the pivots) rather than D and the right side."""
+    return "pivots" in routine.shapes
+
+
+def has_identification(equations: Equations) -> bool:
+    """Whether the system's generated functions include the regressor's and the derivatives'
+    (the recursive formulation's; not built for a free-flyer)."""
+    return not equations.model.expanded and equations.model.free_flyer is None
 
 
 def composes_linearize(equations: Equations, made) -> bool:
     """Whether the templates write `linearize` (from the derivatives of inverse dynamics, so in
     the recursive formulation): not with constraints, whose linearization is in the independent
     coordinates (the `linearize` command)."""
-    return not equations.model.constraints and any(r.name == "inverse_dynamics_derivatives" for r in made)
+    return (not equations.model.constraints and equations.wants("linearize")
+            and any(r.name == "inverse_dynamics_derivatives" for r in made))
 
 
 def _plan(equations: Equations, names: CodeNames, identification: bool):
@@ -288,7 +313,8 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
             E.Add(*[E.Float(float(k)) * value if k != 1 else value for k, value in zip(row, found.values) if k != 0])
             for row in base.combination])}
     derived = Tape("derived")
-    if found is not None:  # derivatives through the intermediates, themselves new intermediates
+    if not model.expanded and identification and equations.wants("inverse_dynamics_derivatives", "input_jacobian"):
+        # derivatives through the intermediates, themselves new intermediates
         coordinates = [to_engine(x) for x in model.coordinates]
         square = lambda rows: E.Matrix(n, n, [rows[i][j] for i in range(n) for j in range(n)])
         of_tau = square(derivatives(list(tau), coordinates, equations.engine.intermediates, derived))
@@ -373,7 +399,19 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-VECTORS = ("G", "F", "rhs", "tau", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias", "nle", "com", "dAG_v")
+def factorization_operations(parents: list[int]) -> int:
+    """The arithmetic operations of the generated LDL^T factorization of D and its solve for one
+    right side (the C template's ldlt_factor and ldlt_substitute) on the tree `parents`."""
+    ancestors: list[list[int]] = []
+    for parent in parents:
+        ancestors.append([] if parent < 0 else [parent] + ancestors[parent])
+    n = len(parents)
+    factor = sum(1 + sum(1 + 2 * (1 + len(ancestors[i])) for i in ancestors[k]) for k in range(n))
+    pairs = sum(len(a) for a in ancestors)
+    return factor + 2 * n + 4 * pairs
+
+
+VECTORS = ("G", "F", "rhs", "tau", "qdd", "pivots", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias", "nle", "com", "dAG_v")
 
 
 def numbers_distributed(expr):

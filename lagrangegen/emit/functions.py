@@ -99,6 +99,9 @@ REGRESSOR_FUNCTIONS = (
 )
 
 
+REGRESSOR_NAMES = tuple(f.name for f in REGRESSOR_FUNCTIONS)
+
+
 # Derivatives, for optimal control and linearization: through the recursions' intermediates
 # (algebra.derivatives), in the recursive formulation.
 DERIVATIVE_FUNCTIONS = (
@@ -211,3 +214,59 @@ def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
 # the names every system's code uses, whatever its frames
 ALL_RESULTS = frozenset({r for f in functions_of(("F",), True, True, True) for r in (f.name, *f.results, *f.arguments)}
                         | set(CONFIGURATION_FUNCTIONS))
+
+
+# --functions and `functions:` (contract section 7): the functions written are those asked for and
+# those the asked ones are computed from. The templates write these from the table's functions:
+TEMPLATE_FUNCTIONS_NEED = {
+    "linearize": ("forward_dynamics", "inverse_dynamics_derivatives", "input_jacobian", "D", "B"),
+}
+# with constraints, their solving functions (forward_dynamics then is theirs) come together, from:
+CONSTRAINED_FUNCTIONS = ("constrained_dynamics", "forward_dynamics", "assemble", "project")
+CONSTRAINED_NEED = ("constraint", "constraint_jacobian", "constraint_rate", "constraint_bias", "D", "B",
+                    "inverse_dynamics", "constrained_terms")
+
+
+def wants(functions: frozenset | None, *names: str) -> bool:
+    """Whether any of these generated functions is among `functions` (None: all are)."""
+    return functions is None or any(name in functions for name in names)
+
+
+def selectable_names(frames: tuple[str, ...], identification: bool, constrained: bool, free_flyer: bool) -> tuple[str, ...]:
+    """The names --functions takes for a system: its generated functions, in the table's order."""
+    table = [f.name for f in functions_of(frames, identification, constrained, free_flyer) if not f.internal]
+    composed = ([name for name in TEMPLATE_FUNCTIONS_NEED if identification and not constrained]
+                + [name for name in CONSTRAINED_FUNCTIONS if constrained and name not in table]
+                + (list(CONFIGURATION_FUNCTIONS) if free_flyer else []))
+    return tuple(table + composed)
+
+
+def selected(asked, frames: tuple[str, ...], identification: bool, constrained: bool,
+             free_flyer: bool) -> frozenset[str] | None:
+    """The names of the functions to write (the table's, the templates', and the internal ones
+    they need) for `asked` (spec.schema.Name each; None: all, returned as None). A name the
+    system does not have is the user's error, located, listing the valid names. Where an
+    asked function is computed from others, they are written too: a free-flyer's four
+    configuration functions come together (state_derivative takes configuration_rate), and so
+    do a constrained system's solving functions."""
+    from lagrangegen.errors import SpecError
+
+    if asked is None:
+        return None
+    valid = selectable_names(frames, identification, constrained, free_flyer)
+    chosen = set()
+    for name in asked:
+        if name.text not in valid:
+            hint = ("" if name.text not in ALL_RESULTS | set(TEMPLATE_FUNCTIONS_NEED) | set(CONSTRAINED_FUNCTIONS)
+                    else " (not one of this system's)")
+            raise SpecError(name.where, f"functions: unknown generated function {name.text!r}{hint}; this system's "
+                                        f"functions are: {', '.join(valid)}")
+        chosen.add(name.text)
+    if constrained and chosen & set(CONSTRAINED_FUNCTIONS):
+        chosen |= set(CONSTRAINED_FUNCTIONS) | set(CONSTRAINED_NEED)
+    if free_flyer and chosen & ({"forward_dynamics"} | set(CONFIGURATION_FUNCTIONS)):
+        chosen |= set(CONFIGURATION_FUNCTIONS)
+    for name, needs in TEMPLATE_FUNCTIONS_NEED.items():
+        if name in chosen:
+            chosen |= set(needs)
+    return frozenset(chosen)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 from lagrangegen import __version__
@@ -89,3 +90,35 @@ def constraint_facts(equations: Equations) -> dict | None:
             "independent": list(model.independent), "c": len(model.constraints),
             "timed": any(r.residual is not None and r.residual.has(TIME) or r.rest.has(TIME) or
                          any(a.has(TIME) for a in r.row) for r in model.constraints)}
+
+
+def written_facts(equations: Equations, made) -> dict:
+    """Which functions a generated file has (--functions, contract section 7): the routines made
+    (emit.code.routines) and those the templates write from them. Without a selection, all."""
+    from lagrangegen.emit.code import composes_linearize
+    from lagrangegen.emit.functions import CONFIGURATION_FUNCTIONS, CONSTRAINED_FUNCTIONS
+
+    model = equations.model
+    written = {r.name for r in made if not r.function.internal}
+    solving = bool(model.constraints) and equations.wants(*CONSTRAINED_FUNCTIONS)
+    configuration = model.free_flyer is not None and equations.wants(*CONFIGURATION_FUNCTIONS)
+    linearize = composes_linearize(equations, made)
+    written |= (set(CONSTRAINED_FUNCTIONS) if solving else set()) | (set(CONFIGURATION_FUNCTIONS) if configuration
+                                                                      else set()) | ({"linearize"} if linearize else set())
+    order = None if equations.functions is None else sorted(written, key=_table_order(equations))
+    return {"written": written, "solving": solving, "configuration": configuration,
+            "state_derivative": "forward_dynamics" in written,
+            # the header's list of what was asked, in lines, where something was left out, and the
+            # option that regenerates the file
+            "selection": None if order is None else textwrap.wrap(", ".join(order), 88),
+            "functions_option": "" if order is None else " --functions " + ",".join(order)}
+
+
+def _table_order(equations: Equations):
+    from lagrangegen.emit.code import has_identification
+    from lagrangegen.emit.functions import selectable_names
+
+    model = equations.model
+    order = selectable_names(tuple(f.name for f in model.frames), has_identification(equations),
+                             bool(model.constraints), model.free_flyer is not None)
+    return lambda name: order.index(name) if name in order else len(order)

@@ -8,9 +8,9 @@ both and call their functions through the namespace `fn` chosen on entry.
 from __future__ import annotations
 
 from lagrangegen.derive import Equations
-from lagrangegen.emit.code import Assignment, CodeNames, Routine, composes_linearize, routines
+from lagrangegen.emit.code import Assignment, CodeNames, Routine, articulated, composes_linearize, routines
 from lagrangegen.emit.functions import COMPOSED
-from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts
+from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts
 from lagrangegen.emit.printers import PythonPrinter
 from lagrangegen.emit.templating import render
 
@@ -24,7 +24,7 @@ def render_python(equations: Equations) -> str:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.velocities), len(model.inputs)
-    made = routines(equations, names)
+    made = routines(equations, names, factorization_counts=False)  # (numpy solves)
     c = len(model.constraints)
     functions = [_function(r, n, m, c) for r in made if not r.function.internal]
     linearize = ({"doc": COMPOSED["linearize"].python_doc.format(n=n, m=m, n2=2 * n)}
@@ -45,6 +45,7 @@ def render_python(equations: Equations) -> str:
         batch={f: _BATCH.get(f, f"np.{f}") for f in called},
         uses_math=any(_ONE_STATE.get(f, "math.").startswith("math.") for f in called),
         constraints=constraint_facts(equations),
+        **written_facts(equations, made),
     )
 
 
@@ -76,6 +77,7 @@ def _function(routine: Routine, n: int, m: int, c: int = 0) -> dict:
         "optional_inputs": optional_inputs,
         "doc": declared.python_doc.format(n=n, m=m, n2=2 * n, c=c),
         "solves": declared.solves,
+        "articulated": articulated(routine),
         "scalars": declared.scalars,
         "arguments": list(routine.arguments),
         "inputs": routine.inputs,

@@ -243,6 +243,8 @@ class Spec:
     independent: tuple[Name, ...] = ()  # the coordinates the reduced equations keep (`independent:`)
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX), from the `latex:` key
     frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
+    # the `functions:` key: the generated functions to write (emit/functions.py::selected); None: all
+    functions: tuple[Name, ...] | None = None
 
     @property
     def is_planar(self) -> bool:
@@ -284,7 +286,7 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
     "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex", "frames",
-    "constraints", "independent",
+    "constraints", "independent", "functions",
 )
 
 
@@ -565,6 +567,7 @@ class _Reader:
         spec = replace(spec, frames=self.frames(top["frames"])) if "frames" in top else spec
         spec = with_free_flyer(spec)
         spec = self.with_constraints(top, spec)
+        spec = self.with_functions(top, spec)
         self.check_unique(spec)
         self.check_frames(spec)
         return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
@@ -581,6 +584,16 @@ class _Reader:
                                                    for item in self.sequence(top["independent"], "independent")))
         self.check_constraints(spec)
         return spec
+
+    def with_functions(self, top: dict, spec: Spec) -> Spec:
+        """The description's `functions:` (contract section 7): names of generated functions, which
+        are checked against the system's own once its frames are known (emit.functions.selected)."""
+        if "functions" not in top:
+            return spec
+        items = self.sequence(top["functions"], "functions")
+        if not items:
+            self.fail(top["functions"], "functions: list at least one generated function (leave the key out for all)")
+        return replace(spec, functions=tuple(self.name_reference(item, "functions") for item in items))
 
     def frames(self, node: yaml.Node) -> tuple[FrameSpec, ...]:
         """`frames: {tool: {body: link7, position: [0, 0, 0.1], rotation: ...}}`."""
