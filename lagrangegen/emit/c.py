@@ -17,6 +17,8 @@ def render_c(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     made = routines(equations, names)
+    written = written_facts(equations, made)
+    solves = any(r.function.solves and not articulated(r) for r in made)  # D factored, then solved
     context = dict(
         header_facts(equations),
         prefix=model.name,
@@ -28,12 +30,11 @@ def render_c(equations: Equations) -> dict[str, str]:
                     for p in model.parameters],
         functions=[_function(r) for r in made],
         # the factorization's helpers, written where something calls them
-        solves=any(r.function.solves and not articulated(r) for r in made),
-        factorizes=(any(r.function.solves and not articulated(r) for r in made) or composes_linearize(equations, made)
-                    or bool(model.constraints)),
+        solves=solves,
+        factorizes=solves or composes_linearize(equations, made) or written["solving"],
         linearize={"doc": COMPOSED["linearize"].c_doc} if composes_linearize(equations, made) else None,
         constraints=constraint_facts(equations),
-        **written_facts(equations, made),
+        **written,
         **_elimination(coordinate_parents(equations)),
         field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
         shielded=names.shielded,
