@@ -1,7 +1,7 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
-                             [--floating]
+                             [--floating] [--general]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -36,7 +36,12 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
   8. floating base (`--floating`: this section alone): Solo12, ANYmal, HyQ and the Talos humanoid
      on a free-flyer: `derive --format c` end to end, gcc -O2's time, and the generated C per call
      of D + nonlinear_effects, forward_dynamics and centroidal_map next to Pinocchio's C++ crba +
-     nonLinearEffects, aba and computeCentroidalMap (g++ -O2), on the same models and states.
+     nonLinearEffects, aba and computeCentroidalMap (g++ -O2), on the same models and states;
+  9. general chains (`--general`: this section alone): DH chains of 12 and 30 joints with twists
+     of any angle, motors and full inertias: `derive --format c` end to end with all functions and
+     with --functions D,C,G,DCG,forward_dynamics, gcc's time, and the C per call of D + C + G and
+     forward dynamics (which says whether the articulated-body recursion was taken) next to
+     Pinocchio's C++.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -531,11 +536,15 @@ def main() -> None:
                         help="only section 7 (constrained mechanisms; builds Pinocchio's C++ constraintDynamics)")
     parser.add_argument("--floating", action="store_true",
                         help="only section 8 (robots on a free-flyer; builds Pinocchio's C++ crba, aba, centroidal map)")
+    parser.add_argument("--general", action="store_true",
+                        help="only section 9 (general chains of 12 and 30 joints; builds Pinocchio's C++ crba, aba)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
         return reference_derivation(*options.reference)
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
+    if options.general:
+        return general_chains(work, options.quick)
     if options.constraints:
         return constrained(work, options.quick)
     if options.floating:
@@ -747,6 +756,51 @@ def floating(work: Path, quick: bool) -> None:
               flush=True)
     print("(64 random states, unit quaternions; derive C: a new process, --no-cache; gcc: -O2 of NAME.c and the "
           "harness; Pinocchio's C++ g++ -O2, its model from its own URDF parser with a JointModelFreeFlyer)")
+
+
+def general_chains(work: Path, quick: bool) -> None:
+    """Section 9: general serial chains (twists of any angle, revolute and prismatic joints, full
+    inertias, motors; examples.random_chain_description(general=True)): derive --format c end to
+    end with all functions and with --functions D,C,G,DCG,forward_dynamics, gcc -O2's time of the
+    latter, and its C per call (D + C + G, forward dynamics: by the articulated-body algorithm
+    where it counts fewer operations) next to Pinocchio's C++ crba + Coriolis + gravity and aba."""
+    print("== 9. General chains: derive --format c (all / selected functions), gcc -O2, C per call vs "
+          "Pinocchio C++ ==")
+    print(f"{'chain':8} {'all [s]':>8} {'[MiB]':>6} {'selected [s]':>12} {'gcc [s]':>8} {'fwd by':>11}"
+          f" {'D+C+G [us]':>10} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8} {'D+C+G/pin':>9} {'fwd/aba':>8}")
+    from lagrangegen.derive import derive_for_code
+    from lagrangegen.emit.code import CodeNames, articulated, routines
+    from lagrangegen.spec import load_spec
+    from lagrangegen.spec.schema import Name
+    cpp, built = build_pinocchio_timing(work), None
+    for joints in (12,) if quick else (12, 30):
+        folder = work / f"general{joints}"
+        folder.mkdir()
+        path = folder / f"general{joints}.yaml"
+        path.write_text(random_chain_description(joints, "dh", links=joints, general=True)
+                        .replace("name: random_chain", f"name: general{joints}"))
+        everything, peak = our_derivation(path, work / f"general{joints}_all", 600)
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "from lagrangegen.launch import main; main()", "derive", str(path),
+                        "--format", "c", "--output", str(folder) + "/", "--no-cache", "--functions",
+                        "D,C,G,DCG,forward_dynamics"], check=True)
+        selected = time.perf_counter() - start
+        equations = derive_for_code(load_spec(path), functions=(Name("forward_dynamics", None),))
+        method = "recursion" if any(articulated(r) for r in routines(equations, CodeNames(equations))) else "factored D"
+        write_states(folder / "states.txt", joints)
+        repeat = 20 if quick else 200
+        times = c_call_times(path.stem, folder, folder / "states.txt", repeat, 600)
+        if built is None:
+            built = built_pinocchio_timing(cpp)
+        pin_times = (None, None)
+        if built is not None:
+            write_pinocchio_model(pinocchio_reference(path), folder / "model.txt")
+            pin_times = _pinocchio_times(built, folder / "model.txt", folder / "states.txt", repeat)[:2]
+        us = lambda x: (x or float("nan")) * 1e6
+        print(f"{joints:8} {seconds(everything, 600):>8} {peak or float('nan'):6.0f} {selected:12.1f} {times[3]:8.1f}"
+              f" {method:>11} {us(times[0]):10.3f} {us(times[1]):9.3f} {us(pin_times[0]):10.3f} {us(pin_times[1]):8.3f}"
+              f" {ratio(times[0], pin_times[0]):>9} {ratio(times[1], pin_times[1]):>8}", flush=True)
+    print("(64 random states; derive: a new process, --no-cache; Pinocchio's model built from the DH table)")
 
 
 def _states_on_the_constraints(module, label: str, count: int) -> list:

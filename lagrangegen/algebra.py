@@ -117,18 +117,53 @@ def cse(expressions) -> tuple[list[tuple], list]:
     hidden = {s: E.Symbol("@" + s.name) for s in clashing}
     if hidden:
         expressions = [e.xreplace(hidden) for e in expressions]
-    pairs, reduced = E.cse(expressions)
-    # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
-    known = {v: k for k, v in hidden.items()}
-    kept = []
-    for temporary, value in pairs:
-        value = replaced(value, known)
-        if value.is_Number or value.is_Symbol:
-            known[temporary] = value
-        else:
-            known[temporary] = E.Symbol(f"cse#{len(kept)}")
-            kept.append((known[temporary], value))
-    return kept, [replaced(e, known) for e in reduced]
+    kept, reduced = [], []
+    by_value: dict = {}  # a value already computed, by an earlier window: its temporary
+    if len(expressions) > CSE_WINDOW:  # every sin and cos once, whichever windows call it
+        calls = _trigonometric_calls(expressions)
+        for call in calls:
+            by_value[call] = E.Symbol(f"cse#{len(kept)}")
+            kept.append((by_value[call], call))
+        arguments = {s for call in calls for s in call.free_symbols}  # (most tape entries have none of these)
+        expressions = [e.xreplace(by_value) if not arguments.isdisjoint(e.free_symbols) else e for e in expressions]
+    for start in range(0, len(expressions), CSE_WINDOW):
+        pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
+        # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
+        known = {v: k for k, v in hidden.items()}
+        for temporary, value in pairs:
+            value = replaced(value, known)
+            if value.is_Number or value.is_Symbol:
+                known[temporary] = value
+            elif value in by_value:
+                known[temporary] = by_value[value]
+            else:
+                known[temporary] = by_value[value] = E.Symbol(f"cse#{len(kept)}")
+                kept.append((known[temporary], value))
+        reduced.extend(replaced(e, known) for e in window)
+    return kept, reduced
+
+
+# The engine's CSE takes time growing like N^1.7 in the expressions it is given (a general
+# 20-joint chain's derivatives: 7,076 expressions, 3.8 s; an eighth of them 0.14 s): more are
+# taken in windows of this many, in order (the recursions' tape is in order of computation, and
+# its sharing is mostly between neighbours), a value an earlier window computed reused by name.
+# A general 30-joint chain's derivatives: 30 s instead of 65 s, for 4 % more operations.
+CSE_WINDOW = 4000
+
+
+def _trigonometric_calls(expressions) -> list:
+    """The distinct sin and cos calls in the expressions, each shared subtree visited once."""
+    seen, found, pending = set(), [], list(expressions)
+    while pending:
+        node = pending.pop()
+        if node in seen or not node.args:
+            continue
+        seen.add(node)
+        if type(node).__name__ in ("sin", "cos"):
+            found.append(node)
+        pending.extend(node.args)
+    return sorted(found, key=str)
+
 
 
 def replaced(expr, values: dict):

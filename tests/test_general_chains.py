@@ -10,7 +10,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import code_equations_of, require_tool
+from conftest import require_tool
 from generated import CModel, close, import_python
 from lagrangegen.derive import derive_for_code
 from lagrangegen.emit.code import CodeNames, articulated, routines
@@ -38,7 +38,10 @@ def random_states(rng, n: int):
 def test_a_general_chain_agrees_with_pinocchio(seed, joints, tmp_path):
     """D, C, G, inverse and forward dynamics and the last link's frame, Jacobian and J' q'."""
     path = general_chain(tmp_path, seed, joints)
-    ours = import_python(code_equations_of(path), tmp_path)
+    link = f"link{joints}"
+    asked = ("D", "C", "G", "forward_dynamics", "inverse_dynamics", f"frame_{link}", f"jacobian_{link}",
+             f"jacobian_dot_qd_{link}")  # (the regressor and derivatives are other tests')
+    ours = import_python(derive_for_code(load_spec(path), functions=tuple(Name(f, None) for f in asked)), tmp_path)
     model = pinocchio_model(path)
     data = model.createData()
     rng = np.random.default_rng(seed)
@@ -52,7 +55,6 @@ def test_a_general_chain_agrees_with_pinocchio(seed, joints, tmp_path):
         assert close(ours.forward_dynamics(q, v, tau), pin.aba(model, data, q, v, tau), 1e-8)
         a = rng.uniform(-1, 1, joints)
         assert close(ours.inverse_dynamics(q, v, a), pin.rnea(model, data, q, v, a))
-        link = f"link{joints}"
         position, rotation = getattr(ours, f"frame_{link}")(q)
         J, velocity_rate = getattr(ours, f"jacobian_{link}")(q), getattr(ours, f"jacobian_dot_qd_{link}")(q, v)
         reference = pinocchio_frame(model, data, q, v, link)

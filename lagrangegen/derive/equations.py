@@ -26,9 +26,9 @@ import sympy as sp
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
 from lagrangegen.derive.articulated import applies, articulated_accelerations
 from lagrangegen.derive.regressor import regressor, sampled_base_parameters
-from lagrangegen.emit.functions import REGRESSOR_NAMES, frame_functions, wants
 from lagrangegen.derive.spatial import (as_is, centroidal_quantities, composite_inertia_matrix, frame_kinematics,
-                                        inertia_and_christoffel_matrices, newton_euler_forces)
+                                        inertia_and_christoffel_matrices, kinetic_energy, newton_euler_forces)
+from lagrangegen.emit.functions import REGRESSOR_NAMES, frame_functions, wants
 from lagrangegen.model.kinematics import as_built, cross
 from lagrangegen.model.namespace import rate_symbol
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
@@ -62,6 +62,9 @@ class EngineMatrices:
     # (q'', pivots) by the articulated-body algorithm (derive.articulated), in the model's input
     # symbols, where it applies; else None
     articulated: tuple | None = None
+    # the kinetic energy by the recursion where the recursions apply (derive.spatial.kinetic_energy),
+    # else None (code takes q'^T D q' / 2)
+    kinetic: object = None
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
     labels: tuple = ()  # (symbol, label): what an intermediate is, where the recursion said (Tape.labels)
 
@@ -151,7 +154,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
         G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
     if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
-        extra_C = coriolis_matrix(extra_inertia, q, qd)  # of the description's own kinetic terms
+        extra_C = coriolis_matrix(extra_inertia, q, qd) if model.extra_kinetic != 0 else E.zeros(n, n)  # of the description's own kinetic terms
         extra = extra_C * E.Matrix(qd)
         links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n, keep)
         C = links_C + extra_C
@@ -174,7 +177,8 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
             B[k, j] = form(on.diff(q[k]) if on is not None else given.column[k])
     qdd = [to_engine(rate_symbol(v)) for v in model.velocities]
     # the forces of the description's own kinetic terms, D_own q'' + C_own q'
-    own_kinetic = extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
+    own_kinetic = (extra_inertia * E.Matrix(qdd) + coriolis_matrix(extra_inertia, q, qd) * E.Matrix(qd)
+                   if model.extra_kinetic != 0 else E.zeros(n, 1))
     inverse = None
     if chain is not None:  # the links' D q'' + C q' (+ G) in one pass; motors, kinetic terms, springs beside
         motors = E.Matrix([sum((j.armature for j in chain if j.index == k), E.Integer(0)) * qdd[k] for k in range(n)])
@@ -201,10 +205,13 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
         inputs = B * E.Matrix([to_engine(i.symbol) for i in model.inputs]) if m else E.zeros(n, 1)
         applied = inputs - F - (G if model.chain_gravity is None else E.zeros(n, 1))
         articulated = articulated_accelerations(chain, qd, n, applied, model.chain_gravity, keep)
+    kinetic = None
+    if chain is not None and wanted("energy"):
+        kinetic = kinetic_energy(chain, qd, keep) + to_engine(model.extra_kinetic)
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, centroidal,
-                                           articulated, intermediates, labels), functions=functions)
+                                           articulated, kinetic, intermediates, labels), functions=functions)
 
 
 def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:

@@ -182,6 +182,24 @@ def joint_kinematics(joints: tuple[Joint, ...], qd, gravity=None, keep=as_is, qd
     return velocities, accelerations
 
 
+def kinetic_energy(joints: tuple[Joint, ...], qd, keep=as_is):
+    """T of the tree's links and motors: 1/2 sum of s . (I s) over the links' twists s in their
+    own axes, and 1/2 J_m q'^2 of each motor: O(n), where q'^T D q' / 2 takes O(n^2)."""
+    parents = tree_parents(joints)
+    velocities, total = [], E.Integer(0)
+    zero = (E.zeros(3, 1), E.zeros(3, 1))
+    for k, joint in enumerate(joints):
+        velocity = _twist_in_link(velocities[parents[k]] if parents[k] >= 0 else zero, joint)
+        if joint.index is not None:
+            velocity = _added(velocity, relative_twist(joint, qd))
+        velocity = keep(velocity)
+        velocities.append(velocity)
+        total += _pair(velocity, _inertia_times(joint.inertia, *velocity)) / 2
+        if joint.index is not None and joint.armature != 0:
+            total += joint.armature * qd[joint.index] ** 2 / 2
+    return total
+
+
 def joint_motions(joints: tuple[Joint, ...], keep=as_is) -> list[list]:
     """Per link: [(coordinate, the twist of that coordinate's joint per unit rate, in this link's
     axes)] for the joints from the base to it (the columns of its body Jacobian)."""

@@ -284,7 +284,7 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
     # per function anyway, between this formulation and the other)
     tau = equations.engine.inverse_dynamics if equations.engine.inverse_dynamics is not None else D * qdd + bias + F
     qd = E.Matrix([to_engine(v) for v in model.velocities])
-    kinetic = (qd.T * D * qd)[0, 0] / 2
+    kinetic = equations.engine.kinetic if equations.engine.kinetic is not None else (qd.T * D * qd)[0, 0] / 2
     outputs = {
         "D": {"D": D},
         "C": {"C": C},

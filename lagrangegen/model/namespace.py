@@ -126,12 +126,15 @@ class SymbolTable:
         """Positions and kinetic terms are differentiated by the coordinates: abs and sign of an
         expression that moves with them have no derivative there (the engine would leave it
         unevaluated, and no code could be printed)."""
-        for x in value.free_symbols & set(self.coordinates):  # 0**x: its derivative is 0**x log(0)
-            if sp.diff(value, x).has(sp.zoo, sp.nan):
+        # 0**x: its derivative is 0**x log(0); by the engine (sympy's diff of a long sum took 37 s
+        # for the 64 positions of a planar arm in absolute angles)
+        engine = to_engine(value)
+        for x in value.free_symbols & set(self.coordinates):
+            derivative = engine.diff(to_engine(x))
+            if derivative.has(E.zoo) or derivative.has(E.nan):
                 raise SpecError(expr.where, f"{what}: its derivative in {x.name} is not finite (as of 0**{x.name}): it "
                                             "cannot be differentiated")
         # (the engine's form too: it writes atan2(x, x) as a sign(x))
-        engine = to_engine(value)
         calls = [(call, type(call).__name__ == "Abs", True) for call in engine.atoms(E.Function)
                  if type(call).__name__ in ("Abs", "sign")]
         for call, is_abs, reduced in [*((c, isinstance(c, sp.Abs), False) for c in value.atoms(sp.Abs, sp.sign)),
