@@ -13,8 +13,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
-from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
+from lagrangegen.algebra import CSE_WINDOW, E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
+from lagrangegen.emit.functions import ALL_RESULTS, CUT_FROM, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derive import Equations
 from lagrangegen.derive.spatial import columns, tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
@@ -58,6 +58,10 @@ class Routine:
     steps: tuple[Assignment | Output, ...]
     shapes: dict[str, tuple[int, ...]]  # per output, in order: (n,) for vectors, (rows, columns) for matrices
     formulation: str  # of the equations it was made from: "expanded" or "recursive"
+    # what a function whose outputs are among this one's is cut from (CUT_FROM): the temporaries
+    # in order, and each output expression as derived -> its value in them
+    replacements: tuple = ()
+    by_expression: dict | None = None
 
     def operation_counts(self) -> tuple[int, int]:
         """(arithmetic operations, function calls) of the code, after CSE."""
@@ -217,6 +221,22 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
     if equations.alternative is not None:
         candidates.append(_plan(equations.alternative, names, identification))
     derived = candidates[0][2]  # the derivatives' intermediates (of the recursive formulation)
+    position = {function.name: k for k, (function, _) in enumerate(candidates[0][1])}
+    made: dict = {}  # (formulation, function name) -> its routine, for the functions cut from it
+
+    def made_from(k: int, formulation, plan):
+        function, outputs = plan[k]
+        if (id(formulation), function.name) not in made:
+            own = derived if formulation is equations else ()
+            source = CUT_FROM.get(function.name)
+            # (cut where its own CSE would run in windows: smaller, its own finds a little more)
+            whole = (made_from(position[source], formulation, plan)
+                     if source in position and equations.wants(source) and plan[position[source]][1] is not None
+                     and _cse_size(outputs, formulation, own) > CSE_WINDOW else None)
+            routine = _cut(function, outputs, whole, formulation, names) if whole is not None else None
+            made[id(formulation), function.name] = routine or _routine(function, outputs, formulation, names, own)
+        return made[id(formulation), function.name]
+
     chosen = []
     for k, (function, _) in enumerate(candidates[0][1]):
         if function.composed:
@@ -229,7 +249,7 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
                 continue  # not derived in this formulation (the regressor: in the recursive one)
             if options and unshared_operations(plan[k][1]) * CSE_KEEPS_AT_LEAST > min(o[0] for o in options):
                 continue  # cannot be cheaper: not worth its CSE
-            routine = _routine(function, plan[k][1], formulation, names, derived if formulation is equations else ())
+            routine = made_from(k, formulation, plan)
             solving = factorization_operations(coordinate_parents(equations)) if function.solves else 0
             options.append((sum(routine.operation_counts()) + solving * factorization_counts,
                             routine.formulation != "expanded", routine))
@@ -499,9 +519,7 @@ def _column_major(output: Output, shapes: dict) -> tuple:
 
 
 def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames, derived=()) -> Routine:
-    name, arguments = function.name, function.arguments
-    model = equations.model
-    recursive = equations.formulation == "recursive"
+    """The routine of a function's outputs ({key: engine matrix}) by a CSE of its own."""
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
     flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
     expressions = [e for entries in flat.values() for _, e in entries]
@@ -516,6 +534,39 @@ def _routine(function: GeneratedFunction, outputs, equations: Equations, names: 
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
     places = [(key, k) for key, entries in flat.items() for k, _ in entries]
     outputs = [Output(key, k, e) for (key, k), e in zip(places, reduced)]
+    derived_entries = [e for entries in flat.values() for _, e in entries]
+    return _assembled(function, shapes, outputs, replacements, equations, names,
+                      dict(zip(derived_entries, reduced)))
+
+
+def _cse_size(outputs, equations: Equations, derived=()) -> int:
+    """How many expressions the CSE of these outputs would take: their entries and intermediates."""
+    expressions = [e for matrix in outputs.values() for e in matrix if e != 0]
+    return len(expressions) + len(needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))[0])
+
+
+def _cut(function: GeneratedFunction, outputs, whole: Routine, equations: Equations, names: CodeNames):
+    """The routine of a function whose every output entry is one of `whole`'s (CUT_FROM), made
+    from whole's CSE: only the temporaries its own entries need; None where an entry is not
+    among whole's."""
+    shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
+    found = []
+    for key, matrix in outputs.items():
+        for k, e in enumerate(matrix):
+            if e != 0:
+                if e not in whole.by_expression:
+                    return None
+                found.append(Output(key, k, whole.by_expression[e]))
+    return _assembled(function, shapes, found, list(whole.replacements), equations, names, None)
+
+
+def _assembled(function: GeneratedFunction, shapes: dict, outputs: list, replacements, equations: Equations,
+               names: CodeNames, by_expression: dict | None) -> Routine:
+    """The routine of these outputs (in the temporaries `replacements`): its steps in order of
+    need, and the arguments' entries and parameters it reads."""
+    name, arguments = function.name, function.arguments
+    model = equations.model
+    recursive = equations.formulation == "recursive"
     # The recursions build composites from the last link to the first, and matrices column by
     # column (a joint's composite carried to every ancestor, a coordinate's derivative through the
     # tape, a parameter's column of Y): written last column first, last entry first, the values of
@@ -534,4 +585,5 @@ def _routine(function: GeneratedFunction, outputs, equations: Equations, names: 
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
-    return Routine(function, name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation)
+    return Routine(function, name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation,
+                   tuple(replacements), by_expression)

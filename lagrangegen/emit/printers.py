@@ -39,6 +39,18 @@ def double_of(number) -> float:
     """The correctly rounded double of an engine number. SymEngine's own float() of a rational
     whose numerator and denominator exceed a double is NaN (1.0 in value), so rationals go
     through Python's exact Fraction. A value a double cannot hold is an error, never inf."""
+    found = _DOUBLES.get(number)
+    if found is None:
+        found = _DOUBLES[number] = _double(number)
+        if len(_DOUBLES) > 100_000:  # (a bound on the memo: the printers ask for the same few numbers)
+            _DOUBLES.clear()
+    return found
+
+
+_DOUBLES: dict = {}
+
+
+def _double(number) -> float:
     if type(number).__name__ in UNDEFINED_KINDS:
         raise undefined_error(type(number).__name__)
     try:
@@ -106,9 +118,10 @@ class _Printer:
 
     def add(self, expr) -> tuple[str, int]:
         parts = []
-        ordered = [t for t in expr.args if not _negative(t)] + [t for t in expr.args if _negative(t)]
-        for index, term in enumerate(ordered):
-            if _negative(term):
+        signs = [(term, _negative(term)) for term in expr.args]  # (each term's sign found once)
+        ordered = [(t, False) for t, minus in signs if not minus] + [(t, True) for t, minus in signs if minus]
+        for index, (term, minus) in enumerate(ordered):
+            if minus:
                 text = self._wrap(-term, _ADD + 1)
                 parts.append(f"- {text}" if index else f"-{text}")
             else:
