@@ -1,7 +1,7 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
-                             [--floating] [--general]
+                             [--floating] [--general] [--codegen]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -41,7 +41,12 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      of any angle, motors and full inertias: `derive --format c` end to end with all functions and
      with --functions D,C,G,DCG,forward_dynamics, gcc's time, and the C per call of D + C + G and
      forward dynamics (which says whether the articulated-body recursion was taken) next to
-     Pinocchio's C++.
+     Pinocchio's C++;
+ 10. against Pinocchio's own code generation (`--codegen`: this section alone; minutes and
+     gigabytes of g++): the UR5, the Panda and the xArm7 (7 joints) of example-robot-data, their
+     URDFs without <dynamics> and <mimic>: our C's inverse dynamics, D and forward dynamics next to
+     CppADCodeGen's rnea, crba and aba (Pinocchio's CodeGenRNEA, CodeGenCRBA, CodeGenABA), both
+     compiled gcc -O2 (Pinocchio's default is -Ofast), on the same models and states.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -345,6 +350,29 @@ FLOATING = [("solo12", "solo_description/robots/solo12.urdf"),
             ("anymal", "anymal_b_simple_description/robots/anymal.urdf"),
             ("hyq", "hyq_description/robots/hyq_no_sensors.urdf"), ("talos", "talos_data/robots/talos_reduced.urdf")]
 
+# Section 10: inverse dynamics, D and forward dynamics per call, as Pinocchio's generated code
+# computes rnea, crba and aba (a = the next state's v; u = 0).
+CODEGEN_HARNESS = HARNESS_START + """
+    static double tau[{NAME}_NV], D[{NAME}_NV * {NAME}_NV], qdd[{NAME}_NV];
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_inverse_dynamics(q[s], qd[s], qd[(s + 1) % count], &p, tau); sink += tau[0]; }}
+    double t1 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_D(q[s], &p, D); sink += D[0]; }}
+    double t2 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {name}_forward_dynamics(q[s], qd[s], u, &p, qdd); sink += qdd[0]; }}
+    double t3 = now(), calls = (double)repeat * count;
+    printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
+    return 0;
+}}
+"""
+# Section 10's robots: URDFs without <dynamics> (rnea computes no friction) nor <mimic> (its
+# generated code would take the mimicked joints as joints of their own, and so do we here).
+CODEGEN_ROBOTS = [("ur5", "ur_description/urdf/ur5_robot.urdf"), ("panda", "panda_description/urdf/panda.urdf"),
+                  ("xarm7", "xarm_description/urdf/xarm7.urdf")]
+
 # Section 6: inverse dynamics, the regressor and linearize, per call (qdd of a state: the next
 # state's qd, as the Pinocchio timing takes it).
 IDENTIFICATION_HARNESS = HARNESS_START + """
@@ -538,6 +566,8 @@ def main() -> None:
                         help="only section 8 (robots on a free-flyer; builds Pinocchio's C++ crba, aba, centroidal map)")
     parser.add_argument("--general", action="store_true",
                         help="only section 9 (general chains of 12 and 30 joints; builds Pinocchio's C++ crba, aba)")
+    parser.add_argument("--codegen", action="store_true",
+                        help="only section 10 (against Pinocchio's generated code; minutes and gigabytes of g++)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
@@ -545,6 +575,8 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
     if options.general:
         return general_chains(work, options.quick)
+    if options.codegen:
+        return against_generated_code(work, options.quick)
     if options.constraints:
         return constrained(work, options.quick)
     if options.floating:
@@ -801,6 +833,47 @@ def general_chains(work: Path, quick: bool) -> None:
               f" {method:>11} {us(times[0]):10.3f} {us(times[1]):9.3f} {us(pin_times[0]):10.3f} {us(pin_times[1]):8.3f}"
               f" {ratio(times[0], pin_times[0]):>9} {ratio(times[1], pin_times[1]):>8}", flush=True)
     print("(64 random states; derive: a new process, --no-cache; Pinocchio's model built from the DH table)")
+
+
+def against_generated_code(work: Path, quick: bool) -> None:
+    """Section 10: our C's inverse dynamics, D and forward dynamics next to Pinocchio's own code
+    generation (CppADCodeGen: CodeGenRNEA, CodeGenCRBA, CodeGenABA; `pip install cmeel-cppad
+    cmeel-cppadcodegen`), its libraries compiled gcc -O2 as ours, on the same models and states."""
+    import pinocchio as pin
+    print("== 10. Against Pinocchio's generated code (CppADCodeGen), both gcc -O2 ==")
+    print(f"{'robot':6} {'nv':>3} {'ID [us]':>8} {'D [us]':>7} {'fwd [us]':>8} {'cg rnea':>8} {'cg crba':>8}"
+          f" {'cg aba':>7} {'ID/rnea':>8} {'D/crba':>7} {'fwd/aba':>8} {'cg build [s]':>12}")
+    robots = robots_folder()
+    if robots is None:
+        return print("(example-robot-data is not installed)")
+    binary = work / "pinocchio_codegen"
+    build = _pinocchio_build("pinocchio_codegen.cpp", binary, False)
+    built = built_pinocchio_timing(None if build is None else (build, binary))
+    if built is None:
+        return print("(Pinocchio's code generation did not build: pip install pin cmeel-eigen cmeel-cppad "
+                     "cmeel-cppadcodegen)")
+    for label, robot in CODEGEN_ROBOTS[:1] if quick else CODEGEN_ROBOTS:
+        folder = work / f"{label}_codegen"
+        folder.mkdir()
+        urdf = folder / f"{label}.urdf"
+        text = re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text())
+        urdf.write_text(right_angles_written_out(re.sub(r"<dynamics[^>]*/>", "", text)))
+        our_derivation(urdf, folder, 600)
+        name = next(folder.glob("*.h")).stem
+        model = pin.buildModelFromUrdf(str(urdf))
+        write_states(folder / "states.txt", model.nq)
+        repeat = 20 if quick else 1000 // 64 + 1  # (about 1000 states, as the issue measured)
+        (ours_id, ours_d, ours_fwd), _ = harness_times(CODEGEN_HARNESS, name, folder, folder / "states.txt", repeat, 600)
+        write_pinocchio_model(model, folder / "model.txt")
+        out = subprocess.run([str(built), str(folder / "model.txt"), str(folder / "states.txt"), str(repeat)],
+                             capture_output=True, text=True, check=True, cwd=folder).stdout.split()
+        rnea, crba, aba, build_seconds = (float(x) for x in out[:4])
+        us = lambda x: x * 1e6
+        print(f"{label:6} {model.nv:3} {us(ours_id):8.3f} {us(ours_d):7.3f} {us(ours_fwd):8.3f} {us(rnea):8.3f}"
+              f" {us(crba):8.3f} {us(aba):7.3f} {ratio(ours_id, rnea):>8} {ratio(ours_d, crba):>7}"
+              f" {ratio(ours_fwd, aba):>8} {build_seconds:12.1f}", flush=True)
+    print("(64 random states, each ~16 times; Pinocchio's side through its evalFunction, which copies the "
+          "arguments into one vector; the model from its own URDF parser, as our model file writes it)")
 
 
 def _states_on_the_constraints(module, label: str, count: int) -> list:

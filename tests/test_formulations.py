@@ -44,18 +44,27 @@ def test_recursive_formulation_differs_in_form():
 
 
 def cheapest_per_function(equations):
-    """For each generated function: (operations of the one code made, of each formulation's)."""
-    from lagrangegen.emit.code import CodeNames, _plan, _routine, routines
+    """For each generated function: (operations of the one code made, of each formulation's; a
+    solving function's with D's factorization counted, and by the articulated-body recursion)."""
+    from lagrangegen.emit.code import (CodeNames, _plan, _routine, articulated, coordinate_parents,
+                                       factorization_operations, has_identification, routines)
     names = CodeNames(equations)
-    made = {r.name: sum(r.operation_counts()) for r in routines(equations, names)}
+    solving = factorization_operations(coordinate_parents(equations))
+    made = {r.name: sum(r.operation_counts()) + (solving if r.function.solves and not articulated(r) else 0)
+            for r in routines(equations, names)}
     each: dict = {}
     for candidate in [equations, equations.alternative]:
         if candidate is not None:
-            _, plan, derived = _plan(candidate, names, equations.engine.regressor is not None)
+            _, plan, derived = _plan(candidate, names, has_identification(equations))
             for function, outputs in plan:
                 if outputs is not None:  # (the regressor and derivatives: the recursive formulation's)
                     routine = _routine(function, outputs, candidate, names, derived if candidate is equations else ())
-                    each.setdefault(function.name, []).append(sum(routine.operation_counts()))
+                    each.setdefault(function.name, []).append(sum(routine.operation_counts())
+                                                              + (solving if function.solves else 0))
+                    if function.solves and candidate is equations and equations.engine.articulated is not None:
+                        qdd, pivots = equations.engine.articulated
+                        by_recursion = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names)
+                        each[function.name].append(sum(by_recursion.operation_counts()))
     return {name: (made[name], each[name]) for name in made}
 
 
