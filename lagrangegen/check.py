@@ -172,6 +172,9 @@ class _Values:
     friction: np.ndarray
 
 
+BATCH = 1024  # states evaluated at once by _Numeric.at
+
+
 class _Numeric:
     """The equations, and the energies they come from, as one numeric program (numeric.Program)
     at fixed parameters, evaluated at many states at once."""
@@ -189,7 +192,9 @@ class _Numeric:
         """The values at the states q[p], qd[p] (P x NQ, P x NV; v = 0 if not given)."""
         q = np.atleast_2d(q)
         qd = np.zeros((len(q), self.n)) if qd is None else np.atleast_2d(qd)
-        out = self.program(np.concatenate([q, qd], axis=1).T).T  # P x outputs
+        points = np.concatenate([q, qd], axis=1)
+        # in batches: every intermediate is an array over the states, all alive until the end
+        out = np.concatenate([self.program(points[k:k + BATCH].T).T for k in range(0, len(points), BATCH)])
         n, m, P = self.n, self.m, len(q)
         sizes = [n * n, n * n, n, n, n * m, 1, 1, n]
         parts = np.split(out, np.cumsum(sizes)[:-1], axis=1)
@@ -212,13 +217,17 @@ class _Numeric:
     def gradients(self, q, qd):
         """(dV/dq, dR/dq' (P x n each), [dD/dq_i] (n of P x n x n)) by central differences; for a
         free-flyer, along each velocity's direction of motion (q' = W e_i: X_i V, X_i D)."""
-        grad_V, grad_R, dD = [], [], []
+        positions, rates = [], []  # per direction: ahead and behind in q, then in q' (one evaluation of all)
         for e in STEP * np.eye(self.n):
             along = self.rate(q, np.broadcast_to(e, (len(q), self.n)))
-            ahead, behind = self.at(q + along, qd), self.at(q - along, qd)
-            grad_V.append((ahead.V - behind.V) / (2 * STEP))
-            dD.append((ahead.D - behind.D) / (2 * STEP))
-            grad_R.append((self.at(q, qd + e).R - self.at(q, qd - e).R) / (2 * STEP))
+            positions += [q + along, q - along, q, q]
+            rates += [qd, qd, qd + e, qd - e]
+        values = self.at(np.concatenate(positions), np.concatenate(rates))
+        P = len(q)
+        part = lambda array, i, k: array[(4 * i + k) * P:(4 * i + k + 1) * P]
+        grad_V = [(part(values.V, i, 0) - part(values.V, i, 1)) / (2 * STEP) for i in range(self.n)]
+        dD = [(part(values.D, i, 0) - part(values.D, i, 1)) / (2 * STEP) for i in range(self.n)]
+        grad_R = [(part(values.R, i, 2) - part(values.R, i, 3)) / (2 * STEP) for i in range(self.n)]
         return np.stack(grad_V, axis=1), np.stack(grad_R, axis=1), dD
 
     def euler_lagrange(self, q, qd, qdd):

@@ -8,41 +8,35 @@ after one common subexpression elimination, every value an array over the states
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
-import sympy as sp
-from sympy.printing.numpy import NumPyPrinter
 
 from lagrangegen.algebra import cse, needed_intermediates, replaced, to_engine
+from lagrangegen.emit.printers import PythonPrinter
+from lagrangegen.errors import SpecError
 
 
-class _Printer(NumPyPrinter):
-    """numpy's printer with our own names for the symbols, and every number as a double (a
-    Python fraction of big integers would be converted at run time, or overflow)."""
+class _EnginePrinter(PythonPrinter):
+    """The generated Python's printer (emit.printers: it prints engine expressions as they are,
+    where converting them to sympy and printing them so took most of a 20-joint chain's check),
+    with our own names for the symbols, its functions from numpy, and a number beyond a double's
+    range as NaN (a finding, as any value that is not finite)."""
 
     def __init__(self, names: dict[str, str]):
-        super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
+        super().__init__()
         self._names = names
 
-    def _print_Symbol(self, symbol):
-        return self._names[symbol.name]
+    def _print(self, expr):
+        if expr.is_Symbol:
+            return self._names[expr.name], 5
+        return super()._print(expr)
 
-    def _print_Rational(self, number):
-        return _double(float(number))
-
-    def _print_Integer(self, number):
-        return str(int(number)) if abs(number) < 2**53 else _double(float(number))
-
-    def _print_Float(self, number):
-        return _double(float(number))
-
-    def _print_ComplexInfinity(self, expr):
-        return "numpy.nan"
-
-    _print_Infinity = _print_NegativeInfinity = _print_NaN = _print_ComplexInfinity
-
-
-def _double(value: float) -> str:
-    return repr(value) if np.isfinite(value) else "numpy.nan"
+    def number(self, expr):
+        try:
+            return super().number(expr)
+        except SpecError:
+            return "numpy.nan", 5
 
 
 class Program:
@@ -56,15 +50,15 @@ class Program:
         needed, inline = needed_intermediates(outputs, [(s, replaced(v, values)) for s, v in intermediates])
         for number, (symbol, _) in enumerate(needed):
             names[symbol.name] = f"t{number}"
-        printer = _Printer(names)
-        lines = [f"    {names[symbol.name]} = {printer.doprint(_sympy(value))}" for symbol, value in needed]
+        printer = _EnginePrinter(names)
+        lines = [f"    {names[symbol.name]} = {printer.doprint(value)}" for symbol, value in needed]
         temporaries, reduced = cse([replaced(e, inline) for e in outputs])
         for number, (symbol, value) in enumerate(temporaries):
             names[symbol.name] = f"c{number}"
-            lines.append(f"    c{number} = {printer.doprint(_sympy(value))}")
-        returned = ", ".join(printer.doprint(_sympy(e)) for e in reduced)
+            lines.append(f"    c{number} = {printer.doprint(value)}")
+        returned = ", ".join(printer.doprint(e) for e in reduced)
         source = "def program(x):\n" + "\n".join(lines) + f"\n    return [{returned}]\n"
-        namespace = {"numpy": np}
+        namespace = {"numpy": np, "fn": _FUNCTIONS}
         exec(compile(source, "<lagrangegen.numeric>", "exec"), namespace)  # code we printed, of no user text
         self._function = namespace["program"]
         self.size = len(outputs)
@@ -82,13 +76,10 @@ class Program:
         return out
 
 
-def _sympy(expr) -> sp.Expr:
-    return sp.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
-
-
 _NUMPY = {"sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan,
           "sinh": np.sinh, "cosh": np.cosh, "tanh": np.tanh, "exp": np.exp, "log": np.log, "Abs": np.abs,
           "sign": np.sign, "atan2": np.arctan2}
+_FUNCTIONS = SimpleNamespace(**_NUMPY, sqrt=np.sqrt)  # what the printed programs call as fn.f
 
 
 def evaluated(expressions, intermediates, values: dict) -> list:

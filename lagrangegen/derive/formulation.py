@@ -45,18 +45,20 @@ def derive_for_code(spec: Spec, step=no_progress, functions=None) -> Equations:
 def derive_for_people(spec: Spec, step=no_progress) -> Equations:
     """The equations that text, LaTeX and `check` read: expanded where that stays readable, else
     recursive (their intermediates on a tape, which the text names)."""
-    return _derived(spec, SHOW_EXPANDED_UP_TO_TERMS, step, both=False)
+    return _derived(spec, SHOW_EXPANDED_UP_TO_TERMS, step, both=False, for_people=True)
 
 
-def _derived(spec: Spec, limit: int | None, step, both: bool, functions=None) -> Equations:
+def _derived(spec: Spec, limit: int | None, step, both: bool, functions=None, for_people: bool = False) -> Equations:
     """The expanded equations where they are affordable and D has at most `limit` terms (`both`:
     with the recursive ones, as `alternative`), else the recursive ones. A chain or tree's bound
     on the expansion comes from its recursive D, before anything is expanded."""
     step("building the model for the recursive formulation")
     recursive_model = build_model(spec, expanded=False)
     model = recursive_model
-    wanted = selected(functions, tuple(f.name for f in model.frames), model.free_flyer is None,
-                      bool(model.constraints), model.free_flyer is not None)
+    # people read D, C, G, F and B: no generated function's own quantities (the regressor, ...)
+    wanted = frozenset() if for_people else selected(functions, tuple(f.name for f in model.frames),
+                                                     model.free_flyer is None, bool(model.constraints),
+                                                     model.free_flyer is not None)
     recursive = None
     if recursive_model.joints is not None or both:
         recursive = derive(recursive_model, step, tape=Tape(), functions=wanted)
