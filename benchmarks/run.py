@@ -862,7 +862,7 @@ def against_generated_code(work: Path, quick: bool) -> None:
         name = next(folder.glob("*.h")).stem
         model = pin.buildModelFromUrdf(str(urdf))
         write_states(folder / "states.txt", model.nq)
-        repeat = 20 if quick else 1000 // 64 + 1  # (about 1000 states, as the issue measured)
+        repeat = 20 if quick else 300  # (19,200 calls: fewer, the clock and the caches weigh)
         (ours_id, ours_d, ours_fwd), _ = harness_times(CODEGEN_HARNESS, name, folder, folder / "states.txt", repeat, 600)
         write_pinocchio_model(model, folder / "model.txt")
         out = subprocess.run([str(built), str(folder / "model.txt"), str(folder / "states.txt"), str(repeat)],
@@ -872,7 +872,7 @@ def against_generated_code(work: Path, quick: bool) -> None:
         print(f"{label:6} {model.nv:3} {us(ours_id):8.3f} {us(ours_d):7.3f} {us(ours_fwd):8.3f} {us(rnea):8.3f}"
               f" {us(crba):8.3f} {us(aba):7.3f} {ratio(ours_id, rnea):>8} {ratio(ours_d, crba):>7}"
               f" {ratio(ours_fwd, aba):>8} {build_seconds:12.1f}", flush=True)
-    print("(64 random states, each ~16 times; Pinocchio's side through its evalFunction, which copies the "
+    print("(64 random states, 300 times each; Pinocchio's side through its evalFunction, which copies the "
           "arguments into one vector; the model from its own URDF parser, as our model file writes it)")
 
 
