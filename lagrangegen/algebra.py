@@ -71,13 +71,16 @@ def undefined_error(kind: str):
                            "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
 
 
-def rebuilt(expressions) -> list:
+def rebuilt(expressions, substitutions=None) -> list:
     """The expressions rebuilt node by node, each shared subexpression once, so that every sum
     and product is flattened. SymEngine's differentiation can leave a sum as a term of another
-    sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py)."""
+    sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py).
+    `substitutions` ({subexpression: replacement}) are made in the same walk: one walk for all
+    the expressions keeps a subtree they share one object (an xreplace per expression would copy
+    it for each, and comparing equal copies walks them whole: exponential in nested rotations)."""
     if not USE_SYMENGINE:
-        return list(expressions)
-    done: dict = {}
+        return [e.xreplace(substitutions) for e in expressions] if substitutions else list(expressions)
+    done: dict = dict(substitutions or {})
     for root in expressions:
         stack = [root]
         while stack:
@@ -124,8 +127,7 @@ def cse(expressions) -> tuple[list[tuple], list]:
         for call in calls:
             by_value[call] = E.Symbol(f"cse#{len(kept)}")
             kept.append((by_value[call], call))
-        arguments = {s for call in calls for s in call.free_symbols}  # (most tape entries have none of these)
-        expressions = [e.xreplace(by_value) if not arguments.isdisjoint(e.free_symbols) else e for e in expressions]
+        expressions = rebuilt(expressions, by_value)
     for start in range(0, len(expressions), CSE_WINDOW):
         pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
         # each temporary renamed where no declared name can be ('#'), each hidden symbol restored

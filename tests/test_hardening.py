@@ -158,13 +158,13 @@ def test_write_errors_on_standard_output():
 
 def _slow_cliffs() -> dict[str, str]:
     parameters = ", ".join(f"a{i}: 0.1" for i in range(18))
-    rotations = ", ".join(f"[{'xyz'[i % 3]}, q{i % 3 + 1}]" for i in range(30))
+    rotations = ", ".join(f"[{'xyz'[i % 3]}, q{i % 3 + 1}]" for i in range(60))
     inputs = "".join(f"  u{i}: {'x' if i % 2 else 'y'}\n" for i in range(20_000))
     return {
         "sin of a sum of 18 parameters": f"name: s\ncoordinates: [x]\nparameters: {{{parameters}}}\n"
                                          f"bodies:\n  b: {{mass: 1, com: [x, 0]}}\n"
                                          f"potential: [\"sin({'+'.join(f'a{i}' for i in range(18))})*x\"]\n",
-        "30 elementary rotations": f"name: r\ncoordinates: [q1, q2, q3]\nbodies:\n  b: {{mass: 1, com: [0, 0, 0], "
+        "60 elementary rotations": f"name: r\ncoordinates: [q1, q2, q3]\nbodies:\n  b: {{mass: 1, com: [0, 0, 0], "
                                    f"rotation: [{rotations}], inertia: [1, 2, 3]}}\n",
         "20,000 inputs": f"name: i\ncoordinates: [x, y]\ninputs:\n{inputs}bodies:\n  b: {{mass: 1, com: [x, y]}}\n",
         "kinetic term (a+b+c+d+e)**64": "name: k\ncoordinates: [x]\nparameters: {a: 1, b: 1, c: 1, d: 1, e: 1}\n"
