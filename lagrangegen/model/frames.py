@@ -19,6 +19,11 @@ from lagrangegen.errors import SpecError
 from lagrangegen.model.kinematics import Frame, angular_jacobian, child_frame, cross, rate, skew
 from lagrangegen.model.namespace import SymbolTable
 from lagrangegen.spec.schema import BodySpec, FrameSpec, Spec
+from lagrangegen.trig import expanded_size
+
+# A frame's entries are put in the trigonometric normal form while their expansion is bounded by
+# this many terms (trig.expanded_size: the Panda's largest has 1,004, the PUMA's 301).
+EXPAND_FRAME_ENTRIES_UP_TO_TERMS = 2_000
 
 
 @dataclass(frozen=True, repr=False)
@@ -105,7 +110,10 @@ def _named(name: str, body: str, frame: Frame | None, given: FrameSpec | None, t
     if frame is None:
         return NamedFrame(name, None, None, None, None, body, point, turn)
     qd = E.Matrix(table.qd)
-    form = table.form
+    sizes: dict = {}
+    # each entry in the normal form where its expansion is bounded, else as built (the UR5's
+    # near-right angles leave 13,478 terms in one: 3 s to expand, for code no shorter)
+    form = lambda e: table.form(e) if expanded_size(e, sizes) <= EXPAND_FRAME_ENTRIES_UP_TO_TERMS else e
     body_linear = frame.linear - skew(point) * frame.angular  # the point's velocity Jacobian, body axes
     w, v = frame.angular * qd, body_linear * qd
     acceleration = frame.linear_rate + cross(frame.angular_rate, point) + cross(w, v)
