@@ -50,8 +50,14 @@ def write_c(equations, folder: Path) -> tuple[Path, Path]:
 class CModel:
     """The generated C, compiled into a shared library and called through ctypes."""
 
-    def __init__(self, equations, folder: Path, extra_flags=()):
-        _, source = write_c(equations, folder)
+    def __init__(self, equations, folder: Path, extra_flags=(), files: dict[str, str] | None = None):
+        """`files`: the C to compile ({name: text}), if not the one render_c writes."""
+        if files is None:
+            _, source = write_c(equations, folder)
+        else:
+            for name, text in files.items():
+                (folder / name).write_text(text)
+            source = folder / f"{equations.model.name}.c"
         # A new file name each time: the loader keeps a loaded library by path, and rewriting a
         # loaded library in place corrupts the process.
         library = folder / f"lib{equations.model.name}_{next(_LIBRARIES)}.so"

@@ -106,3 +106,46 @@ def test_every_function_prints_to_the_same_value_in_python_and_c(write_spec, tmp
     for state, batched in zip(states, batch):
         assert close(c.call("G", [[state]], 1, c.params())[1], [expected(state)])
         assert close(py.G([state]), [expected(state)]) and close(batched, [expected(state)])
+
+
+@pytest.mark.parametrize("path", [SPECS / "puma560.yaml", SPECS / "delta.yaml"], ids=lambda p: p.stem)
+def test_functions_written_in_parts_agree_with_whole_ones(path, tmp_path, monkeypatch):
+    """A long function is written as parts passing values in an array (emit.c.STATEMENTS_PER_PART):
+    with parts of 20 statements, every function compiles warning-free and gives what the whole
+    one gives, forward dynamics' factorization and linearize included."""
+    require_tool("gcc"), require_tool("g++")
+    import lagrangegen.emit.c as emit_c
+    eq = code_equations_of(path)
+    whole = CModel(eq, tmp_path)
+    monkeypatch.setattr(emit_c, "STATEMENTS_PER_PART", 20)
+    files = emit_c.render_c(eq)
+    source = files[f"{eq.model.name}.c"]
+    assert source.count("_part1(") >= 4, "the test's functions are not written in parts"
+    split_folder = tmp_path / "parts"
+    split_folder.mkdir()
+    parts = CModel(eq, split_folder, files=files)
+    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
+        result = subprocess.run([*command, "-c", str(split_folder / f"{eq.model.name}.c"), "-o", str(tmp_path / "x.o")],
+                                capture_output=True, text=True)
+        assert result.returncode == 0 and result.stderr == "", result.stderr
+    n, m = whole.n, whole.m
+    functions = re.findall(rf"^(int|void) {eq.model.name}_(\w+)\((.*?)\)$", source, re.M)
+    called = 0
+    rng = np.random.default_rng(5)
+    sizes = {"D": n * n, "C": n * n, "G": n, "F": n, "B": n * m, "qdd": n, "tau": n, "A": 4 * n * n}
+    for returns, name, arguments in functions:
+        if "_part" in name or name == "default_params":
+            continue
+        declared = [a.strip() for a in arguments.split(",")]
+        ins = [a.split("*")[-1] for a in declared if a.startswith("const double *")]
+        outs = [a.split("*")[-1] for a in declared if a.startswith("double *")]
+        if "t" in [a.split()[-1] for a in declared] or not all(o in sizes or o == "B" for o in outs):
+            continue
+        state = {"q": rng.uniform(-1, 1, n), "qd": rng.uniform(-1, 1, n), "qdd": rng.uniform(-1, 1, n),
+                 "u": rng.uniform(-1, 1, max(m, 1))}
+        out_sizes = [2 * n * max(m, 1) if (o == "B" and name == "linearize") else sizes[o] for o in outs]
+        a = whole.outputs(name, [state[i] for i in ins], out_sizes, whole.params())
+        b = parts.outputs(name, [state[i] for i in ins], out_sizes, parts.params())
+        assert (returns == "void" or a[0] == b[0]) and all(np.array_equal(x, y, equal_nan=True) for x, y in zip(a[1], b[1])), name
+        called += 1
+    assert called >= 6

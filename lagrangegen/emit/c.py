@@ -17,6 +17,7 @@ def render_c(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     made = routines(equations, names)
+    field_of = {names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters}
     written = written_facts(equations, made)
     solves = any(r.function.solves and not articulated(r) for r in made)  # D factored, then solved
     context = dict(
@@ -28,7 +29,7 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
-        functions=[_function(r) for r in made],
+        functions=[_function(r, field_of) for r in made],
         # the factorization's helpers, written where something calls them
         solves=solves,
         factorizes=solves or composes_linearize(equations, made) or written["solving"],
@@ -36,7 +37,7 @@ def render_c(equations: Equations) -> dict[str, str]:
         constraints=constraint_facts(equations),
         **written,
         **_elimination(coordinate_parents(equations)),
-        field_of={names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters},
+        field_of=field_of,
         shielded=names.shielded,
         identification=identification_facts(equations),
     )
@@ -64,7 +65,7 @@ def _elimination(parents: list[int]) -> dict:
     return {"factor": factor, "pairs": pairs}
 
 
-def _function(routine: Routine) -> dict:
+def _function(routine: Routine, field_of: dict[str, str]) -> dict:
     declared = routine.function
     arguments = list(routine.arguments)
     # a solving function's outputs: the right-hand side in its result, D factored in L
@@ -85,13 +86,14 @@ def _function(routine: Routine) -> dict:
                    "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
                   for s in routine.steps]
     used = {argument for _, argument, _ in routine.inputs}
+    arrays = sorted({target(s.key) for s in routine.steps if isinstance(s, Output)})
+    parts, kept = _parts(routine, statements, arguments, arrays, field_of)
     return {
         "name": routine.name,
         "arguments": arguments,
         # the time t is one number; the vectors are arrays
         "declarations": ["double t" if a == "t" else f"const double *{a}" for a in arguments],
-        "inputs": [(local, "t" if argument == "t" else f"{argument}[{index}]")
-                   for local, argument, index in routine.inputs],
+        "inputs": _input_reads(routine),
         "results": declared.results,
         "doc": declared.c_doc,
         "solves": declared.solves,
@@ -103,4 +105,65 @@ def _function(routine: Routine) -> dict:
         "cleared": cleared,
         "statements": statements,
         "unused_results": [key for key in routine.shapes if math.prod(routine.shapes[key]) == 0],
+        "parts": parts,
+        "kept": kept,
+        "arrays": arrays,
     }
+
+
+# A function of more statements than this is written in parts, static functions called in turn
+# that pass the values later parts read in one local array: compilers' register allocation takes
+# time growing faster than a function's length (gcc -O2 on the TIAGo dual's C, 20,000 lines in
+# one function: 124 s and 2 GB).
+STATEMENTS_PER_PART = 2000
+
+
+def _parts(routine: Routine, statements: list[dict], arguments: list[str], arrays: list[str],
+           field_of: dict[str, str]) -> tuple[list, int]:
+    """([part: its statements, the locals it reads (inputs, parameters, earlier parts' values) and
+    saves, the arguments and arrays it leaves unused], how many values the parts pass) for a long
+    function; ([], 0) for one that stays whole."""
+    if len(statements) <= STATEMENTS_PER_PART:
+        return [], 0
+    inputs = dict(_input_reads(routine) + [(local, f"p->{field_of[local]}") for local in routine.parameters])
+    chunks = [range(start, min(start + STATEMENTS_PER_PART, len(statements)))
+              for start in range(0, len(statements), STATEMENTS_PER_PART)]
+    made_in = {step.name: k for k, chunk in enumerate(chunks) for i in chunk
+               if isinstance(step := routine.steps[i], Assignment)}
+    reads = [sorted({str(s) for i in chunk for s in routine.steps[i].value.free_symbols}, key=_natural)
+             for chunk in chunks]
+    slot: dict = {}  # a value a later part reads -> its place in the array passed
+    for k, names in enumerate(reads):
+        for name in names:
+            if made_in.get(name, k) < k and name not in slot:
+                slot[name] = len(slot)
+    parts = []
+    for k, chunk in enumerate(chunks):
+        earlier = [(name, slot[name]) for name in reads[k] if made_in.get(name, k) < k]
+        locals_read = [(name, inputs[name]) for name in reads[k] if name in inputs]
+        body = [statements[i] for i in chunk]
+        saves = [(st["target"], slot[st["target"]]) for st in body if st["declared"] and st["target"] in slot]
+        touched = {a for a in arrays if any(not st["declared"] and st["target"].startswith(a + "[") for st in body)}
+        needs_p = any(value.startswith("p->") for _, value in locals_read)
+        read_arguments = {value.split("[")[0] for _, value in locals_read}
+        parts.append({
+            "index": k + 1,
+            "locals": locals_read,
+            "earlier": earlier,
+            "statements": body,
+            "saves": saves,
+            "unused": [a for a in arguments if a not in read_arguments] + ([] if needs_p else ["p"])
+                      + ([] if earlier or saves else ["kept"]) + [a for a in arrays if a not in touched],
+        })
+    return parts, max(len(slot), 1)
+
+
+def _input_reads(routine: Routine) -> list[tuple[str, str]]:
+    """(local, the entry of an argument it reads) of a function's inputs."""
+    return [(local, "t" if argument == "t" else f"{argument}[{index}]") for local, argument, index in routine.inputs]
+
+
+def _natural(name: str):
+    """x2 before x10: the order the values were computed in."""
+    head = name.rstrip("0123456789")
+    return head, int(name[len(head):] or -1)
