@@ -1,7 +1,7 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
-                             [--floating] [--general] [--codegen]
+                             [--floating] [--general] [--codegen] [--targets]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -47,6 +47,12 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      URDFs without <dynamics> and <mimic>: our C's inverse dynamics, D and forward dynamics next to
      CppADCodeGen's rnea, crba and aba (Pinocchio's CodeGenRNEA, CodeGenCRBA, CodeGenABA), both
      compiled gcc -O2 (Pinocchio's default is -Ofast), on the same models and states.
+ 11. the other targets (`--targets`: this section alone): on the robots of section 10, the C++
+     (`--format cpp`, doubles, g++ -O2) next to our C (gcc -O2): inverse dynamics, D and forward
+     dynamics per call; the CasADi forward dynamics (`--format casadi`): its graph's instructions
+     next to our C's operations, and compiled from CasADi's own C code generation (gcc -O2) per
+     call next to adam-robotics' CasADi `aba_fun` (its base fixed: H = I, zero base velocity)
+     generated and compiled the same way (`pip install adam-robotics liecasadi`).
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -568,6 +574,8 @@ def main() -> None:
                         help="only section 9 (general chains of 12 and 30 joints; builds Pinocchio's C++ crba, aba)")
     parser.add_argument("--codegen", action="store_true",
                         help="only section 10 (against Pinocchio's generated code; minutes and gigabytes of g++)")
+    parser.add_argument("--targets", action="store_true",
+                        help="only section 11 (C++ against our C; CasADi against adam-robotics)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
@@ -577,6 +585,8 @@ def main() -> None:
         return general_chains(work, options.quick)
     if options.codegen:
         return against_generated_code(work, options.quick)
+    if options.targets:
+        return other_targets(work, options.quick)
     if options.constraints:
         return constrained(work, options.quick)
     if options.floating:
@@ -874,6 +884,163 @@ def against_generated_code(work: Path, quick: bool) -> None:
               f" {ratio(ours_fwd, aba):>8} {build_seconds:12.1f}", flush=True)
     print("(64 random states, 300 times each; Pinocchio's side through its evalFunction, which copies the "
           "arguments into one vector; the model from its own URDF parser, as our model file writes it)")
+
+
+# Section 11: the C++ per call, as CODEGEN_HARNESS times the C.
+CPP_HARNESS = """
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+#include "{name}.hpp"
+int main(int argc, char **argv) {{
+    namespace model = {name};
+    int count, nq, nv, repeat = argc > 2 ? std::atoi(argv[2]) : 0;
+    std::FILE *f = std::fopen(argv[1], "r");
+    if (!f || std::fscanf(f, "%d %d %d", &count, &nq, &nv) != 3 || nq != model::NQ || nv != model::NV) return 2;
+    std::vector<Eigen::Matrix<double, model::NQ, 1>> q(count);
+    std::vector<Eigen::Matrix<double, model::NV, 1>> qd(count);
+    for (int s = 0; s < count; ++s) {{
+        for (int i = 0; i < nq; ++i) if (std::fscanf(f, "%lf", &q[s](i)) != 1) return 2;
+        for (int i = 0; i < nv; ++i) if (std::fscanf(f, "%lf", &qd[s](i)) != 1) return 2; }}
+    std::fclose(f);
+    const model::Params p;
+    const Eigen::Matrix<double, model::NU, 1> u = Eigen::Matrix<double, model::NU, 1>::Zero();
+    Eigen::Matrix<double, model::NV, 1> qdd;
+    double sink = 0.0;
+    auto now = [] {{ return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }};
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) sink += model::inverse_dynamics(q[s], qd[s], qd[(s + 1) % count], p)(0);
+    double t1 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) sink += model::D(q[s], p)(0, 0);
+    double t2 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{ model::forward_dynamics(q[s], qd[s], u, p, qdd); sink += qdd(0); }}
+    double t3 = now(), calls = (double)repeat * count;
+    std::printf("%.6e %.6e %.6e %g\\n", (t1 - t0) / calls, (t2 - t1) / calls, (t3 - t2) / calls, sink);
+    return 0;
+}}
+"""
+
+# Section 11: a function of CasADi's generated C per call; `arguments` fills its inputs from the
+# state s (q[s], qd[s]) and the constants (zeros, the parameters, an identity).
+CASADI_HARNESS = """
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "{function}.h"
+static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
+int main(int argc, char **argv) {{
+    enum {{ MAX = 1024, N = 64 }};
+    static double q[MAX][N], qd[MAX][N], zeros[N], identity[16] = {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+    static double parameters[] = {{ {parameters} }}, out[N];
+    double sink = 0.0;
+    int count, nq, nv, repeat = argc > 2 ? atoi(argv[2]) : 0;
+    FILE *f = fopen(argv[1], "r");
+    if (!f || fscanf(f, "%d %d %d", &count, &nq, &nv) != 3 || count > MAX || nq > N) return 2;
+    for (int s = 0; s < count; ++s) {{
+        for (int i = 0; i < nq; ++i) if (fscanf(f, "%lf", &q[s][i]) != 1) return 2;
+        for (int i = 0; i < nv; ++i) if (fscanf(f, "%lf", &qd[s][i]) != 1) return 2; }}
+    fclose(f);
+    casadi_int sizes[4];
+    {function}_work(&sizes[0], &sizes[1], &sizes[2], &sizes[3]);
+    const double **arg = malloc(sizeof(double *) * (size_t)sizes[0]);
+    double **res = malloc(sizeof(double *) * (size_t)sizes[1]);
+    casadi_int *iw = malloc(sizeof(casadi_int) * (size_t)(sizes[2] + 1));
+    double *w = malloc(sizeof(double) * (size_t)(sizes[3] + 1));
+    (void)parameters; (void)identity; (void)zeros;
+    res[0] = out;
+    double t0 = now();
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        {arguments}
+        {function}(arg, res, iw, w, 0); sink += out[0]; }}
+    double t1 = now();
+    printf("%.6e %g\\n", (t1 - t0) / ((double)repeat * count), sink);
+    return 0;
+}}
+"""
+
+
+def other_targets(work: Path, quick: bool) -> None:
+    """Section 11: the C++ next to our C; the CasADi forward dynamics next to our C's operations
+    and, compiled from CasADi's generated C, next to adam-robotics' aba."""
+    import casadi as ca
+    import pinocchio as pin
+    from lagrangegen.derive import derive_for_code
+    from lagrangegen.emit.code import CodeNames, coordinate_parents, factorization_operations, routines
+    from lagrangegen.spec import load_spec
+    print("== 11. The other targets: C++ (g++ -O2) next to our C (gcc -O2); CasADi next to adam-robotics ==")
+    print(f"{'robot':6} {'nv':>3} {'C++ ID/C':>8} {'D/C':>6} {'fwd/C':>6} {'cas ops/C':>9} {'cas fwd [us]':>12}"
+          f" {'adam aba [us]':>13} {'cas/adam':>8}")
+    robots = robots_folder()
+    if robots is None:
+        return print("(example-robot-data is not installed)")
+    try:
+        from adam.casadi import KinDynComputations
+    except ImportError:
+        KinDynComputations = None
+    eigen = next((str(Path(e) / "casadi" / "include" / "eigen3") for e in sys.path
+                  if (Path(e) / "casadi" / "include" / "eigen3").is_dir()), "/usr/include/eigen3")
+    repeat = 20 if quick else 300
+    for label, robot in CODEGEN_ROBOTS[:1] if quick else CODEGEN_ROBOTS:
+        folder = work / f"{label}_targets"
+        folder.mkdir()
+        urdf = folder / f"{label}.urdf"
+        text = re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text())
+        urdf.write_text(right_angles_written_out(re.sub(r"<dynamics[^>]*/>", "", text)))
+        for target in ("c", "cpp", "casadi"):
+            subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(urdf), "--format", target,
+                            "--functions", "D,inverse_dynamics,forward_dynamics", "-o", f"{folder}/"], check=True)
+        name = next(folder.glob("*.hpp")).stem
+        model = pin.buildModelFromUrdf(str(urdf))
+        states = folder / "states.txt"
+        write_states(states, model.nq)
+        c_times, _ = harness_times(CODEGEN_HARNESS, name, folder, states, repeat, 600)
+        (folder / "harness.cpp").write_text(CPP_HARNESS.format(name=name))
+        subprocess.run(["g++", "-std=c++17", "-O2", f"-I{eigen}", "-I", str(folder), str(folder / "harness.cpp"),
+                        "-o", str(folder / "harness_cpp")], check=True)
+        out = subprocess.run([str(folder / "harness_cpp"), str(states), str(repeat)], capture_output=True, text=True,
+                             check=True).stdout.split()
+        cpp_times = [float(x) for x in out[:3]]
+        # CasADi: our forward dynamics' graph, and its generated C per call
+        sys.path.insert(0, str(folder))
+        module = importlib.import_module(f"{name}_casadi")
+        sys.path.pop(0)
+        equations = derive_for_code(load_spec(urdf), functions=None)
+        routine = next(r for r in routines(equations, CodeNames(equations)) if r.name == "forward_dynamics")
+        ours_ops = sum(routine.operation_counts()) + (
+            0 if "pivots" in routine.shapes else factorization_operations(coordinate_parents(equations)))
+        graph_ratio = module.forward_dynamics.n_instructions() / ours_ops
+        defaults = ", ".join(repr(float(x)) for x in np.array(module.default_parameters()).ravel()) or "0"
+        ours_fwd = _casadi_time(module.forward_dynamics, folder / "casadi_ours", defaults,
+                                "arg[0] = q[s]; arg[1] = qd[s]; arg[2] = zeros; arg[3] = parameters;", states, repeat)
+        adam_fwd = None
+        if KinDynComputations is not None:
+            joints = [model.names[j] for j in range(1, model.njoints)]
+            kd = KinDynComputations(urdf.read_text(), joints)
+            adam_fwd = _casadi_time(kd.aba_fun(), folder / "casadi_adam", "0",
+                                    "arg[0] = identity; arg[1] = q[s]; arg[2] = zeros; arg[3] = qd[s]; arg[4] = zeros;",
+                                    states, repeat)
+        print(f"{label:6} {model.nv:3} {ratio(cpp_times[0], c_times[0]):>8} {ratio(cpp_times[1], c_times[1]):>6}"
+              f" {ratio(cpp_times[2], c_times[2]):>6} {graph_ratio:9.2f} {ours_fwd * 1e6:12.3f}"
+              f" {(adam_fwd or float('nan')) * 1e6:13.3f} {ratio(ours_fwd, adam_fwd):>8}", flush=True)
+    print("(64 random states, each 300 times; CasADi's generated C of each Function compiled gcc -O2 and called "
+          "through its own API; adam: pip install adam-robotics liecasadi)")
+
+
+def _casadi_time(function, folder: Path, parameters: str, arguments: str, states: Path, repeat: int) -> float:
+    """Seconds per call of `function` from CasADi's generated C, gcc -O2."""
+    import casadi as ca
+    folder.mkdir()
+    generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": True})
+    generator.add(function)
+    generator.generate(f"{folder}/")
+    (folder / "harness.c").write_text(CASADI_HARNESS.format(function=function.name(), parameters=parameters,
+                                                            arguments=arguments))
+    subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(folder / "harness.c"),
+                    str(folder / f"{function.name()}.c"), "-o", str(folder / "harness"), "-lm"], check=True)
+    out = subprocess.run([str(folder / "harness"), str(states), str(repeat)], capture_output=True, text=True,
+                         check=True).stdout.split()
+    return float(out[0])
 
 
 def _states_on_the_constraints(module, label: str, count: int) -> list:

@@ -244,12 +244,17 @@ def load(entry_key: str | None, valid: Callable[[dict], bool]) -> dict | None:
     return entry
 
 
-def outputs_named(suffixes: tuple[str, ...]) -> Callable[[dict], bool]:
+def outputs_named(suffixes: tuple[str, ...], folder: bool = False) -> Callable[[dict], bool]:
     """A check of an entry's files: exactly one `NAME<suffix>` per suffix, NAME an identifier
-    (the names `derive` writes), each with text."""
+    (the names `derive` writes), each with text; `folder`: one or more files of the one suffix,
+    each an identifier's (Octave's function files)."""
 
     def valid(entry: dict) -> bool:
         files = entry.get("files")
+        if folder and isinstance(files, dict) and files:
+            (suffix,) = suffixes
+            return all(isinstance(name, str) and name.endswith(suffix) and isinstance(text, str)
+                       and _IDENTIFIER.fullmatch(name[: -len(suffix)]) is not None for name, text in files.items())
         if not isinstance(files, dict) or len(files) != len(suffixes):
             return False
         stems = set()

@@ -33,6 +33,9 @@ class Format(str, Enum):
     latex = "latex"
     python = "python"
     c = "c"
+    cpp = "cpp"
+    octave = "octave"
+    casadi = "casadi"
 
 
 def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress,
@@ -48,6 +51,15 @@ def _render(equations, format: Format, standalone: bool, digits: int = 6, step=n
     if format is Format.python:
         from lagrangegen.emit.python import render_python
         return {f"{name}.py": render_python(equations)}
+    if format is Format.cpp:
+        from lagrangegen.emit.cpp import render_cpp
+        return render_cpp(equations)
+    if format is Format.octave:
+        from lagrangegen.emit.octave import render_octave
+        return render_octave(equations)
+    if format is Format.casadi:
+        from lagrangegen.emit.casadi import render_casadi
+        return render_casadi(equations)
     from lagrangegen.emit.c import render_c
     return render_c(equations)
 
@@ -179,7 +191,8 @@ def _inputs_of(spec_path: Path, read) -> list:
 FLOATING_BASE_HELP = ("A URDF robot: its root link on a free-flyer (position and unit quaternion, Pinocchio's "
                       "JointModelFreeFlyer) instead of fixed to the world.")
 NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
-SUFFIXES = {"text": (".txt",), "latex": (".tex",), "python": (".py",), "c": (".h", ".c")}  # the files each writes
+SUFFIXES = {"text": (".txt",), "latex": (".tex",), "python": (".py",), "c": (".h", ".c"), "cpp": (".hpp",),
+            "octave": (".m",), "casadi": (".py",)}  # (octave: a folder of them)  # the files each writes
 
 
 @app.command()
@@ -199,7 +212,7 @@ def derive(
                                                               "base parameters as combinations of them."),
     floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
     functions: Optional[str] = typer.Option(
-        None, "--functions", help="Python and C: only these generated functions (and those they are computed "
+        None, "--functions", help="Code formats: only these generated functions (and those they are computed "
                                   "from), by name, separated by commas, e.g. D,C,G,forward_dynamics; default all, "
                                   "or the description's functions:."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
@@ -213,16 +226,17 @@ def derive(
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
     if regressor and (format is not Format.text or steps):
         raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
-    code = format in (Format.python, Format.c)
+    code = format not in (Format.text, Format.latex)
     if functions is not None and not code:
-        raise typer.BadParameter("--functions goes with --format python or c", param_hint="--functions")
+        raise typer.BadParameter("--functions goes with a code format (python, c, cpp, octave, casadi)",
+                                 param_hint="--functions")
     asked = _functions_option(functions)
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
          f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}", f"functions={functions}"],
         spec, data)
-    found = cache.load(entry, _valid_entry(SUFFIXES[format.value]))
+    found = cache.load(entry, _valid_entry(SUFFIXES[format.value], folder=format is Format.octave))
     if found is not None:
         files = found["files"]
         _say_notes(found["notes"])
@@ -254,11 +268,12 @@ def derive(
         write_files(destinations(output, files), protected=inputs)
 
 
-def _valid_entry(suffixes: tuple[str, ...]):
-    """What a cache entry of `derive` must hold: the files derive writes, and its notes."""
+def _valid_entry(suffixes: tuple[str, ...], folder: bool = False):
+    """What a cache entry of `derive` must hold: the files derive writes (`folder`: any number
+    of one suffix), and its notes."""
     from lagrangegen import cache
 
-    named = cache.outputs_named(suffixes)
+    named = cache.outputs_named(suffixes, folder)
     return lambda entry: named(entry) and _valid_notes(entry)
 
 

@@ -48,6 +48,34 @@ C_FILE_SCOPE = ("params", "default_params", "ldlt_solve", "ldlt_factor", "ldlt_s
 # The functions the generated C calls (emit/printers.py): a local of that name would hide one.
 C_FUNCTIONS_CALLED = "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt fabs pow".split()
 
+# Eigen 3's macros (with <unsupported/Eigen/AutoDiff>), which the generated C++ includes: all named
+# EIGEN_..., none ending in an underscore, and these.
+EIGEN_OTHER_MACROS = frozenset("""
+BF16_PACKET_FUNCTION F16_PACKET_FUNCTION ei_declare_aligned_stack_constructed_variable
+ei_declare_local_nested_eval eigen_assert eigen_internal_assert eigen_plain_assert vec2d_duplane
+vec2d_swizzle1 vec2d_swizzle2 vec4f_duplane vec4f_swizzle1 vec4f_swizzle2 vec4i_swizzle1 vec4i_swizzle2
+""".split())
+
+
+def eigen_macro(name: str) -> bool:
+    """Whether Eigen's headers define a macro of this name (a trailing underscore clears it)."""
+    return (name.startswith("EIGEN_") and not name.endswith("_")) or name in EIGEN_OTHER_MACROS
+
+
+# MATLAB's and Octave's keywords: no local nor struct field may be one.
+MATLAB_KEYWORDS = frozenset("""
+break case catch classdef continue else elseif end for function global if otherwise parfor
+persistent return spmd switch try while do until unwind_protect unwind_protect_cleanup
+end_try_catch end_unwind_protect endfor endfunction endif endswitch endwhile
+""".split())
+# With the built-in names a local would hide from the generated functions or surprise a reader
+# with (i, j: the imaginary unit; pi, e, eps, Inf, NaN).
+MATLAB_RESERVED = MATLAB_KEYWORDS | frozenset("""
+i j I J pi e eps Inf inf NaN nan NA true false ans zeros ones eye size numel isstruct isfield
+struct error nargin nargout abs sign sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt
+power mtimes disp
+""".split())
+
 
 @lru_cache(maxsize=1)
 def _macro_lines() -> tuple[str, ...]:
@@ -81,7 +109,7 @@ def template_identifiers() -> frozenset[str]:
     from lagrangegen.emit.templating import template_folder
 
     words: set[str] = set()
-    for folder in ("python", "c"):
+    for folder in ("python", "c", "cpp", "octave", "casadi"):
         for template in sorted((template_folder() / folder).glob("*.j2")):
             if template.name.startswith("free_flyer."):  # self-contained functions, their locals their own
                 continue

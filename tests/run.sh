@@ -3,12 +3,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# System packages: a C compiler and pdflatex for the tests of generated code and LaTeX.
+# System packages: a C and C++ compiler, pdflatex and Octave for the tests of generated code and LaTeX.
 need=()
 command -v gcc >/dev/null || need+=(gcc)
 command -v g++ >/dev/null || need+=(g++)
 command -v pdflatex >/dev/null || need+=(texlive-latex-base texlive-latex-recommended)
 command -v pdftoppm >/dev/null || need+=(poppler-utils)  # page 1 of two PDFs as PNG, kept in artifacts/
+command -v octave >/dev/null || need+=(octave)  # --format octave's files, run (tests/test_targets.py)
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null

@@ -30,4 +30,7 @@ def test_output_does_not_depend_on_the_hash_seed():
                                 env=dict(os.environ, PYTHONHASHSEED=seed), check=True)
         runs.append(result.stdout)
     assert runs[0] == runs[1]
-    assert runs[0].count("\n") == 3 * 5
+    names = [line.split()[0] for line in runs[0].splitlines()]
+    for suffix in (".txt", ".tex", ".h", ".c", ".hpp", "_D.m", "_casadi.py"):  # every format, each spec
+        assert sum(name.endswith(suffix) for name in names) == 3, suffix
+    assert sum(name.endswith(".py") for name in names) == 6  # the Python module and the CasADi one

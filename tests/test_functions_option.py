@@ -65,7 +65,7 @@ def test_an_unknown_function_is_refused_listing_the_valid_ones(run_cli, tmp_path
     assert "unknown generated function 'Coriolis'" in error and "D, C, G, DCG" in error and "frame_link6" in error
     assert "Traceback" not in error and not out.exists()
     status, _, error = run_cli("derive", PUMA, "--format", "latex", "--functions", "D")
-    assert status == 2 and "--functions goes with --format python or c" in error
+    assert status == 2 and "--functions goes with a code format (python, c, cpp, octave, casadi)" in error
 
 
 def test_the_descriptions_functions_key(run_cli, write_spec, tmp_path):

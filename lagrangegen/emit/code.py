@@ -80,6 +80,7 @@ class CodeNames:
         header = reserved.header_macros(model.name)
         self.taken = set(CODE_NAMES | reserved.template_identifiers() | reserved.PYTHON_BUILTINS
                          | reserved.c_macros() | set(reserved.C_FUNCTIONS_CALLED) | set(header)
+                         | reserved.MATLAB_RESERVED
                          | {f"{model.name}_{n}" for n in reserved.ROUTINE_NAMES + reserved.C_FILE_SCOPE}
                          | {name for f in functions_of(tuple(fr.name for fr in model.frames))
                             for name in (f.name, f"{model.name}_{f.name}")})
@@ -121,7 +122,7 @@ class CodeNames:
 
     def fresh(self, base: str) -> str:
         name = base
-        while name in self.taken:
+        while name in self.taken or reserved.eigen_macro(name):
             name += "_"
         self.taken.add(name)
         return name

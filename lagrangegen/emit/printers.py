@@ -253,3 +253,52 @@ def operation_counts(expr) -> tuple[int, int]:
             calls += 1
         pending.extend(e.args)
     return operations, calls
+
+
+class CppPrinter(CPrinter):
+    """C++ templated on the scalar: C's arithmetic, the functions unqualified so that
+    argument-dependent lookup finds them for an automatic-differentiation scalar (the function
+    brings std's into scope with `using`)."""
+
+    _NAMES = {}
+
+    def call(self, function: str, arguments: list[str]) -> str:
+        if function == "sign":  # sign(0) = 0, a double: its derivative is zero
+            x = arguments[0]
+            self.used.add(function)
+            return f"(double(({x}) > 0.0) - double(({x}) < 0.0))"
+        return _Printer.call(self, function, arguments)
+
+
+class OctavePrinter(_Printer):
+    """MATLAB and Octave: scalars only, so * / ^ are the elementwise ones; pi as its digits (a
+    parameter may be named pi)."""
+
+    _NAMES = {"Abs": "abs"}
+
+    def number(self, expr) -> tuple[str, int]:
+        value = double_of(expr)
+        text = str(int(expr)) if expr.is_Integer and abs(value) < 2**53 else repr(value)
+        return text, _ATOM if value >= 0 else _UNARY
+
+    def one(self) -> str:
+        return "1"
+
+    def pi(self) -> str:
+        return repr(math.pi)
+
+    def function_name(self, function: str) -> str:
+        return self._NAMES.get(function, function)
+
+    def positive_power(self, base, exponent) -> tuple[str, int]:
+        # (MATLAB's ^ is left-associative and binds tighter than unary minus: both sides wrapped)
+        return f"{self._wrap(base, _POW + 1)}^{self._wrap(exponent, _POW + 1)}", _POW
+
+
+class CasadiPrinter(PythonPrinter):
+    """Python arithmetic on CasADi's SX, its functions from the module `ca`."""
+
+    _NAMES = {"Abs": "fabs"}
+
+    def function_name(self, function: str) -> str:
+        return f"ca.{self._NAMES.get(function, function)}"

@@ -1,0 +1,61 @@
+"""What the C++, Octave and CasADi backends share: each routine (emit/code.py) as the facts of
+one straight-line function, its expressions printed by the target's printer, its outputs' entries
+at (row, column) in the shape of the result they belong to.
+
+A solving routine (forward dynamics) computes the right side `rhs` and D's upper triangle, or,
+by the articulated-body algorithm, q'' and the pivots; the templates then solve with
+the LDL^T elimination over the tree of joints that the C writes out (code.coordinate_parents).
+"""
+
+from __future__ import annotations
+
+import re
+
+from lagrangegen.emit.code import Assignment, Routine, articulated
+
+
+def function_facts(routine: Routine, printer, n: int, m: int, c: int = 0) -> dict:
+    """name, doc, arguments, inputs [(local, argument, index)], parameters, outputs [{name,
+    shape}], steps [{local: name or None, key, row, column, value}], solves, articulated, and
+    the functions the expressions call."""
+    steps = []
+    for step in routine.steps:
+        value = printer.doprint(step.value)
+        if isinstance(step, Assignment):
+            steps.append({"local": step.name, "value": value})
+            continue
+        shape = routine.shapes[step.key]
+        row, column = divmod(step.index, shape[1]) if len(shape) == 2 else (step.index, None)
+        steps.append({"local": None, "key": step.key, "row": row, "column": column, "value": value})
+    declared = routine.function
+    return {
+        "name": routine.name,
+        "doc": plain_doc(declared.python_doc.format(n=n, m=m, n2=2 * n, c=c)),
+        "arguments": list(routine.arguments),
+        "inputs": list(routine.inputs),
+        "parameters": list(routine.parameters),
+        "outputs": [{"name": key, "shape": shape} for key, shape in routine.shapes.items()],
+        "results": list(declared.results),
+        "steps": steps,
+        "solves": declared.solves,
+        "articulated": articulated(routine),
+        "scalars": declared.scalars,
+        "called": sorted(printer.used),
+    }
+
+
+def plain_doc(doc: str) -> str:
+    """A function's docstring without the numpy module's batch shapes and exceptions: the
+    targets here compute one state and return a status."""
+    doc = re.sub(r",?\s*(each )?of shape \(\.\.\.[^)]*\)", "", doc)
+    doc = re.sub(r",?\s*shape \(\.\.\.[^)]*\)", "", doc)
+    doc = re.sub(r"\(\.\.\., (\d+)\)", r"(\1)", doc)
+    doc = re.sub(r"\s*Raises ValueError [^.]*\.", "", doc)
+    return re.sub(r"\n\s*", " ", doc).strip()
+
+
+def wrapped(text: str, width: int = 92) -> list[str]:
+    """A doc string in lines of at most `width` characters."""
+    import textwrap
+
+    return textwrap.wrap(text, width) or [""]
