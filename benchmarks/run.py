@@ -51,8 +51,9 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      (`--format cpp`, doubles, g++ -O2) next to our C (gcc -O2): inverse dynamics, D and forward
      dynamics per call; the CasADi forward dynamics (`--format casadi`): its graph's instructions
      next to our C's operations, and compiled from CasADi's own C code generation (gcc -O2) per
-     call next to adam-robotics' CasADi `aba_fun` (its base fixed: H = I, zero base velocity)
-     generated and compiled the same way (`pip install adam-robotics liecasadi`).
+     call next to adam-robotics' CasADi `aba` (a floating-base algorithm: its base at H = I with
+     zero velocity; it returns the base's acceleration too) generated and compiled the same way
+     (`pip install adam-robotics liecasadi`).
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -994,13 +995,12 @@ def other_targets(work: Path, quick: bool) -> None:
         model = pin.buildModelFromUrdf(str(urdf))
         states = folder / "states.txt"
         write_states(states, model.nq)
-        c_times, _ = harness_times(CODEGEN_HARNESS, name, folder, states, repeat, 600)
+        harness_times(CODEGEN_HARNESS, name, folder, states, repeat, 600)
         (folder / "harness.cpp").write_text(CPP_HARNESS.format(name=name))
         subprocess.run(["g++", "-std=c++17", "-O2", f"-I{eigen}", "-I", str(folder), str(folder / "harness.cpp"),
                         "-o", str(folder / "harness_cpp")], check=True)
-        out = subprocess.run([str(folder / "harness_cpp"), str(states), str(repeat)], capture_output=True, text=True,
-                             check=True).stdout.split()
-        cpp_times = [float(x) for x in out[:3]]
+        c_times = _fastest_of(folder / "harness", states, repeat)
+        cpp_times = _fastest_of(folder / "harness_cpp", states, repeat)
         # CasADi: our forward dynamics' graph, and its generated C per call
         sys.path.insert(0, str(folder))
         module = importlib.import_module(f"{name}_casadi")
@@ -1017,13 +1017,21 @@ def other_targets(work: Path, quick: bool) -> None:
         if KinDynComputations is not None:
             joints = [model.names[j] for j in range(1, model.njoints)]
             kd = KinDynComputations(urdf.read_text(), joints)
-            adam_fwd = _casadi_time(kd.aba_fun(), folder / "casadi_adam", "0",
-                                    "arg[0] = identity; arg[1] = q[s]; arg[2] = zeros; arg[3] = qd[s]; arg[4] = zeros;",
-                                    states, repeat)
+            # (adam 0.5's aba_fun fails on its own SX symbols; its aba on ours builds the same graph)
+            H, s, vb, sd, tau = (ca.SX.sym(n, *shape) for n, shape in
+                                 [("H", (4, 4)), ("s", (model.nv, 1)), ("vb", (6, 1)), ("sd", (model.nv, 1)),
+                                  ("tau", (model.nv, 1))])
+            try:
+                aba = ca.Function("adam_aba", [H, s, vb, sd, tau], [kd.aba(H, s, vb, sd, tau)])
+            except ValueError as exc:  # (adam 0.5 on the Panda's prismatic fingers: a shape mismatch)
+                print(f"({label}: adam's aba fails: {exc})")
+            else:
+                adam_fwd = _casadi_time(aba, folder / "casadi_adam", "0", "arg[0] = identity; arg[1] = q[s]; "
+                                        "arg[2] = zeros; arg[3] = qd[s]; arg[4] = zeros;", states, repeat)
         print(f"{label:6} {model.nv:3} {ratio(cpp_times[0], c_times[0]):>8} {ratio(cpp_times[1], c_times[1]):>6}"
               f" {ratio(cpp_times[2], c_times[2]):>6} {graph_ratio:9.2f} {ours_fwd * 1e6:12.3f}"
               f" {(adam_fwd or float('nan')) * 1e6:13.3f} {ratio(ours_fwd, adam_fwd):>8}", flush=True)
-    print("(64 random states, each 300 times; CasADi's generated C of each Function compiled gcc -O2 and called "
+    print("(64 random states, each 300 times, the fastest of 7 runs; CasADi's generated C of each Function compiled gcc -O2 and called "
           "through its own API; adam: pip install adam-robotics liecasadi)")
 
 
@@ -1038,9 +1046,17 @@ def _casadi_time(function, folder: Path, parameters: str, arguments: str, states
                                                             arguments=arguments))
     subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", "-I", str(folder), str(folder / "harness.c"),
                     str(folder / f"{function.name()}.c"), "-o", str(folder / "harness"), "-lm"], check=True)
-    out = subprocess.run([str(folder / "harness"), str(states), str(repeat)], capture_output=True, text=True,
-                         check=True).stdout.split()
-    return float(out[0])
+    return _fastest_of(folder / "harness", states, repeat)[0]
+
+
+def _fastest_of(binary: Path, states: Path, repeat: int, runs: int = 7) -> list[float]:
+    """The fastest of `runs` runs of a harness, per timed column (sub-microsecond calls: one run
+    is at the mercy of the machine's other work)."""
+    found = []
+    for _ in range(runs):
+        out = subprocess.run([str(binary), str(states), str(repeat)], capture_output=True, text=True, check=True)
+        found.append([float(x) for x in out.stdout.split()[:-1]])
+    return [min(column) for column in zip(*found)]
 
 
 def _states_on_the_constraints(module, label: str, count: int) -> list:

@@ -10,6 +10,7 @@ from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, artic
 from lagrangegen.emit.functions import COMPOSED
 from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts
 from lagrangegen.emit.printers import c_code
+from lagrangegen.emit.program import elimination
 from lagrangegen.emit.templating import render
 
 def render_c(equations: Equations) -> dict[str, str]:
@@ -36,7 +37,7 @@ def render_c(equations: Equations) -> dict[str, str]:
         linearize={"doc": COMPOSED["linearize"].c_doc} if composes_linearize(equations, made) else None,
         constraints=constraint_facts(equations),
         **written,
-        **_elimination(coordinate_parents(equations)),
+        **elimination(coordinate_parents(equations)),
         field_of=field_of,
         shielded=names.shielded,
         identification=identification_facts(equations),
@@ -49,20 +50,6 @@ def render_c(equations: Equations) -> dict[str, str]:
 # their indices, not one line each: the code stays small (a 101-joint robot's B had 10,000 lines
 # of zeros).
 ZEROS_WRITTEN_OUT = 16
-
-
-def _elimination(parents: list[int]) -> dict:
-    """The steps of the LDL^T factorization of D and of its substitutions, written out for the
-    tree of joints `parents` (code.coordinate_parents): D is zero between coordinates on
-    different branches, and stays so, so only the pairs (ancestor, descendant) appear.
-    factor: per coordinate k, last first, its ancestors i, each with i and i's ancestors j
-    (A[j][i] -= L[k][i] A[j][k]); pairs: (i, j) for each ancestor i of j, j from the last."""
-    ancestors = []
-    for k, parent in enumerate(parents):
-        ancestors.append([] if parent < 0 else [parent] + ancestors[parent])
-    factor = [(k, [(i, [i] + ancestors[i]) for i in ancestors[k]]) for k in reversed(range(len(parents)))]
-    pairs = [(i, j) for j in reversed(range(len(parents))) for i in ancestors[j]]
-    return {"factor": factor, "pairs": pairs}
 
 
 def _function(routine: Routine, field_of: dict[str, str]) -> dict:

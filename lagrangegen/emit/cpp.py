@@ -12,7 +12,7 @@ from lagrangegen.derive import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import CppPrinter
-from lagrangegen.emit.program import function_facts, wrapped
+from lagrangegen.emit.program import elimination, function_facts, wrapped
 from lagrangegen.emit.templating import render
 
 
@@ -42,7 +42,7 @@ def render_cpp(equations: Equations) -> dict[str, str]:
                      else repr(float(p.default)), "declared": p.symbol.name} for p in model.parameters],
         field_of={names.of[p.symbol]: fields[p.symbol] for p in model.parameters},
         functions=functions,
-        parents=coordinate_parents(equations),
+        **elimination(coordinate_parents(equations)),
         linearize=composes_linearize(equations, made),
         constraints=constraint_facts(equations),
         **written_facts(equations, made),

@@ -59,3 +59,17 @@ def wrapped(text: str, width: int = 92) -> list[str]:
     import textwrap
 
     return textwrap.wrap(text, width) or [""]
+
+
+def elimination(parents: list[int]) -> dict:
+    """The steps of the LDL^T factorization of D and of its substitutions, as the C and the C++
+    write them out for the tree of joints `parents` (code.coordinate_parents): D is zero between
+    coordinates on different branches, and stays so, so only the pairs (ancestor, descendant) appear.
+    factor: per coordinate k, last first, its ancestors i, each with i and i's ancestors j
+    (A[j][i] -= L[k][i] A[j][k]); pairs: (i, j) for each ancestor i of j, j from the last."""
+    ancestors = []
+    for k, parent in enumerate(parents):
+        ancestors.append([] if parent < 0 else [parent] + ancestors[parent])
+    factor = [(k, [(i, [i] + ancestors[i]) for i in ancestors[k]]) for k in reversed(range(len(parents)))]
+    pairs = [(i, j) for j in reversed(range(len(parents))) for i in ancestors[j]]
+    return {"factor": factor, "pairs": pairs}
