@@ -20,6 +20,7 @@ from lagrangegen.derive import derive_for_code
 from lagrangegen.emit.casadi import render_casadi
 from lagrangegen.emit.code import CodeNames, composes_linearize, routines
 from lagrangegen.emit.cpp import render_cpp
+from lagrangegen.emit.functions import CONFIGURATION_FUNCTIONS
 from lagrangegen.emit.header import written_facts
 from lagrangegen.emit.octave import render_octave
 from lagrangegen.examples import robots_folder
@@ -86,10 +87,19 @@ def written(equations) -> tuple[tuple[str, tuple[str, ...], tuple[str, ...], boo
              for r in made]
     if composes_linearize(equations, made):
         found.append(("linearize", ("q", "qd", "u"), ("A", "B"), True))
-    if written_facts(equations, made)["solving"]:  # a constrained system's
+    facts = written_facts(equations, made)
+    if facts["solving"]:  # a constrained system's
         found += [("constrained_dynamics", ("q", "qd", "u", "t"), ("qdd", "lambda"), True),
                   ("forward_dynamics", ("q", "qd", "u"), ("qdd",), True)]
+    if facts["configuration"]:  # a free-flyer's configuration space: no parameters
+        found += [("normalize", ("q",), ("q",), False), ("integrate", ("q", "qd", "dt"), ("q",), False),
+                  ("difference", ("q", "q1"), ("v",), False), ("configuration_rate", ("q", "qd"), ("qdot",), False)]
     return tuple(found)
+
+
+def parameters_of(function: str) -> list[str]:
+    """The parameters argument, but for the configuration space's functions."""
+    return [] if function in CONFIGURATION_FUNCTIONS else ["p"]
 
 
 def states(equations, count: int = 3, seed: int = 7) -> list[dict]:
@@ -97,13 +107,18 @@ def states(equations, count: int = 3, seed: int = 7) -> list[dict]:
     rng = np.random.default_rng(seed)
     sizes = {"q": len(model.coordinates), "qd": len(model.velocities), "qdd": len(model.velocities),
              "u": len(model.inputs)}
-    return [{**{key: rng.uniform(-1.5, 1.5, size) for key, size in sizes.items()}, "t": float(rng.uniform(0, 2))}
-            for _ in range(count)]
+    found = [{**{key: rng.uniform(-1.5, 1.5, size) for key, size in sizes.items()}, "t": float(rng.uniform(0, 2)),
+              "dt": float(rng.uniform(0.1, 1))} for _ in range(count)]
+    for k, state in enumerate(found):  # the second: a turn and a difference small enough for the series
+        state["q1"] = state["q"] + (1e-7 if k == 1 else 0.3) * rng.uniform(-1, 1, sizes["q"])
+        if k == 1 and model.free_flyer is not None:
+            state["qd"][3:6] *= 1e-5
+    return found
 
 
 def python_values(module, name: str, arguments, state) -> list[np.ndarray]:
     """The Python module's results, each flattened row-major."""
-    positional = [state[a] for a in arguments if a != "t"]
+    positional = [state[a] for a in arguments if a != "t"]  # (dt: integrate's third, positional)
     result = getattr(module, name)(*positional, **({"t": state["t"]} if "t" in arguments else {}))
     results = result if isinstance(result, tuple) else (result,)
     return [np.ravel(np.asarray(r, dtype=float)) for r in results]
@@ -158,17 +173,17 @@ int main()
 def cpp_driver(equations, name_space: str, all_states: list[dict]) -> str:
     """A program printing every function's results at the states, one number a line."""
     model = equations.model
-    sizes = {"q": "model::NQ", "qd": "model::NV", "qdd": "model::NV", "u": "model::NU"}
+    sizes = {"q": "model::NQ", "q1": "model::NQ", "qd": "model::NV", "qdd": "model::NV", "u": "model::NU"}
     lines = [DRIVER_HEAD.format(name=model.name, namespace=name_space)]
     for state in all_states:
         lines.append("    {")
         for key, size in sizes.items():
             lines.append(f"        Eigen::Matrix<double, {size}, 1> {key};")
             lines += [f"        {key}({k}) = {float(v)!r};" for k, v in enumerate(state[key])]
-        lines.append(f"        const double t = {state['t']!r};")
-        lines.append("        (void)t; (void)q; (void)qd; (void)qdd; (void)u;")
+        lines.append(f"        const double t = {state['t']!r}, dt = {state['dt']!r};")
+        lines.append("        (void)t; (void)dt; (void)q; (void)q1; (void)qd; (void)qdd; (void)u;")
         for function, arguments, _, solves in written(equations):
-            call = ", ".join(list(arguments) + ["p"])
+            call = ", ".join(list(arguments) + parameters_of(function))
             if function == "constrained_dynamics":
                 lines.append("        { Eigen::Matrix<double, model::NV, 1> r; Eigen::Matrix<double, model::NC, 1> l; "
                              f"if (model::constrained_dynamics({call}, r, l) != 0) return 1; put(r); put(l); }}")
@@ -272,10 +287,12 @@ def octave_script(equations, all_states: list[dict]) -> list[str]:
     vector = lambda v: "[" + "; ".join(repr(float(x)) for x in v) + "]" if len(v) else "zeros(0, 1)"
     lines = [f"p = {name}_default_params();"]
     for state in all_states:
-        lines += [f"{key} = {vector(state[key])};" for key in ("q", "qd", "qdd", "u")] + [f"t = {state['t']!r};"]
+        lines += [f"{key} = {vector(state[key])};" for key in ("q", "q1", "qd", "qdd", "u")]
+        lines += [f"t = {state['t']!r};", f"dt = {state['dt']!r};"]
         for function, arguments, results, _ in written(equations):
             outputs = [f"r{k}" for k in range(len(results))]
-            lines.append(f"[{', '.join(outputs)}] = {name}_{function}({', '.join(list(arguments) + ['p'])});")
+            call = ", ".join(list(arguments) + parameters_of(function))
+            lines.append(f"[{', '.join(outputs)}] = {name}_{function}({call});")
             lines += [f"fprintf('%.17g\\n', {r}.');" for r in outputs]
     return lines
 
@@ -327,7 +344,7 @@ def test_casadi_agrees_with_python(name, folder):
     assert model.PARAMETER_NAMES == tuple(module.PARAMETERS)
     for k, state in enumerate(states(equations)):
         for function, arguments, _, _ in written(equations):
-            result = getattr(model, function)(*[state[a] for a in arguments], p)
+            result = getattr(model, function)(*[state[a] for a in arguments], *([p] if parameters_of(function) else []))
             results = result if isinstance(result, tuple) else (result,)
             agree([np.array(r.full()).ravel() for r in results], python_values(module, function, arguments, state),
                   f"{function} at state {k}")

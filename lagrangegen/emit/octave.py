@@ -3,7 +3,8 @@
 NAME_default_params.m gives the parameters as a struct; one file per generated function,
 NAME_D.m, ..., each with a help block; NAME_ldlt_factor.m and NAME_ldlt_substitute.m solve with
 D along the tree of joints as the C does; a constrained system has NAME_constrained_dynamics.m and
-NAME_forward_dynamics.m (its constrained accelerations) written from them. Only syntax both languages accept: % comments, ~=,
+NAME_forward_dynamics.m (its constrained accelerations) written from them; a free-flyer its
+configuration space's NAME_integrate.m, NAME_difference.m, NAME_normalize.m, NAME_configuration_rate.m. Only syntax both languages accept: % comments, ~=,
 `end` closing blocks and functions, no ++ nor +=. One state per call; vectors are columns.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 from lagrangegen import reserved
 from lagrangegen.derive import Equations
+from lagrangegen.emit.functions import CONFIGURATION_FUNCTIONS
 from lagrangegen.emit.code import CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import OctavePrinter
@@ -53,6 +55,9 @@ def render_octave(equations: Equations) -> dict[str, str]:
     if solving:
         for function in ("constrained_dynamics", "forward_dynamics"):
             files[f"{prefix}_{function}.m"] = render(f"octave/{function}.m.j2", **context)
+    if model.free_flyer is not None and context["configuration"]:
+        for function in CONFIGURATION_FUNCTIONS:
+            files[f"{prefix}_{function}.m"] = render("octave/free_flyer.m.j2", which=function, **context)
     return files
 
 
