@@ -846,6 +846,16 @@ def general_chains(work: Path, quick: bool) -> None:
     print("(64 random states; derive: a new process, --no-cache; Pinocchio's model built from the DH table)")
 
 
+def _codegen_urdf(source: Path, folder: Path, label: str) -> Path:
+    """A section 10 or 11 robot's URDF, written in a new `folder` without <dynamics> (rnea
+    computes no friction) nor <mimic> (its generated code takes mimicked joints as joints)."""
+    folder.mkdir()
+    urdf = folder / f"{label}.urdf"
+    text = re.sub(r"<mimic[^>]*/>", "", source.read_text())
+    urdf.write_text(right_angles_written_out(re.sub(r"<dynamics[^>]*/>", "", text)))
+    return urdf
+
+
 def against_generated_code(work: Path, quick: bool) -> None:
     """Section 10: our C's inverse dynamics, D and forward dynamics next to Pinocchio's own code
     generation (CppADCodeGen: CodeGenRNEA, CodeGenCRBA, CodeGenABA; `pip install cmeel-cppad
@@ -865,10 +875,7 @@ def against_generated_code(work: Path, quick: bool) -> None:
                      "cmeel-cppadcodegen)")
     for label, robot in CODEGEN_ROBOTS[:1] if quick else CODEGEN_ROBOTS:
         folder = work / f"{label}_codegen"
-        folder.mkdir()
-        urdf = folder / f"{label}.urdf"
-        text = re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text())
-        urdf.write_text(right_angles_written_out(re.sub(r"<dynamics[^>]*/>", "", text)))
+        urdf = _codegen_urdf(robots / robot, folder, label)
         our_derivation(urdf, folder, 600)
         name = next(folder.glob("*.h")).stem
         model = pin.buildModelFromUrdf(str(urdf))
@@ -984,10 +991,7 @@ def other_targets(work: Path, quick: bool) -> None:
     repeat = 20 if quick else 300
     for label, robot in CODEGEN_ROBOTS[:1] if quick else CODEGEN_ROBOTS:
         folder = work / f"{label}_targets"
-        folder.mkdir()
-        urdf = folder / f"{label}.urdf"
-        text = re.sub(r"<mimic[^>]*/>", "", (robots / robot).read_text())
-        urdf.write_text(right_angles_written_out(re.sub(r"<dynamics[^>]*/>", "", text)))
+        urdf = _codegen_urdf(robots / robot, folder, label)
         for target in ("c", "cpp", "casadi"):
             subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(urdf), "--format", target,
                             "--functions", "D,inverse_dynamics,forward_dynamics", "-o", f"{folder}/"], check=True)
