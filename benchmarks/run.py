@@ -543,7 +543,7 @@ def per_call(function, repeat: int) -> float:
 
 def operation_counts(spec: Path) -> dict[str, tuple[int, int]]:
     """(arithmetic operations, function calls) of each generated function, as `derive` makes it."""
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     from lagrangegen.emit.code import CodeNames, routines
     from lagrangegen.spec import load_spec
     equations = derive_for_code(load_spec(spec, right_angles=Path(spec).suffix == ".urdf"))
@@ -811,7 +811,7 @@ def general_chains(work: Path, quick: bool) -> None:
           "Pinocchio C++ ==")
     print(f"{'chain':8} {'all [s]':>8} {'[MiB]':>6} {'selected [s]':>12} {'gcc [s]':>8} {'fwd by':>11}"
           f" {'D+C+G [us]':>10} {'fwd [us]':>9} {'pin D+C+G':>10} {'pin aba':>8} {'D+C+G/pin':>9} {'fwd/aba':>8}")
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     from lagrangegen.emit.code import CodeNames, articulated, routines
     from lagrangegen.spec import load_spec
     from lagrangegen.spec.schema import Name
@@ -973,7 +973,7 @@ def other_targets(work: Path, quick: bool) -> None:
     and, compiled from CasADi's generated C, next to adam-robotics' aba."""
     import casadi as ca
     import pinocchio as pin
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     from lagrangegen.emit.code import CodeNames, coordinate_parents, factorization_operations, routines
     from lagrangegen.spec import load_spec
     print("== 11. The other targets: C++ (g++ -O2) next to our C (gcc -O2); CasADi next to adam-robotics ==")

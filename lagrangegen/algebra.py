@@ -178,7 +178,7 @@ def replaced(expr, values: dict):
 
 class Tape:
     """The intermediate quantities of a recursion, each named once as it is made: the recursions
-    of derive.spatial pass every link's velocities, composite inertias and carried forces through
+    of derivation.spatial pass every link's velocities, composite inertias and carried forces through
     `keep`, and the equations come out in terms of these names. Expressions then stay the size of
     one recursion step (nested, they would share subtrees that the engine's sums flatten and its
     numbers distribute over, which costs the CSE time growing like n^4 and loses sharing). The

@@ -13,8 +13,8 @@ import numpy as np
 import sympy as sp
 
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.derive import Equations
-from lagrangegen.derive.equations import coriolis_is_expanded
+from lagrangegen.derivation import Equations
+from lagrangegen.derivation.equations import coriolis_is_expanded
 from lagrangegen.model.free_flyer import NV_BASE, QUATERNION, rate_map
 from lagrangegen.numeric import Program
 from lagrangegen.progress import no_progress

@@ -28,6 +28,12 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 _debug = False
 
 
+class PeopleFormat(str, Enum):
+    """What `linearize` prints: for people only (its A and B are symbolic)."""
+    text = "text"
+    latex = "latex"
+
+
 class Format(str, Enum):
     text = "text"
     latex = "latex"
@@ -136,10 +142,10 @@ def _read_description(spec_path: Path) -> bytes:
 
 def _equations(spec_path: Path, step, for_code: bool = False, right_angles: bool = False, data: bytes | None = None,
                floating_base: bool = False, selecting: bool = False, functions: tuple | None = None):
-    """(the description, the equations in the formulation derive.formulation chooses for code or
+    """(the description, the equations in the formulation derivation.formulation chooses for code or
     for people). `selecting`: generated code, of the functions named by `functions` (from
     --functions), else by the description's `functions:`, else all."""
-    from lagrangegen.derive import derive_for_code, derive_for_people
+    from lagrangegen.derivation import derive_for_code, derive_for_people
     from lagrangegen.spec import load_spec
 
     step("reading the description")
@@ -410,21 +416,19 @@ def linearize(
     spec: Path = typer.Argument(..., help="The system description (YAML)."),
     at: str = typer.Option("", "--at", help="The point, e.g. \"theta=pi, x=0\" (coordinates and rates; others 0)."),
     inputs: str = typer.Option("", "--input", help="The inputs there, e.g. 'force=0' (others 0)."),
-    format: Format = typer.Option(Format.text, "--format", "-f", help="text or latex."),
+    format: PeopleFormat = typer.Option(PeopleFormat.text, "--format", "-f", help="Output format."),
     right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
 ) -> None:
     """A and B of x' = A x + B u about a point, symbolically (systems of up to 4 coordinates)."""
     from lagrangegen.linearize import linearization_latex, linearization_text, linearized
     from lagrangegen.progress import progress
 
-    if format not in (Format.text, Format.latex):
-        raise typer.BadParameter("linearize prints text or latex", param_hint="--format")
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
         _require_no_free_flyer(read, "linearize")
         found = linearized(equations, at, inputs)
     _say_notes(read.notes)
-    _say((linearization_text if format is Format.text else linearization_latex)(equations, found))
+    _say((linearization_text if format is PeopleFormat.text else linearization_latex)(equations, found))
 
 
 def _drawn(draw, run, suffix: str) -> bytes:

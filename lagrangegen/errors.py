@@ -37,3 +37,16 @@ class TooLarge(SpecError):
 
     def __init__(self, message: str):
         super().__init__(None, message)
+
+
+def did_you_mean(word: str, candidates) -> str:
+    """' (did you mean 'x'?)' for the candidate closest to a mistyped word, or '' where none is
+    close: the same letters in another case, a word that begins the other (Jball, Jb), or one
+    difflib finds alike (inertai, inertia)."""
+    import difflib
+
+    candidates = sorted(set(candidates))
+    found = [c for c in candidates if c.lower() == word.lower()]
+    found += [c for c in candidates if len(c) >= 2 and (word.startswith(c) or c.startswith(word)) and c != word]
+    found += difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)
+    return f" (did you mean {found[0]!r}?)" if found else ""

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 import sympy as sp
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.errors import SpecError
 from lagrangegen.simulate import Names, assignments, parsed
 
@@ -97,10 +97,10 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
     """A constrained system's linearization in its independent coordinates q_i and rates nu,
     about a point on the constraints (the dependent coordinates assembled from the values given,
     their guesses), numerically at the parameters' defaults: the reduced equations
-    (derive/reduced.py) D_r nu' = B_r u - k_r - G_r - F_r with q' = S nu, differentiated in nu, and
+    (derivation/reduced.py) D_r nu' = B_r u - k_r - G_r - F_r with q' = S nu, differentiated in nu, and
     in q_i along the constraints (d/dq_i + the sum over dependent q_d of S_di d/dq_d)."""
     from lagrangegen.check_constraints import assembled_states
-    from lagrangegen.derive.reduced import reduced_equations
+    from lagrangegen.derivation.reduced import reduced_equations
     from lagrangegen.model.constraints import TIME, constraint_matrices
 
     model = equations.model

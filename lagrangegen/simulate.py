@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import sympy as sp
 
-from lagrangegen.errors import Location, SpecError
+from lagrangegen.errors import Location, SpecError, did_you_mean
 from lagrangegen.model.free_flyer import QUATERNION
 from lagrangegen.progress import no_progress
 from lagrangegen.spec.expressions import parse_expression
@@ -106,7 +106,10 @@ class Names:
                 return sp.Rational(repr(float(value)))
         known = ("t, the coordinates, dot(q)" + (", the free-flyer's velocities" if self.model.free_flyer else "")
                  + " and the parameters") if self.allow_state else "the parameters"
-        raise SpecError(where, f"{self.option}: unknown name {name!r} (allowed: {known})")
+        names = [p.symbol.name for p in self.model.parameters]
+        if self.allow_state:
+            names += ["t"] + [q.name for q in self.model.coordinates]
+        raise SpecError(where, f"{self.option}: unknown name {name!r}{did_you_mean(name, names)} (allowed: {known})")
 
     def time_derivative(self, name: str, where: Location) -> sp.Expr:
         for q, v in zip(self.model.rate_coordinates(), self.model.velocities):
@@ -207,7 +210,8 @@ def prepare(equations, settings: Settings):
     for option_text in settings.parameters:
         for name, text, where in assignments(option_text, "--param", given):
             if name not in by_name:
-                raise SpecError(where, f"--param: {name!r} is not a parameter (they are: {', '.join(by_name) or 'none'})")
+                raise SpecError(where, f"--param: {name!r} is not a parameter{did_you_mean(name, by_name)} (they are: "
+                                       f"{', '.join(by_name) or 'none'})")
             values[by_name[name]] = _number(parsed(text, where, Names(model, values, False, "--param")), where, "--param")
     missing = [s.name for s, v in values.items() if v is None]
     if missing:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from lagrangegen.derive import derive, derive_for_code
+from lagrangegen.derivation import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 from lagrangegen.spec.schema import free_flyer_body

@@ -135,7 +135,7 @@ def test_in_a_fresh_process_no_traceback_and_no_code_runs(write_spec, tmp_path):
 
 
 def test_an_internal_error_exits_3_with_a_short_message(run_cli, monkeypatch):
-    import lagrangegen.derive as derive_module
+    import lagrangegen.derivation as derive_module
 
     def broken(*args, **kwargs):
         raise RuntimeError("a bug")

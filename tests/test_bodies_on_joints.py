@@ -12,7 +12,7 @@ import yaml
 
 from conftest import SPECS, code_equations_of, equations_of
 from generated import import_python
-from lagrangegen.derive import derive, derive_for_code
+from lagrangegen.derivation import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 from lagrangegen.trig import canonical

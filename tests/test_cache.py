@@ -44,7 +44,7 @@ def test_the_cache_answers_without_deriving(write_spec, run_cli, monkeypatch):
     path = write_spec(SPEC)
     run_cli("derive", path)
     run_cli("check", path)
-    import lagrangegen.derive as derive_module
+    import lagrangegen.derivation as derive_module
 
     def broken(*args, **kwargs):
         raise AssertionError("derived although cached")

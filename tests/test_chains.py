@@ -10,7 +10,7 @@ import sympy as sp
 
 from conftest import SPECS, code_equations_of, equations_of
 from generated import close, import_python
-from lagrangegen.derive import derive
+from lagrangegen.derivation import derive
 from lagrangegen.examples import pinocchio_model, random_chain_description
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from lagrangegen.derive import derive_for_people
-from lagrangegen.derive.constrained import constrained_accelerations
+from lagrangegen.derivation import derive_for_people
+from lagrangegen.derivation.constrained import constrained_accelerations
 from lagrangegen.spec import load_spec
 
 CARTESIAN_PENDULUM = """
@@ -319,7 +319,7 @@ def test_steps_show_the_constraints_and_their_forces(write_spec, run_cli):
 
 def _module(write_spec, text, tmp_path):
     from generated import import_python
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     return import_python(derive_for_code(load_spec(write_spec(text))), tmp_path)
 
 
@@ -619,7 +619,7 @@ def test_a_spatial_closed_chain_stays_closed_and_keeps_its_energy(write_spec, ru
     unconstrained chain's own frame (its kinematics, compared with Pinocchio elsewhere), the energy
     from T and V: both kept while it swings for 5 s."""
     from generated import import_python
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     free = import_python(derive_for_code(load_spec(write_spec(SPATIAL_CHAIN.format(name="open_chain", extra=""),
                                                               "open.yaml"))), tmp_path)
     start = np.array([0.3, -0.4, 0.5, 0.2])
@@ -649,7 +649,7 @@ def test_a_spatial_closed_chain_stays_closed_and_keeps_its_energy(write_spec, ru
 def _both(write_spec, text, tmp_path):
     """The generated Python and the generated C (compiled) of one description."""
     from generated import CModel, import_python
-    from lagrangegen.derive import derive_for_code
+    from lagrangegen.derivation import derive_for_code
     equations = derive_for_code(load_spec(write_spec(text)))
     return import_python(equations, tmp_path), CModel(equations, tmp_path)
 
@@ -755,7 +755,7 @@ def test_the_reduced_equations_move_as_the_multiplier_equations(text, independen
     """q'' of the reduced equations (in the independent coordinates the tool chose, the earliest
     it can) equals the generated constrained_dynamics' (against LagrangesMethod above) at
     consistent states, for holonomic, nonholonomic and moving constraints."""
-    from lagrangegen.derive.reduced import reduced_equations
+    from lagrangegen.derivation.reduced import reduced_equations
     equations = derive_for_people(load_spec(write_spec(text)))
     reduced = reduced_equations(equations)
     assert tuple(x.name for x in reduced.independent) == independent and reduced.chosen

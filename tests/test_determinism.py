@@ -11,7 +11,7 @@ from conftest import SPECS
 SCRIPT = """
 import hashlib, sys
 from lagrangegen.cli import _render, Format
-from lagrangegen.derive import derive
+from lagrangegen.derivation import derive
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 for path in sys.argv[1:]:

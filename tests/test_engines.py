@@ -13,7 +13,7 @@ from conftest import SPECS
 SCRIPT = """
 import sys
 from lagrangegen.algebra import ENGINE_NAME
-from lagrangegen.derive import derive
+from lagrangegen.derivation import derive
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 print(ENGINE_NAME)
@@ -61,7 +61,7 @@ def test_code_generated_with_pure_sympy_agrees(tmp_path):
 
 RECURSIVE = """
 import sys
-from lagrangegen.derive import derive
+from lagrangegen.derivation import derive
 from lagrangegen.emit.python import render_python
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec

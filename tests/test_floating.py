@@ -11,7 +11,7 @@ import pytest
 
 from conftest import SPECS
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
 SATELLITE = """
@@ -136,7 +136,7 @@ def test_a_floating_joint_moves_a_body_in_the_world_only(write_spec, run_cli):
 def test_the_quadrotor_about_hover_as_a_textbook_has_it(run_cli):
     """About hover (each rotor m g / 4): x'' = g theta, y'' = -g phi, z'' = sum(u)/m, the roll and
     pitch accelerations l (u2 - u4)/Jx and l (u3 - u1)/Jy; yaw is not driven by thrusts."""
-    from lagrangegen.derive import derive_for_people
+    from lagrangegen.derivation import derive_for_people
     from lagrangegen.linearize import linearized
     import sympy as sp
     equations = derive_for_people(load_spec(SPECS / "quadrotor.yaml"))

@@ -12,7 +12,7 @@ import sympy as sp
 from conftest import ALL_SPECS, SPECS, equations_of
 from lagrangegen.examples import robots_folder
 from lagrangegen.check import _Numeric, sample_parameters
-from lagrangegen.derive import derive_for_people
+from lagrangegen.derivation import derive_for_people
 from lagrangegen.emit import latex, text
 from lagrangegen.emit.presentation import presented
 from lagrangegen.emit.readable import decimals

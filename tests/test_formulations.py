@@ -11,7 +11,7 @@ import pytest
 
 from conftest import SPECS, EXPANDABLE_SPECS, equations_of
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.derive import derive, derive_for_code
+from lagrangegen.derivation import derive, derive_for_code
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 from lagrangegen.trig import canonical

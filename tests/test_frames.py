@@ -11,7 +11,7 @@ import pytest
 
 from conftest import chain_path, pinocchio_chains
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.examples import number, pinocchio_frame, pinocchio_model, random_chain_description, rot, se3
 from lagrangegen.spec import load_spec
 from lagrangegen.errors import SpecError

@@ -12,7 +12,7 @@ import pytest
 
 from conftest import ARMED_SATELLITE, SPECS
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.examples import robots_folder
 from lagrangegen.spec import load_spec
 

@@ -19,7 +19,7 @@ import test_fuzz_descriptions  # noqa: F401  (registers and loads the hypothesis
 from conftest import require_tool
 from generated import CModel, close, import_python
 from lagrangegen.check import check
-from lagrangegen.derive import derive
+from lagrangegen.derivation import derive
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 

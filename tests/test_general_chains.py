@@ -1,6 +1,6 @@
 """General serial chains (twists of any angle, revolute and prismatic joints, full inertias,
 motors) against Pinocchio, and the forward dynamics by the articulated-body algorithm
-(derive/articulated.py) against D's factorization and Pinocchio's aba. The 30-joint chain is
+(derivation/articulated.py) against D's factorization and Pinocchio's aba. The 30-joint chain is
 opt-in (HYPOTHESIS_PROFILE=long, as the other long sweeps)."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import pytest
 
 from conftest import require_tool
 from generated import CModel, close, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.code import CodeNames, articulated, routines
 from lagrangegen.examples import pinocchio_frame, pinocchio_model, random_chain_description
 from lagrangegen.numeric import Program

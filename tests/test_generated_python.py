@@ -120,3 +120,14 @@ def test_generated_python_is_clean_for_pyflakes(tmp_path):
     messages = io.StringIO()
     count = sum(pyflakes.checkPath(str(p), Reporter(messages, messages)) for p in tmp_path.glob("*.py"))
     assert count == 0, messages.getvalue()
+
+
+def test_the_module_exports_only_its_api(tmp_path):
+    """__all__: the functions and constants, not numpy, math or SimpleNamespace, nor helpers."""
+    from conftest import SPECS, code_equations_of
+    from generated import import_python
+
+    module = import_python(code_equations_of(SPECS / "two_link_planar.yaml"), tmp_path)
+    assert {"D", "DCG", "forward_dynamics", "linearize", "PARAMETERS", "NQ", "state_derivative"} <= set(module.__all__)
+    assert not {"np", "math", "SimpleNamespace"} & set(module.__all__)
+    assert all(not name.startswith("_") for name in module.__all__)

@@ -46,7 +46,7 @@ def test_spherical_pendulum():
 def test_dampers_with_coulomb_friction(write_spec):
     """A damper's dry friction fc sign(rate) acts along its rate: F_k gains fc sign(r') dr'/dq'_k
     (issue 12, deliverable 6), smoothed as fc tanh(r'/eps) where asked."""
-    from lagrangegen.derive import derive
+    from lagrangegen.derivation import derive
     from lagrangegen.model import build_model
     from lagrangegen.spec import load_spec
     fc, b, r, eps = symbols("fc b r eps")

@@ -17,7 +17,7 @@ import pytest
 
 from conftest import SPECS, require_tool
 from generated import import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
 HEAD = "name: hostile\ncoordinates: [x]\nparameters: {m: 1.0, k: 2.0}\n"

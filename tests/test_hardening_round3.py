@@ -20,7 +20,7 @@ from generated import import_python
 from test_cache import SPEC as PENDULUM, _entries
 from test_hardening import lagrangegen
 from lagrangegen import cache
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
 LINK = ('<link name="{name}"><inertial><mass value="{mass}"/>'

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from conftest import ALL_SPECS, ARMED_SATELLITE, CONSTRAINED_SPECS, FREE_FLYER_SPECS, SPECS, equations_of, require_tool
-from lagrangegen.derive import derive_for_people
+from lagrangegen.derivation import derive_for_people
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
 from lagrangegen.spec import load_spec
@@ -245,7 +245,7 @@ def test_steps_beyond_the_limit_say_so(run_cli):
 
 
 def test_every_kind_of_named_quantity_has_a_latex_head():
-    from lagrangegen.derive.spatial import MEANINGS
+    from lagrangegen.derivation.spatial import MEANINGS
     from lagrangegen.emit.latex import _HEADS
     assert set(MEANINGS) <= set(_HEADS)
 

@@ -10,7 +10,7 @@ import sympy as sp
 
 from conftest import ALL_SPECS, SPECS, code_equations_of
 from generated import import_python
-from lagrangegen.derive import derive_for_people
+from lagrangegen.derivation import derive_for_people
 from lagrangegen.linearize import LINEARIZE_UP_TO, linearized
 from lagrangegen.spec import load_spec
 
@@ -72,7 +72,7 @@ def test_the_command_and_its_errors(run_cli):
     status, out, _ = run_cli("linearize", SPECS / "cart_pole.yaml", "--at", "theta=0", "-f", "latex")
     assert status == 0 and r"a_{3,2} &= - \frac{g l^{2} m^{2}}{I M + I m + M l^{2} m}" in out
     for arguments, message in ((["--at", "phi=1"], "neither a coordinate"), (["--at", "theta=__import__('os')"], "--at:1:"),
-                               (["--input", "push=1"], "not an input"), (["-f", "c"], "text or latex")):
+                               (["--input", "push=1"], "not an input"), (["-f", "c"], "'c' is not one of 'text', 'latex'")):
         status, _, err = run_cli("linearize", SPECS / "cart_pole.yaml", *arguments)
         assert status == 2 and message in err, err
     status, _, err = run_cli("linearize", SPECS / "panda.yaml")

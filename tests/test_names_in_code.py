@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from conftest import SPECS, code_equations_of, require_tool
 from generated import C_FLAGS, CModel, close, import_python, reference_functions
 from lagrangegen import reserved
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.c import render_c
 from lagrangegen.emit.python import render_python
 from lagrangegen.spec import load_spec

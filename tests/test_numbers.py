@@ -14,7 +14,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
 LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"  # HYPOTHESIS_PROFILE=long: many more cases

@@ -14,7 +14,7 @@ from conftest import EXPLICIT_SPECS, SPECS, EXPANDABLE_SPECS, equations_of
 from generated import import_python, random_parameters
 from lagrangegen.algebra import E, Tape, to_engine
 from lagrangegen.check import check
-from lagrangegen.derive import derive, derive_for_people
+from lagrangegen.derivation import derive, derive_for_people
 from lagrangegen.model import build_model
 from lagrangegen.spec import load_spec
 

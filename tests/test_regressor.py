@@ -10,8 +10,8 @@ import pytest
 
 from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
-from lagrangegen.derive import derive_for_code
-from lagrangegen.derive.regressor import STANDARD, base_parameters
+from lagrangegen.derivation import derive_for_code
+from lagrangegen.derivation.regressor import STANDARD, base_parameters
 from lagrangegen.examples import robots_folder
 from lagrangegen.spec import load_spec
 

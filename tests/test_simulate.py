@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import ALL_SPECS, SPECS
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
 scipy = pytest.importorskip("scipy")

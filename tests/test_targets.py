@@ -16,7 +16,7 @@ import pytest
 
 from conftest import SPECS, require_tool
 from generated import import_python
-from lagrangegen.derive import derive_for_code
+from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.casadi import render_casadi
 from lagrangegen.emit.code import CodeNames, composes_linearize, routines
 from lagrangegen.emit.cpp import render_cpp

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from generated import CModel, import_python
 from lagrangegen.check import check
-from lagrangegen.derive import derive_for_code, derive_for_people
+from lagrangegen.derivation import derive_for_code, derive_for_people
 from lagrangegen.errors import SpecError
 from lagrangegen.examples import pinocchio_frame, robots_folder
 from lagrangegen.spec.urdf import right_angle

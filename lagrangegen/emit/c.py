@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, articulated, composes_linearize,
                                    coordinate_parents, routines)
 from lagrangegen.emit.functions import COMPOSED

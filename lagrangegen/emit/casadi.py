@@ -9,7 +9,7 @@ order (`default_parameters()`); inputs and outputs are named as in the Python mo
 
 from __future__ import annotations
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.code import CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import CasadiPrinter

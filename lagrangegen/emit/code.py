@@ -15,8 +15,8 @@ import sympy as sp
 from lagrangegen import reserved
 from lagrangegen.algebra import CSE_WINDOW, E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.emit.functions import ALL_RESULTS, CUT_FROM, FUNCTIONS, GeneratedFunction, functions_of
-from lagrangegen.derive import Equations
-from lagrangegen.derive.spatial import columns, tree_parents as spatial_parents
+from lagrangegen.derivation import Equations
+from lagrangegen.derivation.spatial import columns, tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.constraints import TIME, constraint_outputs
 from lagrangegen.model.namespace import rate_symbol
@@ -266,7 +266,7 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
 
 def articulated(routine: Routine) -> bool:
     """Whether a solving function's routine computes its accelerations by the articulated-body
-    algorithm (derive.articulated: q'' and the pivots) rather than D and the right side."""
+    algorithm (derivation.articulated: q'' and the pivots) rather than D and the right side."""
     return "pivots" in routine.shapes
 
 

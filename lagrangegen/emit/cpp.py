@@ -8,7 +8,7 @@ no allocation. The expressions are the C's routines (emit/code.py), printed by C
 from __future__ import annotations
 
 from lagrangegen import reserved
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import CppPrinter

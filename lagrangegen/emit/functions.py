@@ -77,7 +77,7 @@ def frame_functions(frame: str) -> tuple[GeneratedFunction, ...]:
     )
 
 
-# Identification (derive/regressor.py): the regressor in the standard parameters, and in the base ones.
+# Identification (derivation/regressor.py): the regressor in the standard parameters, and in the base ones.
 REGRESSOR_FUNCTIONS = (
     GeneratedFunction("regressor", ("q", "qd", "qdd"), ("Y",),
                       "Regressor Y(q, q', q''), shape (..., {n}, NPI): Y @ parameter_vector() = inverse_dynamics(q, qd, qdd),\n"
@@ -253,7 +253,7 @@ def selected(asked, frames: tuple[str, ...], identification: bool, constrained: 
     asked function is computed from others, they are written too: a free-flyer's four
     configuration functions come together (state_derivative takes configuration_rate), and so
     do a constrained system's solving functions."""
-    from lagrangegen.errors import SpecError
+    from lagrangegen.errors import SpecError, did_you_mean
 
     if asked is None:
         return None
@@ -263,7 +263,8 @@ def selected(asked, frames: tuple[str, ...], identification: bool, constrained: 
         if name.text not in valid:
             hint = ("" if name.text not in ALL_RESULTS | set(TEMPLATE_FUNCTIONS_NEED) | set(CONSTRAINED_FUNCTIONS)
                     else " (not one of this system's)")
-            raise SpecError(name.where, f"functions: unknown generated function {name.text!r}{hint}; this system's "
+            raise SpecError(name.where, f"functions: unknown generated function {name.text!r}{hint}"
+                                        f"{did_you_mean(name.text, valid)}; this system's "
                                         f"functions are: {', '.join(valid)}")
         chosen.add(name.text)
     if constrained and chosen & set(CONSTRAINED_FUNCTIONS):

@@ -7,8 +7,8 @@ from pathlib import Path
 
 from lagrangegen import __version__
 from lagrangegen.algebra import ENGINE_NAME, ENGINE_VERSION
-from lagrangegen.derive import Equations
-from lagrangegen.derive.regressor import BASE_TOLERANCE
+from lagrangegen.derivation import Equations
+from lagrangegen.derivation.regressor import BASE_TOLERANCE
 from lagrangegen.model.constraints import TIME
 
 

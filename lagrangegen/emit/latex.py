@@ -8,7 +8,7 @@ import re
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import Block, presented, reduced_facts
 from lagrangegen.emit.readable import DIGITS, decimal_text

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.algebra import cse, needed_intermediates, replaced
-from lagrangegen.derive import Equations
-from lagrangegen.derive.spatial import MEANINGS
+from lagrangegen.derivation import Equations
+from lagrangegen.derivation.spatial import MEANINGS
 
 # A shared term used once with at most this many operations is written where it is used.
 INLINE_UP_TO_OPERATIONS = 6
@@ -26,7 +26,7 @@ INLINE_UP_TO_OPERATIONS = 6
 @dataclass(frozen=True)
 class Quantity:
     symbol: sp.Symbol  # as the entries use it; its name is the text name
-    kind: str  # a kind of derive.spatial (w, v, Ic, ...), or "t" for a shared term
+    kind: str  # a kind of derivation.spatial (w, v, Ic, ...), or "t" for a shared term
     link: int | None  # numbered from 1; None for a shared term
     component: str  # "x", "xy", "" (a scalar); a shared term's number
     value: sp.Expr

@@ -11,7 +11,7 @@ configuration space's NAME_integrate.m, NAME_difference.m, NAME_normalize.m, NAM
 from __future__ import annotations
 
 from lagrangegen import reserved
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.functions import CONFIGURATION_FUNCTIONS
 from lagrangegen.emit.code import CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts

@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
-from lagrangegen.derive.reduced import ReducedEquations, reduced_equations
+from lagrangegen.derivation.reduced import ReducedEquations, reduced_equations
 from lagrangegen.model.constraints import constraint_matrices
 from lagrangegen.progress import no_progress
 

@@ -7,7 +7,7 @@ both and call their functions through the namespace `fn` chosen on entry.
 
 from __future__ import annotations
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, Routine, articulated, composes_linearize, routines
 from lagrangegen.emit.functions import COMPOSED
 from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts

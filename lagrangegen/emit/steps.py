@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.readable import decimals, readable
 from lagrangegen.errors import SpecError
 from lagrangegen.model.namespace import acceleration_symbol

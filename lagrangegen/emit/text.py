@@ -5,7 +5,7 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from lagrangegen.derive import Equations
+from lagrangegen.derivation import Equations
 from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.errors import SpecError
 from lagrangegen.emit.presentation import presented, reduced_facts
@@ -107,7 +107,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         frames=[text for name, position in shown.frames
                 for text in [f"  {name}:"] + [t for axis, e in zip("xyz", position) for t in
                                               wrapped(f"    {axis} = {to_text(e, digits)}", indent=INDENT + 2)]],
-        parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else repr(p.default)}
+        parameters=[{"name": p.symbol.name, "default": "no default" if p.default is None else number_text(p.default)}
                     for p in model.parameters],
         multipliers=[r.multiplier.name for r in model.constraints],
         reduced=reduced_facts(shown.reduced, lambda x: x.name, lambda x: x.name + "'"),
@@ -128,3 +128,9 @@ def render_regressor_text(equations: Equations, digits: int = DIGITS) -> str:
     return _fitted(render("text/regressor.txt.j2", **header_facts(equations), standard=standard, base=base,
                           standard_count=len(facts["names"]), base_count=len(facts["base_names"]), kept=", ".join(str(k + 1) for k in facts["kept"]), states=facts["states"],
                           tolerance=facts["tolerance"]))
+
+
+def number_text(value: float) -> str:
+    """A parameter's default as written for people: an integer without ".0" (n: 20 is 20)."""
+    value = float(value)
+    return str(int(value)) if value.is_integer() and abs(value) < 2**53 else repr(value)

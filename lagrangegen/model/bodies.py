@@ -163,7 +163,7 @@ def joint_placement(joint: JointSpec, table: SymbolTable, what: str):
 
 def tree_joints(specs, bodies, placements: dict[str, Placement], table: SymbolTable):
     """The bodies on joints in spatial form (model.chain.Joint), parents first, for the tree
-    recursions of derive.spatial; None where a joint moves with more than one coordinate."""
+    recursions of derivation.spatial; None where a joint moves with more than one coordinate."""
     from lagrangegen.model.chain import spatial_joint  # (chain imports this module)
 
     by_name = {b.name: b for b in bodies}

@@ -24,13 +24,13 @@ from lagrangegen.trig import canonical
 
 @dataclass(frozen=True)
 class Joint:
-    """One link of a serial chain, as the recursions of lagrangegen.derive.spatial take it."""
+    """One link of a serial chain, as the recursions of lagrangegen.derivation.spatial take it."""
 
     index: int | None  # of its coordinate; None for a fixed joint (it carries, and adds no entries)
     rotation: object  # 3 x 3: link-to-parent
     offset: object  # 3 x 1: the link's origin in parent axes
     # 6 x 1: the link's twist (angular, linear) relative to its parent per unit q', link axes; a
-    # free-flyer's 6 x 6, one column per rate from `index` on (derive.spatial.columns)
+    # free-flyer's 6 x 6, one column per rate from `index` on (derivation.spatial.columns)
     subspace: object
     inertia: tuple  # (mass, first moment m c, rotational inertia about the origin), link axes (model.inertia)
     armature: object  # the motor's ratio^2 * inertia (0 without a motor)

@@ -51,11 +51,11 @@ def input_column(given: InputSpec, spec: Spec, bodies: dict[str, Body], frames: 
 
 def tree_input_columns(spec: Spec, joints, table: SymbolTable):
     """A function from an input (a force or torque on a body) to its column of B (NV x 1), from
-    the recursions' own kinematics (derive.spatial): the wrench (r x f, f), or (tau, 0), on its
+    the recursions' own kinematics (derivation.spatial): the wrench (r x f, f), or (tau, 0), on its
     body's link in the link's axes, paired with the motion of every joint below it (for a
     free-flyer's v, whose rates are not the coordinates' q'). The links' placements and motions
     are made at the first input, once for all."""
-    from lagrangegen.derive.spatial import joint_motions, link_placements  # (derive imports the model)
+    from lagrangegen.derivation.spatial import joint_motions, link_placements  # (derive imports the model)
 
     made = []
 
@@ -69,7 +69,7 @@ def tree_input_columns(spec: Spec, joints, table: SymbolTable):
 
 
 def _tree_input_column(given: InputSpec, spec: Spec, joints, table: SymbolTable, rotations, motions):
-    from lagrangegen.derive.spatial import _pair
+    from lagrangegen.derivation.spatial import _pair
 
     name = given.body.text
     what = f"input {given.name.text!r}"

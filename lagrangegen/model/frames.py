@@ -49,7 +49,7 @@ def named_frames(spec: Spec, table: SymbolTable, frames: dict[str, Frame], gravi
     """The description's frames, then one at each leaf link (a chain's last link, a body on a
     joint that carries none) not already named so, placed at the link's own frame. Without
     `kinematics`, only where each frame is (its body, point and turn): the recursions build the
-    rest on their tape (derive.equations), and products of the links' rotations multiplied out
+    rest on their tape (derivation.equations), and products of the links' rotations multiplied out
     here grow without bound (a general 20-joint chain: 48 s)."""
     given = [(f.name.text, f.body.text, f) for f in spec.frames]
     named = {name for name, _, _ in given}

@@ -5,7 +5,7 @@ Configuration: the body frame's origin (x, y, z) in the world and the unit quate
 velocity, then its angular velocity, both in the body's own axes: 6 rates, first in v. So
 NQ = n + 7 and NV = n + 6, and D, C, F, B take v (D is NV x NV).
 
-In the recursions (derive.spatial) the free-flyer is one joint with six columns: its link's
+In the recursions (derivation.spatial) the free-flyer is one joint with six columns: its link's
 twist relative to the world is (w, v) = S v_base with S the identity in link axes, and its
 placement (R(quaternion), position). R is that of the quaternion divided by its norm, so every
 function accepts an unnormalised quaternion and means the rotation it points to (Pinocchio's
@@ -65,7 +65,7 @@ def placement(q) -> tuple:
 
 
 def subspace():
-    """S (6 x 6, rows angular then linear as derive.spatial takes twists; columns in v's order,
+    """S (6 x 6, rows angular then linear as derivation.spatial takes twists; columns in v's order,
     linear then angular): the body's twist is S times its six rates."""
     S = E.zeros(6, 6)
     for c in range(3):

@@ -1,6 +1,6 @@
 """A body's inertial parameters in the standard form: the triple (mass m, first moment
 h = m c, rotational inertia J about the frame's origin), all in one frame's axes. The recursions
-(derive.spatial) and the regressor take links so: linear in the ten parameters, and a
+(derivation.spatial) and the regressor take links so: linear in the ten parameters, and a
 description may give them so directly (`first_moment`, `inertia_about: origin`), which then costs
 the generated code no conversion."""
 

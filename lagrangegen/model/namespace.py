@@ -13,7 +13,7 @@ from typing import Callable
 import sympy as sp
 
 from lagrangegen.algebra import E, Symbols, to_engine
-from lagrangegen.errors import Location, SpecError
+from lagrangegen.errors import Location, SpecError, did_you_mean
 from lagrangegen.spec.expressions import parse_expression
 from lagrangegen.model.kinematics import Form
 from lagrangegen.spec.schema import Expr, Spec, free_flyer_body
@@ -173,7 +173,9 @@ class SymbolTable:
             raise SpecError(where, f"{name!r} is an input (a generalized force); inputs cannot appear in expressions")
         if kind is not None and kind.endswith("body"):
             raise SpecError(where, f"{name!r} is a body, not a value")
-        raise SpecError(where, f"undefined name {name!r}: declare it as a coordinate, parameter or definition")
+        known = set(self._symbols) | set(self._pending) | set(self._kinds)
+        raise SpecError(where, f"undefined name {name!r}{did_you_mean(name, known)}: declare it as a coordinate, "
+                               "parameter or definition")
 
     def time_derivative(self, name: str, where: Location) -> sp.Expr:
         if name in self._free_flyer:

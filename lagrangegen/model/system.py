@@ -55,7 +55,7 @@ class Model:
     symbols: Symbols  # converts engine expressions back to sympy with this model's symbols
     expanded: bool  # kinematics in the trigonometric normal form (else as built, for code)
     # For a serial chain with no other bodies: its links in spatial form, for the recursions of
-    # derive.spatial; else None.
+    # derivation.spatial; else None.
     joints: tuple[Joint, ...] | None = None
     # With joints and no potential but gravity: gravity in the chain base's axes (3 x 1), so that
     # the Newton-Euler recursion gives C q' + G at once; else None.
@@ -117,7 +117,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
     frames = chain.frames if chain else {}
     own_bodies, placements, frames = build_bodies(spec.bodies, table, gravity, frames)
     bodies = (chain.bodies if chain else ()) + own_bodies
-    # A tree of bodies on joints alone gets the recursions of derive.spatial, as a chain does.
+    # A tree of bodies on joints alone gets the recursions of derivation.spatial, as a chain does.
     tree = tree_joints(spec.bodies, own_bodies, placements, table) if spec.is_tree else None
     symbols = table.symbols
 

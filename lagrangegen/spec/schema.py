@@ -15,7 +15,7 @@ from typing import NoReturn
 
 import yaml
 
-from lagrangegen.errors import Location, SpecError
+from lagrangegen.errors import Location, SpecError, did_you_mean
 from lagrangegen.spec.names import name_problem, system_name_problem
 from lagrangegen.spec.source import FileRead, compose_file, location, scalar_text_location
 
@@ -417,7 +417,8 @@ class _Reader:
         entries = self.entries(node, what)
         for key, (key_node, _) in entries.items():
             if key not in allowed:
-                self.fail(key_node, f"unknown key {key!r} in {what}; allowed keys: {', '.join(allowed)}")
+                self.fail(key_node, f"unknown key {key!r} in {what}{did_you_mean(key, allowed)}; allowed keys: "
+                                    f"{', '.join(allowed)}")
         for key in required:
             if key not in entries:
                 self.fail(node, f"{what} needs the key {key!r}")

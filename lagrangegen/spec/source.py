@@ -110,9 +110,7 @@ def compose_text(text: str, shown: str) -> yaml.Node:
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = Location(shown, mark.line + 1, mark.column + 1) if mark else Location(shown, 1, 1)
-        problem = exc.problem or exc.context or "invalid YAML"
+        where, problem = _yaml_problem(exc, text, shown)
         raise SpecError(where, f"YAML syntax error: {problem}") from None
     except yaml.YAMLError as exc:
         raise SpecError(Location(shown, 1, 1), f"YAML error: {exc}") from None
@@ -120,6 +118,32 @@ def compose_text(text: str, shown: str) -> yaml.Node:
         raise SpecError(Location(shown, 1, 1), "the description is empty")
     _check_nodes(root, shown)
     return root
+
+
+def _yaml_problem(exc: yaml.MarkedYAMLError, text: str, shown: str) -> tuple[Location, str]:
+    """Where a YAML syntax error is and what it is in plain words: PyYAML's own words for the
+    common mistakes of indentation and brackets name a symptom, often a line after the cause."""
+    mark = exc.problem_mark or exc.context_mark
+    if mark is None:
+        return Location(shown, 1, 1), exc.problem or exc.context or "invalid YAML"
+    lines = text.splitlines()
+    line = lines[mark.line] if mark.line < len(lines) else ""
+    start = Location(shown, mark.line + 1, len(line) - len(line.lstrip(" ")) + 1)  # the line's first character
+    problem = exc.problem or exc.context or "invalid YAML"
+    opened = exc.context_mark.line + 1 if exc.context_mark is not None else None
+    if problem == "mapping values are not allowed here":
+        return start, ("this line is indented deeper than the key above it, which has a value already (or a value "
+                       "holds ': ' and needs quotes): indent it as the key it belongs with")
+    if problem.startswith("expected <block end>"):
+        return start, ("this line's indentation matches no key above it: indent it exactly as the key it belongs "
+                       "with (YAML counts the spaces)")
+    if problem.startswith("expected ',' or '}'") or problem.startswith("expected ',' or ']'"):
+        bracket = "{" if "}" in problem else "["
+        return start, (f"a '{bracket}' opened on line {opened} is not closed before this line: a closing "
+                       f"'{'}' if bracket == '{' else ']'}' or a ',' is missing, likely at the end of the line before")
+    if "'\\t'" in problem:  # (PyYAML writes the tab as an escape)
+        return start, "a tab in the indentation: YAML indents with spaces only"
+    return Location(shown, mark.line + 1, mark.column + 1), problem
 
 
 _SURROGATES = re.compile("[\ud800-\udfff]")

@@ -861,3 +861,8 @@ def state_derivative(t, x, u=None, params=None):
     elif u is None:
         u = np.zeros(2)
     return np.concatenate([qd, forward_dynamics(q, qd, u, params)], axis=-1)
+
+
+# The module's API: every public name it defines, not the modules it imports (`from NAME import *`).
+__all__ = sorted(name for name in list(globals())
+                 if not name.startswith("_") and name not in ("np", "math", "SimpleNamespace"))

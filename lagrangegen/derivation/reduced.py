@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from lagrangegen.derive.equations import Equations
+from lagrangegen.derivation.equations import Equations
 from lagrangegen.model.constraints import constraint_matrices
 from lagrangegen.trig import recombine_angle_sums, shorter_pythagoras
 

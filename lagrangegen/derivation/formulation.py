@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from lagrangegen.algebra import Tape, terms, to_engine
-from lagrangegen.derive.equations import Equations, coriolis_is_expanded, derive, inertia_sums, symmetric
+from lagrangegen.derivation.equations import Equations, coriolis_is_expanded, derive, inertia_sums, symmetric
 from lagrangegen.emit.functions import selected
 from lagrangegen.errors import TooLarge
 from lagrangegen.model.system import build_model

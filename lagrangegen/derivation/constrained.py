@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from lagrangegen.derive.equations import Equations
+from lagrangegen.derivation.equations import Equations
 from lagrangegen.model.constraints import constraint_matrices
 
 

@@ -14,7 +14,7 @@ The parameters (`standard_parameters`):
 - and, where the description has forces of its own terms (springs, `potential`, `kinetic`),
   one last column of them, whose parameter is 1.
 
-The links' columns come from the recursions' own kinematics (derive.spatial): for link k moving
+The links' columns come from the recursions' own kinematics (derivation.spatial): for link k moving
 at v_k with spatial acceleration a_k (gravity as the base accelerating upwards) and each unit
 parameter e_j, the force I(e_j) a_k + v_k x* I(e_j) v_k, paired with the motion of every joint
 below it expressed in link k's axes. No expression is differentiated or expanded.
@@ -34,7 +34,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.derive.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _pair,
+from lagrangegen.derivation.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _pair,
                                         joint_kinematics, joint_motions, tree_parents)
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
 from lagrangegen.model.inertia import placed

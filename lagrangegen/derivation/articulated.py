@@ -3,7 +3,7 @@ Algorithms, 2008, ch. 7), symbolic on the recursions' tape: O(n) operations wher
 factorization take O(n^3) on a chain. Whether generated code takes it or D's factorization is
 decided by counting both (emit.code.routines), not by a size.
 
-In link frames like the other recursions (derive.spatial): velocities and accelerations are
+In link frames like the other recursions (derivation.spatial): velocities and accelerations are
 (angular, linear) pairs. An articulated inertia is no rigid one (it has no mass and first moment
 of its own), so it is kept as the three 3 x 3 blocks (A, B, C) of the symmetric 6 x 6 matrix
 that maps a twist (w, v) to the force (A w + B v, B^T w + C v); a rigid body's is (J, [h]x, m 1).
@@ -16,7 +16,7 @@ description's own kinetic terms add to D what no link carries).
 from __future__ import annotations
 
 from lagrangegen.algebra import E
-from lagrangegen.derive.spatial import (_added, _force_cross, _force_in_parent, _inertia_times, _motion_cross,
+from lagrangegen.derivation.spatial import (_added, _force_cross, _force_in_parent, _inertia_times, _motion_cross,
                                         _pair, _scaled, _twist_in_link, as_is, columns, relative_twist,
                                         tree_parents)
 from lagrangegen.model.chain import Joint

@@ -11,7 +11,7 @@ Two formulations give the same equations:
 - recursive: entries left as the nested products the body-frame kinematics builds; C q' from
   the Newton-Euler forces at q'' = 0, and the Christoffel C as half its Jacobian in q' (see
   `newton_euler_coriolis_forces`); for a serial chain with no other bodies, the recursions of
-  `derive.spatial` instead (composite inertias for D and C, Newton-Euler for C q' + G). The
+  `derivation.spatial` instead (composite inertias for D and C, Newton-Euler for C q' + G). The
   code generator's CSE then shares the products. Nothing is ever expanded, so dense 3-D arms
   derive in a fraction of a second.
 """
@@ -24,9 +24,9 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen.algebra import E, Tape, replaced, terms, to_engine, written_out
-from lagrangegen.derive.articulated import applies, articulated_accelerations
-from lagrangegen.derive.regressor import regressor, sampled_base_parameters
-from lagrangegen.derive.spatial import (as_is, centroidal_quantities, composite_inertia_matrix, frame_kinematics,
+from lagrangegen.derivation.articulated import applies, articulated_accelerations
+from lagrangegen.derivation.regressor import regressor, sampled_base_parameters
+from lagrangegen.derivation.spatial import (as_is, centroidal_quantities, composite_inertia_matrix, frame_kinematics,
                                         inertia_and_christoffel_matrices, kinetic_energy, newton_euler_forces)
 from lagrangegen.emit.functions import REGRESSOR_NAMES, frame_functions, wants
 from lagrangegen.model.kinematics import as_built, cross
@@ -53,16 +53,16 @@ class EngineMatrices:
     # D q'' + C q' + G + F (n x 1, in the model's acceleration symbols) by the recursive Newton-Euler
     # algorithm where the recursions apply (a chain or tree), else None (code takes D q'' + C q' + G + F)
     inverse_dynamics: object = None
-    # Y(q, q', q'') pi = inverse dynamics (derive.regressor), in the recursive formulation; else None
+    # Y(q, q', q'') pi = inverse dynamics (derivation.regressor), in the recursive formulation; else None
     regressor: object = None
     frames: tuple = ()  # the named frames' kinematics (model.frames.NamedFrame), in these equations' form
     # with a free-flyer (model.free_flyer): (mass, centre of mass, A_G, A_G' v), see
-    # derive.spatial.centroidal_quantities; else None
+    # derivation.spatial.centroidal_quantities; else None
     centroidal: tuple | None = None
-    # (q'', pivots) by the articulated-body algorithm (derive.articulated), in the model's input
+    # (q'', pivots) by the articulated-body algorithm (derivation.articulated), in the model's input
     # symbols, where it applies; else None
     articulated: tuple | None = None
-    # the kinetic energy by the recursion where the recursions apply (derive.spatial.kinetic_energy),
+    # the kinetic energy by the recursion where the recursions apply (derivation.spatial.kinetic_energy),
     # else None (code takes q'^T D q' / 2)
     kinetic: object = None
     intermediates: tuple = ()  # (symbol, value) that the entries above are written in (algebra.Tape)
@@ -79,7 +79,7 @@ class Equations:
     model: Model
     engine: EngineMatrices
     # the same equations in the other formulation, for code to take whichever is cheaper per
-    # function (derive.formulation); None where only one was derived
+    # function (derivation.formulation); None where only one was derived
     alternative: Equations | None = None
     # the names of the generated functions to write (emit.functions.selected); None: all
     functions: frozenset | None = None
@@ -114,7 +114,7 @@ class Equations:
 
     @cached_property
     def base_parameters(self):
-        """The base parameters (derive.regressor.BaseParameters) where there is a regressor, else None."""
+        """The base parameters (derivation.regressor.BaseParameters) where there is a regressor, else None."""
         return sampled_base_parameters(self) if self.engine.regressor is not None else None
 
     @cached_property
@@ -135,7 +135,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
     qd = [to_engine(s) for s in model.velocities]
     n, m = len(qd), len(model.inputs)
     form = canonical if model.expanded else as_built
-    chain = model.joints if not model.expanded else None  # the recursions of derive.spatial apply
+    chain = model.joints if not model.expanded else None  # the recursions of derivation.spatial apply
     step("deriving the inertia matrix D")
     extra_inertia = _extra_inertia(model, qd)
     if D is None and chain is not None:
@@ -153,7 +153,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
     else:
         G = E.Matrix([form(potential.diff(x)) for x in q])
     D_with_C = D
-    if chain is not None:  # the chain's recursions (derive.spatial): the fewest operations
+    if chain is not None:  # the chain's recursions (derivation.spatial): the fewest operations
         extra_C = coriolis_matrix(extra_inertia, q, qd) if model.extra_kinetic != 0 else E.zeros(n, n)  # of the description's own kinetic terms
         extra = extra_C * E.Matrix(qd)
         links_D, links_C = inertia_and_christoffel_matrices(chain, qd, n, keep)
@@ -215,7 +215,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
 
 
 def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:
-    """The frames' kinematics from the recursions' own (derive.spatial.frame_kinematics): each
+    """The frames' kinematics from the recursions' own (derivation.spatial.frame_kinematics): each
     body is a link, and each point and axes are given in the link's own frame
     (model.chain.Joint.body_frame)."""
     placed = []
