@@ -417,18 +417,24 @@ def linearize(
     at: str = typer.Option("", "--at", help="The point, e.g. \"theta=pi, x=0\" (coordinates and rates; others 0)."),
     inputs: str = typer.Option("", "--input", help="The inputs there, e.g. 'force=0' (others 0)."),
     format: PeopleFormat = typer.Option(PeopleFormat.text, "--format", "-f", help="Output format."),
+    parameters: list[str] = typer.Option([], "--param", help="A parameter's value for the numbers, e.g. 'm=2' "
+                                                             "(else its default)."),
     right_angles: bool = typer.Option(False, "--right-angles", help=RIGHT_ANGLES_HELP),
 ) -> None:
-    """A and B of x' = A x + B u about a point, symbolically (systems of up to 4 coordinates)."""
-    from lagrangegen.linearize import linearization_latex, linearization_text, linearized
+    """A and B of x' = A x + B u about a point, symbolically (systems of up to 4 coordinates), and
+    at the parameters' values: the eigenvalues, stability and the controllability rank."""
+    from lagrangegen.linearize import linearization_latex, linearization_text, linearized, numbers
     from lagrangegen.progress import progress
+    from lagrangegen.simulate import parameter_values
 
     with progress() as step, _interruptible():
         read, equations = _equations(spec, step, right_angles=right_angles)
         _require_no_free_flyer(read, "linearize")
         found = linearized(equations, at, inputs)
+        values = parameter_values(equations.model, parameters)
+        numeric = numbers(found, values)
     _say_notes(read.notes)
-    _say((linearization_text if format is PeopleFormat.text else linearization_latex)(equations, found))
+    _say((linearization_text if format is PeopleFormat.text else linearization_latex)(equations, found, numeric))
 
 
 def _drawn(draw, run, suffix: str) -> bytes:

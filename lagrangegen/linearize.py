@@ -174,11 +174,69 @@ def _linearized_on_the_constraints(equations: Equations, at: str, inputs: str) -
     return Linearization(clean(A), clean(B), shown, clean(drift), tuple(reduced.independent))
 
 
+class Numbers(NamedTuple):
+    """A linearization at the parameters' values."""
+    A: np.ndarray
+    B: np.ndarray
+    eigenvalues: np.ndarray  # of A, by real part, largest first
+    stability: str  # in words
+    rank: int  # of the controllability matrix [B, A B, ..., A^(2n-1) B]
+    values: dict  # symbol -> the parameter's value used
+
+
+def numbers(found: Linearization, values: dict) -> Numbers:
+    """A and B at `values` (symbol -> number), with what engineers read from them: the
+    eigenvalues of A, whether the point is stable, and the rank of the controllability matrix."""
+    numbers_of = {s: sp.Float(v) for s, v in values.items()}
+    A = np.array(found.A.xreplace(numbers_of).evalf(), dtype=float)
+    B = np.array(found.B.xreplace(numbers_of).evalf(), dtype=float).reshape(A.shape[0], -1)
+    eigenvalues = np.linalg.eigvals(A)
+    eigenvalues = eigenvalues[np.argsort(-eigenvalues.real, kind="stable")]
+    tolerance = 1e-9 * max(1.0, float(np.max(np.abs(A))))
+    largest = float(eigenvalues.real.max()) if eigenvalues.size else 0.0
+    if largest > tolerance:
+        stability = "unstable: an eigenvalue has a positive real part"
+    elif largest < -tolerance:
+        stability = "asymptotically stable: every eigenvalue has a negative real part"
+    else:
+        stability = ("not asymptotically stable: an eigenvalue is on the imaginary axis (the linearization does not "
+                     "decide whether the nonlinear system is stable there)")
+    blocks, block = [], B
+    for _ in range(A.shape[0]):
+        blocks.append(block)
+        block = A @ block
+    controllability = np.hstack(blocks) if B.size else np.zeros((A.shape[0], 0))
+    rank = int(np.linalg.matrix_rank(controllability, tol=1e-9 * max(1.0, float(np.max(np.abs(controllability), initial=0)))))
+    return Numbers(A, B, eigenvalues, stability, rank, values)
+
+
+def _number_text(z: complex) -> str:
+    if abs(z.imag) <= 1e-12 * max(1.0, abs(z.real)):
+        return f"{z.real:.6g}"
+    return f"{z.real:.6g} {'+' if z.imag > 0 else '-'} {abs(z.imag):.6g}i"
+
+
+def _numbers_text(numeric: Numbers) -> list[str]:
+    from lagrangegen.emit.text import wrapped
+
+    shown = ", ".join(f"{s.name} = {v:g}" for s, v in numeric.values.items()) or "none"
+    n2 = numeric.A.shape[0]
+    lines = [""] + wrapped(f"At the parameters' values ({shown}):")
+    for symbol, M in (("A", numeric.A), ("B", numeric.B)):
+        lines.append(f"  {symbol} =")
+        lines += ["    [" + "  ".join(f"{x:11.5g}" for x in row) + "]" for row in M] if M.size else ["    (empty)"]
+    lines += wrapped(f"  eigenvalues of A: {', '.join(_number_text(z) for z in numeric.eigenvalues)}")
+    lines += wrapped(f"  the point is {numeric.stability}")
+    lines.append(f"  controllability: rank {numeric.rank} of {n2}"
+                 + (" (controllable)" if numeric.rank == n2 else " (not controllable from the inputs)"))
+    return lines
+
+
 def _entries(M: sp.Matrix):
     return [(i + 1, j + 1, M[i, j]) for i in range(M.shape[0]) for j in range(M.shape[1]) if M[i, j] != 0]
 
 
-def linearization_text(equations: Equations, found: Linearization) -> str:
+def linearization_text(equations: Equations, found: Linearization, numeric: Numbers | None = None) -> str:
     from lagrangegen.emit.text import to_text, wrapped
 
     model = equations.model
@@ -201,10 +259,12 @@ def linearization_text(equations: Equations, found: Linearization) -> str:
     for symbol, M in (("A", A), ("B", B)):
         lines += ["", f"{symbol} ({M.shape[0]} x {M.shape[1]}), its nonzero entries:"]
         lines += [t for i, j, e in _entries(M) for t in wrapped(f"  {symbol}{i},{j} = {to_text(e)}")] or ["  all zero"]
+    if numeric is not None:
+        lines += _numbers_text(numeric)
     return "\n".join(lines) + "\n"
 
 
-def linearization_latex(equations: Equations, found: Linearization) -> str:
+def linearization_latex(equations: Equations, found: Linearization, numeric: Numbers | None = None) -> str:
     from lagrangegen.emit.latex import _latex_name, _Printer, _row_lines
 
     model = equations.model
@@ -235,4 +295,10 @@ def linearization_latex(equations: Equations, found: Linearization) -> str:
             body.append(f"{label} &= " + " \\\\\n&\\quad ".join(lines))
         out.append(" \\\\\n".join(body) if body else f"{symbol} &= 0")
         out.append(r"\end{align*}")
+    if numeric is not None:
+        n2 = numeric.A.shape[0]
+        eigenvalues = ", ".join(_number_text(z).replace("i", r"\,i") for z in numeric.eigenvalues)
+        out.append(rf"\noindent At the parameters' values, the eigenvalues of $A$ are ${eigenvalues}$: the point is "
+                   f"{numeric.stability}. The controllability matrix has rank {numeric.rank} of {n2}"
+                   + (" (controllable)." if numeric.rank == n2 else " (not controllable from the inputs)."))
     return "\n".join(out) + "\n"

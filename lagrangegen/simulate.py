@@ -150,6 +150,24 @@ def assignments(text: str, option: str, seen: dict | None = None) -> list[tuple[
     return out
 
 
+def parameter_values(model, options) -> dict:
+    """symbol -> value of every parameter: its default, or as the --param options give it
+    ("m1=2, l1=0.5", expressions of the parameters); one left without a value is an error."""
+    values = {p.symbol: p.default for p in model.parameters}
+    by_name = {p.symbol.name: p.symbol for p in model.parameters}
+    given: dict = {}
+    for option_text in options:
+        for name, text, where in assignments(option_text, "--param", given):
+            if name not in by_name:
+                raise SpecError(where, f"--param: {name!r} is not a parameter{did_you_mean(name, by_name)} (they are: "
+                                       f"{', '.join(by_name) or 'none'})")
+            values[by_name[name]] = _number(parsed(text, where, Names(model, values, False, "--param")), where, "--param")
+    missing = [s.name for s, v in values.items() if v is None]
+    if missing:
+        raise SpecError(Location("--param", 1, 1), f"--param: parameter {missing[0]!r} has no default: give it a value")
+    return values
+
+
 def _number(expr: sp.Expr, where: Location, option: str) -> float:
     try:
         value = complex(sp.N(expr, 17))
@@ -204,18 +222,7 @@ def prepare(equations, settings: Settings):
     for option, value in (("--rtol", settings.rtol), ("--atol", settings.atol)):
         if not (value > 0 and math.isfinite(value)):
             raise SpecError(Location(option, 1, 1), f"{option}: must be a positive number")
-    values = {p.symbol: p.default for p in model.parameters}
-    by_name = {p.symbol.name: p.symbol for p in model.parameters}
-    given: dict = {}
-    for option_text in settings.parameters:
-        for name, text, where in assignments(option_text, "--param", given):
-            if name not in by_name:
-                raise SpecError(where, f"--param: {name!r} is not a parameter{did_you_mean(name, by_name)} (they are: "
-                                       f"{', '.join(by_name) or 'none'})")
-            values[by_name[name]] = _number(parsed(text, where, Names(model, values, False, "--param")), where, "--param")
-    missing = [s.name for s, v in values.items() if v is None]
-    if missing:
-        raise SpecError(Location("--param", 1, 1), f"--param: parameter {missing[0]!r} has no default: give it a value")
+    values = parameter_values(model, settings.parameters)
     n = len(model.coordinates)
     state = np.zeros(n + len(model.velocities))
     quaternion = QUATERNION if model.free_flyer is not None else None  # (where it is in x = (q, v))

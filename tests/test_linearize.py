@@ -77,3 +77,31 @@ def test_the_command_and_its_errors(run_cli):
         assert status == 2 and message in err, err
     status, _, err = run_cli("linearize", SPECS / "panda.yaml")
     assert status == 2 and f"at most {LINEARIZE_UP_TO} coordinates" in err
+
+
+def test_the_numbers_eigenvalues_stability_and_controllability(run_cli, tmp_path):
+    """At the defaults (or --param): the cart-pole upright is unstable and controllable; hanging,
+    its pendulum oscillates (damped through the cart) with the cart's free position an eigenvalue
+    0; a damped pendulum hanging is asymptotically stable; the eigenvalues are those of A."""
+    from lagrangegen.linearize import numbers
+    from lagrangegen.simulate import parameter_values
+
+    equations = derive_for_people(load_spec(SPECS / "cart_pole.yaml"))
+    found = linearized(equations, "theta=0")
+    numeric = numbers(found, parameter_values(equations.model, []))
+    A = np.array(found.A.xreplace({p.symbol: p.default for p in equations.model.parameters}), dtype=float)
+    assert np.allclose(numeric.A, A) and np.allclose(sorted(numeric.eigenvalues.real), sorted(np.linalg.eigvals(A).real))
+    assert numeric.stability.startswith("unstable") and numeric.rank == 4
+    status, out, _ = run_cli("linearize", SPECS / "cart_pole.yaml", "--at", "theta=pi")
+    assert status == 0 and "the point is not asymptotically stable" in out and "rank 4 of 4 (controllable)" in out
+    heavier = numbers(found, parameter_values(equations.model, ["m=1"]))
+    assert heavier.eigenvalues.real.max() > numeric.eigenvalues.real.max()  # a heavier pole falls faster
+    pendulum = tmp_path / "pendulum.yaml"
+    pendulum.write_text("name: pendulum\ncoordinates: [theta]\nparameters: {m: 1, l: 1, g: 9.81, c: 0.5}\n"
+                        "gravity: [0, -g]\nbodies:\n  bob: {mass: m, com: [l*sin(theta), -l*cos(theta)]}\n"
+                        "dampers:\n  - {on: theta, coefficient: c}\n")
+    status, out, _ = run_cli("linearize", pendulum, "--at", "theta=0", "--param", "c=2")
+    assert status == 0 and "asymptotically stable: every eigenvalue" in out and "c = 2" in out
+    assert "rank 0 of 2 (not controllable from the inputs)" in out
+    status, out, _ = run_cli("linearize", pendulum, "--at", "theta=0", "-f", "latex")
+    assert status == 0 and "the eigenvalues of $A$ are" in out
