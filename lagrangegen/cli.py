@@ -390,10 +390,12 @@ def simulate(
         read, equations = _equations(spec, step, for_code=True, right_angles=right_angles, floating_base=floating_base)
         simulation.require_continuous_friction(read)
         simulation.prepare(equations, settings)  # every option read before anything runs
-        if animate is not None and not any(b.position is not None for b in equations.model.bodies):
-            raise typer.BadParameter("the system has no bodies with a place to draw (only kinetic terms)",
-                                     param_hint="--animate")
         _say_notes(read.notes)
+        if animate is not None and not any(b.position is not None for b in equations.model.bodies):
+            _say_notes([f"--animate: no animation written: no body of {equations.model.name} has a place to draw "
+                        "(none has a centre of mass, a frame or a planar angle: its rotors turn about axes the "
+                        "description does not place); the CSV and the plot are written"])
+            animate = None
         run = simulation.simulate(equations, settings, step)
     # Drawn in a private temporary folder (removed whatever happens, Ctrl-C included: Python's
     # handler is back), then written with the CSV, all or nothing, as derive writes its files.

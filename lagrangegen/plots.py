@@ -81,7 +81,8 @@ def _plane(points: np.ndarray) -> tuple[int, int]:
 
 
 def animate(run: Run, path: Path, step=lambda *args: None) -> None:
-    """The links drawn from the base through each body's point in turn, the last point's trace."""
+    """The links drawn from the base through each body's point in turn, the last point's trace;
+    a planar body with an angle as a bar through its point (the ball-and-beam's beam)."""
     if run.points.shape[1] == 0:
         raise SpecError(None, "--animate: the system has no bodies to draw")
     if path.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
@@ -105,13 +106,21 @@ def animate(run: Run, path: Path, step=lambda *args: None) -> None:
     links, = axes.plot([], [], "o-", lw=2, color="tab:blue")
     trace, = axes.plot([], [], "-", lw=1, color="tab:orange", alpha=0.7)
     clock = axes.text(0.02, 0.95, "", transform=axes.transAxes)
+    # a planar body with an angle: a bar through its point along it (a beam, a rotor turning)
+    angles = run.angles if run.angles is not None else np.full(run.points.shape[:2], np.nan)
+    turning = [j for j in range(angles.shape[1]) if not np.isnan(angles[0, j])]
+    bars = [axes.plot([], [], "-", lw=4, color="tab:green", alpha=0.8)[0] for _ in turning]
+    half = 0.5 * reach
 
     def draw(k):
         step("drawing the animation", int(np.searchsorted(frames, k)), len(frames))
         links.set_data(x[k], y[k])
         trace.set_data(x[: k + 1, -1], y[: k + 1, -1])
         clock.set_text(f"t = {t[k]:.2f}")
-        return links, trace, clock
+        for bar, j in zip(bars, turning):
+            c, s = half * np.cos(angles[k, j]), half * np.sin(angles[k, j])
+            bar.set_data([x[k, j + 1] - c, x[k, j + 1] + c], [y[k, j + 1] - s, y[k, j + 1] + s])
+        return (links, trace, clock, *bars)
 
     movie = animation.FuncAnimation(figure, draw, frames=frames, blit=True)
     writer = animation.PillowWriter(fps=FRAMES_PER_SECOND) if path.suffix.lower() == ".gif" else \

@@ -70,6 +70,7 @@ class Run:
     solution: object  # solve_ivp's result, with dense output
     multipliers: tuple[str, ...] = ()  # a constrained system's (the forces of its constraints)
     rates: tuple[str, ...] = ()  # the velocities' columns (Model.rate_names): q1', ..., or a free-flyer's hub_vx, ...
+    angles: np.ndarray | None = None  # (rows, points): each drawn body's planar angle, NaN where it has none
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
@@ -359,9 +360,9 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             columns.append(module.constrained_dynamics(q, qd, u, params, solution.t)[1])
     table = np.column_stack(columns)
     conservative = m == 0 and not np.any(power)
-    return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work,
-               _points(equations, values, q), solution, tuple(r.multiplier.name for r in model.constraints),
-               model.rate_names())
+    points, angles = _points(equations, values, q)
+    return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work, points, solution,
+               tuple(r.multiplier.name for r in model.constraints), model.rate_names(), angles)
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:
@@ -481,15 +482,19 @@ def _energies(equations, module, params, values, q, qd, u):
     return kinetic, potential, np.einsum("pi,pi->p", qd, forces)
 
 
-def _points(equations, values, q) -> np.ndarray:
+def _points(equations, values, q) -> tuple[np.ndarray, np.ndarray]:
     """The bodies' reference points (the origin of a link's or body's frame, else the centre of
-    mass) at each row, in 3-D: (rows, bodies, 3)."""
+    mass; a planar body known by its angle alone: the origin) at each row, in 3-D: (rows, bodies,
+    3); and each one's planar angle, NaN where it has none: (rows, bodies)."""
     from lagrangegen.numeric import Program
 
     model = equations.model
-    positions = [b.position for b in model.bodies if b.position is not None]
-    if not positions:
-        return np.zeros((len(q), 0, 3))
-    flat = [p[k] if k < p.shape[0] else 0 for p in positions for k in range(3)]
-    values_at = Program([*model.coordinates], flat, (), values)(q.T)
-    return values_at.T.reshape(len(q), len(positions), 3)
+    drawn = [b for b in model.bodies if b.position is not None]
+    if not drawn:
+        return np.zeros((len(q), 0, 3)), np.zeros((len(q), 0))
+    flat = [b.position[k] if k < b.position.shape[0] else 0 for b in drawn for k in range(3)]
+    flat += [b.angle if b.angle is not None else 0 for b in drawn]
+    values_at = Program([*model.coordinates], flat, (), values)(q.T).T.reshape(len(q), -1)
+    angles = values_at[:, 3 * len(drawn):]
+    angles[:, [b.angle is None for b in drawn]] = np.nan
+    return values_at[:, :3 * len(drawn)].reshape(len(q), len(drawn), 3), angles

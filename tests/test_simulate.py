@@ -95,9 +95,11 @@ def test_every_spec_simulates_with_a_plot_and_an_animation(path, run_cli, tmp_pa
         assert status == 2 and ":16: chain link 1: Coulomb friction fc sign(q') jumps at rest" in err
         return
     drawn = any(b.position is not None for b in derive_for_code(load_spec(path)).model.bodies)
-    if not drawn:  # only kinetic terms (the belt drives): nothing to draw, said before anything runs
-        status, _, err = run_cli("simulate", path, "--animate", tmp_path / "run.gif", *values)
-        assert status == 2 and "no bodies" in err and not (tmp_path / "run.gif").exists()
+    if not drawn:  # rotors alone (a belt drive's): no animation, said; the CSV and the plot are written
+        status, _, err = run_cli("simulate", path, "--duration", "0.2", "--animate", tmp_path / "run.gif",
+                                 "--plot", tmp_path / "first.png", *values)
+        assert status == 0 and "no animation written" in err and not (tmp_path / "run.gif").exists()
+        assert (tmp_path / "first.png").is_file()
     status, out, err = run_cli("simulate", path, "--duration", "0.4", "--plot", tmp_path / "run.png",
                                *(["--animate", tmp_path / "run.gif"] if drawn else []), *values)
     assert status == 0, err
@@ -152,3 +154,24 @@ def test_generated_python_for_solve_ivp():
     pushed = actuated.state_derivative(1.0, x, lambda t, q, qd: [t * 2.0])
     assert np.array_equal(pushed[2:], actuated.forward_dynamics(x[:2], x[2:], [2.0]))
     assert np.array_equal(actuated.state_derivative(0.0, np.stack([x, x]), [2.0])[1], pushed)
+
+
+def test_a_body_known_by_its_angle_is_drawn_as_a_bar(run_cli, tmp_path):
+    """The ball-and-beam's beam (an angle and an inertia, no centre of mass) turns at the origin
+    as a bar: the animation's points include it, and its angle is the coordinate."""
+    from lagrangegen.simulate import Settings, prepare, simulate
+
+    path = tmp_path / "beam.yaml"
+    path.write_text("name: beam\ncoordinates: [theta, r]\nparameters: {m: 0.1, J: 0.5, g: 9.81}\ngravity: [0, -g]\n"
+                    "bodies:\n  beam: {angle: theta, inertia: J}\n"
+                    "  ball: {mass: m, com: [r*cos(theta), r*sin(theta)]}\n")
+    equations = derive_for_code(load_spec(path))
+    settings = Settings(0.3, "theta=0.1, r=0.5", (), ())
+    prepare(equations, settings)
+    run = simulate(equations, settings)
+    assert run.points.shape[1] == 2 and np.allclose(run.points[:, 0], 0)
+    assert np.allclose(run.angles[:, 0], run.column("theta")) and np.isnan(run.angles[:, 1]).all()
+    status, _, err = run_cli("simulate", path, "--duration", "0.3", "--initial", "theta=0.1, r=0.5",
+                             "--animate", tmp_path / "beam.gif")
+    assert status == 0, err
+    assert (tmp_path / "beam.gif").stat().st_size > 1_000

@@ -46,6 +46,8 @@ class Body:
     position: object | None = None
     # gravity . (its com in the world): its potential energy is -mass * height (None: no weight)
     height: object | None = None
+    # A planar body's angle (from the x axis, in the plane), drawn as a bar through its position.
+    angle: object | None = None
 
 
 def linear_acceleration(body: Body, q, qd):
@@ -280,14 +282,18 @@ def build_body(spec: BodySpec, table: SymbolTable, gravity, frames: dict[str, Fr
     linear = com.jacobian(q) if com is not None else None
     height = (gravity.T * com)[0, 0] if com is not None and gravity is not None else None
     potential = -mass * height if height is not None else E.Integer(0)
-    jacobian = None
+    jacobian = angle = None
     if spec.angle is not None:
-        jacobian = E.Matrix([table.engine_position(spec.angle, f"{what}: angle")]).jacobian(q)
+        angle = table.engine_position(spec.angle, f"{what}: angle")
+        jacobian = E.Matrix([angle]).jacobian(q)
     elif spec.rotation is not None and spec.rotation.sequence is not None:
         jacobian = _sequence_jacobian(spec.rotation.sequence, spec.name.text, table)
     elif spec.rotation is not None:
         jacobian = angular_jacobian(rotation_matrix(spec.rotation, table, what), table.q, table.form)
-    return Body(spec.name.text, mass, linear, jacobian, inertia, potential, position=com, height=height)
+    # (a planar body given by its angle and inertia alone turns about the origin: drawn there)
+    position = com if com is not None else (E.zeros(2, 1) if angle is not None else None)
+    return Body(spec.name.text, mass, linear, jacobian, inertia, potential, position=position, height=height,
+                angle=angle)
 
 
 def _body_on_frame(spec: BodySpec, table: SymbolTable, frame: Frame, mass, com, inertia) -> Body:
