@@ -258,3 +258,12 @@ def test_a_free_flyer_reads_in_its_velocities():
     assert r"$v = (v_{x},\allowbreak v_{y},\allowbreak v_{z},\allowbreak \omega_{x}" in latex  # (inline: it breaks)
     assert r"c_{12} &= - m \omega_{z}" in latex and "t_{1}" not in latex
     assert r"Coriolis and centrifugal matrix $C(q,v)$" in latex and r"\dot{\mathit{racket}}" not in latex
+
+
+def test_prose_typesets_names_and_the_standalone_file_says_what_it_is(run_cli):
+    status, out, _ = run_cli("derive", SPECS / "double_pendulum.yaml", "--format", "latex", "--steps", "--no-cache")
+    assert status == 0 and r"The Euler-Lagrange equation of $\theta_{1}$:" in out and "equation of theta1" not in out
+    status, out, _ = run_cli("derive", SPECS / "two_link_planar.yaml", "--format", "latex", "--standalone", "--no-cache")
+    assert status == 0 and "% A whole document" in out and "% A fragment" not in out
+    status, out, _ = run_cli("derive", SPECS / "two_link_planar.yaml", "--format", "latex", "--no-cache")
+    assert status == 0 and "% A fragment" in out

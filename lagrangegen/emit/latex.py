@@ -291,7 +291,7 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
     steps = labelled(derivation_steps(equations, digits), scalar, vector)
     rows = lambda s: [row for label, value in s["rows"]
                       for row in ([(label, forces[label])] if label in forces else []) + [(label, value)]]
-    return [{"title": latex_text(s["title"]) + ":",
+    return [{"title": latex_text(s["title"]) + (f" ${names[coordinate[s['subject']]]}$" if s["subject"] else "") + ":",
              "displays": _in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
                                        for label, value in rows(s)])}
             for s in steps]

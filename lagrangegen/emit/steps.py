@@ -35,6 +35,7 @@ class Row:
 class Step:
     title: str
     rows: tuple[Row, ...]
+    subject: str | None = None  # the coordinate a step is about, after its title: typeset by each format
 
 
 def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
@@ -94,9 +95,9 @@ def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
         derivative = rate(momentum) + sum((sp.diff(momentum, a) * b for a, b in zip(qd, qdd)), sp.Integer(0))
         gradient = sp.diff(lagrangian, x)
         left = derivative - gradient + sp.diff(R, v) + model.friction[i]
-        steps.append(Step(f"The Euler-Lagrange equation of {x.name}", (
+        steps.append(Step("The Euler-Lagrange equation of", (
             Row("p", x.name, tidy(momentum)), Row("dp", x.name, tidy(derivative)), Row("dq", x.name, tidy(gradient)),
-            Row("EL", x.name, tidy(left), tidy(forces[i])))))
+            Row("EL", x.name, tidy(left), tidy(forces[i]))), x.name))
     return tuple(steps)
 
 
@@ -112,7 +113,7 @@ def labelled(steps: tuple[Step, ...], text_label, vector_label) -> list[dict]:
                 rows.extend((vector_label(row, axis), e) for axis, e in zip(axes, row.value))
             else:
                 rows.append((text_label(row), row.value))
-        out.append({"title": step.title, "rows": rows})
+        out.append({"title": step.title, "subject": step.subject, "rows": rows})
     return out
 
 

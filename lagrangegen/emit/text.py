@@ -92,7 +92,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
-    derivation = [{"title": s["title"], "lines": [t for label, value in s["rows"] for t in line(label, value)]}
+    derivation = [{"title": s["title"] + (f" {s['subject']}" if s["subject"] else ""), "lines": [t for label, value in s["rows"] for t in line(label, value)]}
                   for s in (_text_steps(equations, digits) if steps else [])]
     blocks = [{"symbol": b.symbol, "title": b.title,
                "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
