@@ -39,22 +39,33 @@ def _pyplot():
 def plot(run: Run, path: Path) -> None:
     """q(t), q'(t), and the energy: its relative drift for a conservative system, else the
     energy beside its start plus the work of inputs and dissipation (the power balance); a
-    constrained system's multipliers (its constraint forces) below."""
+    constrained system's multipliers (its constraint forces) below. Titled with the system,
+    labelled with the description's units (t in s unless it says), legends beside the axes."""
     plt = _pyplot()
     t = run.column("t")
     rows = 4 if run.multipliers else 3
-    figure, axes_list = plt.subplots(rows, 1, figsize=(8, 3 * rows), sharex=True)
+    figure, axes_list = plt.subplots(rows, 1, figsize=(9.5, 3 * rows), sharex=True)
     positions, rates, energy = axes_list[:3]
+    units = dict(run.units)
+    time_unit = units.get("t", "s")
+    unit_of = {name: units.get(name) for name in run.coordinates}
+    unit_of.update({rate: f"{units[q]}/{time_unit}" for q, rate in zip(run.coordinates, run.rates) if q in units})
+    labelled = lambda name: f"{name} [{unit_of[name]}]" if unit_of.get(name) else name
     for name in run.multipliers:
         axes_list[3].plot(t, run.column(name), label=name)
     if run.multipliers:
         axes_list[3].set_ylabel("multipliers")
     for name in run.coordinates:
-        positions.plot(t, run.column(name), label=name)
+        positions.plot(t, run.column(name), label=labelled(name))
     for name in run.rates:
-        rates.plot(t, run.column(name), label=name)
-    positions.set_ylabel("q")
-    rates.set_ylabel("q'" if all(name.endswith("'") for name in run.rates) else "v")  # (a free-flyer's)
+        rates.plot(t, run.column(name), label=labelled(name))
+    shared = {unit_of.get(name) for name in run.coordinates}
+    positions.set_ylabel("q" + (f" [{shared.pop()}]" if len(shared) == 1 and None not in shared else ""))
+    shared_rate = {unit_of.get(name) for name in run.rates}
+    rates.set_ylabel(("q'" if all(name.endswith("'") for name in run.rates) else "v")  # (a free-flyer's)
+                     + (f" [{shared_rate.pop()}]" if len(shared_rate) == 1 and None not in shared_rate else ""))
+    if run.title:
+        figure.suptitle(run.title)
     total = run.column("T") + run.column("V")
     if run.conservative:
         scale = max(abs(total[0]), np.abs(run.column("T")).max(), np.abs(run.column("V")).max(), 1e-300)
@@ -64,10 +75,10 @@ def plot(run: Run, path: Path) -> None:
         energy.plot(t, total, label="E = T + V")
         energy.plot(t, total[0] + run.work, "--", label="E(0) + work of inputs and dissipation")
         energy.set_ylabel("energy")
-    axes_list[-1].set_xlabel("t")
+    axes_list[-1].set_xlabel(f"t [{time_unit}]")
     for axes in axes_list:
         axes.grid(True, alpha=0.3)
-        axes.legend(loc="upper right", fontsize="small")
+        axes.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside the axes, off the data
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)

@@ -71,6 +71,8 @@ class Run:
     multipliers: tuple[str, ...] = ()  # a constrained system's (the forces of its constraints)
     rates: tuple[str, ...] = ()  # the velocities' columns (Model.rate_names): q1', ..., or a free-flyer's hub_vx, ...
     angles: np.ndarray | None = None  # (rows, points): each drawn body's planar angle, NaN where it has none
+    title: str = ""  # the system's name and description, for the plot
+    units: tuple[tuple[str, str], ...] = ()  # (name or t, its unit): the description's `units:`
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
@@ -362,7 +364,8 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     conservative = m == 0 and not np.any(power)
     points, angles = _points(equations, values, q)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work, points, solution,
-               tuple(r.multiplier.name for r in model.constraints), model.rate_names(), angles)
+               tuple(r.multiplier.name for r in model.constraints), model.rate_names(), angles,
+               f"{model.name}: {model.description}" if model.description else model.name, model.units)
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:

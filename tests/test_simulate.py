@@ -175,3 +175,35 @@ def test_a_body_known_by_its_angle_is_drawn_as_a_bar(run_cli, tmp_path):
                              "--animate", tmp_path / "beam.gif")
     assert status == 0, err
     assert (tmp_path / "beam.gif").stat().st_size > 1_000
+
+
+def test_plots_are_titled_and_labelled_with_the_units(run_cli, tmp_path, monkeypatch):
+    """The description's units: label the axes and the legends (rates per the unit of t), the
+    title names the system; a unit of a name that is not declared, or no plain text, is refused."""
+    from lagrangegen import plots
+
+    text = ("name: pendulum\ndescription: A damped pendulum\ncoordinates: [theta]\n"
+            "parameters: {m: 1, l: 1, g: 9.81, c: 0.5}\nunits: {theta: rad, t: s}\ngravity: [0, -g]\n"
+            "bodies:\n  bob: {mass: m, com: [l*sin(theta), -l*cos(theta)]}\ndampers:\n  - {on: theta, coefficient: c}\n")
+    path = tmp_path / "pendulum.yaml"
+    path.write_text(text)
+    seen = {}
+    original = plots.plot
+    monkeypatch.setattr(plots, "plot", lambda run, target: (seen.setdefault("run", run), original(run, target)))
+    status, _, err = run_cli("simulate", path, "--duration", "0.5", "--initial", "theta=1", "--plot", tmp_path / "p.png")
+    assert status == 0, err
+    run = seen["run"]
+    assert run.title == "pendulum: A damped pendulum" and dict(run.units) == {"theta": "rad", "t": "s"}
+    import matplotlib.pyplot as plt
+    monkeypatch.setattr(plt, "close", lambda figure: seen.setdefault("figure", figure))
+    original(run, tmp_path / "again.png")
+    figure = seen["figure"]
+    assert [axes.get_ylabel() for axes in figure.axes[:2]] == ["q [rad]", "q' [rad/s]"]
+    assert figure.axes[-1].get_xlabel() == "t [s]" and figure._suptitle.get_text() == run.title
+    assert [t.get_text() for t in figure.axes[1].get_legend().get_texts()] == ["theta' [rad/s]"]
+    path.write_text(text.replace("theta: rad,", "thetaa: rad,"))
+    status, _, err = run_cli("derive", path, "--no-cache")
+    assert status == 2 and "units: 'thetaa' is not a coordinate, input, parameter or t (did you mean 'theta'?)" in err
+    path.write_text(text.replace("theta: rad,", "theta: '$\\\\input{x}',"))
+    status, _, err = run_cli("derive", path, "--no-cache")
+    assert status == 2 and "is not a unit as plots show it" in err

@@ -146,7 +146,7 @@ def eigen_include() -> str:
     pytest.skip("Eigen 3 (with its unsupported AutoDiff) is not installed")
 
 
-CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-O1"]
+CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-O0"]  # (compiled fast: the values are the point)
 
 DRIVER_HEAD = """#include "{name}.hpp"
 #include <cstdio>

@@ -67,6 +67,7 @@ class Model:
     # products, which a conversion to sympy would walk as trees (a 30-joint chain: minutes).
     weights: object = 0
     latex: tuple[tuple[str, str], ...] = ()  # (declared name, its LaTeX) from the description's `latex:` key
+    units: tuple[tuple[str, str], ...] = ()  # (declared name or t, its unit) from the `units:` key, for plots
     frames: tuple[NamedFrame, ...] = ()  # named frames on bodies and links (model.frames)
     friction_terms: tuple[FrictionTerm, ...] = ()  # F, coefficient by coefficient (for the regressor)
     # With joints: gravity in the base's axes (3 x 1; None: no gravity), whatever else the
@@ -195,6 +196,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         moving_values=tuple(table.moving_values.values()),
         chain_gravity=_recursion_gravity(spec, chain, tree, gravity),
         latex=spec.latex,
+        units=spec.units,
         frames=named_frames(spec, table, frames, gravity, kinematics=expanded or joints is None),
         friction_terms=tuple(friction_terms),
         joints_base=chain.base_placement if chain is not None else (E.eye(3), E.zeros(3, 1)),

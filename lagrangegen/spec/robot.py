@@ -35,7 +35,7 @@ from lagrangegen.spec.source import read_file
 
 ROBOT_KEYS = ("name", "description", "urdf", "base", "parameters", "gravity", "root", "tip", "motors", "damping",
               "coulomb", "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent",
-              "inputs", "functions")
+              "inputs", "functions", "units")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -128,7 +128,8 @@ def robot_description(reader, top: dict, digest: str, right_angles: bool) -> Spe
                    files=(read,), frames=reader.frames(top["frames"]) if "frames" in top else (),
                    # after the joint torques: forces and torques on links (contact forces at the feet)
                    inputs=robot.inputs + (reader.inputs(top["inputs"]) if "inputs" in top else ()))
-    return validate(reader.with_functions(top, reader.with_constraints(top, spec)))
+    spec = validate(reader.with_functions(top, reader.with_constraints(top, spec)))
+    return replace(spec, units=reader.units(top["units"], spec)) if "units" in top else spec
 
 
 def _symbolic(body, where):

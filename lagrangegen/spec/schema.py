@@ -245,6 +245,7 @@ class Spec:
     frames: tuple[FrameSpec, ...] = ()  # the `frames:` key (leaf links get frames of their own besides)
     # the `functions:` key: the generated functions to write (emit/functions.py::selected); None: all
     functions: tuple[Name, ...] | None = None
+    units: tuple[tuple[str, str], ...] = ()  # (declared name or t, its unit), from the `units:` key: for plots
 
     @property
     def is_planar(self) -> bool:
@@ -283,10 +284,12 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
                "springs": 1024, "dampers": 1024, "potential": 1024, "kinetic": 1024, "definitions": 4096,
                "parameters": 4096}
 
+UNIT = re.compile(r"[A-Za-z0-9 ./^*()%°µ-]{1,24}")  # a unit as `units:` gives it: plain text for plot labels
+
 TOP_LEVEL_KEYS = (
     "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
     "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex", "frames",
-    "constraints", "independent", "functions",
+    "constraints", "independent", "functions", "units",
 )
 
 
@@ -571,7 +574,23 @@ class _Reader:
         spec = self.with_functions(top, spec)
         self.check_unique(spec)
         self.check_frames(spec)
+        spec = replace(spec, units=self.units(top["units"], spec)) if "units" in top else spec
         return replace(spec, latex=self.latex(top["latex"], spec)) if "latex" in top else spec
+
+    def units(self, node: yaml.Node, spec: Spec) -> tuple[tuple[str, str], ...]:
+        """The units plots label their axes with: `x: m`, `theta: rad`, `t: s` (coordinates,
+        inputs, parameters, and time), each a short plain text."""
+        named = {name.text for kind, name in spec.declared_names() if kind in ("coordinate", "parameter", "input")}
+        out = []
+        for text, (key, value) in self.entries(node, "units").items():
+            if text not in named | {"t"}:
+                self.fail(key, f"units: {text!r} is not a coordinate, input, parameter or t{did_you_mean(text, named)}")
+            unit = self.text(value, f"units: {text}")
+            if not UNIT.fullmatch(unit):
+                self.fail(value, f"units: {text}: {unit!r} is not a unit as plots show it (up to 24 letters, digits, "
+                                 "spaces and . / ^ * - ( ) %)")
+            out.append((text, unit))
+        return tuple(out)
 
     def with_constraints(self, top: dict, spec: Spec) -> Spec:
         """The description's `constraints:` and `independent:` (contract section 7), checked
