@@ -45,3 +45,29 @@ def test_integer_parameters_read_as_integers(write_spec, run_cli):
     path = write_spec(BASE.replace("{m: 1, Jb: 0.1}", "{m: 1, Jb: 0.1, n: 20}") + "  b: {mass: m, inertia: Jb*n, angle: q}\n")
     status, out, _ = run_cli("derive", path, "--no-cache")
     assert status == 0 and "  n = 20\n" in out and "  m = 1\n" in out and "  Jb = 0.1\n" in out
+
+
+BALL_AND_BEAM = """name: ballbeam
+coordinates: [theta, r]
+parameters: {m: 0.1, R: 0.02, J: 0.5, g: 9.81, L: 1, b: 0.1}
+gravity: [0, -g]
+bodies:
+  beam: {angle: theta, inertia: J}
+  ball: {mass: m, com: [r*cos(theta), r*sin(theta)], angle: r/R, inertia: 2/5*m*R**2}
+dampers:
+  - {on: r, coefficient: b}
+"""
+
+
+def test_the_derivations_symbols_print_apart_from_declared_names(write_spec, run_cli):
+    """A radius R and a length L declared: Rayleigh's function and the Lagrangian print as R*, L*
+    (LaTeX: \\mathcal{R}, \\mathcal{L}) and a note says so; without such names, nothing changes."""
+    path = write_spec(BALL_AND_BEAM)
+    status, out, _ = run_cli("derive", path, "--steps", "--no-cache")
+    assert status == 0 and "  R* = b*r'^2/2" in out and "  L* = " in out and "d/dt dL*/dtheta'" in out
+    assert "R* is Rayleigh's dissipation function, L* is the Lagrangian (R, L: the description's own names)" in out
+    assert "  R = b" not in out and "  L = -" not in out
+    status, out, _ = run_cli("derive", path, "--steps", "--format", "latex", "--no-cache")
+    assert status == 0 and r"\mathcal{R} &= \frac{b \dot{r}^{2}}{2}" in out and r"\partial \mathcal{L}" in out
+    status, out, _ = run_cli("derive", SPECS / "double_pendulum.yaml", "--steps", "--no-cache")
+    assert status == 0 and "Note:" not in out and "\n  L = " in out

@@ -12,6 +12,7 @@ from lagrangegen.derivation import Equations
 from lagrangegen.emit.header import header_facts
 from lagrangegen.emit.presentation import Block, presented, reduced_facts
 from lagrangegen.emit.readable import DIGITS, decimal_text
+from lagrangegen.emit.steps import derivation_symbols
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.templating import render
 from lagrangegen.model.namespace import acceleration_symbol
@@ -259,9 +260,11 @@ def _quantity_name(quantity) -> str:
 
 def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: dict) -> list[dict]:
     """The derivation's steps (emit.steps) as aligned rows."""
-    from lagrangegen.emit.steps import derivation_steps, labelled
+    from lagrangegen.emit.steps import clash_note, clashing_symbols, derivation_steps, labelled
 
     coordinate = {q.name: q for q in equations.model.coordinates}
+    clashing = clashing_symbols(equations.model)
+    symbol = derivation_symbols(equations.model, _distinct)  # (\mathcal{R}: not the description's R)
     body = lambda name: r"\mathrm{" + latex_text(name) + "}"
 
     forces = {}  # a wide generalized force's label Q_i -> its value, shown on a row of its own first
@@ -276,12 +279,12 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
             return label
         if row.kind in ("p", "dp", "dq"):
             x = coordinate[row.subject]
-            partial = (rf"\frac{{\partial L}}{{\partial {_dotted(x.name, 1)}}}" if row.kind != "dq"
-                       else rf"\frac{{\partial L}}{{\partial {names[x]}}}")
+            partial = (rf"\frac{{\partial {symbol['L']}}}{{\partial {_dotted(x.name, 1)}}}" if row.kind != "dq"
+                       else rf"\frac{{\partial {symbol['L']}}}{{\partial {names[x]}}}")
             return (r"\frac{d}{dt}" + partial) if row.kind == "dp" else partial
         if row.kind in ("phi", "rate"):
             return (r"\varphi_{" if row.kind == "phi" else r"(A \dot{q} + b)_{") + row.subject + "}"
-        return f"T_{{{body(row.subject)}}}" if row.kind == "T_body" else row.kind
+        return f"{symbol['T']}_{{{body(row.subject)}}}" if row.kind == "T_body" else symbol[row.kind]
 
     def vector(row, axis):
         head = {"position": axis, "velocity": rf"\dot{{{axis}}}", "velocity_axes": f"v_{{{axis}}}" if axis else "v",
@@ -291,10 +294,17 @@ def _latex_steps(equations: Equations, digits: int, printer: _Printer, names: di
     steps = labelled(derivation_steps(equations, digits), scalar, vector)
     rows = lambda s: [row for label, value in s["rows"]
                       for row in ([(label, forces[label])] if label in forces else []) + [(label, value)]]
-    return [{"title": latex_text(s["title"]) + (f" ${names[coordinate[s['subject']]]}$" if s["subject"] else "") + ":",
-             "displays": _in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
-                                       for label, value in rows(s)])}
-            for s in steps]
+    note = ([{"title": "Note: " + clash_note(clashing, lambda k: f"${symbol[k]}$", lambda k: f"${k}$") + ".",
+              "displays": []}] if clashing else [])
+    return note + [{"title": latex_text(s["title"]) + (f" ${names[coordinate[s['subject']]]}$" if s["subject"] else "") + ":",
+                    "displays": _in_displays([{"label": label, "lines": _row_lines(printer, label, value)}
+                                              for label, value in rows(s)])}
+                   for s in steps]
+
+
+def _distinct(symbol: str) -> str:
+    """A derivation's symbol (T, V, R, L) that the description also declares, typeset apart."""
+    return rf"\mathcal{{{symbol}}}"
 
 
 def _base_velocity_name(suffix: str) -> str:
@@ -349,6 +359,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
                              for label, value in zip((rf"{axis}_{{\mathrm{{{latex_text(name)}}}}}" for axis in "xyz"),
                                                      position)]),
         steps=_latex_steps(equations, digits, printer, names) if steps else [],
+        symbols=derivation_symbols(model, _distinct),
         standalone=standalone,
     )
     return render("latex/equations.tex.j2", **context)

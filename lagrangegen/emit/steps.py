@@ -38,6 +38,35 @@ class Step:
     subject: str | None = None  # the coordinate a step is about, after its title: typeset by each format
 
 
+# The derivation's own symbols: the kinetic and potential energy, Rayleigh's function, the
+# Lagrangian. A description may declare the same letters (R a radius, L a length): the steps then
+# print these distinctly (text T*, LaTeX \mathcal{T}) and say so.
+DERIVATION_SYMBOLS = {"T": "the kinetic energy", "V": "the potential energy", "R": "Rayleigh's dissipation function",
+                      "L": "the Lagrangian"}
+
+
+def clashing_symbols(model) -> list[str]:
+    """The derivation's symbols that the description also declares, in DERIVATION_SYMBOLS' order."""
+    declared = {s.name for s in (*model.coordinates, *(p.symbol for p in model.parameters),
+                                 *(u.symbol for u in model.inputs))}
+    return [symbol for symbol in DERIVATION_SYMBOLS if symbol in declared]
+
+
+def derivation_symbols(model, distinct) -> dict[str, str]:
+    """How each derivation symbol prints: itself, or distinct(symbol) where the description
+    declares the same name."""
+    clashing = clashing_symbols(model)
+    return {symbol: distinct(symbol) if symbol in clashing else symbol for symbol in DERIVATION_SYMBOLS}
+
+
+def clash_note(clashing: list[str], shown, declared=lambda symbol: symbol) -> str:
+    """What the steps say where a symbol is printed distinctly: shown(symbol) is how, declared(symbol)
+    how the description's name of the same letters prints."""
+    meanings = ", ".join(f"{shown(symbol)} is {DERIVATION_SYMBOLS[symbol]}" for symbol in clashing)
+    names = ", ".join(declared(symbol) for symbol in clashing)
+    return f"{meanings} ({names}: the description's own {'name' if len(clashing) == 1 else 'names'})"
+
+
 def derivation_steps(equations: Equations, digits: int) -> tuple[Step, ...]:
     model = equations.model
     n = len(model.coordinates)

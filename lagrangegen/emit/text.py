@@ -10,6 +10,7 @@ from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.errors import SpecError
 from lagrangegen.emit.presentation import presented, reduced_facts
 from lagrangegen.emit.readable import DIGITS, decimal_text, decimals
+from lagrangegen.emit.steps import derivation_symbols
 from lagrangegen.emit.templating import render
 from lagrangegen.progress import no_progress
 
@@ -61,22 +62,26 @@ def _fitted(text: str) -> str:
     return "\n".join(out)
 
 
-_TEXT_LABELS = {"T_body": "T_{s}", "T": "T", "V": "V", "R": "R", "L": "L", "p": "dL/d{s}'",
-                "dp": "d/dt dL/d{s}'", "dq": "dL/d{s}", "phi": "phi{s}", "rate": "(A q' + b){s}"}
+_TEXT_LABELS = {"T_body": "{T}_{s}", "T": "{T}", "V": "{V}", "R": "{R}", "L": "{L}", "p": "d{L}/d{s}'",
+                "dp": "d/dt d{L}/d{s}'", "dq": "d{L}/d{s}", "phi": "phi{s}", "rate": "(A q' + b){s}"}
 _TEXT_VECTORS = {"position": "{axis}_{s}", "velocity": "{axis}_{s}'", "velocity_axes": "v{axis}_{s} (in its frame's axes)",
                  "angular": "w{axis}_{s} (in its own axes)"}
 
 
 def _text_steps(equations: Equations, digits: int) -> list[dict]:
-    from lagrangegen.emit.steps import derivation_steps, labelled
+    from lagrangegen.emit.steps import clash_note, clashing_symbols, derivation_steps, labelled
+
+    clashing = clashing_symbols(equations.model)
+    symbols = derivation_symbols(equations.model, lambda k: k + "*")  # (R*: not the description's R)
 
     def scalar(row):
         if row.kind == "EL":
             return to_text(row.right, digits)
-        return _TEXT_LABELS[row.kind].format(s=row.subject)
+        return _TEXT_LABELS[row.kind].format(s=row.subject, **symbols)
 
     vector = lambda row, axis: _TEXT_VECTORS[row.kind].format(axis=axis or "", s=row.subject)
-    return labelled(derivation_steps(equations, digits), scalar, vector)
+    note = [{"title": "Note", "subject": None, "rows": [], "note": clash_note(clashing, lambda k: k + "*")}] if clashing else []
+    return note + labelled(derivation_steps(equations, digits), scalar, vector)
 
 
 def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, steps: bool = False) -> str:
@@ -92,7 +97,9 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
-    derivation = [{"title": s["title"] + (f" {s['subject']}" if s["subject"] else ""), "lines": [t for label, value in s["rows"] for t in line(label, value)]}
+    derivation = [{"title": s["title"] + (f" {s['subject']}" if s["subject"] else ""),
+                   "lines": wrapped("  " + s["note"], indent=INDENT) if "note" in s else
+                   [t for label, value in s["rows"] for t in line(label, value)]}
                   for s in (_text_steps(equations, digits) if steps else [])]
     blocks = [{"symbol": b.symbol, "title": b.title,
                "lines": [text for e in b.entries for text in line(label(b.symbol, e), e.value)],
@@ -103,6 +110,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
         quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
         steps=derivation,
+        symbols=derivation_symbols(model, lambda k: k + "*"),
         blocks=blocks,
         frames=[text for name, position in shown.frames
                 for text in [f"  {name}:"] + [t for axis, e in zip("xyz", position) for t in
