@@ -439,6 +439,18 @@ def linearize(
     _say((linearization_text if format is PeopleFormat.text else linearization_latex)(equations, found, numeric))
 
 
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema (draft 2020-12) of a description, for editors that complete and check
+    YAML as it is typed: lagrangegen schema > lagrangegen.schema.json, then in a description
+    `# yaml-language-server: $schema=lagrangegen.schema.json`."""
+    import json
+
+    from lagrangegen.spec.keys import json_schema
+
+    _say(json.dumps(json_schema(), indent=2) + "\n")
+
+
 def _drawn(draw, run, suffix: str) -> bytes:
     """The picture's bytes, drawn into a file of a private temporary folder (matplotlib's
     animations write only to files)."""

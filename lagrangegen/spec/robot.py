@@ -33,9 +33,6 @@ from lagrangegen.errors import SpecError
 from lagrangegen.spec.schema import DamperSpec, Expr, Name, ParameterSpec, Spec, location, validate
 from lagrangegen.spec.source import read_file
 
-ROBOT_KEYS = ("name", "description", "urdf", "base", "parameters", "gravity", "root", "tip", "motors", "damping",
-              "coulomb", "coulomb_smoothing", "symbolic", "frames", "right_angles", "constraints", "independent",
-              "inputs", "functions", "units")
 INERTIAL_NAMES = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 

@@ -16,6 +16,7 @@ from typing import NoReturn
 import yaml
 
 from lagrangegen.errors import Location, SpecError, did_you_mean
+from lagrangegen.spec.keys import KEYS
 from lagrangegen.spec.names import name_problem, system_name_problem
 from lagrangegen.spec.source import FileRead, compose_file, location, scalar_text_location
 
@@ -286,12 +287,6 @@ MAX_ENTRIES = {"inputs": 4 * MAX_COORDINATES, "bodies": 1024, "gears": 1024,
 
 UNIT = re.compile(r"[A-Za-z0-9 ./^*()%°µ-]{1,24}")  # a unit as `units:` gives it: plain text for plot labels
 
-TOP_LEVEL_KEYS = (
-    "name", "description", "coordinates", "parameters", "inputs", "gravity", "definitions",
-    "bodies", "gears", "springs", "dampers", "potential", "kinetic", "chain", "latex", "frames",
-    "constraints", "independent", "functions", "units",
-)
-
 
 def load_spec(path: str | Path, right_angles: bool = False, data: bytes | None = None,
               floating_base: bool = False) -> Spec:
@@ -414,6 +409,11 @@ class _Reader:
 
     # -- shapes -------------------------------------------------------------------------------
 
+    def keyed(self, node: yaml.Node, what: str, kind: str) -> dict[str, yaml.Node]:
+        """The mapping's values by key, its keys those of spec.keys.KEYS[kind]."""
+        keys = KEYS[kind]
+        return self.mapping(node, what, keys.allowed, keys.required)
+
     def mapping(self, node: yaml.Node, what: str, allowed: tuple[str, ...],
                 required: tuple[str, ...] = ()) -> dict[str, yaml.Node]:
         """The mapping's values by key; unknown keys and missing required keys are errors."""
@@ -502,10 +502,10 @@ class _Reader:
 
     def spec(self, root: yaml.Node, digest: str) -> Spec:
         if isinstance(root, yaml.MappingNode) and any(getattr(k, "value", None) == "urdf" for k, _ in root.value):
-            from lagrangegen.spec.robot import ROBOT_KEYS, robot_description
-            return robot_description(self, self.mapping(root, "the description", ROBOT_KEYS, required=("urdf",)),
+            from lagrangegen.spec.robot import robot_description
+            return robot_description(self, self.keyed(root, "the description", "robot"),
                                      digest, self.right_angles)
-        top = self.mapping(root, "the description", TOP_LEVEL_KEYS, required=("name",))
+        top = self.keyed(root, "the description", "description")
         for key, limit in MAX_ENTRIES.items():
             node = top.get(key)
             if isinstance(node, (yaml.SequenceNode, yaml.MappingNode)) and len(node.value) > limit:
@@ -623,7 +623,7 @@ class _Reader:
             name = self.name(key, "frame")
             if text.startswith("dot_qd_"):  # jacobian_dot_qd_F would be jacobian_F of another frame
                 self.fail(key, f"{what}: a frame's name cannot start with 'dot_qd_'")
-            keys = self.mapping(value, what, ("body", "position", "rotation"), required=("body",))
+            keys = self.keyed(value, what, "frame")
             out.append(FrameSpec(name, self.name_reference(keys["body"], f"{what}: body"),
                                  self.exprs(keys["position"], f"{what}: position", (3,)) if "position" in keys else None,
                                  self.rotation_spec(keys["rotation"], f"{what}: rotation") if "rotation" in keys
@@ -662,7 +662,7 @@ class _Reader:
             if not isinstance(value, yaml.MappingNode):
                 out.append(InputSpec(name, self.expr(value, f"{what}: on")))
                 continue
-            keys = self.mapping(value, what, ("on", "torque", "force", "body", "at", "axes"))
+            keys = self.keyed(value, what, "input")
             kinds = [k for k in ("on", "torque", "force") if k in keys]
             if len(kinds) != 1:
                 self.fail(value, f"{what}: give one of 'on' (virtual work), 'torque' or 'force' (on a body)")
@@ -706,8 +706,7 @@ class _Reader:
 
     def body(self, name: Name, node: yaml.Node) -> BodySpec:
         what = f"body {name.text!r}"
-        keys = self.mapping(node, what, ("mass", "com", "angle", "rotation", "inertia", "frame", "parent", "joint",
-                                         "inertia_about", "first_moment"))
+        keys = self.keyed(node, what, "body")
         if "frame" in keys and "angle" in keys:
             self.fail(keys["angle"], f"{what}: a body on a chain link's frame is spatial: give 'rotation', not 'angle'")
         if "angle" in keys and "rotation" in keys:
@@ -759,8 +758,7 @@ class _Reader:
 
     def joint(self, node: yaml.Node, what: str) -> JointSpec:
         what = f"{what}: joint"
-        keys = self.mapping(node, what, ("type", "coordinate", "axis", "origin", "motor", "orientation", "coordinates"),
-                            required=("type",))
+        keys = self.keyed(node, what, "joint")
         kind = self.text(keys["type"], f"{what} type")
         if kind not in ("revolute", "continuous", "prismatic", "fixed", "floating"):
             self.fail(keys["type"], f"{what}: type must be revolute, continuous, prismatic, fixed or floating, not "
@@ -780,7 +778,7 @@ class _Reader:
         xyz = rpy = None
         planar = False
         if "origin" in keys:
-            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy", "xy", "angle"))
+            origin = self.keyed(keys["origin"], f"{what}: origin", "joint origin")
             planar = "xy" in origin or "angle" in origin
             if planar and ("xyz" in origin or "rpy" in origin):
                 self.fail(keys["origin"], f"{what}: origin: give xy and angle (planar) or xyz and rpy (spatial)")
@@ -834,7 +832,7 @@ class _Reader:
                                            f"frame), not {len(items)}")
         xyz = rpy = None
         if "origin" in keys:  # the reference placement the six coordinates move the body from
-            origin = self.mapping(keys["origin"], f"{what}: origin", ("xyz", "rpy"))
+            origin = self.keyed(keys["origin"], f"{what}: origin", "floating origin")
             xyz = self.exprs(origin["xyz"], f"{what}: origin xyz", (3,)) if "xyz" in origin else None
             rpy = self.exprs(origin["rpy"], f"{what}: origin rpy", (3,)) if "rpy" in origin else None
         return JointSpec(where=location(self.path, node), type="floating", coordinate=None, axis=None, xyz=xyz,
@@ -904,13 +902,13 @@ class _Reader:
         return self.exprs(node, what, (3, 6))
 
     def chain(self, node: yaml.Node) -> ChainSpec:
-        keys = self.mapping(node, "chain", ("convention", "links", "base"), required=("convention", "links"))
+        keys = self.keyed(node, "chain", "chain")
         convention = self.text(keys["convention"], "chain: convention")
         if convention not in ("dh", "modified_dh"):
             self.fail(keys["convention"], f"chain: convention must be dh or modified_dh, not {convention!r}")
         position = rotation = None
         if "base" in keys:
-            base = self.mapping(keys["base"], "chain: base", ("position", "rotation"))
+            base = self.keyed(keys["base"], "chain: base", "chain base")
             if "position" in base:
                 position = self.exprs(base["position"], "chain: base: position", (3,))
             if "rotation" in base:
@@ -923,9 +921,7 @@ class _Reader:
                          position, rotation)
 
     def link(self, node: yaml.Node, what: str) -> LinkSpec:
-        allowed = ("joint", "coordinate", "a", "alpha", "d", "theta", "offset", "mass", "com", "first_moment",
-                   "inertia", "inertia_about", "motor", "damping", "coulomb", "coulomb_smoothing")
-        keys = self.mapping(node, what, allowed, required=("joint", "coordinate"))
+        keys = self.keyed(node, what, "chain link")
         joint = self.text(keys["joint"], f"{what}: joint")
         if joint not in ("revolute", "prismatic"):
             self.fail(keys["joint"], f"{what}: joint must be revolute or prismatic, not {joint!r}")
@@ -971,7 +967,7 @@ class _Reader:
         return about
 
     def motor(self, node: yaml.Node, what: str) -> MotorSpec:
-        parts = self.mapping(node, f"{what}: motor", ("inertia", "ratio"), required=("inertia",))
+        parts = self.keyed(node, f"{what}: motor", "motor")
         return MotorSpec(self.expr(parts["inertia"], f"{what}: motor inertia"),
                          self.expr(parts["ratio"], f"{what}: motor ratio") if "ratio" in parts
                          else Expr("1", location(self.path, parts["inertia"])))
@@ -1027,20 +1023,20 @@ class _Reader:
         return tuple(read(item, f"{key}[{i + 1}]") for i, item in enumerate(self.sequence(top[key], key)))
 
     def gear(self, node: yaml.Node, what: str) -> GearSpec:
-        keys = self.mapping(node, what, ("driver", "driven", "ratio"), required=("driver", "driven", "ratio"))
+        keys = self.keyed(node, what, "gear")
         driver = self.text(keys["driver"], f"{what}: driver")
         return GearSpec(Name(driver, location(self.path, keys["driver"])),
                         self.name(keys["driven"], f"{what}: driven"),
                         self.expr(keys["ratio"], f"{what}: ratio"))
 
     def spring(self, node: yaml.Node, what: str) -> SpringSpec:
-        keys = self.mapping(node, what, ("stiffness", "on", "rest"), required=("stiffness", "on"))
+        keys = self.keyed(node, what, "spring")
         return SpringSpec(self.expr(keys["stiffness"], f"{what}: stiffness"),
                           self.expr(keys["on"], f"{what}: on"),
                           self.expr(keys["rest"], f"{what}: rest") if "rest" in keys else None)
 
     def damper(self, node: yaml.Node, what: str) -> DamperSpec:
-        keys = self.mapping(node, what, ("coefficient", "on", "coulomb", "coulomb_smoothing"), required=("on",))
+        keys = self.keyed(node, what, "damper")
         if "coefficient" not in keys and "coulomb" not in keys:
             self.fail(node, f"{what} needs a 'coefficient' (viscous) or 'coulomb' (dry friction), or both")
         if "coulomb_smoothing" in keys and "coulomb" not in keys:
@@ -1052,7 +1048,7 @@ class _Reader:
     def constraint(self, node: yaml.Node, what: str) -> ConstraintSpec:
         """`{name: closure, holonomic: [...]}`, `{name: roll, velocity: [...]}` or
         `{name: pin, loop: {a: {body, point}, b: {body, point}}, axes: [x, y]}`."""
-        keys = self.mapping(node, what, ("name", "holonomic", "velocity", "loop", "axes"), required=("name",))
+        keys = self.keyed(node, what, "constraint")
         kinds = [k for k in ("holonomic", "velocity", "loop") if k in keys]
         if len(kinds) != 1:
             self.fail(node, f"{what} needs one of holonomic:, velocity: or loop: " + ("(not several)" if kinds else ""))
@@ -1066,10 +1062,10 @@ class _Reader:
             if not equations:
                 self.fail(keys[kind], f"{what}: {kind}: needs at least one equation")
             return ConstraintSpec(name, kind, equations, where=where)
-        ends = self.mapping(keys["loop"], f"{what}: loop", ("a", "b"), required=("a", "b"))
+        ends = self.keyed(keys["loop"], f"{what}: loop", "loop")
         points = []
         for end in ("a", "b"):
-            at = self.mapping(ends[end], f"{what}: loop: {end}", ("body", "point"), required=("body", "point"))
+            at = self.keyed(ends[end], f"{what}: loop: {end}", "loop end")
             points.append(LoopPoint(self.name_reference(at["body"], f"{what}: loop: {end}: body"),
                                     self.exprs(at["point"], f"{what}: loop: {end}: point", (2, 3))))
         axes = ()
