@@ -35,26 +35,12 @@ class Equations:
     def __repr__(self) -> str:
         return f"<lagrangegen.Equations of {self.name!r}: {len(self.coordinates)} coordinates>"
 
-    # the equations, as sympy
-    @property
-    def D(self):
-        return self._people.D
-
-    @property
-    def C(self):
-        return self._people.C
-
-    @property
-    def G(self):
-        return self._people.G
-
-    @property
-    def F(self):
-        return self._people.F
-
-    @property
-    def B(self):
-        return self._people.B
+    # the equations, as sympy matrices
+    D = property(lambda self: self._people.D, doc="The inertia matrix D(q).")
+    C = property(lambda self: self._people.C, doc="The Coriolis and centrifugal matrix C(q, q').")
+    G = property(lambda self: self._people.G, doc="Gravity and spring forces G(q).")
+    F = property(lambda self: self._people.F, doc="Dissipative forces F(q, q').")
+    B = property(lambda self: self._people.B, doc="The input matrix B(q).")
 
     @property
     def coordinates(self) -> tuple:
