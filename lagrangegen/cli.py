@@ -198,7 +198,7 @@ FLOATING_BASE_HELP = ("A URDF robot: its root link on a free-flyer (position and
                       "JointModelFreeFlyer) instead of fixed to the world.")
 NO_CACHE_HELP = "Derive anew, neither reading nor writing the cache of earlier results."
 SUFFIXES = {"text": (".txt",), "latex": (".tex",), "python": (".py",), "c": (".h", ".c"), "cpp": (".hpp",),
-            "octave": (".m",), "casadi": (".py",)}  # (octave: a folder of them)  # the files each writes
+            "octave": (".m",), "casadi": (".py",)}  # the files each writes (octave: a folder of them)
 
 
 @app.command()
