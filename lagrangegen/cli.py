@@ -45,15 +45,15 @@ class Format(str, Enum):
 
 
 def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress,
-            steps: bool = False) -> dict[str, str]:
+            steps: bool = False, short: bool = False) -> dict[str, str]:
     """The generated files by name; `--format c` gives two."""
     name = equations.model.name
     if format is Format.text:
         from lagrangegen.emit.text import render_text
-        return {f"{name}.txt": render_text(equations, digits, step, steps)}
+        return {f"{name}.txt": render_text(equations, digits, step, steps, short)}
     if format is Format.latex:
         from lagrangegen.emit.latex import render_latex
-        return {f"{name}.tex": render_latex(equations, standalone, digits, step, steps)}
+        return {f"{name}.tex": render_latex(equations, standalone, digits, step, steps, short)}
     if format is Format.python:
         from lagrangegen.emit.python import render_python
         return {f"{name}.py": render_python(equations)}
@@ -217,6 +217,8 @@ def derive(
     regressor: bool = typer.Option(False, "--regressor", help="Text: the regressor's standard parameters and the "
                                                               "base parameters as combinations of them."),
     floating_base: bool = typer.Option(False, "--floating-base", help=FLOATING_BASE_HELP),
+    short: bool = typer.Option(False, "--short-names", help="Text and LaTeX: the coordinates and inputs as q1, ..., "
+                                                            "u1, ... (a URDF's joint names are long), with a legend."),
     functions: Optional[str] = typer.Option(
         None, "--functions", help="Code formats: only these generated functions (and those they are computed "
                                   "from), by name, separated by commas, e.g. D,C,G,forward_dynamics; default all, "
@@ -230,6 +232,8 @@ def derive(
         raise typer.BadParameter("--standalone goes with --format latex", param_hint="--standalone")
     if steps and format not in (Format.text, Format.latex):
         raise typer.BadParameter("--steps goes with --format text or latex", param_hint="--steps")
+    if short and format not in (Format.text, Format.latex):
+        raise typer.BadParameter("--short-names goes with --format text or latex", param_hint="--short-names")
     if regressor and (format is not Format.text or steps):
         raise typer.BadParameter("--regressor goes with --format text, without --steps", param_hint="--regressor")
     code = format not in (Format.text, Format.latex)
@@ -240,7 +244,8 @@ def derive(
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
-         f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}", f"functions={functions}"],
+         f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}", f"functions={functions}",
+         f"short-names={short}"],
         spec, data)
     found = cache.load(entry, _valid_entry(SUFFIXES[format.value], folder=format is Format.octave))
     if found is not None:
@@ -260,7 +265,7 @@ def derive(
                 from lagrangegen.emit.text import render_regressor_text
                 files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
             else:
-                files = _render(equations, format, standalone, digits, step, steps)
+                files = _render(equations, format, standalone, digits, step, steps, short)
         inputs = _inputs_of(spec, read)
         cache.store(entry, {"files": files, "notes": _say_notes(read.notes)}, read.files)
     if output is None:

@@ -71,3 +71,25 @@ def test_the_derivations_symbols_print_apart_from_declared_names(write_spec, run
     assert status == 0 and r"\mathcal{R} &= \frac{b \dot{r}^{2}}{2}" in out and r"\partial \mathcal{L}" in out
     status, out, _ = run_cli("derive", SPECS / "double_pendulum.yaml", "--steps", "--no-cache")
     assert status == 0 and "Note:" not in out and "\n  L = " in out
+
+
+def test_short_names_for_robots(run_cli, write_spec):
+    """--short-names: a URDF's joint names become q1.. and u1.. in text and LaTeX, with a legend;
+    a parameter already named q1 doubles the letter."""
+    from lagrangegen.examples import robots_folder
+
+    robots = robots_folder()
+    if robots is None:
+        pytest.skip("example-robot-data is not installed")
+    urdf = robots / "ur_description/urdf/ur5_robot.urdf"
+    status, out, _ = run_cli("derive", urdf, "--short-names", "--no-cache")
+    assert status == 0 and "  q = (q1, q2, q3, q4, q5, q6)" in out and "  q2 = shoulder_lift_joint" in out
+    assert out.count("shoulder_lift_joint") == 2  # the legend's q2 and u2 only
+    status, out, _ = run_cli("derive", urdf, "--short-names", "--format", "latex", "--no-cache")
+    assert status == 0 and r"$q_{2}$ = shoulder\_lift\_joint" in out and out.count("shoulder") == 4
+    path = write_spec("name: a\ncoordinates: [x]\nparameters: {q1: 1}\ninputs: {f: x}\n"
+                      "bodies:\n  b: {mass: q1, com: [x, 0]}\n")
+    status, out, _ = run_cli("derive", path, "--short-names", "--no-cache")
+    assert status == 0 and "  qq1 = x" in out and "  u1 = f" in out
+    status, _, err = run_cli("derive", path, "--short-names", "--format", "c", "--no-cache")
+    assert status == 2 and "--short-names goes with --format text or latex" in err

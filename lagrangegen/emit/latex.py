@@ -10,7 +10,7 @@ from sympy.printing.latex import LatexPrinter
 
 from lagrangegen.derivation import Equations
 from lagrangegen.emit.header import header_facts
-from lagrangegen.emit.presentation import Block, presented, reduced_facts
+from lagrangegen.emit.presentation import Block, presented, reduced_facts, short_names
 from lagrangegen.emit.readable import DIGITS, decimal_text
 from lagrangegen.emit.steps import derivation_symbols
 from lagrangegen.emit.escape import latex_text
@@ -313,18 +313,24 @@ def _base_velocity_name(suffix: str) -> str:
 
 
 def render_latex(equations: Equations, standalone: bool = False, digits: int = DIGITS,
-                 step=no_progress, steps: bool = False) -> str:
+                 step=no_progress, steps: bool = False, short: bool = False) -> str:
+    """The equations as LaTeX; `short`: coordinates and inputs as q_1, u_1, ... with a legend."""
     model = equations.model
     shown = presented(equations, digits, step)
     declared = list(model.coordinates) + [p.symbol for p in model.parameters] + [u.symbol for u in model.inputs]
     declared += [r.multiplier for r in model.constraints]
     given = dict(model.latex)  # the description's `latex:` key
+    renamed = {}  # --short-names: declared name -> its LaTeX
+    if short:
+        renamed = {name: _latex_name(text) for name, text in short_names(model).items() if not name.endswith("'")}
+        given.update(renamed)
     names = {s: given.get(s.name) or _latex_name(s.name) for s in declared}
     names.update({v: _base_velocity_name(v.name[len(model.free_flyer.body) + 1:]) if q is None else
                   rf"\dot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 1)
                   for q, v in zip(model.rate_coordinates(), model.velocities)})
     names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
-    names.update({acceleration_symbol(q): _dotted(q.name, 2) for q in model.coordinates})
+    names.update({acceleration_symbol(q): rf"\ddot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 2)
+                  for q in model.coordinates})
     printer = _Printer(names, digits)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]
@@ -340,6 +346,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         header_facts(equations),
         q=q,
         u=u,
+        short=[f"${latex}$ = {latex_text(name)}" for name, latex in renamed.items()],
         vectors=vectors,
         right_side=(r"B(q)\,u" if u else "0") if not model.constraints else
                    (r"B(q)\,u + " if u else "") + r"A(q,t)^{T} \lambda",

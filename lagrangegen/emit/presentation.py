@@ -162,3 +162,18 @@ def reduced_facts(reduced, name, rate) -> dict | None:
             "dependent": ", ".join(map(name, reduced.dependent)), "rates": ", ".join(map(rate, reduced.independent)),
             "chosen": reduced.chosen,
             "friction": any(e != 0 for e in reduced.F)}
+
+
+def short_names(model) -> dict[str, str]:
+    """`--short-names`: q1..qn for the coordinates (their rates q1', q1''), u1..um for the inputs,
+    as text; a URDF's joint names (shoulder_lift_joint) make long lines. Where the description
+    declares such a name for something else, the letter is doubled (qq1) until none is taken."""
+    declared = {p.symbol.name for p in model.parameters}
+    base = lambda letter: next(letter * k for k in range(1, 10)
+                               if not any(n.startswith(letter * k) and n[k:].isdigit() for n in declared))
+    q, u = base("q"), base("u")
+    out = {}
+    for k, coordinate in enumerate(model.coordinates, start=1):
+        out.update({coordinate.name: f"{q}{k}", coordinate.name + "'": f"{q}{k}'", coordinate.name + "''": f"{q}{k}''"})
+    out.update({i.symbol.name: f"{u}{k}" for k, i in enumerate(model.inputs, start=1)})
+    return out

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import contextvars
+
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
 from lagrangegen.derivation import Equations
 from lagrangegen.emit.header import header_facts, identification_facts
 from lagrangegen.errors import SpecError
-from lagrangegen.emit.presentation import presented, reduced_facts
+from lagrangegen.emit.presentation import presented, reduced_facts, short_names
 from lagrangegen.emit.readable import DIGITS, decimal_text, decimals
 from lagrangegen.emit.steps import derivation_symbols
 from lagrangegen.emit.templating import render
@@ -18,12 +20,21 @@ LINE_WIDTH = 100  # characters; a longer entry continues on the next lines, inde
 INDENT = 6
 
 
+# `--short-names`: declared name -> the name printed (q1, q1', u1, ...), for the one rendering
+# under way (render_text sets it; every to_text of that rendering reads it).
+_SHORT_NAMES: contextvars.ContextVar[dict] = contextvars.ContextVar("short_names", default={})
+
+
 class _Printer(StrPrinter):
-    """sympy's text with decimals to a number of significant digits."""
+    """sympy's text with decimals to a number of significant digits (and --short-names')."""
 
     def __init__(self, digits: int):
         super().__init__()
         self._digits = digits
+        self._names = _SHORT_NAMES.get()
+
+    def _print_Symbol(self, symbol):
+        return self._names.get(symbol.name, symbol.name)
 
     def _print_Float(self, number):
         mantissa, exponent = decimal_text(number, self._digits)
@@ -73,18 +84,30 @@ def _text_steps(equations: Equations, digits: int) -> list[dict]:
 
     clashing = clashing_symbols(equations.model)
     symbols = derivation_symbols(equations.model, lambda k: k + "*")  # (R*: not the description's R)
+    renamed = _SHORT_NAMES.get()
 
     def scalar(row):
         if row.kind == "EL":
             return to_text(row.right, digits)
-        return _TEXT_LABELS[row.kind].format(s=row.subject, **symbols)
+        return _TEXT_LABELS[row.kind].format(s=renamed.get(row.subject, row.subject), **symbols)
 
     vector = lambda row, axis: _TEXT_VECTORS[row.kind].format(axis=axis or "", s=row.subject)
     note = [{"title": "Note", "subject": None, "rows": [], "note": clash_note(clashing, lambda k: k + "*")}] if clashing else []
     return note + labelled(derivation_steps(equations, digits), scalar, vector)
 
 
-def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, steps: bool = False) -> str:
+def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, steps: bool = False,
+                short: bool = False) -> str:
+    """The equations for a terminal; `short`: coordinates and inputs as q1, u1, ... with a legend."""
+    renamed = short_names(equations.model) if short else {}
+    token = _SHORT_NAMES.set(renamed)
+    try:
+        return _render_text(equations, digits, step, steps, renamed)
+    finally:
+        _SHORT_NAMES.reset(token)
+
+
+def _render_text(equations: Equations, digits: int, step, steps: bool, renamed: dict) -> str:
     model = equations.model
     compact = len(model.coordinates) < 10 and len(model.inputs) < 10
 
@@ -97,7 +120,7 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         return wrapped(f"  {name} = {to_text(value, digits)}", indent=INDENT)
 
     shown = presented(equations, digits, step)
-    derivation = [{"title": s["title"] + (f" {s['subject']}" if s["subject"] else ""),
+    derivation = [{"title": s["title"] + (f" {renamed.get(s['subject'], s['subject'])}" if s["subject"] else ""),
                    "lines": wrapped("  " + s["note"], indent=INDENT) if "note" in s else
                    [t for label, value in s["rows"] for t in line(label, value)]}
                   for s in (_text_steps(equations, digits) if steps else [])]
@@ -110,6 +133,9 @@ def render_text(equations: Equations, digits: int = DIGITS, step=no_progress, st
         meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
         quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
         steps=derivation,
+        short=[f"{short} = {name}" for name, short in renamed.items() if not name.endswith("'")],
+        shown_coordinates=[renamed.get(q.name, q.name) for q in model.coordinates],
+        shown_inputs=[renamed.get(u.symbol.name, u.symbol.name) for u in model.inputs],
         symbols=derivation_symbols(model, lambda k: k + "*"),
         blocks=blocks,
         frames=[text for name, position in shown.frames
