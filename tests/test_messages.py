@@ -91,5 +91,9 @@ def test_short_names_for_robots(run_cli, write_spec):
                       "bodies:\n  b: {mass: q1, com: [x, 0]}\n")
     status, out, _ = run_cli("derive", path, "--short-names", "--no-cache")
     assert status == 0 and "  qq1 = x" in out and "  u1 = f" in out
+    arm = write_spec("name: arm\ncoordinates: [zeta, alpha]\nparameters: {m: 1, g: 9.81}\ngravity: [0, -g]\nbodies:\n"
+                     "  b: {mass: m, com: [cos(zeta) + cos(zeta + alpha), sin(zeta) + sin(zeta + alpha)]}\n", "arm.yaml")
+    status, out, _ = run_cli("derive", arm, "--short-names", "--no-cache")
+    assert status == 0 and "cos(q1 + q2)" in out and "q2 + q1" not in out  # in the coordinates' order
     status, _, err = run_cli("derive", path, "--short-names", "--format", "c", "--no-cache")
     assert status == 2 and "--short-names goes with --format text or latex" in err

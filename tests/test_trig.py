@@ -78,3 +78,19 @@ def test_expanded_size_bounds_the_expansion():
     assert expanded_size((a + b) * (c + d)) == 4
     assert expanded_size((a + b + c) ** 3) == 10  # C(5, 2): the monomials of degree 3 in 3 symbols
     assert expanded_size((a + b + c + d + 1) ** 64) > MAX_EXPANDED_TERMS  # C(68, 4), refused long before expanding
+
+
+def test_long_entries_still_recombine_angle_sums():
+    """An entry of more terms than are regrouped (readable.MAX_TERMS) has its angle sums
+    recombined still, as a chain with parallel axes needs (the UR5's sin(q2 + q3 + q4)), and
+    stays equal to itself."""
+    from lagrangegen.emit.readable import MAX_TERMS, readable
+
+    a, b = sp.symbols("a b", real=True)
+    masses = sp.symbols(f"m1:{MAX_TERMS + 10}", positive=True)
+    expr = sum((m * (sp.cos(a) * sp.cos(b) - sp.sin(a) * sp.sin(b)) for m in masses), sp.Integer(0))
+    expr = sp.expand(expr)
+    assert len(expr.args) > MAX_TERMS
+    shown = readable(expr)
+    assert shown.has(sp.cos(a + b)) and not shown.has(sp.sin(a) * sp.sin(b))
+    assert sp.expand(sp.expand_trig(shown) - expr) == 0

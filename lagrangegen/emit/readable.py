@@ -14,6 +14,9 @@ from lagrangegen.trig import expanded_size, reading_cost, recombine_angle_sums, 
 
 # Past this many terms an entry is shown as derived: regrouping it would take long and read no better.
 MAX_TERMS = 60
+# Up to this many its angle sums are recombined still (pairs of terms, found by a hash: quick), which
+# can bring it below MAX_TERMS: parallel joint axes make cos(q2)cos(q3) - sin(q2)sin(q3) everywhere.
+MAX_RECOMBINED = 400
 MAX_EXPANDED = 1000  # nor is one regrouped whose expansion could have more terms ((a + b + 1)**63)
 
 
@@ -53,8 +56,13 @@ def decimal_text(number: sp.Float, digits: int) -> tuple[str, int | None]:
 
 
 def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
-    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS) or expanded_size(to_engine(expr)) > MAX_EXPANDED:
+    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_RECOMBINED) or expanded_size(to_engine(expr)) > MAX_EXPANDED:
         return expr
+    if expr.is_Add and len(expr.args) > MAX_TERMS:  # too long to regroup, not to recombine (the UR5's sums)
+        recombined = recombine_angle_sums(expr)
+        if not (recombined.is_Add and len(recombined.args) > MAX_TERMS):
+            return readable(recombined, masses, velocities)
+        return min((expr, recombined), key=reading_cost)
     expr = sp.expand(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr

@@ -36,6 +36,13 @@ class _Printer(StrPrinter):
     def _print_Symbol(self, symbol):
         return self._names.get(symbol.name, symbol.name)
 
+    def _print_Add(self, expr, order=None):
+        # an angle sum of renamed coordinates in their order: q2 + q3 + q4, not as the long names sort
+        if self._names and all(a.is_Symbol for a in expr.args):
+            key = lambda name: (name.rstrip("0123456789'"), int(name.rstrip("'")[len(name.rstrip("0123456789'")):] or 0))
+            return " + ".join(sorted((self._print(a) for a in expr.args), key=key))
+        return super()._print_Add(expr, order)
+
     def _print_Float(self, number):
         mantissa, exponent = decimal_text(number, self._digits)
         return mantissa if exponent is None else f"{mantissa}e{exponent}"
