@@ -25,10 +25,10 @@ class Equations:
     """A derived system: its equations (for people: expanded where small, recursive where not)
     and, when code is asked for, the formulation code is made from."""
 
-    def __init__(self, spec, path: Path):
+    def __init__(self, spec):
         from lagrangegen.derivation import derive_for_people
 
-        self._spec, self._path = spec, path
+        self._spec = spec
         self._people = derive_for_people(spec)
         self.name = self._people.model.name
 
@@ -107,8 +107,7 @@ class Equations:
 
     @cached_property
     def _for_code(self):
-        from lagrangegen.derivation import derive_for_code
-        return derive_for_code(self._spec, functions=self._spec.functions)
+        return self._selected(self._spec.functions)  # (those the description's functions: key names)
 
     def _selected(self, functions: tuple):
         from lagrangegen.derivation import derive_for_code
@@ -120,7 +119,7 @@ def derive(source, right_angles: bool = False, floating_base: bool = False) -> E
     from lagrangegen.spec import load_spec
 
     path, data = _source(source)
-    return Equations(load_spec(path, right_angles, data, floating_base), path)
+    return Equations(load_spec(path, right_angles, data, floating_base))
 
 
 def _source(source) -> tuple[Path, bytes | None]:
