@@ -22,7 +22,7 @@ def render_casadi(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.velocities), len(model.inputs)
-    made = [r for r in routines(equations, names) if not r.function.internal]
+    made = routines(equations, names)  # (an internal one, constrained_terms, is no name of FUNCTIONS)
     index_of = {names.of[p.symbol]: k for k, p in enumerate(model.parameters)}
     functions = [function_facts(r, CasadiPrinter(), n, m, len(model.constraints)) for r in made]
     return {f"{model.name}_casadi.py": render(

@@ -12,7 +12,7 @@ from lagrangegen.derivation import Equations
 from lagrangegen.emit.code import Assignment, CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import CppPrinter
-from lagrangegen.emit.program import elimination, function_facts, wrapped
+from lagrangegen.emit.program import elimination, function_facts, struct_fields, wrapped
 from lagrangegen.emit.templating import render
 
 
@@ -21,8 +21,8 @@ def render_cpp(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.velocities), len(model.inputs)
-    made = [r for r in routines(equations, names) if not r.function.internal]
-    fields = cpp_fields(equations)
+    made = routines(equations, names)  # (an internal one, constrained_terms, in namespace detail)
+    fields = struct_fields(equations, _macro)
     functions = []
     for routine in made:
         facts = function_facts(routine, CppPrinter(), n, m, len(model.constraints))
@@ -53,22 +53,13 @@ def cpp_identifier(name: str) -> str:
     """A declared name as a C++ identifier: itself (the description's checks refuse C++'s
     keywords), unless a macro of a compiler, a system header or Eigen (then with a trailing
     underscore: the header is included among others)."""
-    while name in reserved.c_macros() or reserved.eigen_macro(name):
+    while _macro(name):
         name += "_"
     return name
 
 
-def cpp_fields(equations: Equations) -> dict:
-    """The Params field of each parameter: its declared name, or as cpp_identifier makes it
-    (kept unique)."""
-    fields, taken = {}, set()
-    for parameter in equations.model.parameters:
-        field = cpp_identifier(parameter.symbol.name)
-        while field in taken:
-            field += "_"
-        taken.add(field)
-        fields[parameter.symbol] = field
-    return fields
+def _macro(name: str) -> bool:
+    return name in reserved.c_macros() or reserved.eigen_macro(name)
 
 
 def _constants(routine) -> set[str]:

@@ -16,7 +16,7 @@ from lagrangegen.emit.functions import CONFIGURATION_FUNCTIONS
 from lagrangegen.emit.code import CodeNames, composes_linearize, coordinate_parents, routines
 from lagrangegen.emit.header import constraint_facts, header_facts, written_facts
 from lagrangegen.emit.printers import OctavePrinter
-from lagrangegen.emit.program import function_facts, wrapped
+from lagrangegen.emit.program import function_facts, struct_fields, wrapped
 from lagrangegen.emit.templating import render
 
 
@@ -25,8 +25,8 @@ def render_octave(equations: Equations) -> dict[str, str]:
     names = CodeNames(equations)
     model = equations.model
     n, m = len(model.velocities), len(model.inputs)
-    made = [r for r in routines(equations, names, factorization_counts=False) if not r.function.internal]
-    fields = octave_fields(equations)
+    made = routines(equations, names, factorization_counts=False)  # (constrained_terms: for constrained_dynamics)
+    fields = struct_fields(equations, lambda name: name in reserved.MATLAB_KEYWORDS)
     context = dict(
         header_facts(equations),
         m=m,
@@ -60,14 +60,3 @@ def render_octave(equations: Equations) -> dict[str, str]:
             files[f"{prefix}_{function}.m"] = render("octave/free_flyer.m.j2", which=function, **context)
     return files
 
-
-def octave_fields(equations: Equations) -> dict:
-    """The struct field of each parameter: its declared name, a keyword with an underscore after."""
-    fields, taken = {}, set()
-    for parameter in equations.model.parameters:
-        field = parameter.symbol.name
-        while field in reserved.MATLAB_KEYWORDS or field in taken:
-            field += "_"
-        taken.add(field)
-        fields[parameter.symbol] = field
-    return fields

@@ -30,7 +30,7 @@ def function_facts(routine: Routine, printer, n: int, m: int, c: int = 0) -> dic
     declared = routine.function
     return {
         "name": routine.name,
-        "doc": plain_doc(declared.python_doc.format(n=n, m=m, n2=2 * n, c=c)),
+        "doc": plain_doc((declared.python_doc or declared.c_doc).format(n=n, m=m, n2=2 * n, c=c)),
         "arguments": list(routine.arguments),
         "inputs": list(routine.inputs),
         "parameters": list(routine.parameters),
@@ -40,6 +40,7 @@ def function_facts(routine: Routine, printer, n: int, m: int, c: int = 0) -> dic
         "solves": declared.solves,
         "articulated": articulated(routine),
         "scalars": declared.scalars,
+        "internal": declared.internal,  # a step of the composed functions, not the API (constrained_terms)
         "called": sorted(printer.used),
     }
 
@@ -52,6 +53,19 @@ def plain_doc(doc: str) -> str:
     doc = re.sub(r"\(\.\.\., (\d+)\)", r"(\1)", doc)
     doc = re.sub(r"\s*Raises ValueError [^.]*\.", "", doc)
     return re.sub(r"\n\s*", " ", doc).strip()
+
+
+def struct_fields(equations, forbidden) -> dict:
+    """The parameters struct's field of each parameter symbol: its declared name, with trailing
+    underscores while `forbidden(name)` (a macro, a keyword of the target) or taken."""
+    fields, taken = {}, set()
+    for parameter in equations.model.parameters:
+        field = parameter.symbol.name
+        while forbidden(field) or field in taken:
+            field += "_"
+        taken.add(field)
+        fields[parameter.symbol] = field
+    return fields
 
 
 def wrapped(text: str, width: int = 92) -> list[str]:
