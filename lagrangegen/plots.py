@@ -93,7 +93,9 @@ def _plane(points: np.ndarray) -> tuple[int, int]:
 
 def animate(run: Run, path: Path, step=lambda *args: None) -> None:
     """The links drawn from the base through each body's point in turn, the last point's trace;
-    a planar body with an angle as a bar through its point (the ball-and-beam's beam)."""
+    a planar body with an angle as a bar through its point (the ball-and-beam's beam). Where every
+    drawn body is such a body and none moves (a drive train: motor, gears, load), each is a disk
+    of its own in a row, its spoke turning with its angle."""
     if run.points.shape[1] == 0:
         raise SpecError(None, "--animate: the system has no bodies to draw")
     if path.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
@@ -103,23 +105,37 @@ def animate(run: Run, path: Path, step=lambda *args: None) -> None:
 
     t = run.column("t")
     frames = np.unique(np.searchsorted(t, np.arange(0.0, t[-1] + 1e-12, 1.0 / FRAMES_PER_SECOND)).clip(0, len(t) - 1))
+    angles = run.angles if run.angles is not None else np.full(run.points.shape[:2], np.nan)
+    turning = [j for j in range(angles.shape[1]) if not np.isnan(angles[0, j])]
+    resting = np.ptp(run.points, axis=0).max(initial=0.0) == 0.0
+    figure, axes = plt.subplots(figsize=(6, 6))
+    axes.set_aspect("equal")
+    axes.grid(True, alpha=0.3)
+    clock = axes.text(0.02, 0.95, "", transform=axes.transAxes)
+    if resting and len(turning) == angles.shape[1]:
+        draw = _rotors(axes, run, angles, clock, step, frames)
+    else:
+        draw = _links(axes, run, angles, turning, clock, step, frames)
+    movie = animation.FuncAnimation(figure, draw, frames=frames, blit=True)
+    writer = animation.PillowWriter(fps=FRAMES_PER_SECOND) if path.suffix.lower() == ".gif" else \
+        animation.FFMpegWriter(fps=FRAMES_PER_SECOND)
+    movie.save(str(path), writer=writer)
+    plt.close(figure)
+
+
+def _links(axes, run, angles, turning, clock, step, frames):
+    """The drawing of a mechanism: its points joined from the base, bodies with an angle as bars."""
+    t = run.column("t")
     a, b = _plane(run.points)
     chain = np.concatenate([np.zeros((len(t), 1, 3)), run.points], axis=1)  # from the base (the origin)
     x, y = chain[:, :, a], chain[:, :, b]
     reach = max(np.abs(x).max(), np.abs(y).max(), 1e-9) * 1.1
-    figure, axes = plt.subplots(figsize=(6, 6))
     axes.set_xlim(-reach, reach)
     axes.set_ylim(-reach, reach)
-    axes.set_aspect("equal")
-    axes.grid(True, alpha=0.3)
     axes.set_xlabel("xyz"[a])
     axes.set_ylabel("xyz"[b])
     links, = axes.plot([], [], "o-", lw=2, color="tab:blue")
     trace, = axes.plot([], [], "-", lw=1, color="tab:orange", alpha=0.7)
-    clock = axes.text(0.02, 0.95, "", transform=axes.transAxes)
-    # a planar body with an angle: a bar through its point along it (a beam, a rotor turning)
-    angles = run.angles if run.angles is not None else np.full(run.points.shape[:2], np.nan)
-    turning = [j for j in range(angles.shape[1]) if not np.isnan(angles[0, j])]
     bars = [axes.plot([], [], "-", lw=4, color="tab:green", alpha=0.8)[0] for _ in turning]
     half = 0.5 * reach
 
@@ -133,8 +149,29 @@ def animate(run: Run, path: Path, step=lambda *args: None) -> None:
             bar.set_data([x[k, j + 1] - c, x[k, j + 1] + c], [y[k, j + 1] - s, y[k, j + 1] + s])
         return (links, trace, clock, *bars)
 
-    movie = animation.FuncAnimation(figure, draw, frames=frames, blit=True)
-    writer = animation.PillowWriter(fps=FRAMES_PER_SECOND) if path.suffix.lower() == ".gif" else \
-        animation.FFMpegWriter(fps=FRAMES_PER_SECOND)
-    movie.save(str(path), writer=writer)
-    plt.close(figure)
+    return draw
+
+
+def _rotors(axes, run, angles, clock, step, frames):
+    """The drawing of a drive train: a disk per body in a row, named, its spoke at its angle."""
+    from matplotlib.patches import Circle
+
+    t = run.column("t")
+    centres = 2.5 * np.arange(angles.shape[1])
+    axes.set_xlim(-1.5, centres[-1] + 1.5)
+    axes.set_ylim(-1.5 - 0.5 * centres[-1], 1.5 + 0.5 * centres[-1])
+    axes.set_xticks([])
+    axes.set_yticks([])
+    for centre, name in zip(centres, run.bodies or [""] * len(centres)):
+        axes.add_patch(Circle((centre, 0.0), 1.0, color="tab:blue", alpha=0.25))
+        axes.text(centre, -1.3, name, ha="center", va="top")
+    spokes = [axes.plot([], [], "-", lw=3, color="tab:blue")[0] for _ in centres]
+
+    def draw(k):
+        step("drawing the animation", int(np.searchsorted(frames, k)), len(frames))
+        clock.set_text(f"t = {t[k]:.2f}")
+        for spoke, centre, angle in zip(spokes, centres, angles[k]):
+            spoke.set_data([centre, centre + np.cos(angle)], [0.0, np.sin(angle)])
+        return (clock, *spokes)
+
+    return draw

@@ -73,6 +73,7 @@ class Run:
     angles: np.ndarray | None = None  # (rows, points): each drawn body's planar angle, NaN where it has none
     title: str = ""  # the system's name and description, for the plot
     units: tuple[tuple[str, str], ...] = ()  # (name or t, its unit): the description's `units:`
+    bodies: tuple[str, ...] = ()  # the names of the drawn bodies, in the order of points
 
     def column(self, name: str) -> np.ndarray:
         return self.table[:, self.names.index(name)]
@@ -365,7 +366,8 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
     points, angles = _points(equations, values, q)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work, points, solution,
                tuple(r.multiplier.name for r in model.constraints), model.rate_names(), angles,
-               f"{model.name}: {model.description}" if model.description else model.name, model.units)
+               f"{model.name}: {model.description}" if model.description else model.name, model.units,
+               tuple(b.name for b in model.bodies if b.position is not None))
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:

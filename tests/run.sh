@@ -10,6 +10,7 @@ command -v g++ >/dev/null || need+=(g++)
 command -v pdflatex >/dev/null || need+=(texlive-latex-base texlive-latex-recommended)
 command -v pdftoppm >/dev/null || need+=(poppler-utils)  # page 1 of two PDFs as PNG, kept in artifacts/
 command -v octave >/dev/null || need+=(octave)  # --format octave's files, run (tests/test_targets.py)
+[ -f /usr/include/eigen3/Eigen/Core ] || need+=(libeigen3-dev)  # the C++ example of docs/generated-code.md
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null

@@ -1,6 +1,6 @@
 """The Python API (contract section 7): lagrangegen.derive on a path and on text, its sympy
-equations against the lecture's, its code and module, its LaTeX for Jupyter, its errors; the
-example in docs/python-api.md runs as written."""
+equations against the lecture's, its code and module, its LaTeX for Jupyter, its errors
+(docs/python-api.md runs as written in test_docs)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 
 import lagrangegen
-from conftest import ROOT, SPECS
+from conftest import SPECS
 from lagrangegen.errors import SpecError
 
 
@@ -47,12 +47,3 @@ def test_text_and_its_mistakes_are_located():
                            "parameters: {l: 1}\n")
     with pytest.raises(SpecError, match="no such file"):
         lagrangegen.derive("missing.yaml")
-
-
-def test_the_documented_example_runs(monkeypatch):
-    text = (ROOT / "docs" / "python-api.md").read_text()
-    block = text.split("```python\n", 1)[1].split("```", 1)[0]
-    monkeypatch.chdir(ROOT)
-    namespace: dict = {}
-    exec(compile(block, "docs/python-api.md", "exec"), namespace)
-    assert namespace["qdd"].shape == (2,)

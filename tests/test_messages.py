@@ -1,6 +1,6 @@
 """Newcomer mistakes answered at the line of the mistake, with the fix (issue on messages): a
 key typo, an undeclared name, a wrong inertia shape, a bad indentation, a bracket left open, a
-tab, a mistyped parameter and function name."""
+tab, a mistyped parameter and function name; a description's own full stop is not doubled."""
 
 from __future__ import annotations
 
@@ -24,6 +24,8 @@ bodies:
     (BASE + "  b:\n    mass: m\n   inertia: Jb\n", 7, 4, "this line's indentation matches no key above it"),
     ("name: ball\ncoordinates: [q\nparameters: {m: 1}\n", 3, 1, "a '[' opened on line 2 is not closed before this line"),
     ("name: ball\ncoordinates:\n\t- q\n", 3, 1, "a tab in the indentation: YAML indents with spaces only"),
+    # a body's key indented as a body: YAML reads it as a body named 'inertia'
+    (BASE + "  b:\n    mass: m\n    angle: q\n  inertia: Jb\n", 8, 3, "'inertia' is a key of a body, not a body: indent"),
 ])
 def test_a_mistake_is_answered_at_its_line_with_the_fix(text, line, column, expected, write_spec, run_cli):
     path = write_spec(text)
@@ -97,3 +99,16 @@ def test_short_names_for_robots(run_cli, write_spec):
     assert status == 0 and "cos(q1 + q2)" in out and "q2 + q1" not in out  # in the coordinates' order
     status, _, err = run_cli("derive", path, "--short-names", "--format", "c", "--no-cache")
     assert status == 2 and "--short-names goes with --format text or latex" in err
+
+
+def test_a_description_that_ends_a_sentence_is_not_given_a_second_full_stop(write_spec, run_cli, tmp_path):
+    path = write_spec("name: ball\ndescription: a ball on a spring.\ncoordinates: [x]\nparameters: {m: 1, k: 2}\n"
+                      "bodies:\n  b: {mass: m, com: [x, 0]}\nsprings: [{stiffness: k, on: x}]\n")
+    for format, options in [("latex", ["--standalone"]), ("python", []), ("c", []), ("cpp", []), ("octave", []),
+                            ("casadi", [])]:
+        status, _, err = run_cli("derive", path, "--format", format, *options, "--output", f"{tmp_path / format}/",
+                                 "--no-cache")
+        assert status == 0, err
+        text = "".join(p.read_text() for p in (tmp_path / format).iterdir())
+        assert "a ball on a spring" in text.lower() and "spring.." not in text, format
+    assert "A ball on a spring." in (tmp_path / "latex" / "ball.tex").read_text()  # prose starts with a capital

@@ -177,6 +177,30 @@ def test_a_body_known_by_its_angle_is_drawn_as_a_bar(run_cli, tmp_path):
     assert (tmp_path / "beam.gif").stat().st_size > 1_000
 
 
+def test_a_drive_train_is_drawn_as_turning_disks(run_cli, tmp_path, monkeypatch):
+    """The belt drive's motor and load (angles and inertias, nothing that moves from its place) are
+    disks in a row, each named, each spoke at its own angle; the ball-and-beam keeps its bar."""
+    import lagrangegen.plots as plots
+
+    drawn = {}
+    for kind in ("_rotors", "_links"):
+        monkeypatch.setattr(plots, kind, lambda axes, run, angles, *rest, _real=getattr(plots, kind), _kind=kind:
+                            drawn.setdefault(_kind, (run, angles, _real(axes, run, angles, *rest)))[2])
+    status, _, err = run_cli("simulate", SPECS / "belt_drive_flexible.yaml", "--duration", "0.5", "--input", "tau=1",
+                             "--output", tmp_path / "run.csv", "--animate", tmp_path / "belt.gif")
+    assert status == 0, err
+    run, angles, _ = drawn.pop("_rotors")
+    assert not drawn and run.bodies == ("motor", "load") and (tmp_path / "belt.gif").stat().st_size > 1_000
+    assert np.allclose(angles[:, 0], run.column("theta_m")) and not np.allclose(angles[:, 0], 0)
+    path = tmp_path / "beam.yaml"
+    path.write_text("name: beam\ncoordinates: [theta, r]\nparameters: {m: 0.1, J: 0.5, g: 9.81}\ngravity: [0, -g]\n"
+                    "bodies:\n  beam: {angle: theta, inertia: J}\n"
+                    "  ball: {mass: m, com: [r*cos(theta), r*sin(theta)]}\n")
+    status, _, err = run_cli("simulate", path, "--duration", "0.3", "--initial", "theta=0.1, r=0.5",
+                             "--output", tmp_path / "beam.csv", "--animate", tmp_path / "beam.gif")
+    assert status == 0 and list(drawn) == ["_links"], err
+
+
 def test_plots_are_titled_and_labelled_with_the_units(run_cli, tmp_path, monkeypatch):
     """The description's units: label the axes and the legends (rates per the unit of t), the
     title names the system; a unit of a name that is not declared, or no plain text, is refused."""

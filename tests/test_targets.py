@@ -401,22 +401,6 @@ def test_each_target_writes_only_the_functions_asked_for(format, files, run_cli,
     assert "regressor" not in text and "energy" not in text and "DCG" not in text
 
 
-def test_the_readme_casadi_example_runs(run_cli, tmp_path, monkeypatch):
-    """The README's CasADi lines, as written, on the module derive writes."""
-    pytest.importorskip("casadi")
-    readme = (SPECS.parent / "README.md").read_text()
-    after = readme.split("**CasADi, C++ and Octave.**", 1)[1]
-    block = "\n".join(line[4:] for line in after.split("\n\n")[1].splitlines())
-    status, _, err = run_cli("derive", str(SPECS / "two_link_planar.yaml"), "--format", "casadi", "-o", f"{tmp_path}/",
-                             "--no-cache")
-    assert status == 0, err
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.syspath_prepend(str(tmp_path))
-    namespace: dict = {}
-    exec(compile(block, "README.md", "exec"), namespace)
-    assert namespace["qdd"].shape == (2, 100) and (tmp_path / "two_link_planar_fd.c").is_file()
-
-
 # A dual number in a namespace of its own, as ceres::Jet is: the generated C++ finds its maths by
 # argument-dependent lookup, and Eigen takes it as a scalar through NumTraits.
 DUAL = """

@@ -11,6 +11,12 @@ def _printable(text: str) -> str:
     return "".join(" " if unicodedata.category(c).startswith("C") else c for c in str(text)).strip()
 
 
+def clause(text: str) -> str:
+    """A description as the templates use it, inside a sentence they end: its own full stop dropped."""
+    text = text.rstrip()
+    return text[:-1].rstrip() if text.endswith(".") and not text.endswith("..") else text
+
+
 def terminal_text(text: str) -> str:
     """For a terminal: no control character (an escape sequence could recolour or clear it)."""
     return _printable(text)

@@ -242,7 +242,7 @@ def selectable_names(frames: tuple[str, ...], identification: bool, constrained:
     composed = ([name for name in TEMPLATE_FUNCTIONS_NEED if identification and not constrained]
                 + [name for name in CONSTRAINED_FUNCTIONS if constrained and name not in table]
                 + (list(CONFIGURATION_FUNCTIONS) if free_flyer else []))
-    return tuple(table + composed)
+    return tuple(dict.fromkeys(table + composed))  # (linearize is both the table's and a template's)
 
 
 def selected(asked, frames: tuple[str, ...], identification: bool, constrained: bool,

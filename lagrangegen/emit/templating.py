@@ -29,6 +29,8 @@ def environment():
     )
     env.filters["pyrepr"] = repr
     env.filters["pytuple"] = lambda items: repr(tuple(items))
+    env.filters["clause"] = escape.clause
+    env.filters["capitalize_first"] = lambda text: text[:1].upper() + text[1:]  # a sentence of prose
     env.filters["docstring"] = escape.python_docstring
     env.filters["c_comment"] = escape.c_comment
     env.filters["latex_text"] = escape.latex_text

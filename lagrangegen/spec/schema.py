@@ -697,6 +697,9 @@ class _Reader:
     def bodies(self, node: yaml.Node) -> tuple[BodySpec, ...]:
         out = []
         for _, (key, value) in self.entries(node, "bodies").items():
+            if key.value in KEYS["body"].allowed and not isinstance(value, yaml.MappingNode):
+                self.fail(key, f"{key.value!r} is a key of a body, not a body: indent it as deep as the keys "
+                               "of the body above it")
             body = self.body(self.name(key, "body"), value)
             if body.joint is not None and body.joint.type == "free":  # its coordinates are named after it
                 names = tuple(Name(n, body.joint.where) for n in free_flyer_names(body.name.text))
