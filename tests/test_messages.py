@@ -97,6 +97,8 @@ def test_short_names_for_robots(run_cli, write_spec):
                      "  b: {mass: m, com: [cos(zeta) + cos(zeta + alpha), sin(zeta) + sin(zeta + alpha)]}\n", "arm.yaml")
     status, out, _ = run_cli("derive", arm, "--short-names", "--no-cache")
     assert status == 0 and "cos(q1 + q2)" in out and "q2 + q1" not in out  # in the coordinates' order
+    status, out, _ = run_cli("derive", arm, "--short-names", "--format", "latex", "--no-cache")
+    assert status == 0 and r"\cos{\left(q_{1} + q_{2} \right)}" in out and "q_{2} + q_{1}" not in out
     status, _, err = run_cli("derive", path, "--short-names", "--format", "c", "--no-cache")
     assert status == 2 and "--short-names goes with --format text or latex" in err
 

@@ -61,9 +61,15 @@ class _Printer(LatexPrinter):
     """sympy's LaTeX with \\sin q_{2} for a plain symbol but \\sin(q_{1} + q_{2}) otherwise, and
     decimals to a number of significant digits (7.42775 \\cdot 10^{-6})."""
 
-    def __init__(self, names: dict[sp.Symbol, str], digits: int = DIGITS):
+    def __init__(self, names: dict[sp.Symbol, str], digits: int = DIGITS, order: dict | None = None):
         super().__init__({"symbol_names": names, "fold_func_brackets": True})
         self._digits = digits
+        self._order = order or {}  # --short-names: a sum of coordinates in their order (q_{2} + q_{3})
+
+    def _print_Add(self, expr, order=None):
+        if self._order and all(a in self._order for a in expr.args):
+            return " + ".join(self._print(a) for a in sorted(expr.args, key=self._order.get))
+        return super()._print_Add(expr, order)
 
     def _needs_function_brackets(self, expr) -> bool:
         return not expr.is_Symbol
@@ -331,7 +337,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
     names.update({q.symbol: _quantity_name(q) for q in shown.quantities})
     names.update({acceleration_symbol(q): rf"\ddot{{{given[q.name]}}}" if q.name in given else _dotted(q.name, 2)
                   for q in model.coordinates})
-    printer = _Printer(names, digits)
+    printer = _Printer(names, digits, {q: k for k, q in enumerate(model.coordinates)} if short else None)
     wide = len(model.coordinates) > 9 or len(model.inputs) > 9
     symbols = lambda items: [printer.doprint(s) for s in items]
     q, u = symbols(model.coordinates), symbols([i.symbol for i in model.inputs])
