@@ -148,6 +148,7 @@ class Folder:
     def run(self, block: Block) -> None:
         for command, expected, status in _commands(block):
             self.unchecked = {name: b for name, b in self.unchecked.items() if name not in command}
+            _require_the_tools_of(command)
             done = subprocess.run(["bash", "-c", command], cwd=self.root, env=self.environment,
                                   capture_output=True, text=True, timeout=300)
             said = done.stdout + done.stderr
@@ -159,6 +160,17 @@ class Folder:
             done = subprocess.run(["bash", "-c", f"lagrangegen check {shlex.quote(name)}"], cwd=self.root,
                                   env=self.environment, capture_output=True, text=True, timeout=300)
             assert done.returncode == 0, f"{block.where}: `lagrangegen check` of this block:\n{done.stdout}{done.stderr}"
+
+
+def _require_the_tools_of(command: str) -> None:
+    """Compilers, Octave and Eigen's headers: tests/run.sh installs them; elsewhere a document that
+    needs one is skipped (in CI, a failure)."""
+    missing = [tool for tool in ("gcc", "g++", "octave") if re.search(rf"(^|&& |; )\s*{re.escape(tool)} ", command)
+               and shutil.which(tool) is None]
+    if "/usr/include/eigen3" in command and not Path("/usr/include/eigen3/Eigen/Core").exists():
+        missing.append("Eigen 3 (libeigen3-dev)")
+    if missing and not os.environ.get("CI"):
+        pytest.skip(f"{', '.join(missing)} not installed (tests/run.sh installs it)")
 
 
 def _commands(block: Block):
