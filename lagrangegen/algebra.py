@@ -115,19 +115,19 @@ def cse(expressions) -> tuple[list[tuple], list]:
     - symbols named like its own temporaries (x0, x1, ...) are hidden from it, and restored;
     - a temporary that is a number or a bare symbol (SymEngine makes some that are 0) is put in
       place where it is used: a C compiler cannot fold 0 * x, since x might be infinite."""
-    expressions = rebuilt(expressions)
     clashing = {s for e in expressions for s in e.free_symbols if _CSE_NAME.fullmatch(s.name)}
     hidden = {s: E.Symbol("@" + s.name) for s in clashing}
-    if hidden:
-        expressions = [e.xreplace(hidden) for e in expressions]
+    substitutions = dict(hidden)  # made in the one walk that flattens the sums
     kept, reduced = [], []
     by_value: dict = {}  # a value already computed, by an earlier window: its temporary
     if len(expressions) > CSE_WINDOW:  # every sin and cos once, whichever windows call it
         calls = _trigonometric_calls(expressions)
-        for call in calls:
-            by_value[call] = E.Symbol(f"cse#{len(kept)}")
-            kept.append((by_value[call], call))
-        expressions = rebuilt(expressions, by_value)
+        for call, flat in sorted(zip(calls, rebuilt(calls)), key=lambda pair: str(pair[1])):
+            if flat not in by_value:  # (calls that differ only in how their sums nest are one)
+                by_value[flat] = E.Symbol(f"cse#{len(kept)}")
+                kept.append((by_value[flat], flat))
+            substitutions[call] = by_value[flat]
+    expressions = rebuilt(expressions, substitutions)
     for start in range(0, len(expressions), CSE_WINDOW):
         pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
         # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
