@@ -363,11 +363,10 @@ def simulate(equations, settings: Settings = Settings(), step=no_progress) -> Ru
             columns.append(module.constrained_dynamics(q, qd, u, params, solution.t)[1])
     table = np.column_stack(columns)
     conservative = m == 0 and not np.any(power)
-    points, angles = _points(equations, values, q)
+    points, angles, drawn = _points(equations, values, q)
     return Run(names, table, tuple(s.name for s in model.coordinates), conservative, work, points, solution,
                tuple(r.multiplier.name for r in model.constraints), model.rate_names(), angles,
-               f"{model.name}: {model.description}" if model.description else model.name, model.units,
-               tuple(b.name for b in model.bodies if b.position is not None))
+               f"{model.name}: {model.description}" if model.description else model.name, model.units, drawn)
 
 
 def _consistent(module, params, start: np.ndarray, initial: str, model) -> np.ndarray:
@@ -487,19 +486,19 @@ def _energies(equations, module, params, values, q, qd, u):
     return kinetic, potential, np.einsum("pi,pi->p", qd, forces)
 
 
-def _points(equations, values, q) -> tuple[np.ndarray, np.ndarray]:
+def _points(equations, values, q) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     """The bodies' reference points (the origin of a link's or body's frame, else the centre of
     mass; a planar body known by its angle alone: the origin) at each row, in 3-D: (rows, bodies,
-    3); and each one's planar angle, NaN where it has none: (rows, bodies)."""
+    3); each one's planar angle, NaN where it has none: (rows, bodies); and the drawn bodies' names."""
     from lagrangegen.numeric import Program
 
     model = equations.model
     drawn = [b for b in model.bodies if b.position is not None]
     if not drawn:
-        return np.zeros((len(q), 0, 3)), np.zeros((len(q), 0))
+        return np.zeros((len(q), 0, 3)), np.zeros((len(q), 0)), ()
     flat = [b.position[k] if k < b.position.shape[0] else 0 for b in drawn for k in range(3)]
     flat += [b.angle if b.angle is not None else 0 for b in drawn]
     values_at = Program([*model.coordinates], flat, (), values)(q.T).T.reshape(len(q), -1)
     angles = values_at[:, 3 * len(drawn):]
     angles[:, [b.angle is None for b in drawn]] = np.nan
-    return values_at[:, :3 * len(drawn)].reshape(len(q), len(drawn), 3), angles
+    return values_at[:, :3 * len(drawn)].reshape(len(q), len(drawn), 3), angles, tuple(b.name for b in drawn)

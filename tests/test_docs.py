@@ -198,11 +198,12 @@ def _contains_in_order(said: str, expected: list[str], what: str) -> None:
             continue
         matches = (lambda line: line.startswith(wanted[:-3].rstrip())) if wanted.endswith("...") else \
             (lambda line: line == wanted)
-        candidates = range(at, len(lines)) if skipping else range(at, min(at + 1, len(lines)))
-        while not skipping and at < len(lines) and not lines[at].strip():  # blank lines between
-            at += 1
-            candidates = range(at, min(at + 1, len(lines)))
-        found = next((k for k in candidates if matches(lines[k])), None)
+        if skipping:  # the first line at or after `at` that matches
+            found = next((k for k in range(at, len(lines)) if matches(lines[k])), None)
+        else:  # the next line that is not blank must match
+            while at < len(lines) and not lines[at].strip():
+                at += 1
+            found = at if at < len(lines) and matches(lines[at]) else None
         assert found is not None, f"{what}: the output shown has {wanted!r} where the tool says:\n{said}"
         at, skipping = found + 1, False
 
