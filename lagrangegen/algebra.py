@@ -71,13 +71,14 @@ def undefined_error(kind: str):
                            "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
 
 
-def rebuilt(expressions, substitutions=None) -> list:
+def rebuilt(expressions, substitutions=None, leaf=None) -> list:
     """The expressions rebuilt node by node, each shared subexpression once, so that every sum
     and product is flattened. SymEngine's differentiation can leave a sum as a term of another
     sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py).
     `substitutions` ({subexpression: replacement}) are made in the same walk: one walk for all
     the expressions keeps a subtree they share one object (an xreplace per expression would copy
-    it for each, and comparing equal copies walks them whole: exponential in nested rotations)."""
+    it for each, and comparing equal copies walks them whole: exponential in nested rotations).
+    `leaf(atom)`, if given, replaces each atom not substituted (in the same walk)."""
     if not USE_SYMENGINE:
         return [e.xreplace(substitutions) for e in expressions] if substitutions else list(expressions)
     done: dict = dict(substitutions or {})
@@ -100,7 +101,8 @@ def rebuilt(expressions, substitutions=None) -> list:
                 stack.extend(pending)
                 continue
             stack.pop()
-            done[node] = node.func(*[done[a] for a in node.args]) if node.args else node
+            done[node] = (node.func(*[done[a] for a in node.args]) if node.args
+                          else leaf(node) if leaf is not None else node)
     return [done[e] for e in expressions]
 
 
@@ -115,9 +117,15 @@ def cse(expressions) -> tuple[list[tuple], list]:
     - symbols named like its own temporaries (x0, x1, ...) are hidden from it, and restored;
     - a temporary that is a number or a bare symbol (SymEngine makes some that are 0) is put in
       place where it is used: a C compiler cannot fold 0 * x, since x might be infinite."""
-    clashing = {s for e in expressions for s in e.free_symbols if _CSE_NAME.fullmatch(s.name)}
-    hidden = {s: E.Symbol("@" + s.name) for s in clashing}
-    substitutions = dict(hidden)  # made in the one walk that flattens the sums
+    hidden: dict = {}  # found and made in the one walk that flattens the sums (free_symbols walks trees)
+
+    def hide(atom):
+        if atom.is_Symbol and _CSE_NAME.fullmatch(atom.name):
+            hidden[atom] = E.Symbol("@" + atom.name)
+            return hidden[atom]
+        return atom
+
+    substitutions = {}
     kept, reduced = [], []
     by_value: dict = {}  # a value already computed, by an earlier window: its temporary
     if len(expressions) > CSE_WINDOW:  # every sin and cos once, whichever windows call it
@@ -127,7 +135,7 @@ def cse(expressions) -> tuple[list[tuple], list]:
                 by_value[flat] = E.Symbol(f"cse#{len(kept)}")
                 kept.append((by_value[flat], flat))
             substitutions[call] = by_value[flat]
-    expressions = rebuilt(expressions, substitutions)
+    expressions = rebuilt(expressions, substitutions, hide)
     for start in range(0, len(expressions), CSE_WINDOW):
         pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
         # each temporary renamed where no declared name can be ('#'), each hidden symbol restored

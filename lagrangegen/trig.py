@@ -39,7 +39,11 @@ MAX_TRIG_EXPANSION = 4096
 def expanded_trig(expr: sp.Expr, required: bool = True) -> sp.Expr:
     """sympy: tan as sin/cos, and sin and cos of sums and of small multiples expanded (the input
     of the normal form). Where one expansion would exceed MAX_TRIG_EXPANSION terms, TooLarge if
-    the expansion is `required` (the normal form needs it), else that call is left as it is."""
+    the expansion is `required` (the normal form needs it), else that call is left as it is.
+    Not `required` (the recursive formulation), a sum's sin and cos stay nested products,
+    sin(a + b + c) = sin a cos(b + c) + cos a sin(b + c): one sin and cos per angle in the code,
+    and k angles cost k steps, where multiplied out they are 2^(k-1) terms (a planar 12-link arm
+    in relative angles: its C took 80 s)."""
     if expr.has(sp.tan):  # sin/cos (sympy's rewrite gives 2 sin^2(x)/sin(2x): 0/0 at x = 0)
         expr = expr.replace(sp.tan, lambda angle: sp.sin(angle) / sp.cos(angle))
     if any(not a.args[0].is_Atom for a in expr.atoms(*_TRIG)):
@@ -60,7 +64,8 @@ def _expanded_call(call: sp.Expr, required: bool) -> sp.Expr:
                            "LaTeX and check use; --format c and --format python derive it without expanding")
         return call
     sine, cosine = _sine_cosine(list(terms))
-    return sp.expand_mul(sine if isinstance(call, sp.sin) else cosine)
+    nested = sine if isinstance(call, sp.sin) else cosine
+    return sp.expand_mul(nested) if required else nested
 
 
 def _multiple(term: sp.Expr) -> int:

@@ -94,3 +94,18 @@ def test_long_entries_still_recombine_angle_sums():
     shown = readable(expr)
     assert shown.has(sp.cos(a + b)) and not shown.has(sp.sin(a) * sp.sin(b))
     assert sp.expand(sp.expand_trig(shown) - expr) == 0
+
+
+def test_sums_in_sin_and_cos_stay_nested_where_no_normal_form_needs_them():
+    """The recursive formulation's sin(q1 + ... + q12): nested products, one step per angle, of
+    the same value; multiplied out (the normal form's input) it is 2^11 terms."""
+    from lagrangegen.trig import expanded_trig
+    angles = sp.symbols("q1:13", real=True)
+    call = sp.sin(sum(angles))
+    nested, expanded = expanded_trig(call, required=False), expanded_trig(call)
+    assert not any(isinstance(f, sp.sin) and not f.args[0].is_Atom for f in nested.atoms(sp.sin))
+    assert len(sp.Add.make_args(expanded)) == 2 ** 11
+    # as a DAG (sympy shares the nested subexpressions) it has a few nodes per angle
+    assert len(set(sp.preorder_traversal(nested))) < 12 * 20
+    point = {x: random.uniform(-3, 3) for x in angles}
+    assert abs(float(nested.subs(point)) - float(call.subs(point))) < 1e-9

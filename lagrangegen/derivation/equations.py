@@ -165,8 +165,7 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
         C = coriolis_matrix(D, q, qd)
         bias = C * E.Matrix(qd) + G
     else:
-        coriolis_forces = newton_euler_coriolis_forces(model, q, qd)
-        C = coriolis_forces.jacobian(E.Matrix(qd)) / 2  # see newton_euler_coriolis_forces
+        coriolis_forces, C = newton_euler_coriolis_forces(model, q, qd)
         bias = coriolis_forces + G
     step("deriving F and B")
     F = E.Matrix([form(dissipation.diff(v)) + to_engine(f) for v, f in zip(qd, model.friction)])
@@ -305,8 +304,8 @@ def coriolis_matrix(D, q, qd):
 
 
 def newton_euler_coriolis_forces(model: Model, q, qd):
-    """C q', the Coriolis and centrifugal forces, without the matrix: body by body, the
-    Newton-Euler forces at q'' = 0 projected by the Jacobians,
+    """(C q', C): the Coriolis and centrifugal forces body by body, the Newton-Euler forces at
+    q'' = 0 projected by the Jacobians,
         Jv^T m (a + w_axes x v) + Jw^T (I alpha + w x I w),
     with v = Jv q' in axes that turn with w_axes (a chain link's frame) or stay (the world), w =
     Jw q' in body axes, and a, alpha the rates of their components where q'' = 0 (propagated
@@ -314,19 +313,31 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
     q'' = 0, as C q' is for the Christoffel C.
 
     It gives the Christoffel C too: C(q, x) y = C(q, y) x (the symbols are symmetric in their
-    last two indices), so d(C(q, q') q')/dq'_j = 2 C(q, q') e_j, column j of C."""
+    last two indices), so d(C(q, q') q')/dq'_j = 2 C(q, q') e_j, column j of C. The Jacobians do
+    not hold q', so each body's few force components are differentiated, not the n sums of all
+    bodies' (which share every body's terms: differentiating those trees took minutes at 12 bodies)."""
     qd_column = E.Matrix(qd)
-    forces = E.zeros(len(q), 1)
+    n = len(q)
+    forces, C = E.zeros(n, 1), E.zeros(n, n)
     for body in model.bodies:
-        if body.linear_jacobian is not None and body.mass != 0:
-            forces += body.linear_jacobian.T * (linear_acceleration(body, q, qd) * body.mass)
+        if body.linear_jacobian is not None and body.mass != 0 and body.linear_rate is None and body.linear_axes is None:
+            # J = dp/dq of the com in world axes: d(J' q')/dq'_j = 2 J'[:, j], and J' = d(J q')/dq
+            rates = (body.linear_jacobian * qd_column).jacobian(E.Matrix(q)) * body.mass
+            forces += body.linear_jacobian.T * (rates * qd_column)
+            C += body.linear_jacobian.T * rates
+        elif body.linear_jacobian is not None and body.mass != 0:
+            force = linear_acceleration(body, q, qd) * body.mass
+            forces += body.linear_jacobian.T * force
+            C += body.linear_jacobian.T * (force.jacobian(qd_column) / 2)
         if body.inertia is not None:
             angular = body.angular_jacobian * qd_column
             torque = body.inertia * angular_acceleration(body, q, qd)
             if angular.shape[0] == 3:
                 torque += cross(angular, body.inertia * angular)
             forces += body.angular_jacobian.T * torque
-    return forces + _extra_coriolis_forces(model, q, qd)
+            C += body.angular_jacobian.T * (torque.jacobian(qd_column) / 2)
+    extra = _extra_coriolis_forces(model, q, qd)
+    return forces + extra, C + extra.jacobian(qd_column) / 2
 
 
 def _extra_coriolis_forces(model: Model, q, qd):

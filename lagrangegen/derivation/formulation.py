@@ -64,7 +64,8 @@ def _derived(spec: Spec, limit: int | None, step, both: bool, functions=None, fo
         recursive = derive(recursive_model, step, tape=Tape(), functions=wanted)
     if recursive_model.free_flyer is not None:  # its rates are not the coordinates' q': the recursions only
         return recursive
-    if recursive_model.joints is None or expanded_bound(recursive) <= EXPAND_FOR_CODE_UP_TO_TERMS:
+    bound = inertia_bound(recursive_model) if recursive_model.joints is None else expanded_bound(recursive)
+    if bound <= EXPAND_FOR_CODE_UP_TO_TERMS:
         expanded = _expanded(spec, limit, step, wanted)
         if expanded is not None:
             return replace(recursive, alternative=expanded) if both else expanded
@@ -79,7 +80,7 @@ def _expanded(spec: Spec, limit: int | None, step, functions=None) -> Equations 
         step("building the model")
         model = build_model(spec)
         sums = inertia_sums(model, [to_engine(s) for s in model.velocities])
-        if sum(expanded_size(entry) for entry in sums.values()) > EXPAND_FOR_CODE_UP_TO_TERMS:
+        if expanded_terms(sums) > EXPAND_FOR_CODE_UP_TO_TERMS:
             return None
         step("deriving the inertia matrix D")
         D = symmetric(sums, len(model.velocities), canonical)
@@ -90,6 +91,20 @@ def _expanded(spec: Spec, limit: int | None, step, functions=None) -> Equations 
         return derive(model, step, D, functions=functions)
     except TooLarge:
         return None  # too large to expand: the recursive formulation expands nothing
+
+
+def inertia_bound(model) -> int:
+    """A bound on the terms of the bodies' D expanded (trig.expanded_size), from the model's
+    D as sums of the bodies' terms: the recursive model's, before any expanded model is built
+    (its sin and cos of sums are nested products, which expand to as many terms as the
+    expanded model's)."""
+    return expanded_terms(inertia_sums(model, [to_engine(s) for s in model.velocities]))
+
+
+def expanded_terms(sums: dict) -> int:
+    """A bound on the terms of D's entries (sums of the bodies' terms) expanded."""
+    sizes: dict = {}  # (shared by the entries: they share the bodies' subexpressions)
+    return sum(expanded_size(entry, sizes) for entry in sums.values())
 
 
 def expanded_bound(equations: Equations) -> int:

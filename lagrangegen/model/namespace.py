@@ -84,7 +84,7 @@ class SymbolTable:
 
     def parse_position(self, expr: Expr, what: str) -> sp.Expr:
         """An expression that may depend on the coordinates but not on velocities; sums inside
-        sin and cos expanded, ready for the trigonometric normal form."""
+        sin and cos expanded (trig.expanded_trig), for the trigonometric normal form."""
         if (expr, what) not in self._positions:
             value = self.parse(expr)
             if value.free_symbols & set(self.velocities):
