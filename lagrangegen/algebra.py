@@ -212,6 +212,16 @@ class Tape:
                 for i in range(rows) for j in range(columns)])
         return self.named(quantity, label and (*label, ""))
 
+    def shared(self, expressions) -> list:
+        """The expressions with their common subexpressions named on the tape (one CSE): for
+        expressions nested as built (explicit bodies have no recursion to name their steps),
+        which every later walk and each function's own CSE would otherwise see whole."""
+        pairs, reduced = cse(list(expressions))
+        named: dict = {}
+        for temporary, value in pairs:
+            named[temporary] = self.named(replaced(value, named))
+        return [replaced(e, named) for e in reduced]
+
     def named(self, value, label=None):
         if _is_leaf(value):
             return value
@@ -284,14 +294,10 @@ def derivatives(expressions, variables, intermediates, tape: Tape) -> list[list]
                     found.setdefault(j, []).append(partial * d)
         return {j: replaced(E.Add(*terms), restore) for j, terms in found.items()}
 
-    # the expressions' shared subexpressions first, as intermediates of their own: nested as built
-    # (explicit bodies have no tape), a derivative would walk each shared subtree again
-    pairs, reduced = cse(list(expressions))
-    named: dict = {}
+    # the expressions' shared subexpressions first, as intermediates of their own: nested as built,
+    # a derivative would walk each shared subtree again
     start = len(tape.entries)
-    for temporary, value in pairs:
-        named[temporary] = tape.named(replaced(value, named))
-    expressions = [replaced(e, named) for e in reduced]
+    expressions = tape.shared(expressions)
     intermediates = tuple(intermediates) + tuple(tape.entries[start:])
     needed, _ = needed_intermediates(expressions, intermediates, lambda symbol, value: False)
     for symbol, value in needed:

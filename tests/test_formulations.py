@@ -168,3 +168,22 @@ def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed,
     for function in ("DCG", "forward_dynamics", "inverse_dynamics"):
         counts = [cost[function] for cost in costs.values()]
         assert max(counts) <= 1.05 * min(counts), (function, costs)
+
+
+def test_explicit_bodies_name_their_shared_subexpressions_once(write_spec):
+    """A body turned by 12 rotations: D, C and G of the recursive formulation come in terms of
+    intermediates named once (each generated function's CSE then reads small expressions, not the
+    12-rotation product again), and they keep their values."""
+    rotations = ", ".join(f"[{'xyz'[i % 3]}, q{i % 3 + 1}]" for i in range(12))
+    path = write_spec(f"name: r\ncoordinates: [q1, q2, q3]\nbodies:\n  b: {{mass: 1, com: [0, 0, 0], "
+                      f"rotation: [{rotations}], inertia: [1, 2, 3]}}\n")
+    for_code = derive_for_code(load_spec(path))
+    assert for_code.formulation != "expanded" and for_code.engine.intermediates
+    assert max(E.count_ops(e) for e in (*for_code.engine.D, *for_code.engine.C)) < 100
+    plain = derive(build_model(load_spec(path), expanded=False))  # no tape: nested as built
+    values = {s: 0.1 * k + 0.3 for k, s in enumerate(sorted(plain.engine.D.free_symbols | plain.engine.C.free_symbols, key=str))}
+    written = dict(for_code.engine.intermediates)
+    for ours, reference in zip((*for_code.engine.D, *for_code.engine.C), (*plain.engine.D, *plain.engine.C)):
+        while ours.free_symbols & written.keys():
+            ours = ours.xreplace({s: written[s] for s in ours.free_symbols & written.keys()})
+        assert abs(float(ours.xreplace(values)) - float(reference.xreplace(values))) < 1e-9

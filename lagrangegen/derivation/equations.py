@@ -207,10 +207,19 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
     kinetic = None
     if chain is not None and wanted("energy"):
         kinetic = kinetic_energy(chain, qd, keep) + to_engine(model.extra_kinetic)
+    if tape is not None and chain is None:  # explicit bodies: nested trees, shared by every function
+        D, C, G, bias = _shared_on(tape, D, C, G, bias)
+        D_with_C = D
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
     return Equations(model, EngineMatrices(D, C, G, F, B, bias, D_with_C, inverse, standard, frames, centroidal,
                                            articulated, kinetic, intermediates, labels), functions=functions)
+
+
+def _shared_on(tape: Tape, *matrices) -> tuple:
+    """The matrices with their common subexpressions named on the tape, in one CSE."""
+    values = iter(tape.shared([e for matrix in matrices for e in matrix]))
+    return tuple(E.Matrix(m.rows, m.cols, [next(values) for _ in range(m.rows * m.cols)]) for m in matrices)
 
 
 def _on_the_tape(frames: tuple[NamedFrame, ...], joints, model: Model, qd, keep) -> tuple[NamedFrame, ...]:
