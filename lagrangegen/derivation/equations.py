@@ -324,7 +324,7 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
     It gives the Christoffel C too: C(q, x) y = C(q, y) x (the symbols are symmetric in their
     last two indices), so d(C(q, q') q')/dq'_j = 2 C(q, q') e_j, column j of C. The Jacobians do
     not hold q', so each body's few force components are differentiated, not the n sums of all
-    bodies' (which share every body's terms: differentiating those trees took minutes at 12 bodies)."""
+    bodies' (which share every body's terms: differentiating those trees was half of a 10-body arm's 29 s)."""
     qd_column = E.Matrix(qd)
     n = len(q)
     forces, C = E.zeros(n, 1), E.zeros(n, n)
