@@ -181,7 +181,8 @@ def test_explicit_bodies_name_their_shared_subexpressions_once(write_spec):
     assert for_code.formulation != "expanded" and for_code.engine.intermediates
     assert max(E.count_ops(e) for e in (*for_code.engine.D, *for_code.engine.C)) < 100
     plain = derive(build_model(load_spec(path), expanded=False))  # no tape: nested as built
-    values = {s: 0.1 * k + 0.3 for k, s in enumerate(sorted(plain.engine.D.free_symbols | plain.engine.C.free_symbols, key=str))}
+    symbols = sorted(plain.engine.D.free_symbols | plain.engine.C.free_symbols, key=str)
+    values = {s: 0.1 * k + 0.3 for k, s in enumerate(symbols)}
     written = dict(for_code.engine.intermediates)
     for ours, reference in zip((*for_code.engine.D, *for_code.engine.C), (*plain.engine.D, *plain.engine.C)):
         while ours.free_symbols & written.keys():

@@ -324,20 +324,22 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
     It gives the Christoffel C too: C(q, x) y = C(q, y) x (the symbols are symmetric in their
     last two indices), so d(C(q, q') q')/dq'_j = 2 C(q, q') e_j, column j of C. The Jacobians do
     not hold q', so each body's few force components are differentiated, not the n sums of all
-    bodies' (which share every body's terms: differentiating those trees was half of a 10-body arm's 29 s)."""
+    bodies' (which share every body's terms: differentiating those trees was half of a 10-body
+    arm's 29 s)."""
     qd_column = E.Matrix(qd)
     n = len(q)
     forces, C = E.zeros(n, 1), E.zeros(n, n)
     for body in model.bodies:
-        if body.linear_jacobian is not None and body.mass != 0 and body.linear_rate is None and body.linear_axes is None:
-            # J = dp/dq of the com in world axes: d(J' q')/dq'_j = 2 J'[:, j], and J' = d(J q')/dq
-            rates = (body.linear_jacobian * qd_column).jacobian(E.Matrix(q)) * body.mass
-            forces += body.linear_jacobian.T * (rates * qd_column)
-            C += body.linear_jacobian.T * rates
-        elif body.linear_jacobian is not None and body.mass != 0:
-            force = linear_acceleration(body, q, qd) * body.mass
+        if body.linear_jacobian is not None and body.mass != 0:
+            if body.linear_rate is None and body.linear_axes is None:
+                # J = dp/dq of the com in world axes: d(J' q')/dq'_j = 2 J'[:, j], and J' = d(J q')/dq
+                half_rates = (body.linear_jacobian * qd_column).jacobian(E.Matrix(q)) * body.mass
+                force = half_rates * qd_column
+            else:
+                force = linear_acceleration(body, q, qd) * body.mass
+                half_rates = force.jacobian(qd_column) / 2
             forces += body.linear_jacobian.T * force
-            C += body.linear_jacobian.T * (force.jacobian(qd_column) / 2)
+            C += body.linear_jacobian.T * half_rates
         if body.inertia is not None:
             angular = body.angular_jacobian * qd_column
             torque = body.inertia * angular_acceleration(body, q, qd)
