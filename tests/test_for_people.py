@@ -124,3 +124,16 @@ def test_no_text_line_of_a_urdf_robot_is_longer_than_documented():
         pytest.skip("example-robot-data is not installed")
     output = text.render_text(derive_for_people(load_spec(robots / "baxter_description/urdf/baxter.urdf")))
     assert max(map(len, output.splitlines())) <= text.LINE_WIDTH and "Quantities:" in output
+
+
+def test_the_quantities_of_explicit_bodies_are_not_said_to_be_a_links(write_spec):
+    """A planar 6-link arm of explicit bodies (relative angles) is shown in named shared terms;
+    the legend says what they are, and speaks of links' own axes only where links have them."""
+    from lagrangegen.examples import planar_arm
+
+    bodies = derive_for_people(load_spec(write_spec(planar_arm(6))))
+    chain = derive_for_people(load_spec(SPECS / "panda.yaml"))
+    for render in (text.render_text, latex.render_latex):
+        shown = render(bodies)
+        assert "computed in this order" in shown and "shared term" in shown and "own axes" not in shown
+        assert "those of link" in render(chain)

@@ -361,6 +361,7 @@ def render_latex(equations: Equations, standalone: bool = False, digits: int = D
         listed=_in_displays([{"label": label, "lines": _listed(names, end)}
                              for label, names, end in (("q", q, "," if u else "."), ("u", u, ".")) if names]),
         meanings=[(_HEADS[kind], meaning) for kind, meaning in shown.meanings],
+        per_link=shown.per_link,
         quantities=_in_displays([{"label": names[q.symbol], "lines": _row_lines(printer, names[q.symbol], q.value)}
                                  for q in shown.quantities]),
         blocks=[_block(b, printer, wide, TITLES | (FREE_FLYER_TITLES if model.free_flyer else {}))

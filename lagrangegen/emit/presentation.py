@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen.derivation import Equations
+from lagrangegen.derivation.spatial import MEANINGS
 from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
 from lagrangegen.derivation.reduced import ReducedEquations, reduced_equations
@@ -40,6 +41,11 @@ class Presentation:
     # (name, (x, y, z)): the named frames' origins in world axes, in the expanded formulation
     frames: tuple[tuple[str, tuple[sp.Expr, ...]], ...] = ()
     reduced: ReducedEquations | None = None  # a constrained system's, where they are shown (its blocks follow)
+
+    @property
+    def per_link(self) -> bool:
+        """Whether some quantity is a link's, in its own axes (else all are shared terms: explicit bodies)."""
+        return any(kind in MEANINGS for kind, _ in self.meanings)
 
 
 # The reduced equations of constrained systems are shown up to this size (their entries are

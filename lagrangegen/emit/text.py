@@ -138,6 +138,7 @@ def _render_text(equations: Equations, digits: int, step, steps: bool, renamed: 
         "text/equations.txt.j2",
         **header_facts(equations),
         meanings=[f"{kind}k: {meaning}" for kind, meaning in shown.meanings],
+        per_link=shown.per_link,
         quantities=[text for q in shown.quantities for text in line(q.symbol.name, q.value)],
         steps=derivation,
         short=[f"{short} = {name}" for name, short in renamed.items() if not name.endswith("'")],
