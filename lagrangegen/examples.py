@@ -14,21 +14,33 @@ from lagrangegen.spec import load_spec
 from lagrangegen.spec.expressions import parse_expression
 
 
-def planar_arm(n: int) -> str:
-    """A planar nR arm with symbolic parameters, as explicit bodies (relative joint angles)."""
-    lines = [f"name: planar{n}r", f"coordinates: [{', '.join(f'q{i}' for i in range(1, n + 1))}]", "parameters:"]
+def planar_arm(n: int, absolute: bool = False) -> str:
+    """A planar nR arm with symbolic parameters, as explicit bodies: in relative joint angles
+    (the com of link i holds cos(q1 + ... + qi)), or `absolute` ones th_i, each link's own angle
+    to the x axis (the com of link i holds l1 cos th1 + ... + lc_i cos th_i)."""
+    coordinate = "th" if absolute else "q"
+    lines = [f"name: planar{n}r", f"coordinates: [{', '.join(f'{coordinate}{i}' for i in range(1, n + 1))}]",
+             "parameters:"]
     for i in range(1, n + 1):
         lines += [f"  m{i}: 1.0", f"  l{i}: 1.0", f"  lc{i}: 0.5", f"  I{i}: 0.1"]
     lines += ["  g: 9.81", "gravity: [0, -g]", "inputs:"]
-    lines += [f"  tau{i}: q{i}" for i in range(1, n + 1)]
+    lines += [f"  tau{i}: {coordinate}{i}" for i in range(1, n + 1)]
     lines += ["bodies:"]
     x, y, angle = "0", "0", ""
     for i in range(1, n + 1):
-        angle = f"q{i}" if i == 1 else f"{angle} + q{i}"
+        angle = f"th{i}" if absolute else f"q{i}" if i == 1 else f"{angle} + q{i}"
         lines += [f"  link{i}:", f"    mass: m{i}", f"    com: [{x} + lc{i}*cos({angle}), {y} + lc{i}*sin({angle})]",
                   f"    angle: {angle}", f"    inertia: I{i}"]
         x, y = f"{x} + l{i}*cos({angle})", f"{y} + l{i}*sin({angle})"
     return "\n".join(lines) + "\n"
+
+
+def turned_body(rotations: int) -> str:
+    """One rigid body turned by `rotations` elementary rotations about x, y, z in turn, by q1, q2,
+    q3 in turn (a hostile input: the same three angles nested hundreds of times)."""
+    turns = ", ".join(f"[{'xyz'[i % 3]}, q{i % 3 + 1}]" for i in range(rotations))
+    return (f"name: turned{rotations}\ncoordinates: [q1, q2, q3]\nbodies:\n"
+            f"  b: {{mass: 1, com: [0, 0, 0], rotation: [{turns}], inertia: [1, 2, 3]}}\n")
 
 
 def symbolic_puma(numeric: Path) -> str:

@@ -92,7 +92,8 @@ def evaluated(expressions, intermediates, values: dict) -> list:
     with np.errstate(all="ignore"):
         for symbol, value in needed:
             known[symbol] = _value(value, known, {})
-        return [_value(e, known, {}) for e in expressions]
+        memo: dict = {}  # (one for all: the expressions share subtrees, a regressor's Y its bodies' terms)
+        return [_value(e, known, memo) for e in expressions]
 
 
 def _value(expr, known: dict, memo: dict):

@@ -166,9 +166,10 @@ def _reduce_term(term, pythagoras):
     return E.Mul(*out)
 
 
-def recombine_angle_sums(expr: sp.Expr) -> sp.Expr:
-    """Pairs of terms c*cos(a)cos(b)*M -/+ c*sin(a)sin(b)*M become c*cos(a +/- b)*M, likewise sin."""
-    terms = [_split(t) for t in sp.Add.make_args(sp.expand(expr))]
+def recombine_angle_sums(expr: sp.Expr, expanded: bool = False) -> sp.Expr:
+    """Pairs of terms c*cos(a)cos(b)*M -/+ c*sin(a)sin(b)*M become c*cos(a +/- b)*M, likewise sin.
+    (`expanded`: expr is expanded already.)"""
+    terms = [_split(t) for t in sp.Add.make_args(expr if expanded else sp.expand(expr))]
     changed = True
     while changed:
         changed = False
@@ -247,14 +248,57 @@ def shorter_pythagoras(expr: sp.Expr) -> sp.Expr:
         if not expr.has(cosine**2):
             continue
         sine = sp.sin(cosine.args[0])
-        alternative = sp.expand(expr.subs(cosine**2, 1 - sine**2))
-        if reading_cost(alternative) < reading_cost(expr):
-            expr = alternative
+        alternative = squares_rewritten(expr, {cosine: 1 - sine**2})
+        expr = most_readable((expr, alternative))
     return expr
+
+
+def squares_rewritten(expr: sp.Expr, squares: dict) -> sp.Expr:
+    """expr.subs({f**2: value}) expanded, for an expanded sum and {f: value of f**2}: each even
+    power f**(2k) as value**k, term by term (odd powers stay, as subs leaves them). subs and
+    expand of the whole were most of a text's time."""
+    out = []
+    for term in sp.Add.make_args(expr):
+        factors, changed = [], False
+        for factor in sp.Mul.make_args(term):
+            base, exponent = factor.as_base_exp()
+            if base in squares and exponent.is_Integer and exponent > 0 and exponent % 2 == 0:
+                factors.append(squares[base] ** (exponent // 2))
+                changed = True
+            else:
+                factors.append(factor)
+        out.append(sp.expand(sp.Mul(*factors)) if changed else term)
+    return sp.Add(*out)
+
+
+def products_rewritten(expr: sp.Expr, first: sp.Expr, second: sp.Expr, value: sp.Expr) -> sp.Expr:
+    """expr.subs(first * second, value) for an expanded sum: first**a second**b as
+    value**min(a, b) times the rest, term by term."""
+    out = []
+    for term in sp.Add.make_args(expr):
+        powers = term.as_powers_dict()
+        a, b = sp.S(powers.get(first, 0)), sp.S(powers.get(second, 0))
+        if a.is_Integer and b.is_Integer and a > 0 and b > 0:
+            k = min(a, b)
+            term = term / (first**k * second**k) * value**k
+        out.append(term)
+    return sp.Add(*out)
 
 
 def reading_cost(expr: sp.Expr) -> tuple[int, ...]:
     """Fewer operations (an overall sign is free), then fewer sums that open with a minus."""
-    ops = sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)
     text = str(expr)
-    return ops, text.count("(-"), text.count("-"), len(text)
+    return _operations(expr), text.count("(-"), text.count("-"), len(text)
+
+
+def most_readable(candidates) -> sp.Expr:
+    """min(candidates, key=reading_cost), the text (slow to print) made only where the
+    operations tie."""
+    candidates = list(candidates)
+    counts = [_operations(c) for c in candidates]
+    fewest = [c for c, n in zip(candidates, counts) if n == min(counts)]
+    return fewest[0] if len(fewest) == 1 else min(fewest, key=reading_cost)
+
+
+def _operations(expr: sp.Expr) -> int:
+    return sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)

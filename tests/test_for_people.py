@@ -137,3 +137,15 @@ def test_the_quantities_of_explicit_bodies_are_not_said_to_be_a_links(write_spec
         shown = render(bodies)
         assert "computed in this order" in shown and "shared term" in shown and "own axes" not in shown
         assert "those of link" in render(chain)
+
+
+def test_common_factors_are_drawn_out_as_sympy_does():
+    """readable's drawn_out and _collected (faster: factor_terms and collect were most of a text's
+    time) give sympy's factor_terms and collect(evaluate=False) on random expanded sums."""
+    from lagrangegen.emit.readable import _collected, drawn_out
+    from test_trig import _random_sums
+    for x, e in _random_sums(300, seed=2):
+        assert drawn_out(e) == sp.factor_terms(e), e
+        order = [sp.cos(x), sp.sin(x), sp.Symbol("a", real=True)]
+        ours = {key: sp.Add(*terms) for key, terms in _collected(e, order).items()}
+        assert ours == sp.collect(e, order, evaluate=False, exact=False), e

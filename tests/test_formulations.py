@@ -84,7 +84,7 @@ def test_code_takes_the_cheaper_formulation_function_by_function(path, write_spe
 def test_the_expanded_formulation_is_tried_only_where_expanding_is_affordable(write_spec):
     assert derive_for_code(load_spec(SPECS / "puma560.yaml")).alternative.formulation == "expanded"
     assert derive_for_code(load_spec(SPECS / "two_link_planar.yaml")).alternative is not None
-    from lagrangegen.examples import planar_arm  # absolute angles: the expansion of a 6R arm's D is 120,000 terms
+    from lagrangegen.examples import planar_arm  # relative angles: the expansion of a 6R arm's D is 120,000 terms
     assert derive_for_code(load_spec(write_spec(planar_arm(6)))).alternative is None
     assert derive_for_code(load_spec(SPECS / "panda.yaml")).alternative is None
 
@@ -188,3 +188,25 @@ def test_explicit_bodies_name_their_shared_subexpressions_once(write_spec):
         while ours.free_symbols & written.keys():
             ours = ours.xreplace({s: written[s] for s in ours.free_symbols & written.keys()})
         assert abs(float(ours.xreplace(values)) - float(reference.xreplace(values))) < 1e-9
+
+
+def test_bodies_with_the_same_jacobian_columns_add_their_masses_first(write_spec):
+    """An arm in absolute angles: link j's Jacobian column is the same for every body beyond it.
+    The recursive D, C and C q' + G take (m_a + m_b + ...) L_j . R_k once (weighted_products),
+    so they grow like n^2 in the links, not n^3 (a product per body), and they are still the
+    expanded equations."""
+    from lagrangegen.emit.code import unshared_operations
+    from lagrangegen.examples import planar_arm
+    sizes = []
+    for n in (6, 12):
+        equations = derive(build_model(load_spec(write_spec(planar_arm(n, absolute=True))), expanded=False))
+        sizes.append(unshared_operations({"D": equations.engine.D, "C": equations.engine.C,
+                                          "bias": equations.engine.bias_forces}))
+    assert sizes[1] < 5 * sizes[0], sizes  # twice the links: n^2 four times the terms, n^3 eight
+    path = write_spec(planar_arm(4, absolute=True))
+    recursive, expanded = derive(build_model(load_spec(path), expanded=False)), equations_of(path)
+    velocities = E.Matrix([to_engine(v) for v in expanded.model.velocities])
+    for ours, reference in [(recursive.engine.D, expanded.engine.D), (recursive.engine.C, expanded.engine.C),
+                            (recursive.engine.bias_forces, expanded.engine.C * velocities + expanded.engine.G)]:
+        for index, (a, b) in enumerate(zip(ours, reference)):
+            assert canonical(a - b) == 0, index

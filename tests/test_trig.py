@@ -109,3 +109,32 @@ def test_sums_in_sin_and_cos_stay_nested_where_no_normal_form_needs_them():
     assert len(set(sp.preorder_traversal(nested))) < 12 * 20
     point = {x: random.uniform(-3, 3) for x in angles}
     assert abs(float(nested.subs(point)) - float(call.subs(point))) < 1e-9
+
+
+def _random_sums(count: int, seed: int):
+    """Expanded sums of products of symbols, sin and cos powers and numbers (fractions, decimals)."""
+    x = sp.Symbol("x", real=True)
+    atoms = [a, b, c, sp.sin(x), sp.cos(x), sp.sin(2 * x - 2 * a)]
+    numbers = [sp.Integer(1), sp.Integer(-1), sp.Integer(2), sp.Rational(1, 2), sp.Rational(-3, 4), sp.Float(0.37),
+               sp.Float(-0.37)]
+    rng = random.Random(seed)
+    for _ in range(count):
+        terms = []
+        for _ in range(rng.randint(1, 5)):
+            term = rng.choice(numbers)
+            for _ in range(rng.randint(0, 4)):
+                term *= rng.choice(atoms) ** rng.randint(1, 3)
+            terms.append(term)
+        yield x, sp.expand(sp.Add(*terms))
+
+
+def test_term_by_term_rewrites_are_subs_and_expand():
+    """squares_rewritten and products_rewritten (readable's double angles and Pythagoras, term by
+    term) give what sympy's subs of the whole and expand give."""
+    from lagrangegen.trig import products_rewritten, squares_rewritten
+    for x, e in _random_sums(300, seed=1):
+        s, co = sp.sin(x), sp.cos(x)
+        assert products_rewritten(e, s, co, sp.sin(2 * x) / 2) == sp.expand(e.subs(s * co, sp.sin(2 * x) / 2)), e
+        assert squares_rewritten(e, {co: 1 - s**2}) == sp.expand(e.subs(co**2, 1 - s**2)), e
+        halves = {co: (1 + sp.cos(2 * x)) / 2, s: (1 - sp.cos(2 * x)) / 2}
+        assert squares_rewritten(e, halves) == sp.expand(e.subs({co**2: halves[co], s**2: halves[s]})), e

@@ -208,7 +208,11 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
     if chain is not None and wanted("energy"):
         kinetic = kinetic_energy(chain, qd, keep) + to_engine(model.extra_kinetic)
     if tape is not None and chain is None:  # explicit bodies: nested trees, shared by every function
-        D, C, G, bias = _shared_on(tape, D, C, G, bias)
+        if standard is not None:
+            D, C, G, bias, Y = _shared_on(tape, D, C, G, bias, standard.Y)
+            standard = replace(standard, Y=Y)
+        else:
+            D, C, G, bias = _shared_on(tape, D, C, G, bias)
         D_with_C = D
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()
@@ -244,17 +248,57 @@ def inertia_matrix(model: Model, qd, form=canonical):
 def inertia_sums(model: Model, qd) -> dict[tuple[int, int], object]:
     """D's upper triangle as sums of the bodies' terms, not yet in any form: (i, j) for j >= i."""
     n = len(qd)
-    terms = [[[] for _ in range(n)] for _ in range(n)]
+    products = []
     for body in model.bodies:
         if body.linear_jacobian is not None and body.mass != 0:
-            jv = body.linear_jacobian
-            _add_upper(terms, (jv.T * jv) * body.mass)
+            products.append((body.linear_jacobian, body.linear_jacobian, body.mass))
         if body.inertia is not None:
-            jw = body.angular_jacobian
-            _add_upper(terms, jw.T * body.inertia * jw)
+            products.append((body.angular_jacobian, body.inertia * body.angular_jacobian, E.Integer(1)))
+    terms = weighted_products(products, n, upper=True)
     if model.extra_kinetic != 0:
-        _add_upper(terms, _extra_inertia(model, qd))
-    return {(i, j): E.Add(*terms[i][j]) for i in range(n) for j in range(i, n)}
+        extra = _extra_inertia(model, qd)
+        for i in range(n):
+            for j in range(i, n):
+                if extra[i, j] != 0:
+                    terms.setdefault((i, j), []).append(extra[i, j])
+    return {(i, j): E.Add(*terms.get((i, j), ())) for i in range(n) for j in range(i, n)}
+
+
+def weighted_products(products, n: int, upper: bool = False) -> dict[tuple[int, int], list]:
+    """The entries' terms of sum_b w_b L_b^T R_b over (L_b, R_b, w_b) (L_b with n columns), bodies
+    with the same column j of L taken together: their entry (j, k) is L_j . (sum_b w_b R_bk), and
+    the weights of equal columns R_bk are added first. An arm in absolute angles has link j's
+    Jacobian column the same for every body beyond it: its entry (j, k) is (m_a + m_b + ...)
+    L_j . R_k once, and its forces L_j . (m_a a_a + m_b a_b + ...), where a product per body would
+    make n^3 terms of an n^2 matrix (and of its derivatives). `upper`: the entries k >= j only."""
+    columns: dict = {}  # a column's entries -> its index (columns compared by index, hashed once)
+
+    def indexed(M, count):
+        out = []
+        for j in range(count):
+            column = tuple(M[r, j] for r in range(M.rows))
+            out.append(None if all(e == 0 for e in column) else columns.setdefault(column, len(columns)))
+        return out
+
+    # (j, k, column j of L) -> {column k of R: its weights}, in the bodies' order
+    groups: dict = {}
+    for L, R, w in products:
+        left, right = indexed(L, n), indexed(R, R.cols)
+        for j in range(n):
+            if left[j] is None:
+                continue
+            for k in range(j if upper else 0, R.cols):
+                if right[k] is not None:
+                    groups.setdefault((j, k, left[j]), {}).setdefault(right[k], []).append(w)
+    vectors = list(columns)
+    dot = lambda a, b: E.Add(*[x * y for x, y in zip(a, b)])
+    terms: dict = {}
+    for (j, k, a), weighted in groups.items():
+        total = [E.Add(*[E.Add(*ws) * vectors[b][r] for b, ws in weighted.items()]) for r in range(len(vectors[a]))]
+        term = dot(vectors[a], total)
+        if term != 0:
+            terms.setdefault((j, k), []).append(term)
+    return terms
 
 
 def symmetric(upper: dict, n: int, form):
@@ -270,14 +314,6 @@ def _extra_inertia(model: Model, qd):
         return E.zeros(len(qd), len(qd))
     kinetic = to_engine(model.extra_kinetic)
     return E.Matrix(len(qd), len(qd), [kinetic.diff(a).diff(b) for a in qd for b in qd])
-
-
-def _add_upper(terms, matrix) -> None:
-    n = len(terms)
-    for i in range(n):
-        for j in range(i, n):
-            if matrix[i, j] != 0:
-                terms[i][j].append(matrix[i, j])
 
 
 # Beyond this many terms in D, the entries of C are left as sums of derivatives of D (which the
@@ -328,27 +364,32 @@ def newton_euler_coriolis_forces(model: Model, q, qd):
     arm's 29 s)."""
     qd_column = E.Matrix(qd)
     n = len(q)
-    forces, C = E.zeros(n, 1), E.zeros(n, n)
+    forces, rates = [], []  # (J, force, weight), (J, its q'-Jacobian / 2, weight): weighted_products
     for body in model.bodies:
         if body.linear_jacobian is not None and body.mass != 0:
             if body.linear_rate is None and body.linear_axes is None:
                 # J = dp/dq of the com in world axes: d(J' q')/dq'_j = 2 J'[:, j], and J' = d(J q')/dq
-                half_rates = (body.linear_jacobian * qd_column).jacobian(E.Matrix(q)) * body.mass
-                force = half_rates * qd_column
+                half_rates = (body.linear_jacobian * qd_column).jacobian(E.Matrix(q))
+                forces.append((body.linear_jacobian, half_rates * qd_column, body.mass))
+                rates.append((body.linear_jacobian, half_rates, body.mass))
             else:
                 force = linear_acceleration(body, q, qd) * body.mass
-                half_rates = force.jacobian(qd_column) / 2
-            forces += body.linear_jacobian.T * force
-            C += body.linear_jacobian.T * half_rates
+                forces.append((body.linear_jacobian, force, E.Integer(1)))
+                rates.append((body.linear_jacobian, force.jacobian(qd_column) / 2, E.Integer(1)))
         if body.inertia is not None:
             angular = body.angular_jacobian * qd_column
             torque = body.inertia * angular_acceleration(body, q, qd)
             if angular.shape[0] == 3:
                 torque += cross(angular, body.inertia * angular)
-            forces += body.angular_jacobian.T * torque
-            C += body.angular_jacobian.T * (torque.jacobian(qd_column) / 2)
+            forces.append((body.angular_jacobian, torque, E.Integer(1)))
+            rates.append((body.angular_jacobian, torque.jacobian(qd_column) / 2, E.Integer(1)))
+    C, total = E.zeros(n, n), E.zeros(n, 1)
+    for (j, k), entry in weighted_products(rates, n).items():
+        C[j, k] = E.Add(*entry)
+    for (j, _), entry in weighted_products(forces, n).items():
+        total[j] = E.Add(*entry)
     extra = _extra_coriolis_forces(model, q, qd)
-    return forces + extra, C + extra.jacobian(qd_column) / 2
+    return total + extra, C + extra.jacobian(qd_column) / 2
 
 
 def _extra_coriolis_forces(model: Model, q, qd):

@@ -25,7 +25,7 @@ from lagrangegen.trig import canonical, expanded_size
 
 # The expanded formulation is tried for code while the expansion of D is bounded by this many
 # terms (trig.expanded_size, before cancellation): beyond it the expansion itself takes seconds
-# (a planar 6R arm in absolute angles: 122,976 terms). Where it is tried, the cheaper code wins.
+# (a planar 6R arm in relative angles: 122,976 terms). Where it is tried, the cheaper code wins.
 EXPAND_FOR_CODE_UP_TO_TERMS = 25_000
 
 # People read the expanded formulation while D has at most this many terms in it (the PUMA 560's:

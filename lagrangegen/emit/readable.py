@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import mpmath
 import sympy as sp
+from sympy.core.mul import _keep_coeff  # c (a + b) kept so: sympy's own Mul would distribute c
 
 from lagrangegen.algebra import to_engine
-from lagrangegen.trig import expanded_size, reading_cost, recombine_angle_sums, shorter_pythagoras
+from lagrangegen.trig import (expanded_size, most_readable, products_rewritten, recombine_angle_sums,
+                              shorter_pythagoras, squares_rewritten)
 
 
 # Past this many terms an entry is shown as derived: regrouping it would take long and read no better.
@@ -62,28 +64,84 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
         recombined = recombine_angle_sums(expr)
         if not (recombined.is_Add and len(recombined.args) > MAX_TERMS):
             return readable(recombined, masses, velocities)
-        return min((expr, recombined), key=reading_cost)
+        return most_readable((expr, recombined))
     expr = sp.expand(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
-    expr = _shorter_double_angles(shorter_pythagoras(recombine_angle_sums(expr)))
+    expr = _shorter_double_angles(shorter_pythagoras(recombine_angle_sums(expr, expanded=True)))
     candidates = []
     if masses:
-        candidates.append(sp.collect(expr, list(masses)))
+        candidates.append(sp.Add(*(k * sp.Add(*c) for k, c in _collected(expr, list(masses)).items())))
     factors = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key) + list(velocities)
     candidates.append(_grouped(expr, factors))
     candidates.append(-_grouped(-expr, factors))  # -a (b + c) rather than a (-b - c)
-    candidates.append(sp.factor_terms(expr))
-    return min(candidates, key=reading_cost)
+    candidates.append(drawn_out(expr))
+    return most_readable(candidates)
 
 
-def _grouped(expr: sp.Expr, factors: list[sp.Expr]) -> sp.Expr:
-    """Terms gathered by their product of trig and velocity factors, each coefficient factored."""
-    if not factors:
-        return sp.factor_terms(expr)
-    groups = sp.collect(expr, factors, evaluate=False, exact=False)
-    combined = sp.Add(*(sp.factor_terms(c) * k for k, c in groups.items()))
-    return sp.factor_terms(combined)
+def _collected(expr: sp.Expr, symbols: list) -> dict:
+    """sympy's collect(expr, symbols, evaluate=False), faster, each sum as its terms: {power of a
+    symbol: the terms (divided by it) whose first symbol, in the order given, is that power's}."""
+    order = {s: k for k, s in enumerate(symbols)}
+    groups: dict = {}
+    for term in sp.Add.make_args(expr):
+        held = [(order[f.as_base_exp()[0]], f) for f in sp.Mul.make_args(term) if f.as_base_exp()[0] in order]
+        key = min(held, key=lambda pair: pair[0])[1] if held else sp.Integer(1)
+        groups.setdefault(key, []).append(term / key)
+    return groups
+
+
+def _grouped(expr: sp.Expr, factors: list) -> sp.Expr:
+    """Terms gathered by their trig or velocity factor (as collect does), each coefficient's
+    common factors drawn out, then those of the whole."""
+    return drawn_out(sp.Add(*(_times(drawn_out(sp.Add(*c), inner=k != 1), k)
+                              for k, c in _collected(expr, factors).items())))
+
+
+def drawn_out(expr: sp.Expr, inner: bool = False) -> sp.Expr:
+    """sympy's factor_terms of an expanded sum, faster (it was most of a text's time): the terms'
+    numeric content (a rational, or a number all share in size), a minus sign where all terms
+    are negative, and their common powers drawn out, and so in the arguments of functions
+    (sin(2 a - 2 b) as sin(2 (a - b))). A fraction's denominator is drawn out only where no term
+    is left a whole coefficient (x/3 + y and r^2 (m1/3 + m2) stay), unless the sum is to be a
+    factor of a product (`inner`: l1 (m1 + 2 m2)/2 of cos q1). Sums with other than whole
+    positive exponents go to factor_terms itself."""
+    if expr.is_Mul:
+        return _arguments_drawn_out(expr)
+    if not expr.is_Add:
+        return sp.factor_terms(expr) if expr.args else expr
+    content, primitive = expr.as_content_primitive(clear=inner)
+    terms = [_arguments_drawn_out(t) for t in sp.Add.make_args(primitive)]
+    coefficients = [t.as_coeff_Mul()[0] for t in terms]
+    if all(c.is_negative for c in coefficients):
+        content, terms, coefficients = -content, [-t for t in terms], [-c for c in coefficients]
+    sizes = {abs(c) for c in coefficients}
+    if len(sizes) == 1 and (size := sizes.pop()) != 1:  # 0.37 a - 0.37 b: 0.37 (a - b)
+        content, terms = content * size, [_times(sp.sign(c), t.as_coeff_Mul()[1]) for c, t in zip(coefficients, terms)]
+    split = [t.as_coeff_Mul() for t in terms]
+    powers = [rest.as_powers_dict() for _, rest in split]
+    common: dict | None = None
+    for found in powers:
+        whole = {b: e for b, e in found.items() if not b.is_Number}
+        if any(not (e.is_Integer and e > 0) for e in whole.values()):
+            return sp.factor_terms(expr)
+        common = whole if common is None else {b: min(e, whole[b]) for b, e in common.items() if b in whole}
+    if not common:
+        return _keep_coeff(content, sp.Add(*terms), clear=inner, sign=True)
+    rest = sp.Add(*(_times(c, sp.Mul(*(b**(e - common.get(b, 0)) for b, e in found.items())))
+                    for (c, _), found in zip(split, powers)))
+    return _keep_coeff(content, sp.Mul(*(b**e for b, e in common.items())) * rest, sign=True)
+
+
+def _times(a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    """a b with a's number kept in front (sympy's Mul would distribute it over a sum)."""
+    number, rest = a.as_coeff_Mul()
+    return _keep_coeff(number, rest * b, sign=True)
+
+
+def _arguments_drawn_out(term: sp.Expr) -> sp.Expr:
+    functions = [f for f in term.atoms(sp.Function) if f.args[0].is_Add]
+    return term.xreplace({f: f.func(drawn_out(f.args[0])) for f in functions}) if functions else term
 
 
 def _shorter_double_angles(expr: sp.Expr) -> sp.Expr:
@@ -94,7 +152,7 @@ def _shorter_double_angles(expr: sp.Expr) -> sp.Expr:
         cosine = sp.cos(x)
         if not expr.has(cosine):
             continue
-        halved = sp.expand(expr.subs(sine * cosine, sp.sin(2 * x) / 2))
-        doubled = sp.expand(halved.subs({cosine**2: (1 + sp.cos(2 * x)) / 2, sine**2: (1 - sp.cos(2 * x)) / 2}))
-        expr = min((expr, halved, doubled), key=reading_cost)
+        halved = products_rewritten(expr, sine, cosine, sp.sin(2 * x) / 2)
+        doubled = squares_rewritten(halved, {cosine: (1 + sp.cos(2 * x)) / 2, sine: (1 - sp.cos(2 * x)) / 2})
+        expr = most_readable((expr, halved, doubled))
     return expr
