@@ -1,7 +1,7 @@
 """Speed of lagrangegen, measured next to references in the same run on this machine.
 
     python benchmarks/run.py [--quick] [--no-pinocchio-cpp] [--people] [--identification] [--constraints]
-                             [--floating] [--general] [--codegen] [--targets]
+                             [--floating] [--general] [--codegen] [--targets] [--hostile]
 
 prints, for planar nR arms (n = 2..8), the PUMA 560 (numeric, and with all ten inertial
 parameters of every link symbolic), the Panda, four URDF robots of example-robot-data (UR5,
@@ -54,6 +54,10 @@ which Pinocchio's C++ model here cannot mimic) and random DH chains of 12, 20 an
      call next to adam-robotics' CasADi `aba` (a floating-base algorithm: its base at H = I with
      zero velocity; it returns the base's acceleration too) generated and compiled the same way
      (`pip install adam-robotics liecasadi`).
+ 12. small hostile inputs (`--hostile`: this section alone): `derive` in every format (text,
+     LaTeX, Python, C; a new process, --no-cache) of planar arms of explicit bodies in relative
+     angles (10 and 64 links) and in absolute ones (16 and 64), and of one body turned by 300
+     elementary rotations (examples.planar_arm, examples.turned_body): wall seconds, peak MiB.
 Ratios are ours / reference: below 1 is faster than the reference. `--quick` takes smaller arms,
 fewer repetitions and no Pinocchio C++ (whose header-only build takes minutes).
 """
@@ -74,7 +78,7 @@ from pathlib import Path
 import numpy as np
 
 from lagrangegen.examples import (frictionless, pinocchio_model, planar_arm, random_chain_description, robots_folder,
-                                  symbolic_puma)
+                                  symbolic_puma, turned_body)
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
@@ -577,6 +581,8 @@ def main() -> None:
                         help="only section 10 (against Pinocchio's generated code; minutes and gigabytes of g++)")
     parser.add_argument("--targets", action="store_true",
                         help="only section 11 (C++ against our C; CasADi against adam-robotics)")
+    parser.add_argument("--hostile", action="store_true",
+                        help="only section 12 (derive in every format of small hostile descriptions)")
     parser.add_argument("--reference", nargs=2, metavar=("METHOD", "SYSTEM"), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.reference:
@@ -584,6 +590,8 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="lagrangegen-bench-"))
     if options.general:
         return general_chains(work, options.quick)
+    if options.hostile:
+        return hostile(work, options.quick)
     if options.codegen:
         return against_generated_code(work, options.quick)
     if options.targets:
@@ -799,6 +807,29 @@ def floating(work: Path, quick: bool) -> None:
               flush=True)
     print("(64 random states, unit quaternions; derive C: a new process, --no-cache; gcc: -O2 of NAME.c and the "
           "harness; Pinocchio's C++ g++ -O2, its model from its own URDF parser with a JointModelFreeFlyer)")
+
+
+def hostile(work: Path, quick: bool) -> None:
+    """Section 12: `derive` of small hostile descriptions in every format, each in a new process."""
+    print("== 12. Small hostile inputs: derive, a new process, --no-cache: wall s (peak MiB) ==")
+    formats = ("text", "latex", "python", "c")
+    print(f"{'input':24}" + "".join(f"{f:>16}" for f in formats))
+    inputs = [("relative10", planar_arm(10)), ("absolute16", planar_arm(16, absolute=True)),
+              ("turned300", turned_body(300))]
+    if not quick:
+        inputs[1:1] = [("relative64", planar_arm(64))]
+        inputs[3:3] = [("absolute64", planar_arm(64, absolute=True))]
+    limit = 120 if quick else 600
+    for label, description in inputs:
+        path = work / f"{label}.yaml"
+        path.write_text(description)
+        cells = []
+        for kind in formats:
+            wall, peak = our_command(["derive", str(path), "--format", kind, "--no-cache", "--output",
+                                      str(work / f"{label}_{kind}") + "/"], limit)
+            cells.append(f"{seconds(wall, limit).strip()} ({peak or float('nan'):.0f})")
+        print(f"{label:24}" + "".join(f"{c:>16}" for c in cells), flush=True)
+    print(f"(the issue's target: under 10 s each; a time limit of {limit} s)")
 
 
 def general_chains(work: Path, quick: bool) -> None:
