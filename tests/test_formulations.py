@@ -174,9 +174,8 @@ def test_explicit_bodies_name_their_shared_subexpressions_once(write_spec):
     """A body turned by 12 rotations: D, C and G of the recursive formulation come in terms of
     intermediates named once (each generated function's CSE then reads small expressions, not the
     12-rotation product again), and they keep their values."""
-    rotations = ", ".join(f"[{'xyz'[i % 3]}, q{i % 3 + 1}]" for i in range(12))
-    path = write_spec(f"name: r\ncoordinates: [q1, q2, q3]\nbodies:\n  b: {{mass: 1, com: [0, 0, 0], "
-                      f"rotation: [{rotations}], inertia: [1, 2, 3]}}\n")
+    from lagrangegen.examples import turned_body
+    path = write_spec(turned_body(12))
     for_code = derive_for_code(load_spec(path))
     assert for_code.formulation != "expanded" and for_code.engine.intermediates
     assert max(E.count_ops(e) for e in (*for_code.engine.D, *for_code.engine.C)) < 100
