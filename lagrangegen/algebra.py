@@ -71,38 +71,48 @@ def undefined_error(kind: str):
                            "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
 
 
-def rebuilt(expressions, substitutions=None, leaf=None) -> list:
+def rebuilt(expressions, substitutions=None, leaf=None, call=None) -> list:
     """The expressions rebuilt node by node, each shared subexpression once, so that every sum
     and product is flattened. SymEngine's differentiation can leave a sum as a term of another
     sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py).
     `substitutions` ({subexpression: replacement}) are made in the same walk: one walk for all
     the expressions keeps a subtree they share one object (an xreplace per expression would copy
     it for each, and comparing equal copies walks them whole: exponential in nested rotations).
-    `leaf(atom)`, if given, replaces each atom not substituted (in the same walk)."""
+    `leaf(atom)`, if given, replaces each atom not substituted, and `call(f)` each sin and cos
+    call f as rebuilt (in the same walk)."""
     if not USE_SYMENGINE:
         return [e.xreplace(substitutions) for e in expressions] if substitutions else list(expressions)
     done: dict = dict(substitutions or {})
     for root in expressions:
-        stack = [root]
+        stack = [(root, None)]  # (node, its arguments once they are pushed)
         while stack:
-            node = stack[-1]
-            if node in done:
-                stack.pop()
-                continue
-            if type(node).__name__ in UNDEFINED_KINDS:
-                raise undefined_error(type(node).__name__)
-            if type(node).__name__ == "Derivative":  # the engine could not differentiate it
-                from lagrangegen.errors import SpecError
-                raise SpecError(None, f"the derived equations hold a derivative the engine cannot take ({node}): a "
-                                      "term of the description is not differentiable in a coordinate (sign or abs "
-                                      "of it, also through atan2(x, x) and alike); rewrite that term")
-            pending = [a for a in node.args if a not in done]
-            if pending:
-                stack.extend(pending)
-                continue
+            node, args = stack[-1]
+            if args is None:  # (node.args makes new objects: taken once per node)
+                if node in done:
+                    stack.pop()
+                    continue
+                kind = type(node).__name__
+                if kind in UNDEFINED_KINDS:
+                    raise undefined_error(kind)
+                if kind == "Derivative":  # the engine could not differentiate it
+                    from lagrangegen.errors import SpecError
+                    raise SpecError(None, f"the derived equations hold a derivative the engine cannot take ({node}): a "
+                                          "term of the description is not differentiable in a coordinate (sign or abs "
+                                          "of it, also through atan2(x, x) and alike); rewrite that term")
+                args = node.args
+                stack[-1] = (node, args)
+                pending = [(a, None) for a in args if a not in done]
+                if pending:
+                    stack.extend(pending)
+                    continue
             stack.pop()
-            done[node] = (node.func(*[done[a] for a in node.args]) if node.args
-                          else leaf(node) if leaf is not None else node)
+            if not args:
+                done[node] = leaf(node) if leaf is not None else node
+                continue
+            value = node.func(*[done[a] for a in args])
+            if call is not None and type(value).__name__ in ("sin", "cos"):
+                value = call(value)
+            done[node] = value
     return [done[e] for e in expressions]
 
 
@@ -125,17 +135,18 @@ def cse(expressions) -> tuple[list[tuple], list]:
             return hidden[atom]
         return atom
 
-    substitutions = {}
     kept, reduced = [], []
     by_value: dict = {}  # a value already computed, by an earlier window: its temporary
-    if len(expressions) > CSE_WINDOW:  # every sin and cos once, whichever windows call it
-        calls = _trigonometric_calls(expressions)
-        for call, flat in sorted(zip(calls, rebuilt(calls)), key=lambda pair: str(pair[1])):
-            if flat not in by_value:  # (calls that differ only in how their sums nest are one)
-                by_value[flat] = E.Symbol(f"cse#{len(kept)}")
-                kept.append((by_value[flat], flat))
-            substitutions[call] = by_value[flat]
-    expressions = rebuilt(expressions, substitutions, hide)
+
+    def computed_once(call):  # every sin and cos once, whichever windows call it
+        if call not in by_value:  # (calls that differ only in how their sums nest are one: rebuilt)
+            by_value[call] = E.Symbol(f"cse#{len(kept)}")
+            kept.append((by_value[call], call))
+        return by_value[call]
+
+    expressions = rebuilt(expressions, None, hide, computed_once if len(expressions) > CSE_WINDOW else None)
+    restored = {v: k for k, v in hidden.items()}
+    kept[:] = [(symbol, replaced(call, restored)) for symbol, call in kept]
     for start in range(0, len(expressions), CSE_WINDOW):
         pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
         # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
@@ -157,23 +168,11 @@ def cse(expressions) -> tuple[list[tuple], list]:
 # 20-joint chain's derivatives: 7,076 expressions, 3.8 s; an eighth of them 0.14 s): more are
 # taken in windows of this many, in order (the recursions' tape is in order of computation, and
 # its sharing is mostly between neighbours), a value an earlier window computed reused by name.
-# A general 30-joint chain's derivatives: 30 s instead of 65 s, for 4 % more operations.
-CSE_WINDOW = 4000
-
-
-def _trigonometric_calls(expressions) -> list:
-    """The distinct sin and cos calls in the expressions, each shared subtree visited once."""
-    seen, found, pending = set(), [], list(expressions)
-    while pending:
-        node = pending.pop()
-        if node in seen or not node.args:
-            continue
-        seen.add(node)
-        if type(node).__name__ in ("sin", "cos"):
-            found.append(node)
-        pending.extend(node.args)
-    return sorted(found, key=str)
-
+# The derivatives of a general 30-joint chain (17,921 expressions) in windows of 8,000 / 4,000 /
+# 2,000 / 1,000: 29 / 17 / 12 / 10 s for 155,595 / 157,760 / 158,167 / 158,676 operations; of a
+# body turned by 300 rotations (35,522): 47 / 30 / 16 / 11 s for 173,400 (+-0.01 %). At 1,000 an
+# arm of 32 bodies lost 25 % on its regressor (one of 2,890 operations, cut in three), at 2,000 8 %.
+CSE_WINDOW = 2000
 
 
 def replaced(expr, values: dict):

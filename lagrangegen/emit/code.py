@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import CSE_WINDOW, E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
+from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
 from lagrangegen.emit.functions import ALL_RESULTS, CUT_FROM, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derivation import Equations
 from lagrangegen.derivation.spatial import columns, tree_parents as spatial_parents
@@ -230,10 +230,10 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
         if (id(formulation), function.name) not in made:
             own = derived if formulation is equations else ()
             source = CUT_FROM.get(function.name)
-            # (cut where its own CSE would run in windows: smaller, its own finds a little more)
+            # (cut where its own CSE would be large, CUT_ABOVE: smaller, its own finds a little more)
             whole = (made_from(position[source], formulation, plan)
                      if source in position and equations.wants(source) and plan[position[source]][1] is not None
-                     and _cse_size(outputs, formulation, own) > CSE_WINDOW else None)
+                     and _cse_size(outputs, formulation, own) > CUT_ABOVE else None)
             routine = _cut(function, outputs, whole, formulation, names) if whole is not None else None
             made[id(formulation), function.name] = routine or _routine(function, outputs, formulation, names, own)
         return made[id(formulation), function.name]
@@ -357,6 +357,11 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
     functions = functions_of(tuple(frame.name for frame in model.frames), identification, bool(model.constraints),
                              model.free_flyer is not None)
     return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
+
+
+# A function whose CSE would take more expressions than this is cut from the one it is part of
+# (CUT_FROM): in windows (algebra.CSE_WINDOW) of a CSE that large, its own finds little more
+CUT_ABOVE = 4000
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
