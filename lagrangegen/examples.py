@@ -74,8 +74,8 @@ def frictionless(description: Path) -> str:
 
 def random_chain_description(seed: int, convention: str, links: int = 5, general: bool = False) -> str:
     """`links` links (five by default), revolute or prismatic at random, with random lengths, twists of 0 or +-90
-    degrees (`general`: any twist, in radians), random masses, centres of mass and full (positive
-    definite) inertia tensors, and half of them with a motor. The numbers have few digits: the
+    degrees (`general`: any twist, in radians), random masses, centres of mass and full inertia tensors (each one a
+    rigid body can have), and half of them with a motor. The numbers have few digits: the
     derivation is exact, and long decimals only make it slower."""
     rng = np.random.default_rng(seed)
     short = lambda x, digits=2: float(round(float(x), digits))
@@ -84,9 +84,14 @@ def random_chain_description(seed: int, convention: str, links: int = 5, general
         joint = "prismatic" if rng.random() < 0.4 else "revolute"
         moving = "theta" if joint == "prismatic" else "d"
         alpha = ["0", "pi/2", "-pi/2"][rng.integers(3)] if not general else str(short(rng.uniform(-3.1, 3.1)))
-        off = np.round(rng.uniform(-0.05, 0.05, 3), 3)
-        diagonal = np.round(rng.uniform(0.05, 0.2, 3), 2)
-        six = [*diagonal, *off]
+        # I = trace(S) 1 - S of a positive definite second moment S of the mass (S's diagonal
+        # dominates its products): a rigid body's inertia, each principal moment below the sum
+        # of the other two, whatever is drawn
+        spread = np.round(rng.uniform(0.02, 0.1, 3), 3)
+        products = np.round(rng.uniform(-0.009, 0.009, 3), 3)
+        sxx, syy, szz = spread
+        six = [syy + szz, sxx + szz, sxx + syy, *(-products)]
+        six = [round(float(x), 3) + 0.0 for x in six]  # (+ 0.0: no -0.0)
         com = [short(c) for c in rng.uniform(-0.2, 0.2, 3)]
         row = (f"    - {{joint: {joint}, coordinate: q{i + 1}, a: {short(rng.uniform(-0.5, 0.5))}, alpha: {alpha}, "
                f"{moving}: {short(rng.uniform(-0.4, 0.4))}, mass: {short(rng.uniform(0.5, 3))}, "

@@ -30,6 +30,18 @@ def general_chain(tmp_path, seed: int, joints: int):
     return path
 
 
+def test_random_chains_have_inertias_a_rigid_body_can_have():
+    """The generator's links pass `check`'s test of physical inertias (before, about one link in
+    five of a 30-joint chain had a principal moment larger than the sum of the other two)."""
+    import yaml
+    from lagrangegen.examples import inertia_tensor
+    for seed in range(60):
+        description = yaml.safe_load(random_chain_description(seed, "dh", links=10, general=seed % 2 == 0))
+        for link in description["chain"]["links"]:
+            low, middle, high = np.linalg.eigvalsh(inertia_tensor(link["inertia"], float))
+            assert low > 0 and high < low + middle, (seed, link["inertia"])
+
+
 def random_states(rng, n: int):
     return rng.uniform(-np.pi, np.pi, n), rng.uniform(-2, 2, n), rng.uniform(-5, 5, n)
 
