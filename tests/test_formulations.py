@@ -189,6 +189,18 @@ def test_explicit_bodies_name_their_shared_subexpressions_once(write_spec):
         assert abs(float(ours.xreplace(values)) - float(reference.xreplace(values))) < 1e-9
 
 
+def test_the_regressor_of_explicit_bodies_shares_the_intermediates_of_their_equations(write_spec):
+    """A body turned by 20 rotations: its regressor Y is built from the same rates as C (each
+    body's accelerations differentiated once, model.bodies) and named in D's CSE, so Y needs few
+    intermediates that D, C and G do not (two CSEs of equal copies: about as many again)."""
+    from lagrangegen.algebra import needed_intermediates
+    from lagrangegen.examples import turned_body
+    engine = derive_for_code(load_spec(write_spec(turned_body(20)))).engine
+    needed = lambda matrices: {s for s, _ in needed_intermediates([e for m in matrices for e in m], engine.intermediates)[0]}
+    equations, regressor = needed((engine.D, engine.C, engine.G)), needed((engine.regressor.Y,))
+    assert len(regressor - equations) < 0.2 * len(equations), (len(regressor - equations), len(equations))
+
+
 def test_bodies_with_the_same_jacobian_columns_add_their_masses_first(write_spec):
     """An arm in absolute angles: link j's Jacobian column is the same for every body beyond it.
     The recursive D, C and C q' + G take (m_a + m_b + ...) L_j . R_k once (weighted_products),

@@ -208,10 +208,10 @@ def derive(model: Model, step=no_progress, D=None, tape: Tape | None = None,
     if chain is not None and wanted("energy"):
         kinetic = kinetic_energy(chain, qd, keep) + to_engine(model.extra_kinetic)
     if tape is not None and chain is None:  # explicit bodies: nested trees, shared by every function
-        D, C, G, bias = _shared_on(tape, D, C, G, bias)
-        if standard is not None:  # (a CSE of its own: the regressor's trees are equal copies of D's, not
-            # the same objects, and one walk of both compares them whole: a body turned 300 times)
-            standard = replace(standard, Y=_shared_on(tape, standard.Y)[0])
+        # (one CSE with the regressor: its trees are built of the same objects, model.bodies' rates)
+        D, C, G, bias, *Y = _shared_on(tape, D, C, G, bias, *([standard.Y] if standard is not None else []))
+        if standard is not None:
+            standard = replace(standard, Y=Y[0])
         D_with_C = D
     intermediates = tuple(tape.entries) if tape is not None else ()
     labels = tuple(tape.labels.items()) if tape is not None else ()

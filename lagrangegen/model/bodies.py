@@ -8,7 +8,7 @@ rotation at a time, which keeps the expressions small.
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import sympy as sp
 
@@ -48,17 +48,24 @@ class Body:
     height: object | None = None
     # A planar body's angle (from the x axis, in the plane), drawn as a bar through its position.
     angle: object | None = None
+    # The accelerations once differentiated, by kind: the equations and the regressor then hold
+    # the same objects, not equal copies (which a walk of both compares whole: exponential in a
+    # body turned by hundreds of rotations)
+    _rates: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
 
 def linear_acceleration(body: Body, q, qd):
     """d/dt of the com velocity J_v q' where q'' = 0, in the axes J_v is in (turning with
     linear_axes, whose turning it includes): as the kinematics computed it, else differentiated."""
-    qd_column = E.Matrix(qd)
-    velocity = body.linear_jacobian * qd_column
-    acceleration = body.linear_rate if body.linear_rate is not None else rate(velocity, q, qd)
-    if body.linear_axes is not None:
-        acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
-    return acceleration
+    key = ("linear", tuple(q), tuple(qd))
+    if key not in body._rates:
+        qd_column = E.Matrix(qd)
+        velocity = body.linear_jacobian * qd_column
+        acceleration = body.linear_rate if body.linear_rate is not None else rate(velocity, q, qd)
+        if body.linear_axes is not None:
+            acceleration = acceleration + cross(body.linear_axes * qd_column, velocity)
+        body._rates[key] = acceleration
+    return body._rates[key]
 
 
 def angular_acceleration(body: Body, q, qd):
@@ -66,7 +73,10 @@ def angular_acceleration(body: Body, q, qd):
     computed it, else differentiated."""
     if body.angular_rate is not None:
         return body.angular_rate
-    return rate(body.angular_jacobian * E.Matrix(qd), q, qd)
+    key = ("angular", tuple(q), tuple(qd))
+    if key not in body._rates:
+        body._rates[key] = rate(body.angular_jacobian * E.Matrix(qd), q, qd)
+    return body._rates[key]
 
 
 def elementary_rotation(axis: str, angle):
