@@ -150,7 +150,7 @@ def cse(expressions) -> tuple[list[tuple], list]:
     for start in range(0, len(expressions), CSE_WINDOW):
         pairs, window = E.cse(expressions[start:start + CSE_WINDOW])
         # each temporary renamed where no declared name can be ('#'), each hidden symbol restored
-        known = {v: k for k, v in hidden.items()}
+        known = dict(restored)
         for temporary, value in pairs:
             value = replaced(value, known)
             if value.is_Number or value.is_Symbol:

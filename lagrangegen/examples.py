@@ -90,8 +90,7 @@ def random_chain_description(seed: int, convention: str, links: int = 5, general
         spread = np.round(rng.uniform(0.02, 0.1, 3), 3)
         products = np.round(rng.uniform(-0.009, 0.009, 3), 3)
         sxx, syy, szz = spread
-        six = [syy + szz, sxx + szz, sxx + syy, *(-products)]
-        six = [round(float(x), 3) + 0.0 for x in six]  # (+ 0.0: no -0.0)
+        six = [round(float(x), 3) + 0.0 for x in (syy + szz, sxx + szz, sxx + syy, *(-products))]  # (+ 0.0: no -0.0)
         com = [short(c) for c in rng.uniform(-0.2, 0.2, 3)]
         row = (f"    - {{joint: {joint}, coordinate: q{i + 1}, a: {short(rng.uniform(-0.5, 0.5))}, alpha: {alpha}, "
                f"{moving}: {short(rng.uniform(-0.4, 0.4))}, mass: {short(rng.uniform(0.5, 3))}, "

@@ -285,19 +285,19 @@ def products_rewritten(expr: sp.Expr, first: sp.Expr, second: sp.Expr, value: sp
     return sp.Add(*out)
 
 
-def reading_cost(expr: sp.Expr) -> tuple[int, ...]:
-    """Fewer operations (an overall sign is free), then fewer sums that open with a minus."""
-    text = str(expr)
-    return _operations(expr), text.count("(-"), text.count("-"), len(text)
-
-
 def most_readable(candidates) -> sp.Expr:
-    """min(candidates, key=reading_cost), the text (slow to print) made only where the
-    operations tie."""
+    """The candidate that reads best: fewest operations (an overall sign is free), then, among
+    those tied only (printing is slow), fewer sums that open with a minus, fewer minus signs, the
+    shorter text."""
     candidates = list(candidates)
     counts = [_operations(c) for c in candidates]
     fewest = [c for c, n in zip(candidates, counts) if n == min(counts)]
-    return fewest[0] if len(fewest) == 1 else min(fewest, key=reading_cost)
+    return fewest[0] if len(fewest) == 1 else min(fewest, key=_text_cost)
+
+
+def _text_cost(expr: sp.Expr) -> tuple[int, int, int]:
+    text = str(expr)
+    return text.count("(-"), text.count("-"), len(text)
 
 
 def _operations(expr: sp.Expr) -> int:

@@ -85,7 +85,7 @@ def _collected(expr: sp.Expr, symbols: list) -> dict:
     order = {s: k for k, s in enumerate(symbols)}
     groups: dict = {}
     for term in sp.Add.make_args(expr):
-        held = [(order[f.as_base_exp()[0]], f) for f in sp.Mul.make_args(term) if f.as_base_exp()[0] in order]
+        held = [(order[base], f) for f in sp.Mul.make_args(term) if (base := f.as_base_exp()[0]) in order]
         key = min(held, key=lambda pair: pair[0])[1] if held else sp.Integer(1)
         groups.setdefault(key, []).append(term / key)
     return groups
