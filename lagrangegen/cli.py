@@ -44,8 +44,14 @@ class Format(str, Enum):
     casadi = "casadi"
 
 
+class Compact(str, Enum):  # which C functions are loops over the links (emit/compact.py)
+    auto = "auto"
+    always = "always"
+    never = "never"
+
+
 def _render(equations, format: Format, standalone: bool, digits: int = 6, step=no_progress,
-            steps: bool = False, short: bool = False) -> dict[str, str]:
+            steps: bool = False, short: bool = False, compact: str = "auto") -> dict[str, str]:
     """The generated files by name; `--format c` gives two."""
     name = equations.model.name
     if format is Format.text:
@@ -67,7 +73,7 @@ def _render(equations, format: Format, standalone: bool, digits: int = 6, step=n
         from lagrangegen.emit.casadi import render_casadi
         return render_casadi(equations)
     from lagrangegen.emit.c import render_c
-    return render_c(equations)
+    return render_c(equations, compact)
 
 
 def _say(text: str) -> None:
@@ -223,6 +229,11 @@ def derive(
         None, "--functions", help="Code formats: only these generated functions (and those they are computed "
                                   "from), by name, separated by commas, e.g. D,C,G,forward_dynamics; default all, "
                                   "or the description's functions:."),
+    compact: Compact = typer.Option(Compact.auto, "--compact",
+                                    help="C: D, C, G, DCG, inverse and forward dynamics as loops over a table of the "
+                                         "links (small code, fast where straight-line code would outgrow the "
+                                         "instruction cache): auto (where the cost model finds it faster), always "
+                                         "(wherever the system is a tree of joints), never."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
@@ -240,12 +251,14 @@ def derive(
     if functions is not None and not code:
         raise typer.BadParameter("--functions goes with a code format (python, c, cpp, octave, casadi)",
                                  param_hint="--functions")
+    if compact is not Compact.auto and format is not Format.c:
+        raise typer.BadParameter("--compact goes with --format c", param_hint="--compact")
     asked = _functions_option(functions)
     data = _read_description(spec)
     entry = None if no_cache else cache.key(
         ["derive", format.value, f"standalone={standalone}", f"right-angles={right_angles}", f"digits={digits}",
          f"steps={steps}", f"regressor={regressor}", f"floating-base={floating_base}", f"functions={functions}",
-         f"short-names={short}"],
+         f"short-names={short}", f"compact={compact.value}"],
         spec, data)
     found = cache.load(entry, _valid_entry(SUFFIXES[format.value], folder=format is Format.octave))
     if found is not None:
@@ -265,7 +278,7 @@ def derive(
                 from lagrangegen.emit.text import render_regressor_text
                 files = {f"{equations.model.name}.txt": render_regressor_text(equations, digits)}
             else:
-                files = _render(equations, format, standalone, digits, step, steps, short)
+                files = _render(equations, format, standalone, digits, step, steps, short, compact.value)
         inputs = _inputs_of(spec, read)
         cache.store(entry, {"files": files, "notes": _say_notes(read.notes)}, read.files)
     if output is None:

@@ -43,7 +43,12 @@ WINDOWS_MACROS = "near far small hyper pascal cdecl interface IN OUT OPTIONAL CO
 # The generated functions, in this order in both backends (emit/functions.py).
 ROUTINE_NAMES = tuple(f.name for f in FUNCTIONS + REGRESSOR_FUNCTIONS + DERIVATIVE_FUNCTIONS)  # (and each frame's three)
 # What the C file declares at file scope besides the routines, after the prefix NAME_.
-C_FILE_SCOPE = ("params", "default_params", "ldlt_solve", "ldlt_factor", "ldlt_substitute")
+C_FILE_SCOPE = ("params", "default_params", "ldlt_solve", "ldlt_factor", "ldlt_substitute",
+                # compact code's (templates/c/compact.c.j2)
+                "link", "links", "gravity", "fill_links", "fill_gravity", "cross", "place_links", "twist_in_link",
+                "add_force_in_parent", "inertia_times", "motion_cross", "force_cross", "pair", "joint_twist",
+                "add_inertia_in_parent", "tree_inertia", "tree_forces", "add_articulated_in_parent",
+                "tree_accelerations", "tree_rest_G", "tree_rest_tau", "tree_rest_rhs")
 
 # The functions the generated C calls (emit/printers.py): a local of that name would hide one.
 C_FUNCTIONS_CALLED = "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt fabs pow".split()
@@ -111,7 +116,9 @@ def template_identifiers() -> frozenset[str]:
     words: set[str] = set()
     for folder in ("python", "c", "cpp", "octave", "casadi"):
         for template in sorted((template_folder() / folder).glob("*.j2")):
-            if template.name.startswith("free_flyer."):  # self-contained functions, their locals their own
+            # self-contained functions, their locals their own (compact code's fill functions share
+            # theirs with the parameters: links, gravity, k, p, in CODE_NAMES)
+            if template.name.startswith(("free_flyer.", "compact.")):
                 continue
             literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", " ", template.read_text(), flags=re.S)
             # (a letter after a digit is a number's exponent, 1e-12, or a format's type, .3g: no name)

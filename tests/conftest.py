@@ -28,6 +28,27 @@ ALL_SPECS = sorted(p for p in SPECS.glob("*.yaml") if p not in CONSTRAINED_SPECS
 EXPANDABLE_SPECS = [p for p in ALL_SPECS if p.stem not in ("panda", "rx90")]
 # Described by explicit bodies, small enough for sympy's simplify in an independent check.
 EXPLICIT_SPECS = [p for p in ALL_SPECS if "\nchain:" not in p.read_text()]
+# A branched tree of bodies on joints: one joint carries two, a tilted prismatic axis, a turned
+# origin, a fixed joint between two moving ones (test_general_chains, test_compact)
+BRANCHED_TREE = """
+name: tree
+coordinates: [a, b, c, d]
+parameters: {g: 9.81}
+gravity: [0, 0, -g]
+inputs: {ta: a, tb: b, tc: c, td: d}
+bodies:
+  hip: {parent: world, joint: {type: revolute, coordinate: a, axis: [0, 0, 1]}, mass: 2, com: [0.1, 0, 0],
+        inertia: [0.1, 0.2, 0.3]}
+  left: {parent: hip, joint: {type: revolute, coordinate: b, axis: [0, 1, 0], origin: {xyz: [0.2, 0.1, 0]}},
+         mass: 1, com: [0, 0, -0.3], inertia: [0.05, 0.05, 0.01, 0.01, 0, 0]}
+  right: {parent: hip, joint: {type: prismatic, coordinate: c, axis: [0.6, 0, 0.8],
+          origin: {xyz: [0.2, -0.1, 0], rpy: [0.3, -0.2, 0.1]}}, mass: 1.5, com: [0, 0.1, -0.2], inertia: [0.04, 0.06, 0.02]}
+  tool: {parent: right, joint: {type: fixed, origin: {xyz: [0, 0, -0.2], rpy: [0.5, 0, 0]}}, mass: 0.3,
+         com: [0.02, 0, 0], inertia: [0.001, 0.002, 0.003]}
+  foot: {parent: tool, joint: {type: revolute, coordinate: d, axis: [-1, 0, 0], origin: {xyz: [0, 0, -0.2]}},
+         mass: 0.5, com: [0.05, 0, 0], inertia: [0.01, 0.01, 0.01]}
+"""
+
 # A free-flyer with a revolute and a prismatic joint on it, gravity and friction (test_free_flyer, test_latex)
 ARMED_SATELLITE = """
 name: armed

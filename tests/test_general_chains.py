@@ -10,7 +10,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import require_tool
+from conftest import BRANCHED_TREE, require_tool
 from generated import CModel, close, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.code import CodeNames, articulated, routines
@@ -105,24 +105,9 @@ def test_the_articulated_body_algorithm_gives_the_factorized_accelerations(tmp_p
 
 
 def test_a_tree_without_a_chains_structure_gets_the_same_accelerations(tmp_path, write_spec):
-    """A branched tree of bodies on joints (one joint carries two): both ways of forward dynamics
-    agree, and the recursion's pivots are the factorization's."""
-    path = write_spec("""
-        name: tree
-        coordinates: [a, b, c, d]
-        parameters: {g: 9.81}
-        gravity: [0, 0, -g]
-        inputs: {ta: a, tb: b, tc: c, td: d}
-        bodies:
-          hip: {parent: world, joint: {type: revolute, coordinate: a, axis: [0, 0, 1]}, mass: 2, com: [0.1, 0, 0],
-                inertia: [0.1, 0.2, 0.3]}
-          left: {parent: hip, joint: {type: revolute, coordinate: b, axis: [0, 1, 0], origin: {xyz: [0.2, 0.1, 0]}},
-                 mass: 1, com: [0, 0, -0.3], inertia: [0.05, 0.05, 0.01, 0.01, 0, 0]}
-          right: {parent: hip, joint: {type: prismatic, coordinate: c, axis: [0.6, 0, 0.8], origin: {xyz: [0.2, -0.1, 0]}},
-                  mass: 1.5, com: [0, 0.1, -0.2], inertia: [0.04, 0.06, 0.02]}
-          foot: {parent: right, joint: {type: revolute, coordinate: d, axis: [1, 0, 0], origin: {xyz: [0, 0, -0.4]}},
-                 mass: 0.5, com: [0.05, 0, 0], inertia: [0.01, 0.01, 0.01]}
-        """)
+    """A branched tree of bodies on joints (one joint carries two, and a fixed one): both ways of
+    forward dynamics agree, and the recursion's pivots are the factorization's."""
+    path = write_spec(BRANCHED_TREE)
     equations = derive_for_code(load_spec(path))
     qdd, pivots = equations.engine.articulated
     model, engine = equations.model, equations.engine

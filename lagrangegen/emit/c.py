@@ -5,22 +5,36 @@ from __future__ import annotations
 import math
 
 from lagrangegen.derivation import Equations
-from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, articulated, composes_linearize,
+from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, _routine, articulated, composes_linearize,
                                    coordinate_parents, routines)
+from lagrangegen.emit import compact as compact_code
 from lagrangegen.emit.functions import COMPOSED
 from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts
 from lagrangegen.emit.printers import c_code
 from lagrangegen.emit.program import elimination
 from lagrangegen.emit.templating import render
 
-def render_c(equations: Equations) -> dict[str, str]:
-    """{"NAME.h": header, "NAME.c": source}."""
+def render_c(equations: Equations, compact: str = "auto") -> dict[str, str]:
+    """{"NAME.h": header, "NAME.c": source}; `compact`: which functions are loops over the links
+    (emit/compact.py): "auto" (where cheaper), "always" (wherever they apply) or "never"."""
     names = CodeNames(equations)
     model = equations.model
-    made = routines(equations, names)
+    table = compact_code.link_table(equations, names) if compact != "never" else None
+    # (always: the loops' functions are not derived straight-line at all)
+    looped = frozenset(compact_code.COMPACT) if table is not None and compact == "always" else frozenset()
+    made = routines(equations, names, looped=looped)
+    if table is not None and compact == "auto":
+        looped = compact_code.compact_functions(made, table, compact)
+    looped = {r.name for r in made if r.name in looped}
     field_of = {names.of[p.symbol]: names.field_of[p.symbol] for p in model.parameters}
     written = written_facts(equations, made)
-    solves = any(r.function.solves and not articulated(r) for r in made)  # D factored, then solved
+    functions, rests = [], {}
+    for routine in made:
+        if routine.name in looped:
+            functions += _compact_function(routine, equations, names, field_of, rests)
+        else:
+            functions.append(_function(routine, field_of))
+    solves = any(r.function.solves and not articulated(r) and r.name not in looped for r in made)  # D factored, then solved
     context = dict(
         header_facts(equations),
         prefix=model.name,
@@ -30,7 +44,8 @@ def render_c(equations: Equations) -> dict[str, str]:
                      "default": "NAN" if p.default is None else repr(float(p.default)),
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
-        functions=[_function(r, field_of) for r in made],
+        functions=functions,
+        compact=compact_code.template_facts(table, looped) if looped else None,
         # the factorization's helpers, written where something calls them
         solves=solves,
         factorizes=solves or composes_linearize(equations, made) or written["solving"],
@@ -95,7 +110,42 @@ def _function(routine: Routine, field_of: dict[str, str]) -> dict:
         "parts": parts,
         "kept": kept,
         "arrays": arrays,
+        "compact": None,
     }
+
+
+def _compact_function(routine: Routine, equations: Equations, names: CodeNames, field_of: dict,
+                      rests: dict) -> list[dict]:
+    """A function written as loops over the links (templates/c/compact.c.j2), after the
+    straight-line function of what the links do not give, where that is not zero and not
+    already written (`rests`: by name; G and DCG share one)."""
+    declared = routine.function
+    outputs = compact_code.rest_outputs(equations, routine.name) if routine.name in compact_code.RESTS else {}
+    written = []
+    rest = None
+    if any(e != 0 for matrix in outputs.values() for e in matrix):
+        function = compact_code.RESTS[routine.name]
+        if function.name not in rests:
+            rest_routine = _routine(function, outputs, compact_code.recursive_equations(equations), names)
+            written.append(_function(rest_routine, field_of))
+            rests[function.name] = {"name": rest_routine.name, "arguments": list(rest_routine.arguments)}
+        rest = rests[function.name]
+    read = set(compact_code.LOOPS_READ[routine.name]) | (set(rest["arguments"]) if rest else set())
+    arguments = list(routine.arguments)
+    written.append({
+        "name": routine.name,
+        "arguments": arguments,
+        "declarations": [f"const double *{a}" for a in arguments],
+        "results": declared.results,
+        "doc": declared.c_doc,
+        "internal": False,
+        "solves": declared.solves,
+        "articulated": False,
+        "parts": [],
+        "compact": {"kind": routine.name, "rest": rest,
+                    "unused": [a for a in arguments if a not in read] + ["p"]},  # (p: harmless where read)
+    })
+    return written
 
 
 # A function of more statements than this is written in parts, static functions called in turn

@@ -26,7 +26,7 @@ from lagrangegen.model.namespace import rate_symbol
 # lagrangegen.reserved) no local may take them; a declared name equal to one is renamed in the
 # code (m -> m_ stays readable and cannot collide, see CodeNames).
 CODE_NAMES = frozenset("""
-q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d
+q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d links gravity
 """.split()) | {f.name for f in FUNCTIONS} | ALL_RESULTS  # (the table's own)
 
 
@@ -211,12 +211,14 @@ def _has_long_sum(expr) -> bool:
     return False
 
 
-def routines(equations: Equations, names: CodeNames, factorization_counts: bool = True) -> tuple[Routine, ...]:
+def routines(equations: Equations, names: CodeNames, factorization_counts: bool = True,
+             looped: frozenset = frozenset()) -> tuple[Routine, ...]:
     """The functions of the contract, each with its outputs; each made from whichever
     formulation (the equations, or their `alternative`) gives it fewer operations, and forward
     dynamics by the articulated-body algorithm where that takes fewer than D, the right side and
     D's factorization (`factorization_counts`: the factorization is the generated code's; False
-    where a library solves, numpy's)."""
+    where a library solves, numpy's). The functions in `looped` (emit/compact.py) get a routine
+    without steps: the loops compute them."""
     identification = has_identification(equations)
     candidates = [_plan(equations, names, identification)]
     if equations.alternative is not None:
@@ -245,6 +247,9 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
         options = []  # (operations, not expanded, routine)
         if not equations.wants(function.name):
             continue  # not asked for (--functions)
+        if function.name in looped:
+            chosen.append(Routine(function, function.name, function.arguments, (), (), (), {}, "loops"))
+            continue
         for formulation, plan, _ in candidates:
             if plan[k][1] is None:
                 continue  # not derived in this formulation (the regressor: in the recursive one)
