@@ -148,18 +148,19 @@ def test_loops_agree_with_pinocchio_on_a_general_chain(tmp_path):
     assert loops.call("forward_dynamics", [q, v, a], n, p)[0] == -1
 
 
+@pytest.mark.parametrize("spec", ["puma560", "rx90"])
 @pytest.mark.parametrize("asked", [("G",), ("inverse_dynamics",), ("forward_dynamics",), ("D",), ("C", "G"), LOOPED])
-def test_any_subset_of_looped_functions_compiles_warning_free_as_c99_and_cpp(asked, tmp_path):
-    """Each subset writes only the helpers it calls (an unused static function is a warning)."""
+def test_any_subset_of_looped_functions_compiles_warning_free_as_c99_and_cpp(spec, asked, tmp_path):
+    """Each subset writes only the helpers it calls (an unused static function or constant is a
+    warning), with numbers in the table (the PUMA) or parameters set from p (the RX-90's)."""
     require_tool("gcc"), require_tool("g++")
-    equations = derive_for_code(load_spec(SPECS / "puma560.yaml"), functions=tuple(Name(f, None) for f in asked))
+    equations = derive_for_code(load_spec(SPECS / f"{spec}.yaml"), functions=tuple(Name(f, None) for f in asked))
     files = render_c(equations, "always")
-    source = files["puma560.c"]
-    assert "puma560_links[" in source
+    assert f"{spec}_links[" in files[f"{spec}.c"]
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
-        result = subprocess.run([*command, "-c", str(tmp_path / "puma560.c"), "-o", str(tmp_path / "x.o")],
+        result = subprocess.run([*command, "-c", str(tmp_path / f"{spec}.c"), "-o", str(tmp_path / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and result.stderr == "", result.stderr
 
