@@ -231,9 +231,10 @@ def derive(
                                   "or the description's functions:."),
     compact: Compact = typer.Option(Compact.auto, "--compact",
                                     help="C: D, C, G, DCG, inverse and forward dynamics as loops over a table of the "
-                                         "links (small code, fast where straight-line code would outgrow the "
-                                         "instruction cache): auto (where the cost model finds it faster), always "
-                                         "(wherever the system is a tree of joints), never."),
+                                         "links: small code that compiles in a second, faster than straight-line code "
+                                         "where other work evicts the caches between calls. auto: where the cost "
+                                         "model finds the loops faster; always: wherever the system is a tree of "
+                                         "joints; never."),
     no_cache: bool = typer.Option(False, "--no-cache", help=NO_CACHE_HELP),
 ) -> None:
     """Derive the equations of motion and print or write them."""
