@@ -132,10 +132,9 @@ def link_table(equations: Equations, names) -> LinkTable | None:
             turns.append(turn)
             above, placed_rotation, placed_offset = (host[parents[k]] if parents[k] >= 0
                                                      else (-1, E.eye(3), E.zeros(3, 1)))
-            # in the table frames: the parent's (where it is lumped), this joint's turned to z
-            rotation0 = placed_rotation * (turns[parents[k]].T if parents[k] >= 0 else E.eye(3)) * rotation0 * turn
-            offset0 = placed_offset + placed_rotation * ((turns[parents[k]].T if parents[k] >= 0 else E.eye(3))
-                                                         * offset0)
+            # in the table frames: the parent's (turned to z, and where it is lumped), this joint's turned to z
+            in_parent = placed_rotation * (turns[parents[k]].T if parents[k] >= 0 else E.eye(3))
+            rotation0, offset0 = in_parent * rotation0 * turn, placed_offset + in_parent * offset0
             mass, moment, rotational = joint.inertia
             inertia = (mass, turn.T * moment, turn.T * rotational * turn)
             if not motion:
