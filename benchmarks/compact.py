@@ -61,10 +61,80 @@ static double evict(void) {{ double x = 0.0; for (size_t i = 0; i < sizeof junk;
 """
 
 
-def derived(spec: Path, compact: str, folder: Path) -> None:
+# --solve: linearize's two ways of solving D X = Y for its 2 n + m columns, timed piece by piece
+# in the generated source itself (#included, its static functions called): D, its LDL^T factor
+# and the substitutions (--compact never), against the links' placements and articulated
+# inertias and tree_solve (--compact always); then the whole linearize of each.
+SOLVE_HARNESS = """
+#include "{name}.c"
+""" + HARNESS_START.replace('#include "{name}.h"', "") + """
+    enum {{ n = {NAME}_NV, k = 2 * {NAME}_NV + {NAME}_NU }};
+    static double X[n * k], A[4 * n * n], B[2 * n * ({NAME}_NU + 1)], qd0[n];
+    double spent[3] = {{0.0, 0.0, 0.0}};
+    for (int r = 0; r < repeat; ++r) for (int s = 0; s < count; ++s) {{
+        double t0, t1, t2;
+        for (int i = 0; i < n * k; ++i) X[i] = q[s][i % n] + 0.1 * i;
+        t0 = now();
+#ifdef BY_LINKS
+        double R[n][9], P[n][3], inertia[n][36], along[n][6], inverse[n];
+        {name}_place_links(q[s], {name}_links, R, P);
+        sink += {name}_tree_articulated({name}_links, R, P, inertia, along, inverse);
+        t1 = now();
+        {name}_tree_solve({name}_links, R, P, along, inverse, X, k);
+#else
+        double L[n * n] = {{0.0}};
+        {name}_D(q[s], &p, L);
+        sink += {name}_ldlt_factor(L);
+        t1 = now();
+        {name}_ldlt_substitute(L, X, k);
+#endif
+        t2 = now();
+        sink += X[1] + {name}_linearize(q[s], qd[s], u, &p, A, B) + A[2 * n * n + 1];
+        spent[0] += t1 - t0;
+        spent[1] += t2 - t1;
+        spent[2] += now() - t2;
+    }}
+    (void)qd0;
+    for (int i = 0; i < 3; ++i) printf("%.6e ", spent[i] / ((double)repeat * count));
+    printf("%g\\n", sink);
+    return 0;
+}}
+"""
+
+
+def derived(spec: Path, compact: str, folder: Path, functions=FUNCTIONS) -> None:
     subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(spec), "--format", "c", "--no-cache",
-                    "--functions", ",".join(FUNCTIONS), "--compact", compact, "-o", str(folder)],
+                    "--functions", ",".join(functions), "--compact", compact, "-o", str(folder)],
                    check=True, capture_output=True)
+
+
+def compare_solves(label: str, spec: Path, work: Path, repeat: int) -> None:
+    """Linearize's solve by D's factor against the links' (per call: its set-up, the 2 n + m
+    columns, the whole linearize), and the cost model's constants it gives."""
+    times = {}
+    for kind in ("never", "always"):
+        folder = work / f"{label}_solve_{kind}"
+        folder.mkdir(parents=True, exist_ok=True)
+        derived(spec, kind, folder, ("linearize",))
+        name = next(folder.glob("*.c")).stem
+        header = (folder / f"{name}.h").read_text()
+        nq = int(re.search(rf"#define {name.upper()}_NQ (\d+)", header).group(1))
+        nu = int(re.search(rf"#define {name.upper()}_NU (\d+)", header).group(1))
+        states = work / f"{label}_states.txt"
+        write_states(states, nq)
+        (folder / "harness.c").write_text(SOLVE_HARNESS.format(name=name, NAME=name.upper()))
+        subprocess.run(["gcc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=199309L", *(["-DBY_LINKS"] if kind == "always" else []),
+                        "-I", str(folder), str(folder / "harness.c"), "-o", str(folder / "harness"), "-lm"], check=True)
+        out = subprocess.run([str(folder / "harness"), str(states), str(repeat)], capture_output=True, text=True,
+                             check=True)
+        times[kind] = [float(x) for x in out.stdout.split()[:3]]
+    columns = 2 * nq + nu
+    (factor, substitute, ldlt), (placed, solve, links) = times["never"], times["always"]
+    print(f"{label} ({nq} joints, {columns} columns, -O2): D and its factor {factor * 1e6:8.2f} us, substitutions "
+          f"{substitute * 1e6:8.2f} us; links' articulated inertias {placed * 1e6:8.2f} us, tree_solve "
+          f"{solve * 1e6:8.2f} us; linearize {ldlt * 1e6:8.2f} us by the factor, {links * 1e6:8.2f} us by the links")
+    print(f"  per link: articulated {placed * 1e9 / nq:6.1f} ns, solve {solve * 1e9 / (nq * columns):6.1f} ns per column")
+    sys.stdout.flush()
 
 
 def timed(name: str, folder: Path, states: Path, repeat: int, native: bool, cold: bool = False
@@ -137,13 +207,20 @@ def main() -> None:
     parser.add_argument("--robots", action="store_true", help="also the example-robot-data robots")
     parser.add_argument("--native", action="store_true", help="also compiled with -march=native")
     parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--solve", action="store_true",
+                        help="linearize's solve (D's factor or the links') instead of the six functions")
     arguments = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         work = Path(folder)
         for joints in [int(j) for j in arguments.joints.split(",") if j]:
             spec = work / f"general{joints}.yaml"
             spec.write_text(examples.random_chain_description(1, "dh", links=joints, general=True))
-            compare(f"general{joints}", spec, work, arguments.repeat, arguments.native)
+            if arguments.solve:
+                compare_solves(f"general{joints}", spec, work, arguments.repeat)
+            else:
+                compare(f"general{joints}", spec, work, arguments.repeat, arguments.native)
+        if arguments.solve:
+            return
         if arguments.robots:
             robots = examples.robots_folder()
             for label, path in [("panda", "panda_description/urdf/panda.urdf"),

@@ -52,7 +52,8 @@ def both(equations, folder):
     (folder / "straight").mkdir()
     (folder / "loops").mkdir()
     files = render_c(equations, "always")
-    assert "_tree_" in files[f"{equations.model.name}.c"]
+    source = files[f"{equations.model.name}.c"]
+    assert "_tree_" in source and "_tree_solve(links" in source and "_ldlt_substitute" not in source
     return (CModel(equations, folder / "straight", files=render_c(equations, "never")),
             CModel(equations, folder / "loops", files=files))
 
@@ -77,6 +78,13 @@ def assert_same_functions(equations, straight, loops, seed: int = 1, states: int
         if status == 0:
             assert close(got, expected, 1e-8)
             compared += 1
+        # linearize solved by D's factor, and by the links' articulated inertias (tree_solve)
+        shapes = (4 * n * n, 2 * n * m)
+        status, expected = straight.outputs("linearize", [q, qd, u], shapes, p)
+        got_status, got = loops.outputs("linearize", [q, qd, u], shapes, p2)
+        assert (status == 0) == (got_status == 0)
+        if status == 0:
+            assert all(close(a, b, 1e-8) for a, b in zip(got, expected))
     return compared
 
 
@@ -221,3 +229,67 @@ def test_all_functions_with_the_loops_linearize_as_the_straight_line_code(tmp_pa
         got_status, got = loops.outputs("linearize", [q, qd, u], shapes, p2)
         assert status == got_status == 0
         assert all(close(a, b, 1e-8) for a, b in zip(got, expected))
+
+
+def test_linearize_solves_by_the_links_only_where_the_cost_model_finds_it_cheaper():
+    """Linearize's 2 n + m columns: D's LDL^T factor costs O(n^2) per column on a chain, the links'
+    articulated inertias O(n): the links win on long chains, never on the PUMA, and not on a tree
+    of as many links in short branches (its factor is sparse): by operations, not by a size."""
+    equations = derive_for_code(load_spec(SPECS / "puma560.yaml"))
+    names = CodeNames(equations)
+    made = routines(equations, names)
+    table = compact.link_table(equations, names)
+    parents = list(range(-1, 5))
+    assert not compact.solves_by_links(made, table, set(), parents, 6, "auto")
+    assert compact.solves_by_links(made, table, set(), parents, 6, "always")
+    assert "_tree_solve" not in render_c(equations)["puma560.c"]
+
+    def links_win(parents: list[int]) -> bool:
+        rows = tuple({"parent": parent, "index": k} for k, parent in enumerate(parents))
+        fake = compact.LinkTable(rows, (), (), ("0.0",) * 3, ())
+        return compact.solves_by_links((), fake, {"D"}, parents, len(parents), "auto")  # (D as loops)
+
+    chain = lambda n: list(range(-1, n - 1))
+    crossover = next(n for n in range(2, 400) if links_win(chain(n)))
+    assert 20 < crossover < 300
+    assert all(links_win(chain(n)) for n in range(crossover, crossover + 20))
+    fingers = [-1 if k % 4 == 0 else k - 1 for k in range(crossover + 20)]  # four-link branches off the base
+    assert not links_win(fingers)
+
+
+@pytest.mark.parametrize("text", ["puma560", SPRINGY], ids=["puma560", "springs_friction_inputs"])
+def test_linearize_by_the_links_beside_straight_line_forward_dynamics(text, tmp_path, write_spec, monkeypatch):
+    """Linearize alone (--functions linearize), its solve by the links where forward dynamics
+    stays straight-line (the choice auto makes on long chains, forced here) and where it is
+    looped too (always): warning-free as C99 and C++, and the factor's A and B."""
+    require_tool("gcc"), require_tool("g++")
+    path = SPECS / f"{text}.yaml" if text == "puma560" else write_spec(text)
+    equations = derive_for_code(load_spec(path), functions=(Name("linearize", None),))
+    name = equations.model.name
+    for folder in ("factor", "looped", "beside"):
+        (tmp_path / folder).mkdir()
+    factor = CModel(equations, tmp_path / "factor", files=render_c(equations, "never"))
+    looped = CModel(equations, tmp_path / "looped", files=render_c(equations, "always"))
+    monkeypatch.setattr(compact, "solves_by_links", lambda *arguments: True)
+    files = render_c(equations, "auto")
+    source = files[f"{name}.c"]
+    assert "_tree_solve(links" in source and "_ldlt_substitute" in source  # (forward dynamics' own solve)
+    assert "_tree_accelerations" not in source and f"{name}_forward_dynamics_factored(q, qd, u, p, qdd, L)" in source
+    for file, content in files.items():
+        (tmp_path / file).write_text(content)
+    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
+        result = subprocess.run([*command, "-c", str(tmp_path / f"{name}.c"), "-o", str(tmp_path / "x.o")],
+                                capture_output=True, text=True)
+        assert result.returncode == 0 and result.stderr == "", result.stderr
+    beside = CModel(equations, tmp_path / "beside", files=files)
+    n, m = factor.n, factor.m
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        q, qd = rng.uniform(-2, 2, (2, n))
+        u = rng.uniform(-1, 1, m)
+        shapes = (4 * n * n, 2 * n * m)
+        status, expected = factor.outputs("linearize", [q, qd, u], shapes, factor.params())
+        assert status == 0
+        for model in (looped, beside):
+            got_status, got = model.outputs("linearize", [q, qd, u], shapes, model.params())
+            assert got_status == 0 and all(close(a, b, 1e-8) for a, b in zip(got, expected))

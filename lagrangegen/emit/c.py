@@ -35,6 +35,11 @@ def render_c(equations: Equations, compact: str = "auto") -> dict[str, str]:
         else:
             functions.append(_function(routine, field_of))
     solves = any(r.function.solves and not articulated(r) and r.name not in looped for r in made)  # D factored, then solved
+    linearize = composes_linearize(equations, made)
+    # linearize's solve by the links' articulated inertias, or by D's LDL^T factor
+    by_links = (linearize and table is not None
+                and compact_code.solves_by_links(made, table, looped, coordinate_parents(equations),
+                                                 len(model.inputs), compact))
     context = dict(
         header_facts(equations),
         prefix=model.name,
@@ -45,11 +50,11 @@ def render_c(equations: Equations, compact: str = "auto") -> dict[str, str]:
                      "comment": "no default: set it" if p.default is None else f"default {float(p.default)!r}"}
                     for p in model.parameters],
         functions=functions,
-        compact=compact_code.template_facts(table, looped) if looped else None,
+        compact=compact_code.template_facts(table, looped, by_links) if looped or by_links else None,
         # the factorization's helpers, written where something calls them
         solves=solves,
-        factorizes=solves or composes_linearize(equations, made) or written["solving"],
-        linearize={"doc": COMPOSED["linearize"].c_doc} if composes_linearize(equations, made) else None,
+        factorizes=solves or (linearize and not by_links) or written["solving"],
+        linearize={"doc": COMPOSED["linearize"].c_doc, "by_links": by_links} if linearize else None,
         constraints=constraint_facts(equations),
         **written,
         **elimination(coordinate_parents(equations)),

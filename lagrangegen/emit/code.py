@@ -430,16 +430,17 @@ def coordinate_parents(equations: Equations) -> list[int]:
     return of_coordinate
 
 
-def factorization_operations(parents: list[int]) -> int:
-    """The arithmetic operations of the generated LDL^T factorization of D and its solve for one
-    right side (the C template's ldlt_factor and ldlt_substitute) on the tree `parents`."""
+def factorization_operations(parents: list[int], right_sides: int = 1) -> int:
+    """The arithmetic operations of the generated LDL^T factorization of D and its solve for
+    `right_sides` right sides (the C template's ldlt_factor and ldlt_substitute) on the tree
+    `parents`."""
     ancestors: list[list[int]] = []
     for parent in parents:
         ancestors.append([] if parent < 0 else [parent] + ancestors[parent])
     n = len(parents)
     factor = sum(1 + sum(1 + 2 * (1 + len(ancestors[i])) for i in ancestors[k]) for k in range(n))
     pairs = sum(len(a) for a in ancestors)
-    return factor + 2 * n + 4 * pairs
+    return factor + right_sides * (2 * n + 4 * pairs)
 
 
 VECTORS = ("G", "F", "rhs", "tau", "qdd", "pivots", "T", "V", "pos", "a", "pi", "beta", "phi", "rate", "bias", "nle", "com", "dAG_v")

@@ -271,7 +271,11 @@ CACHE_KEEPS_BYTES = 1 << 20
 NS_PER_BYTE_FROM_MEMORY = 0.30
 # The loops (their code and table stay cached): per link, and per (link, ancestor) pair walked
 # by D's and C's columns.
-NS_PER_LINK = {"forces": 170.0, "inertia": 135.0, "christoffel": 245.0, "accelerations": 490.0}
+NS_PER_LINK = {"forces": 170.0, "inertia": 135.0, "christoffel": 245.0, "accelerations": 490.0,
+               # linearize's solve (benchmarks/compact.py --solve, 7-30 joints: 340-500 ns per link,
+               # 60-78 per link and column): the links' placements and articulated inertias once,
+               # then each column
+               "articulated": 430.0, "solve": 72.0}
 NS_PER_PAIR = {"inertia": 52.0, "christoffel": 160.0}
 # the passes over the links each function makes (compact.c.j2: tree_inertia without and with C,
 # tree_forces, tree_accelerations), and the arguments the loops read
@@ -281,12 +285,14 @@ LOOPS_READ = {"D": ("q",), "C": ("q", "qd"), "G": ("q",), "DCG": ("q", "qd"), "i
               "forward_dynamics": ("q", "qd")}
 
 
-def template_facts(table: LinkTable, looped: set) -> dict:
-    """What compact.c.j2 reads: the table, and which of its passes the looped functions call
-    (only those are written: an unused static function is a warning)."""
+def template_facts(table: LinkTable, looped: set, solve: bool = False) -> dict:
+    """What compact.c.j2 reads: the table, and which of its passes the looped functions and
+    linearize (`solve`: by the links' articulated inertias) call (only those are written: an
+    unused static function is a warning)."""
     passes = {kind for name in looped for kind in PASSES[name]}
-    return dict(vars(table), count=table.count, inertia=bool(passes & {"inertia", "christoffel"}),
-                forces="forces" in passes, accelerations="accelerations" in passes)
+    inertia, forces, accelerations = bool(passes & {"inertia", "christoffel"}), "forces" in passes, "accelerations" in passes
+    return dict(vars(table), count=table.count, inertia=inertia, forces=forces, accelerations=accelerations,
+                solve=solve, articulated=accelerations or solve, rigid=inertia or forces or accelerations)
 
 
 def straight_line_nanoseconds(operations: int) -> float:
@@ -309,3 +315,26 @@ def loop_nanoseconds(function: str, table: LinkTable) -> float:
 def cheaper(routine, table: LinkTable) -> bool:
     """Whether the loops take less time per call than the routine's straight-line code."""
     return loop_nanoseconds(routine.name, table) < straight_line_nanoseconds(sum(routine.operation_counts()))
+
+
+def solves_by_links(made, table: LinkTable, looped: set, parents: list[int], inputs: int, choice: str) -> bool:
+    """Whether linearize solves D X = [d(B u)/dq - dtau/dq, -dtau/dq', B] (2 n + m columns) by
+    the links' articulated inertias (tree_solve: O(links) per column) rather than by D's LDL^T
+    factor (O(n^2) per column, and D and its factorization where forward dynamics does not leave
+    them): by the cost model ("auto"), wherever the table applies ("always")."""
+    if choice == "always":
+        return True
+    from lagrangegen.emit.code import articulated, factorization_operations
+
+    by_name = {routine.name: routine for routine in made}
+    n = len(parents)
+    columns = 2 * n + inputs
+    substitutions = factorization_operations(parents, right_sides=columns) - factorization_operations(parents, 0)
+    factoring = NS_PER_OPERATION * substitutions
+    dynamics = by_name.get("forward_dynamics")
+    if dynamics is None or dynamics.name in looped or articulated(dynamics):  # D is made and factored anew
+        factoring += (loop_nanoseconds("D", table) if "D" in looped
+                      else straight_line_nanoseconds(sum(by_name["D"].operation_counts())))
+        factoring += NS_PER_OPERATION * factorization_operations(parents, 0)
+    links = NS_PER_LINK["articulated"] * table.count + NS_PER_LINK["solve"] * table.count * columns
+    return links < factoring

@@ -544,10 +544,11 @@ void two_link_planar_input_jacobian(const double *q, const double *u, const two_
 int two_link_planar_linearize(const double *q, const double *qd, const double *u, const two_link_planar_params *p, double *A, double *B)
 {
     enum { n = TWO_LINK_PLANAR_NV, m = TWO_LINK_PLANAR_NU, k = 2 * TWO_LINK_PLANAR_NV + TWO_LINK_PLANAR_NU };
-    double qdd[n], dtau_dq[n * n], dtau_dqd[n * n], dBu_dq[n * n], L[n * n] = {0.0};
+    double qdd[n], dtau_dq[n * n], dtau_dqd[n * n], dBu_dq[n * n];
     double X[n * k];  /* D X = [d(B u)/dq - dtau/dq, -dtau/dqd, B]: the columns of dqdd/dx and dqdd/du */
     double inputs[n * m];
     int i, j;
+    double L[n * n] = {0.0};
     if (two_link_planar_forward_dynamics_factored(q, qd, u, p, qdd, L) != 0) {  /* L: D factored */
         return -1;
     }
