@@ -34,19 +34,64 @@ def matrix_to_engine(matrix) -> "E.Matrix":
 
 
 class Symbols:
-    """Converts engine results back to sympy with the model's own (real) symbols."""
+    """Converts engine results back to sympy with the model's own (real) symbols, and the
+    symbols `renamed` ({name: sympy symbol}) put in place of those they name."""
 
-    def __init__(self, symbols):
+    def __init__(self, symbols, renamed: dict | None = None):
         self.by_name = {s.name: s for s in symbols}
+        self.renamed = dict(renamed or {})
+        self._symbols = {**self.by_name, **self.renamed}
+
+    def with_names(self, renamed: dict) -> "Symbols":
+        """The same conversion, with these symbols put in place of those they name too."""
+        return Symbols(self.by_name.values(), renamed)
 
     def to_sympy(self, expr) -> sympy.Expr:
         if not USE_SYMENGINE:
-            return expr
-        converted = sympy.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
-        return converted.xreplace({s: self.by_name[s.name] for s in converted.free_symbols if s.name in self.by_name})
+            return expr.xreplace({s: self.renamed[s.name] for s in expr.free_symbols if s.name in self.renamed}) \
+                if self.renamed else expr
+        try:
+            return _from_engine(expr, self._symbols, {})
+        except RecursionError:  # (deeper than Python's stack: the engine's own conversion, then the symbols)
+            converted = sympy.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
+            return converted.xreplace({s: self._symbols[s.name] for s in converted.free_symbols
+                                       if s.name in self._symbols})
 
     def matrix_to_sympy(self, matrix, rows: int, columns: int) -> sympy.ImmutableMatrix:
         return sympy.ImmutableMatrix(rows, columns, lambda i, j: self.to_sympy(matrix[int(i), int(j)]))
+
+
+# The engine's functions that come back as sympy's of the same name (any other: the engine's own conversion).
+SYMPY_FUNCTIONS = {name: getattr(sympy, name) for name in ("sin", "cos", "tan", "exp", "log", "Abs", "sign", "atan2",
+                                                           "tanh", "sinh", "cosh", "asin", "acos", "atan")}
+
+
+def _from_engine(expr, symbols: dict, done: dict):
+    """An engine expression built in sympy node by node, each symbol taken from `symbols` by name
+    where it is there, each shared subtree converted once (`done`): one construction, where the
+    engine's conversion followed by a substitution of the symbols builds every node twice."""
+    found = done.get(expr)
+    if found is not None:
+        return found
+    if expr.is_Symbol:
+        out = symbols.get(expr.name)
+        if out is None:
+            out = sympy.Symbol(expr.name)
+    elif not expr.args:  # numbers, constants
+        out = sympy.sympify(expr._sympy_())
+    elif expr.is_Add:
+        out = sympy.Add(*[_from_engine(a, symbols, done) for a in expr.args])
+    elif expr.is_Mul:
+        out = sympy.Mul(*[_from_engine(a, symbols, done) for a in expr.args])
+    elif expr.is_Pow:
+        out = sympy.Pow(*[_from_engine(a, symbols, done) for a in expr.args])
+    elif type(expr).__name__ in SYMPY_FUNCTIONS:
+        out = SYMPY_FUNCTIONS[type(expr).__name__](*[_from_engine(a, symbols, done) for a in expr.args])
+    else:
+        converted = sympy.sympify(expr._sympy_())
+        out = converted.xreplace({s: symbols[s.name] for s in converted.free_symbols if s.name in symbols})
+    done[expr] = out
+    return out
 
 
 def terms(expr):

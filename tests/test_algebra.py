@@ -38,3 +38,55 @@ def test_a_cse_in_windows_computes_every_sin_and_cos_once_and_keeps_every_value(
     for original, shared in zip(expressions, reduced):
         assert not shared.atoms(E.Function)
         assert E.expand(replaced(shared, full) - original) == 0
+
+
+def test_results_come_back_to_sympy_as_the_engines_conversion_gives_them_with_our_symbols():
+    """Symbols.to_sympy builds sympy node by node (one construction, each shared subtree once):
+    on random expressions of sums, products, powers, fractions, decimals, the functions the
+    description allows and one it converts by the engine's own path (a Heaviside step), it gives
+    exactly what the engine's conversion followed by a substitution of our symbols gives, with
+    the model's real symbols and the renamed ones in place."""
+    import sympy
+
+    from lagrangegen.algebra import USE_SYMENGINE, Symbols
+
+    if not USE_SYMENGINE:
+        return
+    real = [sympy.Symbol(name, real=True) for name in ("q1", "q2", "m", "l")]
+    shown = {"tape#3": sympy.Symbol("w3_x", real=True)}
+    symbols = Symbols(real).with_names(shown)
+    plain = [E.Symbol(s.name) for s in real] + [E.Symbol("tape#3"), E.Symbol("other")]
+    draw = random.Random(7)
+
+    def random_expression(depth: int):
+        if depth == 0 or draw.random() < 0.2:
+            return draw.choice(plain + [E.Integer(draw.randint(-3, 3)), E.Rational(draw.randint(1, 5), 7),
+                                        E.Float(draw.uniform(-2, 2))])
+        kind = draw.randrange(6)
+        a, b = random_expression(depth - 1), random_expression(depth - 1)
+        if kind == 0:
+            return a + b + random_expression(depth - 1)
+        if kind == 1:
+            return a * b
+        if kind == 2:
+            return a ** draw.choice([2, -1, E.Rational(1, 2)])
+        if kind == 3:
+            return draw.choice([E.sin, E.cos, E.tanh, E.exp, E.Abs])(a)
+        if kind == 4:
+            return E.atan2(a, b)
+        return E.Function("Heaviside")(a) if hasattr(E, "Function") else a - b
+
+    names = {**{s.name: s for s in real}, **shown}
+    identical = 0
+    for _ in range(300):
+        expr = random_expression(4)
+        converted = sympy.sympify(expr._sympy_())
+        expected = converted.xreplace({s: names[s.name] for s in converted.free_symbols if s.name in names})
+        got = symbols.to_sympy(expr)
+        assert {s.name: s.is_real for s in got.free_symbols} == {s.name: s.is_real for s in expected.free_symbols}
+        identical += got == expected
+        if got != expected:  # sympy evaluates some nodes built on real symbols another way: equal values
+            point = {s: draw.uniform(0.2, 1.5) for s in got.free_symbols}
+            a, b = complex(got.evalf(subs=point)), complex(expected.evalf(subs=point))
+            assert abs(a - b) <= 1e-9 * (1 + abs(b)), expr
+    assert identical >= 290

@@ -9,6 +9,7 @@ the backends only *print* and render templates.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import sympy as sp
 
@@ -64,7 +65,12 @@ class Routine:
     by_expression: dict | None = None
 
     def operation_counts(self) -> tuple[int, int]:
-        """(arithmetic operations, function calls) of the code, after CSE."""
+        """(arithmetic operations, function calls) of the code, after CSE (counted once: the
+        choices of formulation, of loops and of linearize's solve each ask)."""
+        return self._counts
+
+    @cached_property
+    def _counts(self) -> tuple[int, int]:
         counts = [operation_counts(s.value) for s in self.steps]
         return sum(a for a, _ in counts), sum(c for _, c in counts)
 

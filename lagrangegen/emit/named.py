@@ -68,9 +68,11 @@ def named(equations: Equations) -> Named:
         shown[symbol.name] = sp.Symbol(name, real=True)
         quantities.append((symbol, kind, link, component))
     values = dict(kept)
+    symbols = model.symbols.with_names(shown)
     out, first, same = [], {}, {}  # a value computed twice (I_xy and I_yx of a symmetric I) is shown once
+    in_sympy = lambda e: symbols.to_sympy(e).xreplace(same) if same else symbols.to_sympy(e)
     for symbol, kind, link, component in quantities:
-        value = _sympy(values[symbol], model, shown).xreplace(same)
+        value = in_sympy(values[symbol])
         if value in first:
             same[shown[symbol.name]] = first[value]
             continue
@@ -79,15 +81,10 @@ def named(equations: Equations) -> Named:
     position, sized = 0, {}
     for name, matrix in matrices.items():
         rows, columns = matrix.shape
-        sized[name] = sp.ImmutableMatrix(rows, columns, [_sympy(e, model, shown).xreplace(same)
+        sized[name] = sp.ImmutableMatrix(rows, columns, [in_sympy(e)
                                                          for e in entries[position:position + rows * columns]])
         position += rows * columns
     kinds = {q.kind for q in out}
     meanings = tuple((kind, meaning) for kind, meaning in (*MEANINGS.items(), ("t", "a shared term")) if kind in kinds)
     return Named(tuple(out), sized, meanings)
 
-
-def _sympy(expr, model, shown: dict) -> sp.Expr:
-    """An engine expression in sympy with the model's symbols and the quantities' names."""
-    converted = model.symbols.to_sympy(expr)
-    return converted.xreplace({s: shown[s.name] for s in converted.free_symbols if s.name in shown})
