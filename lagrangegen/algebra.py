@@ -24,9 +24,41 @@ E = symengine if USE_SYMENGINE else sympy  # Symbol, Matrix, sin, cos, expand, z
 ENGINE_NAME = "symengine" if USE_SYMENGINE else "sympy"
 ENGINE_VERSION = (symengine if USE_SYMENGINE else sympy).__version__
 
+# The functions that cross between sympy and the engine under their own names, node by node (any
+# other: the engine's own conversion, of that subtree).
+_CROSSING = ("sin", "cos", "tan", "exp", "log", "Abs", "sign", "atan2", "tanh", "sinh", "cosh", "asin", "acos", "atan")
+SYMPY_FUNCTIONS = {name: getattr(sympy, name) for name in _CROSSING}
+ENGINE_FUNCTIONS = {name: getattr(symengine, name) for name in _CROSSING} if USE_SYMENGINE else {}
+
 
 def to_engine(expr):
-    return symengine.sympify(expr) if USE_SYMENGINE else sympy.sympify(expr)
+    """A sympy expression in the engine, built node by node, each shared subtree once: definitions
+    that each use the one before twice nest into a tree of 2^k nodes over a DAG of k, which the
+    engine's own conversion walks whole (12 levels: minutes, gigabytes)."""
+    if not USE_SYMENGINE:
+        return sympy.sympify(expr)
+    if not isinstance(expr, sympy.Basic) or not expr.args:
+        return symengine.sympify(expr)
+    try:
+        return _to_engine(expr, {})
+    except RecursionError:  # (nested deeper than Python's stack: the engine's conversion)
+        return symengine.sympify(expr)
+
+
+def _to_engine(expr, done: dict):
+    found = done.get(expr)
+    if found is not None:
+        return found
+    if not expr.args:  # symbols, numbers, constants
+        out = symengine.sympify(expr)
+    elif expr.is_Add or expr.is_Mul or expr.is_Pow or expr.func.__name__ in ENGINE_FUNCTIONS:
+        head = symengine.Add if expr.is_Add else symengine.Mul if expr.is_Mul else symengine.Pow if expr.is_Pow \
+            else ENGINE_FUNCTIONS[expr.func.__name__]
+        out = head(*[_to_engine(a, done) for a in expr.args])
+    else:
+        out = symengine.sympify(expr)
+    done[expr] = out
+    return out
 
 
 def matrix_to_engine(matrix) -> "E.Matrix":
@@ -61,9 +93,6 @@ class Symbols:
         return sympy.ImmutableMatrix(rows, columns, lambda i, j: self.to_sympy(matrix[int(i), int(j)]))
 
 
-# The engine's functions that come back as sympy's of the same name (any other: the engine's own conversion).
-SYMPY_FUNCTIONS = {name: getattr(sympy, name) for name in ("sin", "cos", "tan", "exp", "log", "Abs", "sign", "atan2",
-                                                           "tanh", "sinh", "cosh", "asin", "acos", "atan")}
 
 
 def _from_engine(expr, symbols: dict, done: dict):

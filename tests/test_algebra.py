@@ -90,3 +90,33 @@ def test_results_come_back_to_sympy_as_the_engines_conversion_gives_them_with_ou
             a, b = complex(got.evalf(subs=point)), complex(expected.evalf(subs=point))
             assert abs(a - b) <= 1e-9 * (1 + abs(b)), expr
     assert identical >= 290
+
+
+def test_expressions_go_to_the_engine_node_by_node_each_shared_subtree_once(monkeypatch):
+    """Definitions that each use the one before twice (d_k = sin(d_{k-1}) + d_{k-1} q1) nest into
+    a tree of 2^k nodes over a DAG of about 4 k: to_engine converts each distinct node once (the
+    engine's own conversion walked the tree: 31 s of the text's 45 s at 9 levels), and gives what
+    the engine's conversion gives."""
+    import sympy
+    import symengine
+
+    from lagrangegen import algebra
+
+    if not algebra.USE_SYMENGINE:
+        return
+    q1 = sympy.Symbol("q1", real=True)
+
+    def nested(levels, sin, x):
+        d = x
+        for _ in range(levels):
+            d = sin(d) + d * x
+        return d
+
+    assert algebra.to_engine(nested(6, sympy.sin, q1)) == symengine.sympify(nested(6, sympy.sin, q1))
+    assert algebra.to_engine(nested(6, sympy.sin, q1)) == nested(6, symengine.sin, symengine.Symbol("q1"))
+    converted = []
+    engine_sympify = symengine.sympify
+    monkeypatch.setattr(symengine, "sympify", lambda e: converted.append(e) or engine_sympify(e))
+    algebra.to_engine(nested(16, sympy.sin, q1))  # (a tree of 2^16 nodes; each level doubles the engine's own time)
+    assert converted and all(not e.args for e in converted)  # only the leaves, each once
+    assert len(converted) == len(set(converted))
