@@ -93,8 +93,6 @@ class Symbols:
         return sympy.ImmutableMatrix(rows, columns, lambda i, j: self.to_sympy(matrix[int(i), int(j)]))
 
 
-
-
 def _from_engine(expr, symbols: dict, done: dict):
     """An engine expression built in sympy node by node, each symbol taken from `symbols` by name
     where it is there, each shared subtree converted once (`done`): one construction, where the

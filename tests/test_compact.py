@@ -165,10 +165,15 @@ def test_any_subset_of_looped_functions_compiles_warning_free_as_c99_and_cpp(spe
     equations = derive_for_code(load_spec(SPECS / f"{spec}.yaml"), functions=tuple(Name(f, None) for f in asked))
     files = render_c(equations, "always")
     assert f"{spec}_links[" in files[f"{spec}.c"]
-    for name, text in files.items():
-        (tmp_path / name).write_text(text)
+    assert_compiles_warning_free(files, spec, tmp_path)
+
+
+def assert_compiles_warning_free(files: dict, name: str, folder):
+    """The C files written to `folder` compile without a diagnostic as C99 and as C++."""
+    for file, text in files.items():
+        (folder / file).write_text(text)
     for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
-        result = subprocess.run([*command, "-c", str(tmp_path / f"{spec}.c"), "-o", str(tmp_path / "x.o")],
+        result = subprocess.run([*command, "-c", str(folder / f"{name}.c"), "-o", str(folder / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and result.stderr == "", result.stderr
 
@@ -275,12 +280,7 @@ def test_linearize_by_the_links_beside_straight_line_forward_dynamics(text, tmp_
     source = files[f"{name}.c"]
     assert "_tree_solve(links" in source and "_ldlt_substitute" in source  # (forward dynamics' own solve)
     assert "_tree_accelerations" not in source and f"{name}_forward_dynamics_factored(q, qd, u, p, qdd, L)" in source
-    for file, content in files.items():
-        (tmp_path / file).write_text(content)
-    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
-        result = subprocess.run([*command, "-c", str(tmp_path / f"{name}.c"), "-o", str(tmp_path / "x.o")],
-                                capture_output=True, text=True)
-        assert result.returncode == 0 and result.stderr == "", result.stderr
+    assert_compiles_warning_free(files, name, tmp_path)
     beside = CModel(equations, tmp_path / "beside", files=files)
     n, m = factor.n, factor.m
     rng = np.random.default_rng(3)

@@ -87,4 +87,3 @@ def named(equations: Equations) -> Named:
     kinds = {q.kind for q in out}
     meanings = tuple((kind, meaning) for kind, meaning in (*MEANINGS.items(), ("t", "a shared term")) if kind in kinds)
     return Named(tuple(out), sized, meanings)
-
