@@ -24,11 +24,12 @@ E = symengine if USE_SYMENGINE else sympy  # Symbol, Matrix, sin, cos, expand, z
 ENGINE_NAME = "symengine" if USE_SYMENGINE else "sympy"
 ENGINE_VERSION = (symengine if USE_SYMENGINE else sympy).__version__
 
-# The functions that cross between sympy and the engine under their own names, node by node (any
-# other: the engine's own conversion, of that subtree).
-_CROSSING = ("sin", "cos", "tan", "exp", "log", "Abs", "sign", "atan2", "tanh", "sinh", "cosh", "asin", "acos", "atan")
-SYMPY_FUNCTIONS = {name: getattr(sympy, name) for name in _CROSSING}
-ENGINE_FUNCTIONS = {name: getattr(symengine, name) for name in _CROSSING} if USE_SYMENGINE else {}
+# The nodes that cross between sympy and the engine node by node, by the name of their class (the
+# same in both); any other kind: the engine's own conversion, of that subtree.
+_CROSSING = ("Add", "Mul", "Pow", "sin", "cos", "tan", "exp", "log", "Abs", "sign", "atan2", "tanh", "sinh", "cosh",
+             "asin", "acos", "atan")
+SYMPY_HEADS = {name: getattr(sympy, name) for name in _CROSSING}
+ENGINE_HEADS = {name: getattr(symengine, name) for name in _CROSSING} if USE_SYMENGINE else {}
 
 
 def to_engine(expr):
@@ -40,23 +41,22 @@ def to_engine(expr):
     if not isinstance(expr, sympy.Basic) or not expr.args:
         return symengine.sympify(expr)
     try:
-        return _to_engine(expr, {})
+        return _node_by_node(expr, ENGINE_HEADS, symengine.sympify, symengine.sympify, {})
     except RecursionError:  # (nested deeper than Python's stack: the engine's conversion)
         return symengine.sympify(expr)
 
 
-def _to_engine(expr, done: dict):
+def _node_by_node(expr, heads: dict, leaf, whole, done: dict):
+    """The expression rebuilt in the other algebra, each shared subtree once (`done`): its nodes
+    by `heads` (by class name), its atoms by `leaf`, a subtree of any other kind by `whole`."""
     found = done.get(expr)
     if found is not None:
         return found
-    if not expr.args:  # symbols, numbers, constants
-        out = symengine.sympify(expr)
-    elif expr.is_Add or expr.is_Mul or expr.is_Pow or expr.func.__name__ in ENGINE_FUNCTIONS:
-        head = symengine.Add if expr.is_Add else symengine.Mul if expr.is_Mul else symengine.Pow if expr.is_Pow \
-            else ENGINE_FUNCTIONS[expr.func.__name__]
-        out = head(*[_to_engine(a, done) for a in expr.args])
+    if not expr.args:
+        out = leaf(expr)
     else:
-        out = symengine.sympify(expr)
+        head = heads.get(type(expr).__name__)
+        out = head(*[_node_by_node(a, heads, leaf, whole, done) for a in expr.args]) if head else whole(expr)
     done[expr] = out
     return out
 
@@ -83,42 +83,23 @@ class Symbols:
             return expr.xreplace({s: self.renamed[s.name] for s in expr.free_symbols if s.name in self.renamed}) \
                 if self.renamed else expr
         try:
-            return _from_engine(expr, self._symbols, {})
-        except RecursionError:  # (deeper than Python's stack: the engine's own conversion, then the symbols)
-            converted = sympy.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
-            return converted.xreplace({s: self._symbols[s.name] for s in converted.free_symbols
-                                       if s.name in self._symbols})
+            return _node_by_node(expr, SYMPY_HEADS, self._atom, self._whole, {})
+        except RecursionError:  # (deeper than Python's stack: the engine's own conversion)
+            return self._whole(expr)
+
+    def _atom(self, atom) -> sympy.Expr:
+        if atom.is_Symbol:
+            found = self._symbols.get(atom.name)
+            return found if found is not None else sympy.Symbol(atom.name)
+        return sympy.sympify(atom._sympy_())
+
+    def _whole(self, expr) -> sympy.Expr:
+        """The engine's own conversion, then our symbols put in."""
+        converted = sympy.sympify(expr._sympy_() if hasattr(expr, "_sympy_") else expr)
+        return converted.xreplace({s: self._symbols[s.name] for s in converted.free_symbols if s.name in self._symbols})
 
     def matrix_to_sympy(self, matrix, rows: int, columns: int) -> sympy.ImmutableMatrix:
         return sympy.ImmutableMatrix(rows, columns, lambda i, j: self.to_sympy(matrix[int(i), int(j)]))
-
-
-def _from_engine(expr, symbols: dict, done: dict):
-    """An engine expression built in sympy node by node, each symbol taken from `symbols` by name
-    where it is there, each shared subtree converted once (`done`): one construction, where the
-    engine's conversion followed by a substitution of the symbols builds every node twice."""
-    found = done.get(expr)
-    if found is not None:
-        return found
-    if expr.is_Symbol:
-        out = symbols.get(expr.name)
-        if out is None:
-            out = sympy.Symbol(expr.name)
-    elif not expr.args:  # numbers, constants
-        out = sympy.sympify(expr._sympy_())
-    elif expr.is_Add:
-        out = sympy.Add(*[_from_engine(a, symbols, done) for a in expr.args])
-    elif expr.is_Mul:
-        out = sympy.Mul(*[_from_engine(a, symbols, done) for a in expr.args])
-    elif expr.is_Pow:
-        out = sympy.Pow(*[_from_engine(a, symbols, done) for a in expr.args])
-    elif type(expr).__name__ in SYMPY_FUNCTIONS:
-        out = SYMPY_FUNCTIONS[type(expr).__name__](*[_from_engine(a, symbols, done) for a in expr.args])
-    else:
-        converted = sympy.sympify(expr._sympy_())
-        out = converted.xreplace({s: symbols[s.name] for s in converted.free_symbols if s.name in symbols})
-    done[expr] = out
-    return out
 
 
 def terms(expr):

@@ -28,6 +28,7 @@ from lagrangegen.algebra import E, replaced, to_engine
 from lagrangegen.derivation import Equations
 from lagrangegen.derivation.articulated import applies
 from lagrangegen.derivation.spatial import columns, tree_parents
+from lagrangegen.emit.code import articulated, factorization_operations
 from lagrangegen.emit.functions import GeneratedFunction
 from lagrangegen.emit.printers import c_code
 from lagrangegen.model.inertia import placed
@@ -324,8 +325,6 @@ def solves_by_links(made, table: LinkTable, looped: set, parents: list[int], inp
     them): by the cost model ("auto"), wherever the table applies ("always")."""
     if choice == "always":
         return True
-    from lagrangegen.emit.code import articulated, factorization_operations
-
     by_name = {routine.name: routine for routine in made}
     n = len(parents)
     columns = 2 * n + inputs
