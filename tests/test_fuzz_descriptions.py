@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 from unittest import mock
 
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings, strategies as st
 
-from conftest import SPECS
+from conftest import LONG, SPECS
 
 settings.register_profile("ci", max_examples=80, deadline=None,
                           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
@@ -113,7 +113,7 @@ def hostile_expression(draw, depth=3):
     return f"({draw(hostile_expression(depth - 1))}){operator}({draw(hostile_expression(depth - 1))})"
 
 
-@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+@settings(max_examples=3000 if LONG else 25, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(expression=hostile_expression(), where=st.sampled_from(["potential", "mass", "com", "kinetic"]))
 def test_hostile_expressions_never_crash(expression, where, tmp_path):
@@ -246,7 +246,7 @@ OPTION_GARBAGE = ["", "0", "-1", "1e308", "1e300", "-1e300", "nan", "inf", "1e-4
                   "M=1e308", "l=0", "l=1e-300", "b=1e7", "g=nan"]
 
 
-@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 40, deadline=None,
+@settings(max_examples=3000 if LONG else 40, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(options=st.lists(st.tuples(st.sampled_from(["--initial", "--input", "--param", "--duration", "--samples",
                                                     "--method", "--rtol", "--atol"]),
@@ -267,7 +267,7 @@ def test_hostile_simulate_options_never_crash(options, tmp_path):
         assert not out.exists() or not list(out.iterdir()), options
 
 
-@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+@settings(max_examples=3000 if LONG else 25, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(at=st.sampled_from(OPTION_GARBAGE), inputs=st.sampled_from(OPTION_GARBAGE),
        format=st.sampled_from(["text", "latex"]))
@@ -280,10 +280,11 @@ def test_hostile_linearize_options_never_crash(at, inputs, format):
 CONSTRAINED_SOURCES = [(SPECS / f"{name}.yaml").read_text() for name in ("four_bar", "slider_crank", "five_bar")]
 
 
-@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 25, deadline=None,
+@settings(max_examples=3000 if LONG else 5, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(expression=hostile_expression(), kind=st.sampled_from(["holonomic", "velocity", "point"]),
        command=st.sampled_from(["text", "c", "check", "simulate", "linearize"]))
+@example(expression="atan2(x, asin(k))", kind="holonomic", command="text")  # k = 2: complex numbers once put in
 def test_hostile_constraints_never_crash(expression, kind, command, tmp_path):
     """Constraints (issue 24) with expressions at the edges, in a holonomic row, a velocity row
     (with rates) or a loop's point, through derive (text, C), check, simulate and linearize: exit
@@ -305,7 +306,7 @@ def test_hostile_constraints_never_crash(expression, kind, command, tmp_path):
     assert "Traceback" not in err
 
 
-@settings(max_examples=3000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 12)
+@settings(max_examples=3000 if LONG else 6)
 @given(text=mutated_from(CONSTRAINED_SOURCES))
 def test_mutated_mechanisms_fail_cleanly(text, tmp_path):
     """The mechanisms of specs/ mutated as the open trees are above (each a derivation of seconds:

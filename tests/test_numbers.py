@@ -5,7 +5,6 @@ mpmath at 50 digits), and every constant is its correctly rounded double or a lo
 from __future__ import annotations
 
 import math
-import os
 import re
 from fractions import Fraction
 
@@ -16,8 +15,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from generated import CModel, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
+from conftest import LONG
 
-LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"  # HYPOTHESIS_PROFILE=long: many more cases
 mpmath.mp.dps = 50
 _SETTINGS = settings(max_examples=500 if LONG else 20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -149,3 +148,14 @@ def test_products_beyond_double_range_are_located(write_spec, run_cli):
     status, _, err = run_cli("derive", path)
     assert status == 2 and "beyond the range" in err and ":5:15:" in err, err
     assert math.isfinite(float(Fraction(10**300 + 1, 10**300)))  # the case below is representable
+
+
+def test_a_parameter_value_outside_a_functions_domain_is_bad_input(write_spec, run_cli):
+    """asin(k) with k = 2: the check's numbers (and a constraint's, wherever the values are put in)
+    are complex; exit 2 with what to look at, never an internal error (found by hypothesis)."""
+    closed = "constraints:\n  - {name: c, holonomic: ['atan2(x, asin(k))']}\n"
+    for extra, command in (("", "check"), (closed, "derive"), (closed, "check")):
+        path = write_spec("name: c\ncoordinates: [x, y]\nparameters: {m: 1.0, k: 2.0}\n"
+                          "bodies:\n  b: {mass: m, com: [x, asin(k)*y]}\ngravity: [0, -9.81]\n" + extra)
+        status, _, err = run_cli(command, path)
+        assert status == 2 and "is not a real number" in err and "Traceback" not in err, (command, err)

@@ -53,6 +53,10 @@ _DOUBLES: dict = {}
 def _double(number) -> float:
     if type(number).__name__ in UNDEFINED_KINDS:
         raise undefined_error(type(number).__name__)
+    if number.is_Number and number.is_real is False:  # asin(2.0), (-1.0)**0.5 with the parameters' values put in
+        raise SpecError(None, f"a constant of the equations ({str(number)[:40]}) is not a real number: a function of "
+                              "the parameters' values is outside its domain (asin or acos beyond 1, the root or log "
+                              "of a negative number); check the parameters' values")
     try:
         text = str(number) if number.is_Rational else ""
         if len(text) > HUGE_DIGITS:  # past what Python's int() takes from text
