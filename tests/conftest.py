@@ -132,15 +132,51 @@ def run_cli(monkeypatch, capsys):
     return run
 
 
+# The long sweeps (HYPOTHESIS_PROFILE=long, docs/testing.md): many more cases of the property
+# tests, and the cases of the per-case comparisons marked `sweep`, which every run leaves out
+# otherwise: the larger robots and chains, whose kind the cases kept already cover (the suite
+# stays under ten minutes on two cores).
+LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
+SWEEP = pytest.mark.sweep
+
+
+def sweep(cases, kept: set[str] | None = None, left_out: set[str] = frozenset()) -> list:
+    """A parametrized test's cases: those named in `kept` (or all but those `left_out`) in every
+    run, the others marked `sweep` (long runs only). A case's name: a path's stem, a string, a
+    tuple's first element's name."""
+    def name(case) -> str:
+        case = case[0] if isinstance(case, tuple) else case
+        return case.stem if isinstance(case, Path) else Path(str(case)).stem
+    names = {name(c) for c in cases}
+    unknown = ((kept or set()) | set(left_out)) - names
+    assert not unknown, f"no such cases: {sorted(unknown)}"
+    kept = names - set(left_out) if kept is None else kept
+    return [case if name(case) in kept else pytest.param(*(case if isinstance(case, tuple) else (case,)), marks=SWEEP)
+            for case in cases]
+
+
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: long-running (the Panda); run with -m slow or by default in CI")
+    config.addinivalue_line("markers", "sweep: a case of a long sweep, run with HYPOTHESIS_PROFILE=long only")
 
 
-def pinocchio_chains(seeds: tuple[int, int]) -> list[tuple[str, object]]:
+def pytest_collection_modifyitems(config, items):
+    if LONG:
+        return
+    left_out = [item for item in items if item.get_closest_marker("sweep")]
+    if left_out:
+        config.hook.pytest_deselected(items=left_out)
+        items[:] = [item for item in items if not item.get_closest_marker("sweep")]
+
+
+def pinocchio_chains(seeds: tuple[int, int]) -> list:
     """(name, source) of the chains compared with Pinocchio: the PUMA (standard DH), the Panda
-    (modified DH) and random chains of both conventions; a source is a spec or (seed, convention)."""
-    return [("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
-        (f"random_{convention}_{seed}", (seed, convention)) for seed in seeds for convention in ("dh", "modified_dh")]
+    (modified DH) and random chains of both conventions; a source is a spec or (seed, convention).
+    The Panda and the second seed's chains are the long sweep's (the Panda has its own tests in
+    test_chains)."""
+    return sweep([("puma560", SPECS / "puma560.yaml"), ("panda", SPECS / "panda.yaml")] + [
+        (f"random_{convention}_{seed}", (seed, convention)) for seed in seeds for convention in ("dh", "modified_dh")],
+        {"puma560", f"random_dh_{seeds[0]}", f"random_modified_dh_{seeds[0]}"})
 
 
 def generated_and_pinocchio(name: str, source, folder: Path):

@@ -17,6 +17,11 @@ from lagrangegen.emit.python import render_python
 
 _LIBRARIES = itertools.count()
 C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
+# CModel compiles without optimization: the values are the point, and gcc -O2 of a large function
+# takes 20 times as long (a general 18-joint chain's D and forward dynamics: 25 s against 1.1 s;
+# without -ffast-math both give the same doubles). test_generated_c compiles each spec's C at
+# -O2, where gcc's flow analysis adds its warnings.
+C_MODEL_OPTIMIZATION = "-O0"
 CXX_FLAGS = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
 
 
@@ -61,7 +66,7 @@ class CModel:
         # A new file name each time: the loader keeps a loaded library by path, and rewriting a
         # loaded library in place corrupts the process.
         library = folder / f"lib{equations.model.name}_{next(_LIBRARIES)}.so"
-        subprocess.run(["gcc", *C_FLAGS, "-O2", "-shared", "-fPIC", *extra_flags, str(source), "-o", str(library)],
+        subprocess.run(["gcc", *C_FLAGS, C_MODEL_OPTIMIZATION, "-shared", "-fPIC", *extra_flags, str(source), "-o", str(library)],
                        check=True, capture_output=True, text=True)
         self.lib = ctypes.CDLL(str(library))
         self.prefix = equations.model.name

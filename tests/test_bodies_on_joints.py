@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 import yaml
 
-from conftest import SPECS, code_equations_of, equations_of
+from conftest import SPECS, SWEEP, code_equations_of, equations_of
 from generated import import_python
 from lagrangegen.derivation import derive, derive_for_code
 from lagrangegen.model import build_model
@@ -99,6 +99,7 @@ def _panda_on_joints() -> str:
 
 
 @pytest.mark.slow
+@SWEEP
 def test_the_panda_as_bodies_on_joints_equals_its_chain(write_spec, tmp_path):
     as_chain = import_python(code_equations_of(SPECS / "panda.yaml"), tmp_path)
     on_joints = import_python(derive_for_code(load_spec(write_spec(_panda_on_joints(), "panda_on_joints.yaml"))),

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import SPECS, code_equations_of, equations_of
+from conftest import SPECS, SWEEP, code_equations_of, equations_of, sweep
 from generated import close, import_python
 from lagrangegen.derivation import derive
 from lagrangegen.examples import pinocchio_model, random_chain_description
@@ -149,12 +149,13 @@ def test_a_payload_on_the_last_link_and_a_chain_on_a_cart(write_spec):
 
 
 @pytest.mark.slow
+@SWEEP
 def test_panda_c_compiles_and_agrees_with_python(tmp_path):
     from generated import CModel
     from conftest import require_tool
     require_tool("gcc")
     eq = code_equations_of(SPECS / "panda.yaml")
-    c = CModel(eq, tmp_path)
+    c = CModel(eq, tmp_path, extra_flags=("-O2",))  # (warning-free also where gcc's flow analysis looks)
     py = import_python(eq, tmp_path)
     p = c.params()
     rng = np.random.default_rng(4)
@@ -184,7 +185,7 @@ def standard_form(description: str) -> str:
     return yaml.safe_dump(spec, sort_keys=False)
 
 
-@pytest.mark.parametrize("convention", ["dh", "modified_dh"])
+@pytest.mark.parametrize("convention", sweep(["dh", "modified_dh"], left_out={"modified_dh"}))
 def test_standard_inertial_parameters_give_the_same_dynamics(convention, write_spec, tmp_path):
     """A chain given by first moments and inertias about the link origins: the same D, C, G,
     inverse dynamics as given by coms and inertias about them, and Pinocchio's."""

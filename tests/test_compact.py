@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import ARMED_SATELLITE, BRANCHED_TREE, SPECS, require_tool
+from conftest import ARMED_SATELLITE, BRANCHED_TREE, SPECS, SWEEP, require_tool
 from generated import C_FLAGS, CXX_FLAGS, CModel, close, random_parameters
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit import compact
@@ -45,6 +45,7 @@ potential: [m3*g*0.01*sin(q3)]
 """
 
 LOOPED = ("D", "C", "G", "DCG", "inverse_dynamics", "forward_dynamics")
+SUBSETS = [("G",), ("inverse_dynamics",), ("forward_dynamics",), ("D",), ("C", "G"), LOOPED]  # of the looped functions
 
 
 def both(equations, folder):
@@ -88,7 +89,7 @@ def assert_same_functions(equations, straight, loops, seed: int = 1, states: int
     return compared
 
 
-@pytest.mark.parametrize("seed,convention", [(0, "dh"), (3, "modified_dh")])
+@pytest.mark.parametrize("seed,convention", [pytest.param(0, "dh", marks=SWEEP), (3, "modified_dh")])
 def test_loops_give_the_straight_line_functions_on_general_chains(seed, convention, tmp_path):
     require_tool("gcc")
     path = tmp_path / "chain.yaml"
@@ -156,8 +157,9 @@ def test_loops_agree_with_pinocchio_on_a_general_chain(tmp_path):
     assert loops.call("forward_dynamics", [q, v, a], n, p)[0] == -1
 
 
-@pytest.mark.parametrize("spec", ["puma560", "rx90"])
-@pytest.mark.parametrize("asked", [("G",), ("inverse_dynamics",), ("forward_dynamics",), ("D",), ("C", "G"), LOOPED])
+@pytest.mark.parametrize("spec, asked", [(spec, asked) for asked in SUBSETS for spec in ("puma560", "rx90")
+                                         if spec == "puma560" or asked in (("G",), LOOPED)]
+                         + [pytest.param("rx90", asked, marks=SWEEP) for asked in SUBSETS[1:-1]])
 def test_any_subset_of_looped_functions_compiles_warning_free_as_c99_and_cpp(spec, asked, tmp_path):
     """Each subset writes only the helpers it calls (an unused static function or constant is a
     warning), with numbers in the table (the PUMA) or parameters set from p (the RX-90's)."""

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from conftest import SWEEP
 from lagrangegen.derivation import derive_for_people
 from lagrangegen.derivation.constrained import constrained_accelerations
 from lagrangegen.spec import load_spec
@@ -655,9 +656,9 @@ def _both(write_spec, text, tmp_path):
 
 
 @pytest.mark.parametrize("text", [FOUR_BAR, SLIDER_CRANK, KNIFE_EDGE, DRIVEN_PIVOT, FIVE_BAR,
-                                  SPATIAL_CHAIN.format(name="chain", extra="""    constraints:
+                                  pytest.param(SPATIAL_CHAIN.format(name="chain", extra="""    constraints:
       - {name: pin, loop: {a: {body: l4, point: [0.2, 0, 0]}, b: {body: world, point: [0.3, 0.2, 0.1]}}}
-""")], ids=["four_bar", "slider_crank", "knife_edge", "driven_pivot", "five_bar", "spatial_loop"])
+"""), marks=SWEEP)], ids=["four_bar", "slider_crank", "knife_edge", "driven_pivot", "five_bar", "spatial_loop"])
 def test_the_generated_c_equals_the_python(text, write_spec, tmp_path):
     """Every constrained function of the C against the Python at random states (the Python's own
     tests compare it with independent references): the constraint functions with their time,
@@ -748,8 +749,9 @@ def _reduced_rates(equations, reduced, values):
 
 
 @pytest.mark.parametrize("text, independent", [(FOUR_BAR, ("q1",)), (SLIDER_CRANK, ("theta",)),
-                                               (FIVE_BAR, ("a1", "a2")), (KNIFE_EDGE, ("x", "theta")),
-                                               (DRIVEN_PIVOT, ("x",)), (CARTESIAN_PENDULUM, ("x",))],
+                                               pytest.param(FIVE_BAR, ("a1", "a2"), marks=SWEEP),
+                                               (KNIFE_EDGE, ("x", "theta")), (DRIVEN_PIVOT, ("x",)),
+                                               (CARTESIAN_PENDULUM, ("x",))],
                          ids=["four_bar", "slider_crank", "five_bar", "knife_edge", "driven_pivot", "cartesian"])
 def test_the_reduced_equations_move_as_the_multiplier_equations(text, independent, write_spec, tmp_path):
     """q'' of the reduced equations (in the independent coordinates the tool chose, the earliest

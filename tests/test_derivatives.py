@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
+from conftest import generated_and_pinocchio, pinocchio_chains, sweep, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
 
 pin = pytest.importorskip("pinocchio")
@@ -58,7 +58,7 @@ def test_derivatives_equal_pinocchios(name, source, tmp_path):
     assert A.shape == (3, 2 * n, 2 * n) and np.allclose(A[1], python.linearize(batch[1], batch[1], batch[1])[0])
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sweep(ALL_SPECS, left_out={"panda", "rx90"}), ids=lambda p: p.stem)
 def test_linearize_is_the_derivative_of_the_forward_dynamics(path, tmp_path):
     equations = code_equations_of(path)
     python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)

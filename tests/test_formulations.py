@@ -5,11 +5,10 @@ arms in test_chains, and in the random systems of test_fuzz_systems."""
 
 from __future__ import annotations
 
-import os
 
 import pytest
 
-from conftest import SPECS, EXPANDABLE_SPECS, equations_of
+from conftest import LONG, SPECS, EXPANDABLE_SPECS, equations_of
 from lagrangegen.algebra import E, to_engine
 from lagrangegen.derivation import derive, derive_for_code
 from lagrangegen.model import build_model
@@ -134,7 +133,7 @@ def test_a_number_times_a_sum_is_multiplied_out_where_that_saves_an_operation():
     assert numbers_distributed(2 * (a + b)) == 2 * (a + b)  # would cost one more
 
 
-@pytest.mark.parametrize("seed", [6, 7] if os.environ.get("HYPOTHESIS_PROFILE") == "long" else [6])
+@pytest.mark.parametrize("seed", [6, 7] if LONG else [6])
 def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed, tmp_path):
     """A random arm as a standard-DH chain, a modified-DH chain, bodies on joints and a URDF:
     the same D, C, G at random states (against Pinocchio's model of the DH table too), and code
@@ -146,11 +145,14 @@ def test_the_same_arm_in_four_forms_gives_the_same_equations_and_code_cost(seed,
     from generated import import_python
     from lagrangegen.emit.code import CodeNames, routines
     from lagrangegen.examples import pinocchio_model, same_arm_four_ways
+    from lagrangegen.spec.schema import Name
     costs, modules = {}, {}
+    compared = ("D", "C", "G", "DCG", "forward_dynamics", "inverse_dynamics")  # (only these derived)
     for form, (name, text) in same_arm_four_ways(seed).items():
         path = tmp_path / name
         path.write_text(text)
-        equations = derive_for_code(load_spec(path, right_angles=form == "urdf"))
+        equations = derive_for_code(load_spec(path, right_angles=form == "urdf"),
+                                    functions=tuple(Name(f, None) for f in compared))
         costs[form] = {r.name: sum(r.operation_counts()) for r in routines(equations, CodeNames(equations))}
         (tmp_path / form).mkdir()
         modules[form] = import_python(equations, tmp_path / form)

@@ -10,7 +10,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import ARMED_SATELLITE, SPECS
+from conftest import ARMED_SATELLITE, SPECS, sweep
 from generated import CModel, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.examples import robots_folder
@@ -54,7 +54,7 @@ def _states(model, rng, count=3):
         yield q, rng.normal(size=model.nv), rng.normal(size=model.nv)
 
 
-@pytest.mark.parametrize("key", list(ROBOTS))
+@pytest.mark.parametrize("key", sweep(list(ROBOTS), left_out={"talos"}))
 def test_the_floating_robots_agree_with_pinocchio(key, derived):
     path, equations, module = derived(key)
     model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())

@@ -9,14 +9,13 @@ More cases: HYPOTHESIS_PROFILE=long python -m pytest tests/test_fuzz_systems.py
 
 from __future__ import annotations
 
-import os
 
 import numpy as np
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 import test_fuzz_descriptions  # noqa: F401  (registers and loads the hypothesis profiles)
-from conftest import require_tool
+from conftest import LONG, require_tool
 from generated import CModel, close, import_python
 from lagrangegen.check import check
 from lagrangegen.derivation import derive
@@ -118,7 +117,7 @@ def chain_system(draw):
             + "\n".join(rows) + "\n")
 
 
-@settings(max_examples=1000 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 30)
+@settings(max_examples=1000 if LONG else 15)
 @given(text=st.one_of(planar_system(), spatial_system(), chain_system()))
 def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_path):
     require_tool("gcc")
@@ -150,7 +149,7 @@ def test_random_systems_have_every_property_and_agree_in_python_and_c(text, tmp_
     assert status == 0 and close(qdd, py.forward_dynamics(q, qd, u), 1e-9)
 
 
-@settings(max_examples=50 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 4, deadline=None)
+@settings(max_examples=50 if LONG else 4, deadline=None)
 @given(text=st.one_of(planar_system(), spatial_system(), chain_system()))
 def test_latex_of_random_systems_compiles(text, tmp_path):
     from lagrangegen.emit.latex import render_latex

@@ -5,12 +5,11 @@ opt-in (HYPOTHESIS_PROFILE=long, as the other long sweeps)."""
 
 from __future__ import annotations
 
-import os
 
 import numpy as np
 import pytest
 
-from conftest import BRANCHED_TREE, require_tool
+from conftest import LONG, BRANCHED_TREE, require_tool
 from generated import CModel, close, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.code import CodeNames, articulated, routines
@@ -20,7 +19,6 @@ from lagrangegen.spec import load_spec
 from lagrangegen.spec.schema import Name
 
 pin = pytest.importorskip("pinocchio")
-LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
 
 
 def general_chain(tmp_path, seed: int, joints: int):
@@ -123,11 +121,12 @@ def test_a_tree_without_a_chains_structure_gets_the_same_accelerations(tmp_path,
 
 
 def test_generated_c_takes_the_articulated_body_algorithm_where_it_is_cheaper(tmp_path):
-    """On a general 24-joint chain the C's forward dynamics counts fewer operations by the
-    recursion than by D and its factorization: it is taken, compiles warning-free, returns
-    Pinocchio's aba (and the factorized Python's), and -1 where the state is not finite."""
+    """On a general 18-joint chain (the crossover is near 14) the C's forward dynamics counts
+    fewer operations by the recursion than by D and its factorization: it is taken, compiles
+    warning-free, returns Pinocchio's aba (and the factorized Python's), and -1 where the state
+    is not finite."""
     require_tool("gcc")
-    joints = 24
+    joints = 18
     path = general_chain(tmp_path, 6, joints)
     equations = derive_for_code(load_spec(path), functions=(Name("forward_dynamics", None), Name("D", None)))
     made = routines(equations, CodeNames(equations))

@@ -8,16 +8,17 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import EXPANDABLE_SPECS, SPECS, code_equations_of, equations_of, require_tool
+from conftest import EXPANDABLE_SPECS, SPECS, code_equations_of, equations_of, require_tool, sweep
 from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
 
 
 @pytest.mark.parametrize("path", [*EXPANDABLE_SPECS, SPECS / "rx90.yaml"], ids=lambda p: p.stem)
 def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
-    """The C that `derive --format c` writes (the Panda's: test_chains)."""
+    """The C that `derive --format c` writes (the Panda's: test_chains), at -O2 as C99 (where
+    gcc's flow analysis warns too) and as C++."""
     require_tool("gcc"), require_tool("g++")
     header, source = write_c(code_equations_of(path), tmp_path)
-    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
+    for command in (["gcc", *C_FLAGS, "-O2"], ["g++", *CXX_FLAGS]):
         result = subprocess.run([*command, "-c", str(source), "-o", str(tmp_path / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0, result.stderr
@@ -108,7 +109,7 @@ def test_every_function_prints_to_the_same_value_in_python_and_c(write_spec, tmp
         assert close(py.G([state]), [expected(state)]) and close(batched, [expected(state)])
 
 
-@pytest.mark.parametrize("path", [SPECS / "puma560.yaml", SPECS / "delta.yaml"], ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sweep([SPECS / "puma560.yaml", SPECS / "delta.yaml"], left_out={"delta"}), ids=lambda p: p.stem)
 def test_functions_written_in_parts_agree_with_whole_ones(path, tmp_path, monkeypatch):
     """A long function is written as parts passing values in an array (emit.c.STATEMENTS_PER_PART):
     with parts of 20 statements, every function compiles warning-free and gives what the whole

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ALL_SPECS, ARMED_SATELLITE, CONSTRAINED_SPECS, FREE_FLYER_SPECS, SPECS, equations_of, require_tool
+from conftest import (ALL_SPECS, ARMED_SATELLITE, CONSTRAINED_SPECS, FREE_FLYER_SPECS, SPECS, equations_of, require_tool,
+                      sweep)
 from lagrangegen.derivation import derive_for_people
 from lagrangegen.emit.escape import latex_text
 from lagrangegen.emit.latex import _dotted, _lines, _Printer, LINE_WIDTH, _visible_width, render_latex
@@ -94,7 +95,10 @@ def _systems():
         ("cartesian_pendulum", textwrap.dedent(CARTESIAN_PENDULUM))]
 
 
-@pytest.mark.parametrize("name, source", _systems(), ids=lambda x: x if isinstance(x, str) and "\n" not in x else "")
+# (the robots and the five-bar, a pdflatex run of 6-15 s each, in the long sweep; the cases kept
+# have the same kinds of blocks: matrices, named quantities, multipliers, a free-flyer's v)
+@pytest.mark.parametrize("name, source", sweep(_systems(), left_out={"puma560", "delta", "panda", "rx90", "five_bar"}),
+                         ids=lambda x: x if isinstance(x, str) and "\n" not in x else "")
 def test_latex_compiles_standalone_and_as_fragment_and_fits_the_page(name, source, tmp_path):
     """pdflatex's log has no overfull line: every entry fits the text width of an article."""
     path = source if isinstance(source, Path) else tmp_path / f"{name}.yaml"
@@ -209,7 +213,8 @@ def test_description_text_cannot_inject_latex():
 LECTURE_SPECS = ["spring_mass", "belt_drive_rigid", "belt_drive_flexible", "single_link_gearbox", "two_link_planar"]
 
 
-@pytest.mark.parametrize("name", LECTURE_SPECS + ["cart_pole", "double_pendulum", "spherical_pendulum", "quadrotor"])
+@pytest.mark.parametrize("name", sweep(LECTURE_SPECS + ["cart_pole", "double_pendulum", "spherical_pendulum", "quadrotor"],
+                                       left_out={"quadrotor"}))
 def test_the_derivation_step_by_step_is_lagranges_and_fits_the_page(name, tmp_path):
     """--steps derives T, V, R, L and each Euler-Lagrange equation from the bodies, the long way:
     its equations must be D q'' + C q' + G + F = B u, and its LaTeX must fit the page."""

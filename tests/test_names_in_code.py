@@ -6,7 +6,6 @@ Names of the files themselves (NAME.py, NAME.h) that would shadow a module or a 
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 
@@ -14,7 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from conftest import SPECS, code_equations_of, require_tool
+from conftest import LONG, SPECS, code_equations_of, require_tool
 from generated import C_FLAGS, CModel, close, import_python, reference_functions
 from lagrangegen import reserved
 from lagrangegen.derivation import derive_for_code
@@ -23,7 +22,6 @@ from lagrangegen.emit.python import render_python
 from lagrangegen.spec import load_spec
 from lagrangegen.spec.names import name_problem
 
-LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"  # HYPOTHESIS_PROFILE=long: many more cases
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 
@@ -66,7 +64,7 @@ def _compare_generated(equations, tmp_path) -> None:
     assert close(D, reference["D"](q)) and close(G, np.ravel(reference["G"](q)))
     qdd = module.forward_dynamics(q, qd, u)
     assert close(module.inverse_dynamics(q, qd, qdd), np.ravel(reference["B"](q) @ u), 1e-8)
-    compiled = CModel(equations, tmp_path, extra_flags=("-O0",))  # (gcc -O2 of 2,500 parameters: a minute)
+    compiled = CModel(equations, tmp_path)
     params = compiled.params()
     assert close(compiled.call("D", [q], n * n, params)[1].reshape(n, n), reference["D"](q))
     assert close(compiled.call("G", [q], n, params)[1], np.ravel(reference["G"](q)))

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import generated_and_pinocchio, pinocchio_chains, ALL_SPECS, SPECS, code_equations_of
+from conftest import generated_and_pinocchio, pinocchio_chains, sweep, ALL_SPECS, SPECS, code_equations_of
 from generated import CModel, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.derivation.regressor import STANDARD, base_parameters
@@ -79,7 +79,7 @@ def test_regressor_of_urdf_robots_equals_pinocchios(tmp_path):
         assert np.allclose(python.regressor(q, qd, qdd)[:, columns], Y, rtol=1e-9, atol=1e-9)
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sweep(ALL_SPECS, left_out={"panda", "rx90"}), ids=lambda p: p.stem)
 def test_regressor_and_base_regressor_give_inverse_dynamics_for_every_spec(path, tmp_path):
     equations = code_equations_of(path)
     python, c = import_python(equations, tmp_path), CModel(equations, tmp_path)

@@ -9,7 +9,7 @@ import io
 import numpy as np
 import pytest
 
-from conftest import ALL_SPECS, SPECS
+from conftest import ALL_SPECS, SPECS, sweep
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
 
@@ -86,7 +86,7 @@ def test_the_csv_names_its_columns_and_keeps_full_precision(run_cli, tmp_path):
     assert all(float(repr(float(x))) == float(x) for x in rows[5][1:])
 
 
-@pytest.mark.parametrize("path", ALL_SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sweep(ALL_SPECS, left_out={"panda", "puma560"}), ids=lambda p: p.stem)
 def test_every_spec_simulates_with_a_plot_and_an_animation(path, run_cli, tmp_path):
     missing = [p.name.text for p in load_spec(path).parameters if p.default is None]  # (arm3_symbolic's)
     values = ["--param", ", ".join(f"{name}=1" for name in missing)] if missing else []

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import SPECS, require_tool
+from conftest import SPECS, require_tool, sweep
 from generated import import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.casadi import render_casadi
@@ -221,7 +221,7 @@ def numbers_by_function(equations, text: str, all_states: list[dict], module) ->
     assert next(values, None) is None
 
 
-@pytest.mark.parametrize("name", list(SYSTEMS))
+@pytest.mark.parametrize("name", sweep(list(SYSTEMS), left_out={"ur5"}))
 def test_cpp_agrees_with_python(name, folder):
     equations = equations_named(name, str(folder))
     files = render_cpp(equations)

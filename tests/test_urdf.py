@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
+from conftest import LONG, sweep
 from generated import CModel, import_python
 from lagrangegen.check import check
 from lagrangegen.derivation import derive_for_code, derive_for_people
@@ -39,7 +40,8 @@ ROBOTS = ["ur_description/urdf/ur5_robot.urdf", "ur_description/urdf/ur3_robot.u
           "allegro_hand_description/urdf/allegro_right_hand.urdf", "baxter_description/urdf/baxter.urdf"]  # trees
 
 
-@pytest.mark.parametrize("robot", ROBOTS, ids=lambda r: os.path.basename(r))
+@pytest.mark.parametrize("robot", sweep(ROBOTS, left_out={"ur3_robot", "xarm7", "z1", "baxter"}),
+                         ids=lambda r: os.path.basename(r))
 def test_urdf_robot_against_pinocchio(robot, tmp_path):
     path = os.path.join(_robots_folder(), robot)
     compare_with_pinocchio(path, pin.buildModelFromUrdf(path, mimic=True),
@@ -302,7 +304,7 @@ def random_tree(draw) -> str:
     return "\n".join(lines + ["</robot>"]) + "\n"
 
 
-@settings(max_examples=500 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 6, deadline=None,
+@settings(max_examples=500 if LONG else 3, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(text=random_tree())
 def test_random_urdf_trees_against_pinocchio(text, tmp_path_factory):
