@@ -134,8 +134,8 @@ def run_cli(monkeypatch, capsys):
 
 # The long sweeps (HYPOTHESIS_PROFILE=long, docs/testing.md): many more cases of the property
 # tests, and the cases of the per-case comparisons marked `sweep`, which every run leaves out
-# otherwise: the larger robots and chains, whose kind the cases kept already cover (the suite
-# stays under ten minutes on two cores).
+# otherwise: the larger robots and chains, whose kind the cases kept already cover (the suite's
+# budget is ten minutes on two cores).
 LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
 SWEEP = pytest.mark.sweep
 

@@ -171,10 +171,11 @@ def test_any_subset_of_looped_functions_compiles_warning_free_as_c99_and_cpp(spe
 
 
 def assert_compiles_warning_free(files: dict, name: str, folder):
-    """The C files written to `folder` compile without a diagnostic as C99 and as C++."""
+    """The C files written to `folder` compile without a diagnostic as C99 at -O2 (where gcc's
+    flow analysis warns too) and as C++."""
     for file, text in files.items():
         (folder / file).write_text(text)
-    for command in (["gcc", *C_FLAGS], ["g++", *CXX_FLAGS]):
+    for command in (["gcc", *C_FLAGS, "-O2"], ["g++", *CXX_FLAGS]):
         result = subprocess.run([*command, "-c", str(folder / f"{name}.c"), "-o", str(folder / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and result.stderr == "", result.stderr
