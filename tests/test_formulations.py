@@ -5,7 +5,6 @@ arms in test_chains, and in the random systems of test_fuzz_systems."""
 
 from __future__ import annotations
 
-
 import pytest
 
 from conftest import LONG, SPECS, EXPANDABLE_SPECS, equations_of

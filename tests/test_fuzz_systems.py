@@ -9,7 +9,6 @@ More cases: HYPOTHESIS_PROFILE=long python -m pytest tests/test_fuzz_systems.py
 
 from __future__ import annotations
 
-
 import numpy as np
 import sympy as sp
 from hypothesis import given, settings, strategies as st

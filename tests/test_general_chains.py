@@ -5,7 +5,6 @@ opt-in (HYPOTHESIS_PROFILE=long, as the other long sweeps)."""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 

@@ -12,10 +12,10 @@ import mpmath
 import numpy as np
 from hypothesis import HealthCheck, given, settings, strategies as st
 
+from conftest import LONG
 from generated import CModel, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
-from conftest import LONG
 
 mpmath.mp.dps = 50
 _SETTINGS = settings(max_examples=500 if LONG else 20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
