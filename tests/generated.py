@@ -19,9 +19,10 @@ _LIBRARIES = itertools.count()
 C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
 # CModel compiles without optimization: the values are the point, and gcc -O2 of a large function
 # takes 20 times as long (a general 18-joint chain's D and forward dynamics: 25 s against 1.1 s;
-# without -ffast-math both give the same doubles). test_generated_c compiles each spec's C at
-# -O2, where gcc's flow analysis adds its warnings.
+# without -ffast-math both give the same doubles). The warning checks compile with C_WARNING_FLAGS:
+# at -O2, where gcc's flow analysis adds its warnings.
 C_MODEL_OPTIMIZATION = "-O0"
+C_WARNING_FLAGS = [*C_FLAGS, "-O2"]
 CXX_FLAGS = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
 
 

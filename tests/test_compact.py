@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import ARMED_SATELLITE, BRANCHED_TREE, SPECS, SWEEP, require_tool
-from generated import C_FLAGS, CXX_FLAGS, CModel, close, random_parameters
+from generated import C_WARNING_FLAGS, CXX_FLAGS, CModel, close, random_parameters
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit import compact
 from lagrangegen.emit.c import render_c
@@ -175,7 +175,7 @@ def assert_compiles_warning_free(files: dict, name: str, folder):
     flow analysis warns too) and as C++."""
     for file, text in files.items():
         (folder / file).write_text(text)
-    for command in (["gcc", *C_FLAGS, "-O2"], ["g++", *CXX_FLAGS]):
+    for command in (["gcc", *C_WARNING_FLAGS], ["g++", *CXX_FLAGS]):
         result = subprocess.run([*command, "-c", str(folder / f"{name}.c"), "-o", str(folder / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and result.stderr == "", result.stderr

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import EXPANDABLE_SPECS, SPECS, code_equations_of, equations_of, require_tool, sweep
-from generated import C_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
+from generated import C_FLAGS, C_WARNING_FLAGS, CXX_FLAGS, CModel, close, import_python, random_parameters, write_c
 
 
 @pytest.mark.parametrize("path", [*EXPANDABLE_SPECS, SPECS / "rx90.yaml"], ids=lambda p: p.stem)
@@ -18,7 +18,7 @@ def test_c_compiles_warning_free_as_c99_and_cpp(path, tmp_path):
     gcc's flow analysis warns too) and as C++."""
     require_tool("gcc"), require_tool("g++")
     header, source = write_c(code_equations_of(path), tmp_path)
-    for command in (["gcc", *C_FLAGS, "-O2"], ["g++", *CXX_FLAGS]):
+    for command in (["gcc", *C_WARNING_FLAGS], ["g++", *CXX_FLAGS]):
         result = subprocess.run([*command, "-c", str(source), "-o", str(tmp_path / "x.o")],
                                 capture_output=True, text=True)
         assert result.returncode == 0, result.stderr
