@@ -1004,7 +1004,9 @@ class _Reader:
         if "world" in on_joints:
             raise SpecError(on_joints["world"].name.where, "a body on a joint cannot be named 'world': that is its "
                                                            "parent's name for the world")
-        reaches_world: set[str] = set()  # (each body walked once: a chain 1,000 deep took 5 s)
+        # bodies whose walk to the root (the world or a chain link) met no cycle: each walked once
+        # (a chain 1,000 deep took 5 s)
+        acyclic: set[str] = set()
         for body in on_joints.values():
             parent = body.parent.text
             if parent != "world" and parent not in links and parent not in on_joints:
@@ -1015,13 +1017,13 @@ class _Reader:
                 raise SpecError(coordinate.where, f"body {body.name.text!r}: the joint's coordinate {coordinate.text!r} "
                                                   "is not among the coordinates (or definitions)")
             seen, on_path = [body.name.text], {body.name.text}
-            while parent in on_joints and parent not in reaches_world:
+            while parent in on_joints and parent not in acyclic:
                 if parent in on_path:
                     raise SpecError(body.parent.where, f"bodies on joints form a cycle: {' -> '.join(seen + [parent])}")
                 seen.append(parent)
                 on_path.add(parent)
                 parent = on_joints[parent].parent.text
-            reaches_world.update(seen)
+            acyclic.update(seen)
 
     def listed(self, top: dict[str, yaml.Node], key: str, read) -> tuple:
         if key not in top:
