@@ -17,6 +17,7 @@ import sympy as sp
 
 from lagrangegen.derivation import Equations
 from lagrangegen.errors import SpecError
+from lagrangegen.operations import count_ops
 from lagrangegen.simulate import Names, assignments, parsed
 
 TIDY_UP_TO_OPERATIONS = 400
@@ -66,7 +67,7 @@ def linearized(equations: Equations, at: str, inputs: str = "") -> Linearization
     B = sp.Matrix.vstack(sp.zeros(n, len(u)), inputs_part)
     # lowest terms where that is quick (a point of simple angles: 0, pi/2, pi); at a generic point
     # the entries are left as solved (sin(3/10) is no number cancel can reduce by)
-    tidy = lambda e: sp.factor(sp.cancel(e)) if sp.count_ops(e) <= TIDY_UP_TO_OPERATIONS else e
+    tidy = lambda e: sp.factor(sp.cancel(e)) if count_ops(e) <= TIDY_UP_TO_OPERATIONS else e
     drift = sp.Matrix.vstack(qd.xreplace(point), acceleration)
     return Linearization(A.applyfunc(tidy), B.applyfunc(tidy), point, drift.applyfunc(tidy), tuple(model.coordinates))
 

@@ -11,6 +11,7 @@ and so on, term by term.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import defaultdict
 
@@ -18,6 +19,7 @@ import sympy as sp
 
 from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, powers, terms, to_engine
 from lagrangegen.errors import TooLarge
+from lagrangegen.operations import count_ops
 
 # The most terms one expansion may produce (before cancellation). The largest example, the
 # Panda's D, has entries of about 10,000; a hostile description (a long sum to the 64th power)
@@ -289,16 +291,20 @@ def most_readable(candidates) -> sp.Expr:
     """The candidate that reads best: fewest operations (an overall sign is free), then, among
     those tied only (printing is slow), fewer sums that open with a minus, fewer minus signs, the
     shorter text."""
-    candidates = list(candidates)
+    candidates = list(dict.fromkeys(candidates))  # a rewriting that found nothing gives the same sum
     counts = [_operations(c) for c in candidates]
     fewest = [c for c, n in zip(candidates, counts) if n == min(counts)]
     return fewest[0] if len(fewest) == 1 else min(fewest, key=_text_cost)
 
 
+# Both costs are asked again of the sum kept by each rewriting of a loop (shorter_pythagoras, the
+# double angles), and printing or counting a sum of 60 terms takes milliseconds.
+@functools.lru_cache(maxsize=4096)
 def _text_cost(expr: sp.Expr) -> tuple[int, int, int]:
     text = str(expr)
     return text.count("(-"), text.count("-"), len(text)
 
 
+@functools.lru_cache(maxsize=4096)
 def _operations(expr: sp.Expr) -> int:
-    return sp.count_ops(-expr if expr.could_extract_minus_sign() else expr)
+    return count_ops(-expr if expr.could_extract_minus_sign() else expr)

@@ -25,6 +25,7 @@ import sympy as sp
 
 from lagrangegen.derivation.equations import Equations
 from lagrangegen.model.constraints import constraint_matrices
+from lagrangegen.operations import count_ops
 from lagrangegen.trig import recombine_angle_sums, shorter_pythagoras
 
 TRIGSIMP_UP_TO_OPERATIONS = 40  # trigsimp's time grows fast with the size (a second at 100 operations)
@@ -57,7 +58,7 @@ def tidy(e: sp.Expr) -> sp.Expr:
     common factors drawn out (factor's polynomial factoring takes seconds an entry on the five-bar)."""
     top, bottom = sp.fraction(sp.cancel(e))
     e = sp.cancel(shorter_pythagoras(recombine_angle_sums(top)) / shorter_pythagoras(recombine_angle_sums(bottom)))
-    if sp.count_ops(e) <= TRIGSIMP_UP_TO_OPERATIONS:
+    if count_ops(e) <= TRIGSIMP_UP_TO_OPERATIONS:
         return sp.factor(sp.trigsimp(e))
     return sp.factor_terms(e)
 

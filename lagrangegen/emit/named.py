@@ -18,6 +18,7 @@ import sympy as sp
 from lagrangegen.algebra import cse, needed_intermediates, replaced
 from lagrangegen.derivation import Equations
 from lagrangegen.derivation.spatial import MEANINGS
+from lagrangegen.operations import count_ops
 
 # A shared term used once with at most this many operations is written where it is used.
 INLINE_UP_TO_OPERATIONS = 6
@@ -46,7 +47,7 @@ def named(equations: Equations) -> Named:
     entries = [e for matrix in matrices.values() for e in matrix]
     labels = dict(engine.labels)
     if engine.intermediates:
-        small = lambda symbol, value: symbol not in labels and sp.count_ops(value) <= INLINE_UP_TO_OPERATIONS
+        small = lambda symbol, value: symbol not in labels and count_ops(value) <= INLINE_UP_TO_OPERATIONS
         kept, inline = needed_intermediates(entries, engine.intermediates, small)
         entries = [replaced(e, inline) for e in entries]
     else:

@@ -15,6 +15,7 @@ from lagrangegen.emit.named import Quantity, named
 from lagrangegen.emit.readable import DIGITS, decimals, readable
 from lagrangegen.derivation.reduced import ReducedEquations, reduced_equations
 from lagrangegen.model.constraints import constraint_matrices
+from lagrangegen.operations import count_ops
 from lagrangegen.progress import no_progress
 
 
@@ -77,7 +78,7 @@ def _written_out(equations: Equations) -> dict | None:
     if equations.model.free_flyer is None or len(equations.engine.intermediates) > WRITTEN_OUT_QUANTITIES:
         return None
     matrices = {"D": equations.D, "C": equations.C, "G": equations.G, "F": equations.F, "B": equations.B}
-    longest = max((sp.count_ops(e) for M in matrices.values() for e in M), default=0)
+    longest = max((count_ops(e) for M in matrices.values() for e in M), default=0)
     return matrices if longest <= WRITTEN_OUT_OPERATIONS else None
 
 
