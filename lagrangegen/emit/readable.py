@@ -9,7 +9,7 @@ import mpmath
 import sympy as sp
 from sympy.core.mul import _keep_coeff  # c (a + b) kept so: sympy's own Mul would distribute c
 
-from lagrangegen.algebra import to_engine
+from lagrangegen.algebra import USE_SYMENGINE, Symbols, to_engine
 from lagrangegen.trig import (expanded_size, most_readable, products_rewritten, recombine_angle_sums,
                               shorter_pythagoras, squares_rewritten)
 
@@ -65,7 +65,7 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
         if not (recombined.is_Add and len(recombined.args) > MAX_TERMS):
             return readable(recombined, masses, velocities)
         return most_readable((expr, recombined))
-    expr = sp.expand(expr)
+    expr = _expanded(expr)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
     expr = _shorter_double_angles(shorter_pythagoras(recombine_angle_sums(expr, expanded=True)))
@@ -77,6 +77,21 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
     candidates.append(-_grouped(-expr, factors))  # -a (b + c) rather than a (-b - c)
     candidates.append(drawn_out(expr))
     return most_readable(candidates)
+
+
+def _expanded(expr: sp.Expr) -> sp.Expr:
+    """sp.expand(expr), by the engine where the expression holds only what both expand alike
+    (sums, products, whole powers, sin and cos of symbols and numbers): sympy's expand of the
+    PUMA's Coriolis entries was a fifth of its text's time."""
+    symbols = expr.free_symbols
+    if USE_SYMENGINE and len({s.name for s in symbols}) == len(symbols) and all(  # (the engine knows names only)
+            type(node) in _EXPANDED_ALIKE or node.is_Pow and node.exp.is_Integer for node in sp.preorder_traversal(expr)):
+        return Symbols(symbols).to_sympy(to_engine(expr).expand())
+    return sp.expand(expr)
+
+
+_EXPANDED_ALIKE = {sp.Add, sp.Mul, sp.sin, sp.cos, sp.Symbol, sp.Integer, sp.Rational, sp.Float, sp.core.numbers.One,
+                   sp.core.numbers.NegativeOne, sp.core.numbers.Zero, sp.core.numbers.Half}
 
 
 def _collected(expr: sp.Expr, symbols: list) -> dict:
