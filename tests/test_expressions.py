@@ -101,3 +101,18 @@ def test_refuses_overlong_and_overdeep_expressions():
         parse("sin(" * (MAX_DEPTH + 5) + "x" + ")" * (MAX_DEPTH + 5))
     with pytest.raises(SpecError):
         parse("(" * 300 + "x" + ")" * 300)  # Python's own parser limit, still a SpecError
+
+
+def test_a_long_sum_is_its_terms_added_and_as_deep_as_it_is_long():
+    """A sum nested nearly MAX_DEPTH deep is one sum (built at once, not two at a time), equal to
+    its terms added in turn; past MAX_DEPTH it is refused where the sum begins, as any nesting is."""
+    terms = [x, q1 * m, sp.Rational(1, 3), y**2, -x, 2 * sp.sin(q2)]
+    texts = ["x", "q1*m", "1/3", "y**2", "(-x)", "2*sin(q2)"]
+    expected, text = terms[0], texts[0]
+    for k in range(1, MAX_DEPTH - 2):  # (sin(q2) in 2*sin(q2): two levels more)
+        term, written = terms[k % len(terms)], texts[k % len(texts)]
+        expected, text = (expected - term, f"{text} - {written}") if k % 3 else (expected + term, f"{text} + {written}")
+    assert parse(text) == expected
+    with pytest.raises(SpecError, match=f"nested more than {MAX_DEPTH} levels") as error:
+        parse(text + " + x" * 5)
+    assert error.value.where.column == 10

@@ -33,8 +33,7 @@ FUNCTIONS: dict[str, Callable[..., sp.Expr]] = {
 }
 assert set(FUNCTIONS) == set(FUNCTION_ARITY)
 
-_BINARY = {ast.Add: sp.Add, ast.Sub: lambda a, b: a - b, ast.Mult: sp.Mul,
-           ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}
+_BINARY = {ast.Mult: sp.Mul, ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}  # (+ and -: _Builder.sum)
 
 # Friendly names for what is not allowed, so the message says what the user wrote.
 _CONSTRUCTS = {
@@ -117,6 +116,8 @@ class _Builder:
         raise self.fail(node, f"{construct} not allowed in expressions")
 
     def binary(self, node: ast.BinOp, depth: int) -> sp.Expr:
+        if isinstance(node.op, (ast.Add, ast.Sub)):
+            return self.sum(node, depth)
         combine = _BINARY.get(type(node.op))
         if combine is None:
             raise self.fail(node, f"operator {_OPERATORS.get(type(node.op), type(node.op).__name__)} is not allowed")
@@ -127,6 +128,24 @@ class _Builder:
         if isinstance(node.op, ast.Div) and right == 0:
             raise self.fail(node, "division by zero")
         result = combine(left, right)
+        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise self.fail(node, "this expression is undefined (division by zero?)")
+        return self.within_limits(result, node)
+
+    def sum(self, node: ast.BinOp, depth: int) -> sp.Expr:
+        """a + b - c + ...: one sum of all terms. Added two at a time, each partial sum sorted its
+        terms again: a sum of 80 names took 0.3 s. (The operators nest to the left, each a
+        level deeper, as they are counted for MAX_DEPTH.)"""
+        chain = [node]  # the additions, outermost first
+        while isinstance(chain[-1].left, ast.BinOp) and isinstance(chain[-1].left.op, (ast.Add, ast.Sub)):
+            if depth + len(chain) > MAX_DEPTH:
+                raise self.fail(chain[-1].left, f"expression is nested more than {MAX_DEPTH} levels deep")
+            chain.append(chain[-1].left)
+        terms = [self.build(chain[-1].left, depth + len(chain))]
+        for level in range(len(chain) - 1, -1, -1):
+            term = self.build(chain[level].right, depth + level + 1)
+            terms.append(-term if isinstance(chain[level].op, ast.Sub) else term)
+        result = sp.Add(*terms)
         if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
             raise self.fail(node, "this expression is undefined (division by zero?)")
         return self.within_limits(result, node)
