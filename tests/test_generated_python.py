@@ -20,10 +20,12 @@ def test_generated_python_matches_symbolic_result(path, tmp_path):
     module = import_python(code_equations_of(path), tmp_path)
     rng = np.random.default_rng(42)
     n, m = len(eq.model.coordinates), len(eq.model.inputs)
-    for trial in range(10):
-        values = random_parameters(eq, rng)
-        params = {s.name: v for s, v in values.items()}
-        reference = reference_functions(eq, values)
+    # three draws of the parameters, four states each (each draw lambdifies the reference anew)
+    for trial in range(12):
+        if trial % 4 == 0:
+            values = random_parameters(eq, rng)
+            params = {s.name: v for s, v in values.items()}
+            reference = reference_functions(eq, values)
         q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, n))
         u = rng.uniform(-1, 1, m)
         D = np.asarray(reference["D"](q), dtype=float)
