@@ -82,7 +82,8 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
 def _expanded(expr: sp.Expr) -> sp.Expr:
     """sp.expand(expr), by the engine where the expression holds only what both expand alike
     (sums, products, whole powers, sin and cos of symbols and numbers): sympy's expand of the
-    PUMA's Coriolis entries was a fifth of its text's time."""
+    PUMA's Coriolis entries was a fifth of its text's time. The same sum, but for the last bit
+    of a decimal coefficient, which the engine may add up in another order."""
     symbols = expr.free_symbols
     if USE_SYMENGINE and len({s.name for s in symbols}) == len(symbols) and all(  # (the engine knows names only)
             type(node) in _EXPANDED_ALIKE or node.is_Pow and node.exp.is_Integer for node in sp.preorder_traversal(expr)):
