@@ -19,6 +19,7 @@ _NUMBERS = [sp.Integer(2), sp.Integer(-1), sp.Integer(-3), sp.Rational(1, 2), sp
             sp.Float(-2.5), sp.pi, sp.E, sp.I, sp.Integer(0)]
 _COEFFICIENTS = [sp.Integer(2), sp.Integer(-2), sp.Integer(-1), sp.Rational(1, 2), sp.Rational(-3, 2), sp.Float(1.5)]
 _EXPONENTS = [2, 3, -1, -2, sp.Rational(1, 2), sp.Rational(-1, 2), sp.Float(0.5), y]
+_FUNCTIONS = [sp.sin, sp.cos, sp.exp, sp.Abs, sp.tanh, sp.sign]
 
 
 def _made(function, *args):
@@ -37,7 +38,7 @@ def _combined(children):
         st.tuples(children, st.sampled_from(_EXPONENTS)).filter(lambda ae: ae[0] != 0).map(lambda ae: ae[0] ** ae[1]),
         st.tuples(st.sampled_from(_COEFFICIENTS), two).map(lambda c: _keep_coeff(c[0], c[1][0] + c[1][1], sign=True)),
         children.map(lambda a: -a),
-        st.tuples(st.sampled_from([sp.sin, sp.cos, sp.exp, sp.Abs, sp.tanh, sp.sign]), children).map(lambda f: f[0](f[1])),
+        st.tuples(st.sampled_from(_FUNCTIONS), children).map(lambda f: f[0](f[1])),
         two.map(lambda ab: _made(sp.atan2, *ab)), two.map(lambda ab: _made(sp.Min, *ab)),
         two.map(lambda ab: sp.Piecewise((ab[0], x > 0), (ab[1], True))),
         st.lists(children, min_size=3, max_size=6).map(lambda terms: sp.Add(*terms)),

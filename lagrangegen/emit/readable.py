@@ -85,8 +85,9 @@ def _expanded(expr: sp.Expr) -> sp.Expr:
     PUMA's Coriolis entries was a fifth of its text's time. The same sum, but for the last bit
     of a decimal coefficient, which the engine may add up in another order."""
     symbols = expr.free_symbols
-    if USE_SYMENGINE and len({s.name for s in symbols}) == len(symbols) and all(  # (the engine knows names only)
-            type(node) in _EXPANDED_ALIKE or node.is_Pow and node.exp.is_Integer for node in sp.preorder_traversal(expr)):
+    alike = lambda node: type(node) in _EXPANDED_ALIKE or node.is_Pow and node.exp.is_Integer
+    # (the engine knows symbols by name only)
+    if USE_SYMENGINE and len({s.name for s in symbols}) == len(symbols) and all(map(alike, sp.preorder_traversal(expr))):
         return Symbols(symbols).to_sympy(to_engine(expr).expand())
     return sp.expand(expr)
 

@@ -33,7 +33,7 @@ FUNCTIONS: dict[str, Callable[..., sp.Expr]] = {
 }
 assert set(FUNCTIONS) == set(FUNCTION_ARITY)
 
-_BINARY = {ast.Mult: sp.Mul, ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}  # (+ and -: _Builder.sum)
+_BINARY = {ast.Mult: sp.Mul, ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}  # (+ and -: _Builder.sum_of_terms)
 
 # Friendly names for what is not allowed, so the message says what the user wrote.
 _CONSTRUCTS = {
@@ -117,7 +117,7 @@ class _Builder:
 
     def binary(self, node: ast.BinOp, depth: int) -> sp.Expr:
         if isinstance(node.op, (ast.Add, ast.Sub)):
-            return self.sum(node, depth)
+            return self.sum_of_terms(node, depth)
         combine = _BINARY.get(type(node.op))
         if combine is None:
             raise self.fail(node, f"operator {_OPERATORS.get(type(node.op), type(node.op).__name__)} is not allowed")
@@ -132,9 +132,9 @@ class _Builder:
             raise self.fail(node, "this expression is undefined (division by zero?)")
         return self.within_limits(result, node)
 
-    def sum(self, node: ast.BinOp, depth: int) -> sp.Expr:
+    def sum_of_terms(self, node: ast.BinOp, depth: int) -> sp.Expr:
         """a + b - c + ...: one sum of all terms. Added two at a time, each partial sum sorted its
-        terms again: a sum of 80 names took 0.3 s. (The operators nest to the left, each a
+        terms again: a sum of 80 names took about 0.3 s. (The operators nest to the left, each a
         level deeper, as they are counted for MAX_DEPTH.)"""
         chain = [node]  # the additions, outermost first
         while isinstance(chain[-1].left, ast.BinOp) and isinstance(chain[-1].left.op, (ast.Add, ast.Sub)):
