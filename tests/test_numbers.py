@@ -5,7 +5,10 @@ mpmath at 50 digits), and every constant is its correctly rounded double or a lo
 from __future__ import annotations
 
 import math
+import os
 import re
+import subprocess
+import sys
 from fractions import Fraction
 
 import mpmath
@@ -159,3 +162,7 @@ def test_a_parameter_value_outside_a_functions_domain_is_bad_input(write_spec, r
                           "bodies:\n  b: {mass: m, com: [x, asin(k)*y]}\ngravity: [0, -9.81]\n" + extra)
         status, _, err = run_cli(command, path)
         assert status == 2 and "is not a real number" in err and "Traceback" not in err, (command, err)
+        # pure sympy (no SymEngine): its complex constant is a sum a + b*I, met by the printer
+        result = subprocess.run([sys.executable, "-m", "lagrangegen", command, str(path)], capture_output=True,
+                                text=True, env=dict(os.environ, LAGRANGEGEN_ENGINE="sympy"), timeout=300)
+        assert result.returncode == 2 and "is not a real number" in result.stderr, (command, result.stderr)

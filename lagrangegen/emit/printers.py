@@ -50,13 +50,17 @@ def double_of(number) -> float:
 _DOUBLES: dict = {}
 
 
+def not_real_error(number) -> SpecError:
+    return SpecError(None, f"a constant of the equations ({str(number)[:40]}) is not a real number: a function of "
+                           "the parameters' values is outside its domain (asin or acos beyond 1, the root or log "
+                           "of a negative number); check the parameters' values")
+
+
 def _double(number) -> float:
     if type(number).__name__ in UNDEFINED_KINDS:
         raise undefined_error(type(number).__name__)
     if number.is_Number and number.is_real is False:  # asin(2.0), (-1.0)**0.5 with the parameters' values put in
-        raise SpecError(None, f"a constant of the equations ({str(number)[:40]}) is not a real number: a function of "
-                              "the parameters' values is outside its domain (asin or acos beyond 1, the root or log "
-                              "of a negative number); check the parameters' values")
+        raise not_real_error(number)
     try:
         text = str(number) if number.is_Rational else ""
         if len(text) > HUGE_DIGITS:  # past what Python's int() takes from text
@@ -118,6 +122,8 @@ class _Printer:
             return self.call(kind, [self.doprint(a) for a in expr.args]), _ATOM
         if kind in UNDEFINED_KINDS:
             raise undefined_error(kind)
+        if kind == "ImaginaryUnit":  # (sympy's complex number is a sum: a + b*I; SymEngine's a number)
+            raise not_real_error(expr)
         raise ValueError(f"cannot print {expr!r} ({kind}) as code")
 
     def add(self, expr) -> tuple[str, int]:
