@@ -10,8 +10,8 @@ from sympy.core.mul import _keep_coeff
 
 from conftest import LONG
 from lagrangegen.algebra import to_engine
-from lagrangegen.operations import count_ops
 from lagrangegen.emit.readable import readable
+from lagrangegen.operations import count_ops
 
 x, y, m = sp.symbols("x y m", real=True)
 z = sp.Symbol("z")
