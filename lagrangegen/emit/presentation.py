@@ -83,7 +83,7 @@ def _written_out(equations: Equations) -> dict | None:
 
 
 # The presentations made, by (equations, digits): text and LaTeX of one system (a document and its
-# fragment, say) bring its entries to a readable form once (the PUMA's: half a minute). Equations
+# fragment, say) bring its entries to a readable form once (the PUMA's: 5-6 s). Equations
 # are immutable; an entry goes with its equations (weakref.finalize).
 _PRESENTED: dict[tuple[int, int], Presentation] = {}
 
