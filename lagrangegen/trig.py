@@ -16,6 +16,7 @@ import math
 from collections import defaultdict
 
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, powers, terms, to_engine
 from lagrangegen.errors import TooLarge
@@ -301,8 +302,33 @@ def most_readable(candidates) -> sp.Expr:
 # double angles), and printing or counting a sum of 60 terms takes milliseconds.
 @functools.lru_cache(maxsize=4096)
 def _text_cost(expr: sp.Expr) -> tuple[int, int, int]:
-    text = str(expr)
+    text = _PRINTER.doprint(expr)
     return text.count("(-"), text.count("-"), len(text)
+
+
+class _RememberingPrinter(StrPrinter):
+    """str(expr), each subexpression's text remembered: the candidates of one entry share most
+    of their terms (printing them was a quarter of the PUMA's regrouping). A subexpression prints
+    alike wherever it stands, but for a decimal at the top (full precision: printed anew)."""
+
+    MAX_REMEMBERED = 50_000
+
+    def __init__(self):
+        super().__init__()
+        self._texts: dict = {}
+
+    def _print(self, expr, **kwargs) -> str:
+        if self._print_level == 0 or kwargs:
+            return super()._print(expr, **kwargs)
+        text = self._texts.get(expr)
+        if text is None:
+            if len(self._texts) > self.MAX_REMEMBERED:
+                self._texts.clear()
+            text = self._texts[expr] = super()._print(expr)
+        return text
+
+
+_PRINTER = _RememberingPrinter()
 
 
 @functools.lru_cache(maxsize=4096)

@@ -158,3 +158,15 @@ def test_readable_expands_in_the_engine_as_sympy_expands():
     other_a = sp.Symbol("a")  # (not real: another symbol to sympy, the same name to the engine)
     for product in ((a + other_a) ** 2, (a + 1) * sp.exp(a + b), (a + b) * sp.sqrt(c + 1)):
         assert _expanded(product) == sp.expand(product), product
+
+
+def test_the_text_cost_printer_prints_as_str_does():
+    """most_readable's printer remembers each subexpression's text: it must print what str()
+    prints, whatever it printed before (the terms alone, a decimal at the top, in full)."""
+    from lagrangegen.trig import _PRINTER
+    sums = [e for _, e in _random_sums(200, seed=3)]
+    for e in sums:
+        for part in (*sp.Add.make_args(e), e, -e, 2 * e + sp.Float(0.37), sp.Float(0.37) * e):
+            assert _PRINTER.doprint(part) == str(part), part
+    for number in (sp.Float(0.37), sp.Float(-2.5), sp.Float(0.37, 30)):
+        assert _PRINTER.doprint(number) == str(number) and _PRINTER.doprint(number * a) == str(number * a)
