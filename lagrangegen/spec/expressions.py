@@ -33,6 +33,7 @@ FUNCTIONS: dict[str, Callable[..., sp.Expr]] = {
 }
 assert set(FUNCTIONS) == set(FUNCTION_ARITY)
 
+_UNDEFINED_COMBINATION = "this expression is undefined (division by zero?)"
 _BINARY = {ast.Mult: sp.Mul, ast.Div: lambda a, b: a / b, ast.Pow: sp.Pow}  # (+ and -: _Builder.sum_of_terms)
 
 # Friendly names for what is not allowed, so the message says what the user wrote.
@@ -95,9 +96,12 @@ class _Builder:
     def fail(self, node: ast.AST, message: str) -> SpecError:
         return SpecError(self.at(node), message)
 
+    def too_deep(self, node: ast.AST) -> SpecError:
+        return self.fail(node, f"expression is nested more than {MAX_DEPTH} levels deep")
+
     def build(self, node: ast.AST, depth: int) -> sp.Expr:
         if depth > MAX_DEPTH:
-            raise self.fail(node, f"expression is nested more than {MAX_DEPTH} levels deep")
+            raise self.too_deep(node)
         if isinstance(node, ast.BinOp):
             return self.binary(node, depth)
         if isinstance(node, ast.UnaryOp):
@@ -128,9 +132,7 @@ class _Builder:
         if isinstance(node.op, ast.Div) and right == 0:
             raise self.fail(node, "division by zero")
         result = combine(left, right)
-        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-            raise self.fail(node, "this expression is undefined (division by zero?)")
-        return self.within_limits(result, node)
+        return self.within_limits(result, node, _UNDEFINED_COMBINATION)
 
     def sum_of_terms(self, node: ast.BinOp, depth: int) -> sp.Expr:
         """a + b - c + ...: one sum of all terms. Added two at a time, each partial sum sorted its
@@ -139,20 +141,21 @@ class _Builder:
         chain = [node]  # the additions, outermost first
         while isinstance(chain[-1].left, ast.BinOp) and isinstance(chain[-1].left.op, (ast.Add, ast.Sub)):
             if depth + len(chain) > MAX_DEPTH:
-                raise self.fail(chain[-1].left, f"expression is nested more than {MAX_DEPTH} levels deep")
+                raise self.too_deep(chain[-1].left)
             chain.append(chain[-1].left)
         terms = [self.build(chain[-1].left, depth + len(chain))]
         for level in range(len(chain) - 1, -1, -1):
             term = self.build(chain[level].right, depth + level + 1)
             terms.append(-term if isinstance(chain[level].op, ast.Sub) else term)
         result = sp.Add(*terms)
-        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-            raise self.fail(node, "this expression is undefined (division by zero?)")
-        return self.within_limits(result, node)
+        return self.within_limits(result, node, _UNDEFINED_COMBINATION)
 
-    def within_limits(self, result: sp.Expr, node: ast.AST) -> sp.Expr:
-        """The result, after checking what combining may have made of it: numbers a double can
-        hold, powers within MAX_EXPONENT ((x**64)**64 is x**4096), real constants."""
+    def within_limits(self, result: sp.Expr, node: ast.AST, undefined: str) -> sp.Expr:
+        """The result, after checking what combining may have made of it: defined (else the
+        message `undefined`), numbers a double can hold, powers within MAX_EXPONENT ((x**64)**64
+        is x**4096), real constants."""
+        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise self.fail(node, undefined)
         pending = [result]
         while pending:
             e = pending.pop()
@@ -234,9 +237,7 @@ class _Builder:
                 result = FUNCTIONS[function](*arguments, evaluate=False)
             except (TypeError, ValueError, AttributeError, RecursionError):
                 raise self.fail(node, f"{function}() cannot be evaluated here") from None
-        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-            raise self.fail(node, f"{function}() is undefined here")
-        return self.within_limits(result, node)
+        return self.within_limits(result, node, f"{function}() is undefined here")
 
 
 def _short(number: sp.Expr) -> str:
