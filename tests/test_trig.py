@@ -144,12 +144,13 @@ def test_readable_expands_in_the_engine_as_sympy_expands():
     """readable's expansion by the engine: sympy's expand exactly where there are no decimals,
     to the rounding of the decimals' sums where there are; sympy's own where the engine would
     read the expression otherwise (two symbols of one name, exp, a square root)."""
+    from lagrangegen.algebra import to_engine
     from lagrangegen.emit.readable import _expanded
     sums = [e for _, e in _random_sums(120, seed=2)]
     x = sp.Symbol("x", real=True)
     for first, second in zip(sums[::2], sums[1::2]):
         product = first * (second + a) ** 2 - 2 * (first - c) * sp.cos(x) ** 2
-        ours, sympys = _expanded(product), sp.expand(product)
+        ours, sympys = _expanded(product, to_engine(product)), sp.expand(product)
         if not product.atoms(sp.Float):
             assert ours == sympys, product
         else:
@@ -157,7 +158,7 @@ def test_readable_expands_in_the_engine_as_sympy_expands():
             assert all(abs(k) < 1e-12 for k in difference.as_coefficients_dict().values()), product
     other_a = sp.Symbol("a")  # (not real: another symbol to sympy, the same name to the engine)
     for product in ((a + other_a) ** 2, (a + 1) * sp.exp(a + b), (a + b) * sp.sqrt(c + 1)):
-        assert _expanded(product) == sp.expand(product), product
+        assert _expanded(product, to_engine(product)) == sp.expand(product), product
 
 
 def test_the_text_cost_printer_prints_as_str_does():

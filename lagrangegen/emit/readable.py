@@ -58,14 +58,17 @@ def decimal_text(number: sp.Float, digits: int) -> tuple[str, int | None]:
 
 
 def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[sp.Expr, ...] = ()) -> sp.Expr:
-    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_RECOMBINED) or expanded_size(to_engine(expr)) > MAX_EXPANDED:
+    if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_RECOMBINED):
+        return expr
+    engine = to_engine(expr)
+    if expanded_size(engine) > MAX_EXPANDED:
         return expr
     if expr.is_Add and len(expr.args) > MAX_TERMS:  # too long to regroup, not to recombine (the UR5's sums)
         recombined = recombine_angle_sums(expr)
         if not (recombined.is_Add and len(recombined.args) > MAX_TERMS):
             return readable(recombined, masses, velocities)
         return most_readable((expr, recombined))
-    expr = _expanded(expr)
+    expr = _expanded(expr, engine)
     if expr.is_Atom or (expr.is_Add and len(expr.args) > MAX_TERMS):
         return expr
     expr = _shorter_double_angles(shorter_pythagoras(recombine_angle_sums(expr, expanded=True)))
@@ -79,21 +82,21 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
     return most_readable(candidates)
 
 
-def _expanded(expr: sp.Expr) -> sp.Expr:
-    """sp.expand(expr), by the engine where the expression holds only what both expand alike
+def _expanded(expr: sp.Expr, engine) -> sp.Expr:
+    """sp.expand(expr) (`engine`: expr in the engine), by the engine where the expression holds only what both expand alike
     (sums, products, whole powers, sin and cos of symbols and numbers): sympy's expand of the
     PUMA's Coriolis entries was a fifth of its text's time. The same sum, but for the last bit
     of a decimal coefficient, which the engine may add up in another order."""
     symbols = expr.free_symbols
-    alike = lambda node: type(node) in _EXPANDED_ALIKE or node.is_Pow and node.exp.is_Integer
+    alike = lambda node: (type(node) in _EXPANDED_ALIKE or node.is_Rational or node.is_Float
+                          or node.is_Pow and node.exp.is_Integer)
     # (the engine knows symbols by name only)
     if USE_SYMENGINE and len({s.name for s in symbols}) == len(symbols) and all(map(alike, sp.preorder_traversal(expr))):
-        return Symbols(symbols).to_sympy(to_engine(expr).expand())
+        return Symbols(symbols).to_sympy(engine.expand())
     return sp.expand(expr)
 
 
-_EXPANDED_ALIKE = {sp.Add, sp.Mul, sp.sin, sp.cos, sp.Symbol, sp.Integer, sp.Rational, sp.Float, sp.core.numbers.One,
-                   sp.core.numbers.NegativeOne, sp.core.numbers.Zero, sp.core.numbers.Half}
+_EXPANDED_ALIKE = {sp.Add, sp.Mul, sp.sin, sp.cos, sp.Symbol}  # (and numbers: rationals, decimals)
 
 
 def _collected(expr: sp.Expr, symbols: list) -> dict:
