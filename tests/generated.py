@@ -67,8 +67,8 @@ class CModel:
         # A new file name each time: the loader keeps a loaded library by path, and rewriting a
         # loaded library in place corrupts the process.
         library = folder / f"lib{equations.model.name}_{next(_LIBRARIES)}.so"
-        subprocess.run(["gcc", *C_FLAGS, C_MODEL_OPTIMIZATION, "-shared", "-fPIC", *extra_flags, str(source), "-o", str(library)],
-                       check=True, capture_output=True, text=True)
+        subprocess.run(["gcc", *C_FLAGS, C_MODEL_OPTIMIZATION, "-shared", "-fPIC", *extra_flags, str(source),
+                        "-o", str(library)], check=True, capture_output=True, text=True)
         self.lib = ctypes.CDLL(str(library))
         self.prefix = equations.model.name
         self.n = len(equations.model.coordinates)
