@@ -295,11 +295,9 @@ def _component(i: int, j: int, rows: int, columns: int) -> str:
     return f"{i + 1}{j + 1}"
 
 
-def needed_intermediates(expressions, intermediates, inline=lambda symbol, value: True) -> tuple[list[tuple], dict]:
-    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
-    value} of those used only once and `inline`d): these are written into where they are used
-    instead (numbers then meet and merge, and no temporary holds a value read once). The values
-    returned are in terms of the kept ones."""
+def intermediate_uses(expressions, intermediates) -> dict:
+    """{symbol: how many of the expressions and of the other needed intermediates read it} of the
+    intermediates (symbol, value) that the expressions need."""
     position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
     uses: dict = {}
     pending = [s for e in expressions for s in e.free_symbols if s in position]
@@ -315,9 +313,18 @@ def needed_intermediates(expressions, intermediates, inline=lambda symbol, value
             if s in position:
                 uses[s] = uses.get(s, 0) + 1
                 pending.append(s)
+    return uses
+
+
+def needed_intermediates(expressions, intermediates, inline=lambda symbol, value: True) -> tuple[list[tuple], dict]:
+    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
+    value} of those used only once and `inline`d): these are written into where they are used
+    instead (numbers then meet and merge, and no temporary holds a value read once). The values
+    returned are in terms of the kept ones."""
+    uses = intermediate_uses(expressions, intermediates)
     kept, inlined = [], {}
     for symbol, value in intermediates:
-        if symbol not in seen:
+        if symbol not in uses:
             continue
         value = replaced(value, inlined)
         if uses[symbol] == 1 and inline(symbol, value):

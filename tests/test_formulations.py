@@ -222,3 +222,48 @@ def test_bodies_with_the_same_jacobian_columns_add_their_masses_first(write_spec
                             (recursive.engine.bias_forces, expanded.engine.C * velocities + expanded.engine.G)]:
         for index, (a, b) in enumerate(zip(ours, reference)):
             assert canonical(a - b) == 0, index
+
+
+def test_large_functions_cut_from_one_shared_cse_compute_what_their_own_would(tmp_path, monkeypatch):
+    """Above emit.code.CUT_ABOVE, the functions of the recursive formulation are cut from one CSE
+    of all their outputs (the tape eliminated once). With the bound at 0 every function of the
+    PUMA is: each gives the values of its own CSE's code, at no more than 2 % more operations,
+    and those that share temporaries write each one the same."""
+    import numpy as np
+    from generated import import_python
+    import lagrangegen.emit.code as code
+    from lagrangegen.emit.python import render_python
+
+    equations = derive_for_code(load_spec(SPECS / "puma560.yaml"))
+    names = code.CodeNames(equations)
+    own = {r.name: r for r in code.routines(equations, names)}
+    own_module = import_python(equations, tmp_path)
+    monkeypatch.setattr(code, "CUT_ABOVE", 0)
+    names = code.CodeNames(equations)
+    cut = {r.name: r for r in code.routines(equations, names)}
+    recursive = [name for name, r in cut.items() if r.formulation == "recursive" and r.steps]
+    assert len(recursive) >= 8 and "inverse_dynamics_derivatives" in recursive
+    assignments = {}
+    for name in recursive:
+        assert sum(cut[name].operation_counts()) <= 1.02 * sum(own[name].operation_counts()), name
+        for step in cut[name].steps:
+            if isinstance(step, code.Assignment):
+                assert assignments.setdefault(step.name, step.value) == step.value, (name, step.name)
+    assert len(assignments) < sum(sum(isinstance(s, code.Assignment) for s in cut[n].steps) for n in recursive)
+    folder = tmp_path / "cut"
+    folder.mkdir()
+    path = folder / "cut_puma.py"
+    path.write_text(render_python(equations))
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("generated_cut_puma", path)
+    cut_module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cut_module)
+    rng = np.random.default_rng(3)
+    n, m = len(equations.model.velocities), len(equations.model.inputs)
+    arguments = {"q": rng.uniform(-1, 1, n), "qd": rng.uniform(-1, 1, n), "qdd": rng.uniform(-1, 1, n),
+                 "u": rng.uniform(-1, 1, m)}
+    for name in recursive:
+        inputs = [arguments[a] for a in cut[name].arguments]
+        ours, theirs = getattr(cut_module, name)(*inputs), getattr(own_module, name)(*inputs)
+        for a, b in zip(ours if isinstance(ours, tuple) else (ours,), theirs if isinstance(theirs, tuple) else (theirs,)):
+            assert np.allclose(a, b, rtol=1e-11, atol=1e-11), name

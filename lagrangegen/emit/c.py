@@ -10,7 +10,7 @@ from lagrangegen.emit.code import (Assignment, CodeNames, Output, Routine, _rout
 from lagrangegen.emit import compact as compact_code
 from lagrangegen.emit.functions import COMPOSED
 from lagrangegen.emit.header import constraint_facts, header_facts, identification_facts, written_facts
-from lagrangegen.emit.printers import c_code
+from lagrangegen.emit.printers import CPrinter
 from lagrangegen.emit.program import elimination
 from lagrangegen.emit.templating import render
 
@@ -89,7 +89,8 @@ def _function(routine: Routine, field_of: dict[str, str]) -> dict:
             cleared.append({"target": target(key), "rows": rows, "count": len(unset)})
         else:
             zeros += [f"{target(key)}[{k}]" for k in unset]
-    statements = [{"declared": isinstance(s, Assignment), "value": c_code(s.value),
+    printer = CPrinter()
+    statements = [{"declared": isinstance(s, Assignment), "value": s.printed(printer),
                    "target": s.name if isinstance(s, Assignment) else f"{target(s.key)}[{s.index}]"}
                   for s in routine.steps]
     used = {argument for _, argument, _ in routine.inputs}

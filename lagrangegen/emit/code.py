@@ -14,8 +14,9 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import E, Tape, cse, derivatives, needed_intermediates, powers, replaced, to_engine
-from lagrangegen.emit.functions import ALL_RESULTS, CUT_FROM, FUNCTIONS, GeneratedFunction, functions_of
+from lagrangegen.algebra import (E, Tape, cse, derivatives, intermediate_uses, needed_intermediates, powers, replaced,
+                               to_engine)
+from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derivation import Equations
 from lagrangegen.derivation.spatial import columns, tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
@@ -31,14 +32,42 @@ q qd u qdd p params D C G DCG F B rhs tau out shape np math fn i j k n L x y s d
 """.split()) | {f.name for f in FUNCTIONS} | ALL_RESULTS  # (the table's own)
 
 
+class _Step:
+    """What assignments and outputs share: their cost and the names they read, each found once
+    (a temporary of a shared CSE is a step of every function that needs it)."""
+
+    @cached_property
+    def counts(self) -> tuple[int, int]:
+        return operation_counts(self.value)
+
+    @cached_property
+    def names_read(self) -> frozenset[str]:
+        return frozenset(s.name for s in self.value.free_symbols)
+
+    def printed(self, printer) -> str:
+        """The value as `printer` prints it (the functions it calls added to printer.used),
+        printed once for each kind of printer."""
+        kind = type(printer)
+        if kind not in self._printed:
+            fresh = kind()
+            self._printed[kind] = fresh.doprint(self.value), frozenset(fresh.used)
+        text, used = self._printed[kind]
+        printer.used |= used
+        return text
+
+    @cached_property
+    def _printed(self) -> dict:
+        return {}
+
+
 @dataclass(frozen=True)
-class Assignment:
+class Assignment(_Step):
     name: str
     value: object  # an engine expression of code symbols
 
 
 @dataclass(frozen=True)
-class Output:
+class Output(_Step):
     key: str  # which output: "D", "C", "rhs", ...
     index: int  # flat, row-major
     value: object  # an engine expression of code symbols
@@ -59,10 +88,6 @@ class Routine:
     steps: tuple[Assignment | Output, ...]
     shapes: dict[str, tuple[int, ...]]  # per output, in order: (n,) for vectors, (rows, columns) for matrices
     formulation: str  # of the equations it was made from: "expanded" or "recursive"
-    # what a function whose outputs are among this one's is cut from (CUT_FROM): the temporaries
-    # in order, and each output expression as derived -> its value in them
-    replacements: tuple = ()
-    by_expression: dict | None = None
 
     def operation_counts(self) -> tuple[int, int]:
         """(arithmetic operations, function calls) of the code, after CSE (counted once: the
@@ -71,8 +96,7 @@ class Routine:
 
     @cached_property
     def _counts(self) -> tuple[int, int]:
-        counts = [operation_counts(s.value) for s in self.steps]
-        return sum(a for a, _ in counts), sum(c for _, c in counts)
+        return sum(s.counts[0] for s in self.steps), sum(s.counts[1] for s in self.steps)
 
 
 class CodeNames:
@@ -230,20 +254,19 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
     if equations.alternative is not None:
         candidates.append(_plan(equations.alternative, names, identification))
     derived = candidates[0][2]  # the derivatives' intermediates (of the recursive formulation)
-    position = {function.name: k for k, (function, _) in enumerate(candidates[0][1])}
-    made: dict = {}  # (formulation, function name) -> its routine, for the functions cut from it
+    made: dict = {}  # (formulation, function name) -> its routine
+    shared: dict = {}  # formulation -> (its functions cut from one CSE, that CSE)
 
     def made_from(k: int, formulation, plan):
         function, outputs = plan[k]
         if (id(formulation), function.name) not in made:
             own = derived if formulation is equations else ()
-            source = CUT_FROM.get(function.name)
-            # (cut where its own CSE would be large, CUT_ABOVE: smaller, its own finds a little more)
-            whole = (made_from(position[source], formulation, plan)
-                     if source in position and equations.wants(source) and plan[position[source]][1] is not None
-                     and _cse_size(outputs, formulation, own) > CUT_ABOVE else None)
-            routine = _cut(function, outputs, whole, formulation, names) if whole is not None else None
-            made[id(formulation), function.name] = routine or _routine(function, outputs, formulation, names, own)
+            if id(formulation) not in shared:
+                shared[id(formulation)] = _shared_cse(formulation, plan, names, own, looped)
+            large, whole = shared[id(formulation)]
+            made[id(formulation), function.name] = (_cut(function, outputs, whole, formulation, names)
+                                                    if function.name in large
+                                                    else _routine(function, outputs, formulation, names, own))
         return made[id(formulation), function.name]
 
     chosen = []
@@ -370,9 +393,26 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
     return equations, [(f, outputs.get(f.name)) for f in functions], tuple(derived.entries)
 
 
-# A function whose CSE would take more expressions than this is cut from the one it is part of
-# (CUT_FROM): in windows (algebra.CSE_WINDOW) of a CSE that large, its own finds little more
-CUT_ABOVE = 4000
+# A function whose CSE would take more expressions than this is cut from one CSE of all such
+# functions of its formulation (_shared_cse): the intermediates they share are eliminated once,
+# not once per function. Its own CSE writes more intermediates into their one use and makes no
+# temporaries for what only other functions share (small functions read better so); above this
+# the shared one's code has at most 1 % more operations (a general 12-joint chain: 0.24 %, its
+# routines 6.6 s in place of 8.8; 30 joints: C in 41 s in place of 59; the specs: all below)
+CUT_ABOVE = 1000
+
+
+def _shared_cse(equations: Equations, plan, names: CodeNames, derived, looped) -> tuple[set, SharedCSE | None]:
+    """(the functions these equations give whose own CSE would take more than CUT_ABOVE
+    expressions, one CSE of all their outputs); none without intermediates to share."""
+    if not equations.engine.intermediates:
+        return set(), None
+    large = {function.name: outputs for function, outputs in plan
+             if outputs is not None and not function.composed and function.name not in looped
+             and equations.wants(function.name) and _cse_size(outputs, equations, derived) > CUT_ABOVE}
+    if not large:
+        return set(), None
+    return set(large), _common([e for outputs in large.values() for e in _entries(outputs)], equations, names, derived)
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -501,27 +541,24 @@ def _horner(terms: list[dict]):
     return best * _horner(inner) + (_horner(outer) if outer else 0)
 
 
-def _in_order_of_need(replacements, outputs: list[Output]) -> list[Assignment | Output]:
+def _in_order_of_need(shared: SharedCSE, outputs: list[Output]) -> list[Assignment | Output]:
     """The outputs in order, each right after the temporaries it needs that are not yet computed
     (depth first). Values then live shorter than with every output written at the end, and fewer
     spill to the stack: the Panda's DCG runs 5 % faster. Temporaries nothing needs (the CSE can
     leave some) are dropped."""
-    position = {symbol: k for k, (symbol, _) in enumerate(replacements)}
-    value_of = dict(replacements)
-    needs = lambda e: sorted((s for s in e.free_symbols if s in position), key=position.__getitem__, reverse=True)
     placed, steps = set(), []
     for output in outputs:
-        pending = [(s, False) for s in needs(output.value)]
+        pending = [(s, False) for s in shared.read(output.value)]
         while pending:
             symbol, ready = pending.pop()
             if symbol in placed:
                 continue
             if ready:
                 placed.add(symbol)
-                steps.append(Assignment(str(symbol), value_of[symbol]))
+                steps.append(shared.assignment(symbol))
                 continue
             pending.append((symbol, True))
-            pending.extend((s, False) for s in needs(value_of[symbol]) if s not in placed)
+            pending.extend((s, False) for s in shared.needs(symbol) if s not in placed)
         steps.append(output)
     return steps
 
@@ -538,49 +575,88 @@ def _column_major(output: Output, shapes: dict) -> tuple:
 
 def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames, derived=()) -> Routine:
     """The routine of a function's outputs ({key: engine matrix}) by a CSE of its own."""
-    shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
-    flat = {key: [(k, e) for k, e in enumerate(matrix) if e != 0] for key, matrix in outputs.items()}
-    expressions = [e for entries in flat.values() for _, e in entries]
-    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))
-    expressions = [replaced(e, inline) for e in expressions]
+    return _cut(function, outputs, _common(_entries(outputs), equations, names, derived), equations, names)
 
-    # one CSE over all outputs; sin and cos of every angle computed once, as any subexpression
-    # then common factors drawn out of each piece (before the CSE, that would hide shared products)
-    replacements, reduced = common_subexpressions(expressions, names, names.temporary_prefix, intermediates)
+
+def _entries(outputs: dict) -> list:
+    """The nonzero entries of outputs ({key: engine matrix}), in order."""
+    return [e for matrix in outputs.values() for e in matrix if e != 0]
+
+
+@dataclass(frozen=True)
+class SharedCSE:
+    """One CSE of expressions (one function's outputs, or all of a formulation's) with the
+    intermediates they need: the temporaries in order of computation, and each expression as
+    derived -> its value in them. The functions cut from it share its assignments."""
+
+    replacements: tuple
+    by_expression: dict
+
+    def needs(self, symbol) -> list:
+        """The temporaries a temporary reads, latest first."""
+        if symbol not in self._needs:
+            self._needs[symbol] = self.read(self._values[symbol])
+        return self._needs[symbol]
+
+    def read(self, value) -> list:
+        """The temporaries a value reads, latest first."""
+        return sorted((s for s in value.free_symbols if s in self._position), key=self._position.__getitem__,
+                      reverse=True)
+
+    def assignment(self, symbol) -> Assignment:
+        if symbol not in self._assignments:
+            self._assignments[symbol] = Assignment(str(symbol), self._values[symbol])
+        return self._assignments[symbol]
+
+    @cached_property
+    def _position(self) -> dict:
+        return {symbol: k for k, (symbol, _) in enumerate(self.replacements)}
+
+    @cached_property
+    def _values(self) -> dict:
+        return dict(self.replacements)
+
+    @cached_property
+    def _needs(self) -> dict:
+        return {}
+
+    @cached_property
+    def _assignments(self) -> dict:
+        return {}
+
+
+def _common(expressions: list, equations: Equations, names: CodeNames, derived=()) -> SharedCSE:
+    """The CSE of the expressions; sin and cos of every angle computed once, as any subexpression;
+    then common factors drawn out of each piece (before the CSE, that would hide shared products)."""
+    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))
+    written = [replaced(e, inline) for e in expressions]
+    replacements, reduced = common_subexpressions(written, names, names.temporary_prefix, intermediates)
     replacements = [(t, factored(numbers_distributed(v))) for t, v in replacements]
     reduced = [factored(numbers_distributed(e)) for e in reduced]
     replacements, reduced = _split_long_sums(replacements, reduced, names.temporary_prefix)
-    places = [(key, k) for key, entries in flat.items() for k, _ in entries]
-    outputs = [Output(key, k, e) for (key, k), e in zip(places, reduced)]
-    derived_entries = [e for entries in flat.values() for _, e in entries]
-    return _assembled(function, shapes, outputs, replacements, equations, names,
-                      dict(zip(derived_entries, reduced)))
+    return SharedCSE(tuple(replacements), dict(zip(expressions, reduced)))
 
 
 def _cse_size(outputs, equations: Equations, derived=()) -> int:
-    """How many expressions the CSE of these outputs would take: their entries and intermediates."""
-    expressions = [e for matrix in outputs.values() for e in matrix if e != 0]
-    return len(expressions) + len(needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))[0])
+    """How many expressions the CSE of these outputs would take: their entries and the
+    intermediates they need that are not written into their one use (needed_intermediates)."""
+    expressions = _entries(outputs)
+    uses = intermediate_uses(expressions, equations.engine.intermediates + tuple(derived))
+    return len(expressions) + sum(1 for count in uses.values() if count != 1)
 
 
-def _cut(function: GeneratedFunction, outputs, whole: Routine, equations: Equations, names: CodeNames):
-    """The routine of a function whose every output entry is one of `whole`'s (CUT_FROM), made
-    from whole's CSE: only the temporaries its own entries need; None where an entry is not
-    among whole's."""
+def _cut(function: GeneratedFunction, outputs, shared: SharedCSE, equations: Equations, names: CodeNames):
+    """The routine of a function whose every output entry is among the expressions of `shared`:
+    only the temporaries its own entries need."""
     shapes = {key: matrix.shape[:1] if key in VECTORS else matrix.shape for key, matrix in outputs.items()}
-    found = []
-    for key, matrix in outputs.items():
-        for k, e in enumerate(matrix):
-            if e != 0:
-                if e not in whole.by_expression:
-                    return None
-                found.append(Output(key, k, whole.by_expression[e]))
-    return _assembled(function, shapes, found, list(whole.replacements), equations, names, None)
+    found = [Output(key, k, shared.by_expression[e]) for key, matrix in outputs.items()
+             for k, e in enumerate(matrix) if e != 0]
+    return _assembled(function, shapes, found, shared, equations, names)
 
 
-def _assembled(function: GeneratedFunction, shapes: dict, outputs: list, replacements, equations: Equations,
-               names: CodeNames, by_expression: dict | None) -> Routine:
-    """The routine of these outputs (in the temporaries `replacements`): its steps in order of
+def _assembled(function: GeneratedFunction, shapes: dict, outputs: list, shared: SharedCSE, equations: Equations,
+               names: CodeNames) -> Routine:
+    """The routine of these outputs (in the temporaries of `shared`): its steps in order of
     need, and the arguments' entries and parameters it reads."""
     name, arguments = function.name, function.arguments
     model = equations.model
@@ -592,16 +668,13 @@ def _assembled(function: GeneratedFunction, shapes: dict, outputs: list, replace
     # the reversed order; its inverse dynamics derivatives 27 % more for taking columns whole)
     if recursive:
         outputs = sorted(outputs, key=lambda o: _column_major(o, shapes))[::-1]
-    steps = _in_order_of_need(replacements, outputs)
+    steps = _in_order_of_need(shared, outputs)
 
-    used = set()
-    for step in steps:
-        used |= {s.name for s in step.value.free_symbols}
+    used = set().union(*(step.names_read for step in steps))
     local = names.of
     sources = [("q", model.coordinates), ("qd", model.velocities), ("u", [i.symbol for i in model.inputs]),
                ("qdd", names.accelerations), ("t", [TIME])]
     inputs = tuple((local[s], argument, index) for argument, symbols in sources if argument in arguments
                    for index, s in enumerate(symbols) if local[s] in used)
     parameters = tuple(local[p.symbol] for p in model.parameters if local[p.symbol] in used)
-    return Routine(function, name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation,
-                   tuple(replacements), by_expression)
+    return Routine(function, name, tuple(arguments), inputs, parameters, tuple(steps), shapes, equations.formulation)

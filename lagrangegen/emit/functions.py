@@ -197,11 +197,6 @@ CONSTRAINED_TERMS = GeneratedFunction(
 
 COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
 
-# Functions whose outputs are among another's: where that one is written too, they are cut from
-# its CSE (emit.code.routines) instead of running one of their own (a 30-joint chain's C: 10 s).
-CUT_FROM = {"C": "DCG", "G": "DCG", "base_regressor": "regressor"}
-
-
 def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
                  constrained: bool = False, free_flyer: bool = False) -> tuple[GeneratedFunction, ...]:
     """The generated functions of a system with these named frames (and, from the recursive

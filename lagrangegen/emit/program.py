@@ -20,7 +20,7 @@ def function_facts(routine: Routine, printer, n: int, m: int, c: int = 0) -> dic
     the functions the expressions call."""
     steps = []
     for step in routine.steps:
-        value = printer.doprint(step.value)
+        value = step.printed(printer)
         if isinstance(step, Assignment):
             steps.append({"local": step.name, "value": value})
             continue

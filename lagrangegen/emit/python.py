@@ -54,7 +54,7 @@ def _function(routine: Routine, n: int, m: int, c: int = 0) -> dict:
     statements = []
     for step in routine.steps:
         if isinstance(step, Assignment):
-            statements.append({"targets": step.name, "value": printer.doprint(step.value)})
+            statements.append({"targets": step.name, "value": step.printed(printer)})
             continue
         shape = routine.shapes[step.key]
         if len(shape) == 1:
@@ -64,7 +64,7 @@ def _function(routine: Routine, n: int, m: int, c: int = 0) -> dict:
             targets = [f"{step.key}[..., {i}, {j}]"]
             if routine.function.solves and i != j:  # only the upper triangle is derived there
                 targets.append(f"{step.key}[..., {j}, {i}]")
-        statements.append({"targets": " = ".join(targets), "value": printer.doprint(step.value)})
+        statements.append({"targets": " = ".join(targets), "value": step.printed(printer)})
     declared = routine.function
     outputs = [{"name": key, "shape": ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")}
                for key, shape in routine.shapes.items()]
