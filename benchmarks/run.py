@@ -481,12 +481,16 @@ def build_pinocchio_timing(folder: Path, native: bool = False) -> tuple[subproce
 
 
 def _pinocchio_build(source: str, binary: Path, native: bool, flags=()) -> subprocess.Popen | None:
-    """g++ -O2 of benchmarks/SOURCE against the `pin` wheel's headers, started (None: no headers)."""
+    """g++ -O2 of benchmarks/SOURCE against the `pin` wheel's headers, started (None: no headers).
+    Eigen from the wheels' prefix (cmeel-eigen), else the system's (libeigen3-dev): recent
+    eigenpy wheels no longer bring cmeel-eigen."""
     prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include"
-    if not (prefix / "pinocchio").is_dir() or not (prefix / "eigen3").is_dir():
+    eigen = next((folder for folder in (prefix / "eigen3", Path("/usr/include/eigen3")) if folder.is_dir()), None)
+    if not (prefix / "pinocchio").is_dir() or eigen is None:
+        print(f"(Pinocchio C++ not built: {'Eigen' if eigen is None else 'the pin wheel'}'s headers are missing)")
         return None
     command = ["g++", "-O2", *(["-march=native"] if native else []), "-std=c++17", *PINOCCHIO_DEFINES, *flags,
-               "-I", str(prefix), "-I", str(prefix / "eigen3"), str(ROOT / "benchmarks" / source), "-o", str(binary)]
+               "-I", str(prefix), "-I", str(eigen), str(ROOT / "benchmarks" / source), "-o", str(binary)]
     return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 

@@ -288,7 +288,8 @@ def test_set_up_commands_name_what_exists(document):
 
 def test_readme_install_line(tmp_path):
     """The README's first command, as written, in a copy of this checkout: a fresh virtual
-    environment installs from the package index and derives the example."""
+    environment installs from the package index and derives the example; the installed tool then
+    writes C from another folder, on the templates and tables its installation carries."""
     (install,) = [command for command in (b.text.strip() for b in blocks(ROOT / "README.md") if b.kind == "sh")
                   if "pip install" in command]
     tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True)
@@ -300,7 +301,22 @@ def test_readme_install_line(tmp_path):
                 shutil.copy2(ROOT / name, clone / name)
     else:
         shutil.copytree(ROOT, clone, ignore=shutil.ignore_patterns(".git", ".venv", "*.egg-info", "build"))
+    environment = {k: v for k, v in os.environ.items() if not k.startswith(("VIRTUAL_ENV", "PYTHON"))}
     done = subprocess.run(["bash", "-c", install], cwd=clone, capture_output=True, text=True, timeout=900,
-                          env={k: v for k, v in os.environ.items() if not k.startswith(("VIRTUAL_ENV", "PYTHON"))})
+                          env=environment)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     assert "D22 = I2 + lc2^2*m2" in done.stdout
+    # A plain install (not editable) runs from any folder on the templates it carries: the
+    # installed copy's, not the checkout's (design card: templates/ ships inside the wheel)
+    (venv,) = {clone / word.split("/bin/")[0] for word in install.split() if "/bin/" in word}
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    written = subprocess.run([venv / "bin" / "lagrangegen", "derive", str(clone / "specs" / "two_link_planar.yaml"),
+                              "-f", "c", "-o", "out/"], cwd=elsewhere, capture_output=True, text=True, env=environment)
+    assert written.returncode == 0 and (elsewhere / "out" / "two_link_planar.c").exists(), written.stderr
+    located = subprocess.run([venv / "bin" / "python", "-c", "import lagrangegen.emit.templating as t, lagrangegen.reserved"
+                              " as r; print(t.template_folder(), r.__file__)"],
+                             cwd=elsewhere, capture_output=True, text=True, env=environment, check=True)
+    assert located.stdout.count(str(venv)) == 2, located.stdout  # the templates, and c_macros.txt beside reserved.py
+    assert (Path(located.stdout.split()[0]) / "text" / "equations.txt.j2").is_file()
+    assert (Path(located.stdout.split()[1]).parent / "c_macros.txt").is_file()
