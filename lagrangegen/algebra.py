@@ -295,10 +295,27 @@ def _component(i: int, j: int, rows: int, columns: int) -> str:
     return f"{i + 1}{j + 1}"
 
 
+class TapeIndex:
+    """Intermediates (symbol, value) with what each one's value reads among them, found once for
+    the many walks of one tape (each generated function's, and its CSE's size)."""
+
+    def __init__(self, intermediates):
+        self.entries = tuple(intermediates)
+        self.position = {symbol: k for k, (symbol, _) in enumerate(self.entries)}
+        self._reads: dict = {}
+
+    def reads(self, symbol) -> list:
+        if symbol not in self._reads:
+            value = self.entries[self.position[symbol]][1]
+            self._reads[symbol] = [s for s in value.free_symbols if s in self.position]
+        return self._reads[symbol]
+
+
 def intermediate_uses(expressions, intermediates) -> dict:
     """{symbol: how many of the expressions and of the other needed intermediates read it} of the
-    intermediates (symbol, value) that the expressions need."""
-    position = {symbol: k for k, (symbol, _) in enumerate(intermediates)}
+    intermediates (symbol, value, or a TapeIndex of them) that the expressions need."""
+    index = intermediates if isinstance(intermediates, TapeIndex) else TapeIndex(intermediates)
+    position = index.position
     uses: dict = {}
     pending = [s for e in expressions for s in e.free_symbols if s in position]
     seen = set()
@@ -309,21 +326,20 @@ def intermediate_uses(expressions, intermediates) -> dict:
         if symbol in seen:
             continue
         seen.add(symbol)
-        for s in intermediates[position[symbol]][1].free_symbols:
-            if s in position:
-                uses[s] = uses.get(s, 0) + 1
-                pending.append(s)
+        for s in index.reads(symbol):
+            uses[s] = uses.get(s, 0) + 1
+            pending.append(s)
     return uses
 
 
 def needed_intermediates(expressions, intermediates, inline=lambda symbol, value: True) -> tuple[list[tuple], dict]:
-    """(the intermediates (symbol, value), in their order, that the expressions need, {symbol:
+    """(the intermediates (symbol, value, or a TapeIndex of them), in their order, that the expressions need, {symbol:
     value} of those used only once and `inline`d): these are written into where they are used
     instead (numbers then meet and merge, and no temporary holds a value read once). The values
     returned are in terms of the kept ones."""
     uses = intermediate_uses(expressions, intermediates)
     kept, inlined = [], {}
-    for symbol, value in intermediates:
+    for symbol, value in (intermediates.entries if isinstance(intermediates, TapeIndex) else intermediates):
         if symbol not in uses:
             continue
         value = replaced(value, inlined)

@@ -44,7 +44,7 @@ def test_recursive_formulation_differs_in_form():
 def cheapest_per_function(equations):
     """For each generated function: (operations of the one code made, of each formulation's; a
     solving function's with D's factorization counted, and by the articulated-body recursion)."""
-    from lagrangegen.emit.code import (CodeNames, _plan, _routine, articulated, coordinate_parents,
+    from lagrangegen.emit.code import (CodeNames, _plan, _routine, _tape, articulated, coordinate_parents,
                                        factorization_operations, has_identification, routines)
     names = CodeNames(equations)
     solving = factorization_operations(coordinate_parents(equations))
@@ -56,7 +56,8 @@ def cheapest_per_function(equations):
             _, plan, derived = _plan(candidate, names, has_identification(equations))
             for function, outputs in plan:
                 if outputs is not None:  # (the regressor and derivatives: the recursive formulation's)
-                    routine = _routine(function, outputs, candidate, names, derived if candidate is equations else ())
+                    routine = _routine(function, outputs, candidate, names,
+                                       _tape(candidate, derived if candidate is equations else ()))
                     each.setdefault(function.name, []).append(sum(routine.operation_counts())
                                                               + (solving if function.solves else 0))
                     if function.solves and candidate is equations and equations.engine.articulated is not None:

@@ -14,8 +14,8 @@ from functools import cached_property
 import sympy as sp
 
 from lagrangegen import reserved
-from lagrangegen.algebra import (E, Tape, cse, derivatives, intermediate_uses, needed_intermediates, powers, replaced,
-                               to_engine)
+from lagrangegen.algebra import (E, Tape, TapeIndex, cse, derivatives, intermediate_uses, needed_intermediates, powers,
+                               replaced, to_engine)
 from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derivation import Equations
 from lagrangegen.derivation.spatial import columns, tree_parents as spatial_parents
@@ -255,18 +255,18 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
         candidates.append(_plan(equations.alternative, names, identification))
     derived = candidates[0][2]  # the derivatives' intermediates (of the recursive formulation)
     made: dict = {}  # (formulation, function name) -> its routine
-    shared: dict = {}  # formulation -> (its functions cut from one CSE, that CSE)
+    shared: dict = {}  # formulation -> (its intermediates, its functions cut from one CSE, that CSE)
 
     def made_from(k: int, formulation, plan):
         function, outputs = plan[k]
         if (id(formulation), function.name) not in made:
-            own = derived if formulation is equations else ()
             if id(formulation) not in shared:
-                shared[id(formulation)] = _shared_cse(formulation, plan, names, own, looped)
-            large, whole = shared[id(formulation)]
+                tape = _tape(formulation, derived if formulation is equations else ())
+                shared[id(formulation)] = (tape, *_shared_cse(formulation, plan, names, tape, looped))
+            tape, large, whole = shared[id(formulation)]
             made[id(formulation), function.name] = (_cut(function, outputs, whole, formulation, names)
                                                     if function.name in large
-                                                    else _routine(function, outputs, formulation, names, own))
+                                                    else _routine(function, outputs, formulation, names, tape))
         return made[id(formulation), function.name]
 
     chosen = []
@@ -290,7 +290,8 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
                             routine.formulation != "expanded", routine))
         if function.solves and equations.engine.articulated is not None:
             qdd, pivots = equations.engine.articulated
-            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names)
+            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names,
+                               shared[id(equations)][0] if id(equations) in shared else None)
             options.append((sum(routine.operation_counts()), True, routine))
         # at equal cost the expanded form, which reads like the equations
         if options:
@@ -402,17 +403,17 @@ def _plan(equations: Equations, names: CodeNames, identification: bool):
 CUT_ABOVE = 1000
 
 
-def _shared_cse(equations: Equations, plan, names: CodeNames, derived, looped) -> tuple[set, SharedCSE | None]:
+def _shared_cse(equations: Equations, plan, names: CodeNames, tape: TapeIndex, looped) -> tuple[set, SharedCSE | None]:
     """(the functions these equations give whose own CSE would take more than CUT_ABOVE
     expressions, one CSE of all their outputs); none without intermediates to share."""
     if not equations.engine.intermediates:
         return set(), None
     large = {function.name: outputs for function, outputs in plan
              if outputs is not None and not function.composed and function.name not in looped
-             and equations.wants(function.name) and _cse_size(outputs, equations, derived) > CUT_ABOVE}
+             and equations.wants(function.name) and _cse_size(outputs, tape) > CUT_ABOVE}
     if not large:
         return set(), None
-    return set(large), _common([e for outputs in large.values() for e in _entries(outputs)], equations, names, derived)
+    return set(large), _common([e for outputs in large.values() for e in _entries(outputs)], tape, names)
 
 
 # The CSE of generated code never left fewer than this fraction of the operations its input has
@@ -573,9 +574,18 @@ def _column_major(output: Output, shapes: dict) -> tuple:
     return keys.index(output.key), output.index % shape[1], output.index // shape[1]
 
 
-def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames, derived=()) -> Routine:
-    """The routine of a function's outputs ({key: engine matrix}) by a CSE of its own."""
-    return _cut(function, outputs, _common(_entries(outputs), equations, names, derived), equations, names)
+def _routine(function: GeneratedFunction, outputs, equations: Equations, names: CodeNames,
+             tape: TapeIndex | None = None) -> Routine:
+    """The routine of a function's outputs ({key: engine matrix}) by a CSE of its own, in the
+    intermediates of `tape` (default: the equations')."""
+    common = _common(_entries(outputs), tape if tape is not None else _tape(equations), names)
+    return _cut(function, outputs, common, equations, names)
+
+
+def _tape(equations: Equations, derived=()) -> TapeIndex:
+    """The equations' intermediates and the derivatives' (`derived`), indexed for the walks of
+    every function's CSE."""
+    return TapeIndex(equations.engine.intermediates + tuple(derived))
 
 
 def _entries(outputs: dict) -> list:
@@ -625,10 +635,10 @@ class SharedCSE:
         return {}
 
 
-def _common(expressions: list, equations: Equations, names: CodeNames, derived=()) -> SharedCSE:
+def _common(expressions: list, tape: TapeIndex, names: CodeNames) -> SharedCSE:
     """The CSE of the expressions; sin and cos of every angle computed once, as any subexpression;
     then common factors drawn out of each piece (before the CSE, that would hide shared products)."""
-    intermediates, inline = needed_intermediates(expressions, equations.engine.intermediates + tuple(derived))
+    intermediates, inline = needed_intermediates(expressions, tape)
     written = [replaced(e, inline) for e in expressions]
     replacements, reduced = common_subexpressions(written, names, names.temporary_prefix, intermediates)
     replacements = [(t, factored(numbers_distributed(v))) for t, v in replacements]
@@ -637,11 +647,11 @@ def _common(expressions: list, equations: Equations, names: CodeNames, derived=(
     return SharedCSE(tuple(replacements), dict(zip(expressions, reduced)))
 
 
-def _cse_size(outputs, equations: Equations, derived=()) -> int:
+def _cse_size(outputs, tape: TapeIndex) -> int:
     """How many expressions the CSE of these outputs would take: their entries and the
     intermediates they need that are not written into their one use (needed_intermediates)."""
     expressions = _entries(outputs)
-    uses = intermediate_uses(expressions, equations.engine.intermediates + tuple(derived))
+    uses = intermediate_uses(expressions, tape)
     return len(expressions) + sum(1 for count in uses.values() if count != 1)
 
 
