@@ -333,10 +333,10 @@ def intermediate_uses(expressions, intermediates) -> dict:
 
 
 def needed_intermediates(expressions, intermediates, inline=lambda symbol, value: True) -> tuple[list[tuple], dict]:
-    """(the intermediates (symbol, value, or a TapeIndex of them), in their order, that the expressions need, {symbol:
-    value} of those used only once and `inline`d): these are written into where they are used
-    instead (numbers then meet and merge, and no temporary holds a value read once). The values
-    returned are in terms of the kept ones."""
+    """(the intermediates (symbol, value; or a TapeIndex of them), in their order, that the
+    expressions need, {symbol: value} of those used only once and `inline`d): these are written
+    into where they are used instead (numbers then meet and merge, and no temporary holds a value
+    read once). The values returned are in terms of the kept ones."""
     uses = intermediate_uses(expressions, intermediates)
     kept, inlined = [], {}
     for symbol, value in (intermediates.entries if isinstance(intermediates, TapeIndex) else intermediates):

@@ -197,6 +197,7 @@ CONSTRAINED_TERMS = GeneratedFunction(
 
 COMPOSED = {f.name: f for f in DERIVATIVE_FUNCTIONS if f.composed}  # written in the templates
 
+
 def functions_of(frames: tuple[str, ...] = (), identification: bool = False,
                  constrained: bool = False, free_flyer: bool = False) -> tuple[GeneratedFunction, ...]:
     """The generated functions of a system with these named frames (and, from the recursive
