@@ -20,5 +20,5 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 
 python3 -m pip install -q --disable-pip-version-check -e '.[test]'
-# On every core (pytest-xdist; 2 here: 7 minutes in place of 13)
+# On every core (pytest-xdist; 2 here: about 10 minutes in place of 20)
 exec python3 -m pytest -q -n auto "$@"
