@@ -3,10 +3,10 @@
 Choosing the most readable form of an entry counts the operations of every candidate, and
 sympy's count_ops splits every product into numerator and denominator (`fraction`, which
 rebuilds both and asks assumptions of each factor): a fifth of the time the PUMA's entries took
-to become readable, for its 419 candidates. Here a
-product with no denominator (nearly all) is counted from its factors as they are; where there
-is one, or anything but sums, products, powers of numbers and functions, sympy's own steps are
-followed or it counts itself. tests/test_operations.py compares the two on random expressions.
+to become readable, for its 419 candidates. Here a product with no denominator (nearly all) is
+counted from its factors as they are; where there is one, or anything but sums, products,
+powers of numbers and functions, sympy's own steps are followed or it counts itself.
+tests/test_operations.py compares the two on random expressions.
 """
 
 from __future__ import annotations

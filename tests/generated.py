@@ -39,7 +39,12 @@ def c_files(equations) -> dict[str, str]:
 def import_python(equations, folder: Path):
     path = folder / f"{equations.model.name}.py"
     path.write_text(python_text(equations))
-    spec = importlib.util.spec_from_file_location(f"generated_{equations.model.name}", path)
+    return load_module(path, f"generated_{equations.model.name}")
+
+
+def load_module(path: Path, name: str):
+    """The Python file at `path`, imported as module `name` (not put in sys.modules)."""
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -43,16 +43,13 @@ def test_code_generated_with_pure_sympy_agrees(tmp_path):
     """The CSE and naming of emit/code.py run in either engine; the code computes the same."""
     import numpy as np
 
-    from generated import close, import_python
+    from generated import close, import_python, load_module
     from conftest import equations_of
     spec = SPECS / "spherical_pendulum.yaml"
     folder = tmp_path / "sympy"
     subprocess.run([sys.executable, "-m", "lagrangegen", "derive", str(spec), "--format", "python",
                     "--output", f"{folder}/"], env=dict(os.environ, LAGRANGEGEN_ENGINE="sympy"), check=True)
-    import importlib.util
-    loader = importlib.util.spec_from_file_location("pure_sympy_module", folder / "spherical_pendulum.py")
-    pure = importlib.util.module_from_spec(loader)
-    loader.loader.exec_module(pure)
+    pure = load_module(folder / "spherical_pendulum.py", "pure_sympy_module")
     ours = import_python(equations_of(spec), tmp_path)
     q, qd, qdd = np.random.default_rng(2).uniform(-2, 2, (3, 2))
     assert close(pure.inverse_dynamics(q, qd, qdd), ours.inverse_dynamics(q, qd, qdd))
@@ -74,20 +71,15 @@ open(sys.argv[2], "w").write(render_python(equations))
 def test_recursive_formulation_in_pure_sympy_agrees(name, tmp_path):
     """The recursive formulation (derive, CSE, printing) in pure sympy computes what it computes
     with SymEngine."""
-    import importlib.util
-
     import numpy as np
 
-    from generated import close
+    from generated import close, load_module
     modules = []
     for engine in ("sympy", "symengine"):
         target = tmp_path / f"{name}_{engine}.py"
         subprocess.run([sys.executable, "-c", RECURSIVE, str(SPECS / f"{name}.yaml"), str(target)],
                        env=dict(os.environ, LAGRANGEGEN_ENGINE=engine), check=True)
-        loader = importlib.util.spec_from_file_location(f"recursive_{engine}_{name}", target)
-        module = importlib.util.module_from_spec(loader)
-        loader.loader.exec_module(module)
-        modules.append(module)
+        modules.append(load_module(target, f"recursive_{engine}_{name}"))
     pure, fast = modules
     params = {key: 1.0 + 0.1 * i for i, key in enumerate(pure.PARAMETERS)}
     n = len(pure.COORDINATES)

@@ -231,7 +231,7 @@ def test_large_functions_cut_from_one_shared_cse_compute_what_their_own_would(tm
     PUMA is: each gives the values of its own CSE's code, at no more than 2 % more operations,
     and those that share temporaries write each one the same."""
     import numpy as np
-    from generated import import_python
+    from generated import import_python, load_module
     import lagrangegen.emit.code as code
     from lagrangegen.emit.python import render_python
 
@@ -255,10 +255,7 @@ def test_large_functions_cut_from_one_shared_cse_compute_what_their_own_would(tm
     folder.mkdir()
     path = folder / "cut_puma.py"
     path.write_text(render_python(equations))
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("generated_cut_puma", path)
-    cut_module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(cut_module)
+    cut_module = load_module(path, "generated_cut_puma")
     rng = np.random.default_rng(3)
     n, m = len(equations.model.velocities), len(equations.model.inputs)
     arguments = {"q": rng.uniform(-1, 1, n), "qd": rng.uniform(-1, 1, n), "qdd": rng.uniform(-1, 1, n),

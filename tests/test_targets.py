@@ -5,7 +5,6 @@ names that are reserved words of the targets; `--functions` for each."""
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from functools import lru_cache
@@ -15,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import SPECS, require_tool, sweep
-from generated import import_python
+from generated import import_python, load_module
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.emit.casadi import render_casadi
 from lagrangegen.emit.code import CodeNames, composes_linearize, routines
@@ -329,10 +328,7 @@ def import_casadi(equations, folder: Path):
     (name, text), = render_casadi(equations).items()
     path = folder / name
     path.write_text(text)
-    spec = importlib.util.spec_from_file_location(f"generated_{path.stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_module(path, f"generated_{path.stem}")
 
 
 @pytest.mark.parametrize("name", list(SYSTEMS))

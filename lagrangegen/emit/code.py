@@ -257,13 +257,16 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
     made: dict = {}  # (formulation, function name) -> its routine
     shared: dict = {}  # formulation -> (its intermediates, its functions cut from one CSE, that CSE)
 
+    def prepared(formulation, plan) -> tuple:
+        if id(formulation) not in shared:
+            tape = _tape(formulation, derived if formulation is equations else ())
+            shared[id(formulation)] = (tape, *_shared_cse(formulation, plan, names, tape, looped))
+        return shared[id(formulation)]
+
     def made_from(k: int, formulation, plan):
         function, outputs = plan[k]
         if (id(formulation), function.name) not in made:
-            if id(formulation) not in shared:
-                tape = _tape(formulation, derived if formulation is equations else ())
-                shared[id(formulation)] = (tape, *_shared_cse(formulation, plan, names, tape, looped))
-            tape, large, whole = shared[id(formulation)]
+            tape, large, whole = prepared(formulation, plan)
             made[id(formulation), function.name] = (_cut(function, outputs, whole, formulation, names)
                                                     if function.name in large
                                                     else _routine(function, outputs, formulation, names, tape))
@@ -290,8 +293,8 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
                             routine.formulation != "expanded", routine))
         if function.solves and equations.engine.articulated is not None:
             qdd, pivots = equations.engine.articulated
-            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names,
-                               shared[id(equations)][0] if id(equations) in shared else None)
+            tape = prepared(equations, candidates[0][1])[0]
+            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names, tape)
             options.append((sum(routine.operation_counts()), True, routine))
         # at equal cost the expanded form, which reads like the equations
         if options:

@@ -83,10 +83,11 @@ def readable(expr: sp.Expr, masses: tuple[sp.Expr, ...] = (), velocities: tuple[
 
 
 def _expanded(expr: sp.Expr, engine) -> sp.Expr:
-    """sp.expand(expr) (`engine`: expr in the engine), by the engine where the expression holds only what both expand alike
-    (sums, products, whole powers, sin and cos of symbols and numbers): sympy's expand of the
-    PUMA's Coriolis entries was a fifth of its text's time. The same sum, but for the last bit
-    of a decimal coefficient, which the engine may add up in another order."""
+    """sp.expand(expr) (`engine`: expr in the engine), by the engine where the expression holds
+    only what both expand alike (sums, products, whole powers, sin and cos of symbols and
+    numbers): sympy's expand of the PUMA's Coriolis entries was a fifth of its text's time. The
+    same sum, but for the last bit of a decimal coefficient, which the engine may add up in
+    another order."""
     symbols = expr.free_symbols
     alike = lambda node: (type(node) in _EXPANDED_ALIKE or node.is_Rational or node.is_Float
                           or node.is_Pow and node.exp.is_Integer)
