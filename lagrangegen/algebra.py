@@ -124,7 +124,7 @@ def undefined_error(kind: str):
                            "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
 
 
-def rebuilt(expressions, substitutions=None, leaf=None, call=None) -> list:
+def rebuilt(expressions, substitutions=None, leaf=None, call=None, numbers=None) -> list:
     """The expressions rebuilt node by node, each shared subexpression once, so that every sum
     and product is flattened. SymEngine's differentiation can leave a sum as a term of another
     sum, and its CSE then drops terms (SymEngine 0.15: found by tests/test_fuzz_systems.py).
@@ -132,11 +132,15 @@ def rebuilt(expressions, substitutions=None, leaf=None, call=None) -> list:
     the expressions keeps a subtree they share one object (an xreplace per expression would copy
     it for each, and comparing equal copies walks them whole: exponential in nested rotations).
     `leaf(atom)`, if given, replaces each atom not substituted, and `call(f)` each sin and cos
-    call f as rebuilt (in the same walk)."""
+    call f as rebuilt (in the same walk). With `numbers` (the symbols the first expressions are
+    the values of: a tape's, in order; or none), what holds no symbol (sin(1.14), sqrt(2), pi)
+    becomes its double (`as_double`), which the products around it then fold, and a symbol
+    whose value so became a number becomes that number in the expressions after it."""
     if not USE_SYMENGINE:
         return [e.xreplace(substitutions) for e in expressions] if substitutions else list(expressions)
     done: dict = dict(substitutions or {})
-    for root in expressions:
+    evaluated = numbers is not None
+    for k, root in enumerate(expressions):
         stack = [(root, None)]  # (node, its arguments once they are pushed)
         while stack:
             node, args = stack[-1]
@@ -160,22 +164,43 @@ def rebuilt(expressions, substitutions=None, leaf=None, call=None) -> list:
                     continue
             stack.pop()
             if not args:
-                done[node] = leaf(node) if leaf is not None else node
+                value = leaf(node) if leaf is not None else node
+                done[node] = as_double(value) if evaluated and not value.is_Number and not value.free_symbols else value
                 continue
             value = node.func(*[done[a] for a in args])
+            if evaluated and not value.is_Number and all(a.is_Number for a in value.args):
+                value = as_double(value)
             if call is not None and type(value).__name__ in ("sin", "cos"):
                 value = call(value)
             done[node] = value
+        if evaluated and k < len(numbers) and done[root].is_Number:
+            done[numbers[k]] = done[root]
     return [done[e] for e in expressions]
+
+
+def as_double(value):
+    """A constant of the equations (sin(1.14), sqrt(2), pi) as the correctly rounded double of its
+    value (80 bits worked): generated code then computes no function of numbers at every call
+    (Python evaluates math.cos(1.5708) each time; C's products around it cannot fold, as a
+    compiler may not reassociate them). A value that is not real is left as it is. (SymEngine's
+    expressions: `rebuilt` walks them.)"""
+    try:
+        found = value.n(80)
+        if not found.is_Number:  # (SymEngine does not evaluate every function: atan2)
+            found = value._sympy_().evalf(25)
+    except RuntimeError:  # (SymEngine: zoo)
+        return value
+    return E.Float(float(found)) if found.is_Number and found.is_real else value
 
 
 _CSE_NAME = re.compile(r"x[0-9]+")  # the engine's CSE names its temporaries x0, x1, ...
 
 
-def cse(expressions) -> tuple[list[tuple], list]:
+def cse(expressions, numbers=None) -> tuple[list[tuple], list]:
     """One common subexpression elimination over the engine expressions: ([(temporary, value)]
-    in order of computation, the expressions in terms of them). The one place that works around
-    the engine's CSE:
+    in order of computation, the expressions in terms of them); with `numbers` (for generated
+    code: the symbols the first expressions are the values of), each constant first becomes its
+    double (`rebuilt`). The one place that works around the engine's CSE:
     - sums are flattened first (`rebuilt`): SymEngine's CSE drops terms of a sum nested in a sum;
     - symbols named like its own temporaries (x0, x1, ...) are hidden from it, and restored;
     - a temporary that is a number or a bare symbol (SymEngine makes some that are 0) is put in
@@ -197,7 +222,7 @@ def cse(expressions) -> tuple[list[tuple], list]:
             kept.append((by_value[call], call))
         return by_value[call]
 
-    expressions = rebuilt(expressions, None, hide, computed_once if len(expressions) > CSE_WINDOW else None)
+    expressions = rebuilt(expressions, None, hide, computed_once if len(expressions) > CSE_WINDOW else None, numbers)
     restored = {v: k for k, v in hidden.items()}
     kept[:] = [(symbol, replaced(call, restored)) for symbol, call in kept]
     for start in range(0, len(expressions), CSE_WINDOW):

@@ -1,10 +1,12 @@
-"""The engine's one CSE (lagrangegen.algebra.cse): in windows, every sin and cos once."""
+"""The engine's one CSE (lagrangegen.algebra.cse): in windows, every sin and cos once; for
+generated code, every constant its double, folded into the products around it."""
 
 from __future__ import annotations
 
+import math
 import random
 
-from lagrangegen.algebra import CSE_WINDOW, E, cse, replaced
+from lagrangegen.algebra import CSE_WINDOW, USE_SYMENGINE, E, cse, replaced
 
 
 def _expressions(count: int):
@@ -38,6 +40,33 @@ def test_a_cse_in_windows_computes_every_sin_and_cos_once_and_keeps_every_value(
     for original, shared in zip(expressions, reduced):
         assert not shared.atoms(E.Function)
         assert E.expand(replaced(shared, full) - original) == 0
+
+
+def test_for_code_a_constant_becomes_its_double_and_a_tape_entry_that_is_one_passes_it_on():
+    """sin(1.14), sqrt(2), atan2(1, 2) and pi become doubles the products fold (0.3 sin(1.14) is
+    one number); a tape entry whose value is then a number is that number where it is read; a
+    constant that is not real (sqrt(-2)) stays, for the printer to refuse. Without `numbers`
+    (text, LaTeX, the derivation's own CSE) every function call stays as written."""
+    if not USE_SYMENGINE:
+        return
+    q = E.Symbol("q")
+    first, second = E.Symbol("tape#0"), E.Symbol("tape#1")
+    values = [E.Rational(3, 10) * E.sin(E.Rational(57, 50)),
+              first * q + E.sqrt(2) * E.atan2(1, 2) + E.pi * q**2,
+              E.sqrt(-2) * q * second + first * E.cos(q)]
+    kept, reduced = cse(values, numbers=[first, second])
+    assert reduced[0].is_Number and math.isclose(float(reduced[0]), 0.3 * math.sin(1.14), rel_tol=1e-15)
+    full: dict = {}
+    for symbol, value in kept:
+        full[symbol] = replaced(value, full)
+    second_value = replaced(reduced[1], full)
+    assert not second_value.atoms(E.Function) and second_value.free_symbols == {q}
+    expected = 0.3 * math.sin(1.14) * 0.7 + math.sqrt(2) * math.atan2(1, 2) + math.pi * 0.49
+    assert math.isclose(float(second_value.subs({q: 0.7})), expected, rel_tol=1e-15)
+    third = replaced(reduced[2], full)
+    assert "I" in str(third) and first not in third.free_symbols, third  # I left; tape#0 read as its number
+    kept, reduced = cse(values)
+    assert "sin(57/50)" in str(reduced[0]) + str(kept) and "atan2(1, 2)" in str(reduced[1]) + str(kept)
 
 
 def test_results_come_back_to_sympy_as_the_engines_conversion_gives_them_with_our_symbols():

@@ -10,12 +10,13 @@ import re
 import subprocess
 import sys
 from fractions import Fraction
+from pathlib import Path
 
 import mpmath
 import numpy as np
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from conftest import LONG
+from conftest import LONG, require_tool
 from generated import CModel, import_python
 from lagrangegen.derivation import derive_for_code
 from lagrangegen.spec import load_spec
@@ -166,3 +167,42 @@ def test_a_parameter_value_outside_a_functions_domain_is_bad_input(write_spec, r
         result = subprocess.run([sys.executable, "-m", "lagrangegen", command, str(path)], capture_output=True,
                                 text=True, env=dict(os.environ, LAGRANGEGEN_ENGINE="sympy"), timeout=300)
         assert result.returncode == 2 and "is not a real number" in result.stderr, (command, result.stderr)
+
+
+_CALL_OF_NUMBERS = re.compile(r"\b(?:fn\.)?(?:sin|cos|tan|sqrt|exp|log|atan2|asin|acos|atan)\(\s*[-+0-9.e, ]*\)")
+
+
+def test_generated_code_computes_no_function_of_numbers(tmp_path):
+    """A chain twisted by 1.14 rad and by pi/5 (whose cosine the engine writes with sqrt(5)): the
+    generated Python and C call sin and cos of the coordinates only, every constant is one double
+    folded into its products (before, math.cos(1.14) ran at every call, and C's products around
+    it could not fold), and their values are the symbolic result's."""
+    from lagrangegen.derivation.equations import derive
+    from lagrangegen.examples import random_chain_description
+    from lagrangegen.model import build_model
+    from generated import close, random_parameters, reference_functions
+
+    text = random_chain_description(8, "dh", links=4, general=True)
+    alphas = re.findall(r"alpha: (-?[0-9.]+)", text)
+    text = text.replace(f"alpha: {alphas[0]},", "alpha: 1.14,").replace(f"alpha: {alphas[1]},", "alpha: pi/5,")
+    path = tmp_path / "twisted.yaml"
+    path.write_text(text)
+    code = derive_for_code(load_spec(path))
+    module = import_python(code, tmp_path)
+    require_tool("gcc")
+    c_model = CModel(code, tmp_path)
+    for source in (Path(module.__file__).read_text(), *(p.read_text() for p in tmp_path.glob("*.c"))):
+        assert not _CALL_OF_NUMBERS.search(source), _CALL_OF_NUMBERS.search(source).group(0)
+        assert "cos(q" in source or "fn.cos(q" in source
+    expanded = derive(build_model(load_spec(path)))
+    rng = np.random.default_rng(8)
+    values = random_parameters(expanded, rng)
+    params = {s.name: v for s, v in values.items()}
+    reference = reference_functions(expanded, values)
+    for _ in range(4):
+        q, qd = rng.uniform(-np.pi, np.pi, (2, 4))
+        D, C, G = (np.asarray(reference[f](*args), dtype=float) for f, args in (("D", (q,)), ("C", (q, qd)), ("G", (q,))))
+        assert close(module.D(q, params), D) and close(module.C(q, qd, params), C)
+        assert close(module.G(q, params), G.ravel())
+        compiled = c_model.DCG(q, qd, c_model.params(params))
+        assert all(close(x, y) for x, y in zip(compiled, (D, C, G.ravel())))

@@ -176,7 +176,8 @@ def common_subexpressions(expressions, names: CodeNames, prefix: str, intermedia
     sees at once while any walk of them as trees (atoms, substitutions) would visit each shared
     subtree again. Renaming and the search for sin and cos happen on its small results."""
     count = len(intermediates)
-    pairs, reduced = cse([value for _, value in intermediates] + list(expressions))
+    pairs, reduced = cse([value for _, value in intermediates] + list(expressions),
+                         numbers=[symbol for symbol, _ in intermediates])
     shown = {s: E.Symbol(n) for s, n in names.engine_of.items()}
     shown.update({symbol: E.Symbol(f"{prefix}{k}") for k, (symbol, _) in enumerate(intermediates)})
     in_code = lambda e: replaced(e, shown)
