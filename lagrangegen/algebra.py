@@ -119,9 +119,9 @@ UNDEFINED_KINDS = ("ComplexInfinity", "NaN", "Infinity", "NegativeInfinity")
 
 
 def undefined_error(kind: str):
-    from lagrangegen.errors import SpecError
-    return SpecError(None, f"the derived equations are undefined ({kind}): a derivative of the description meets "
-                           "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
+    from lagrangegen.errors import Undefined
+    return Undefined(f"the derived equations are undefined ({kind}): a derivative of the description meets "
+                     "log(0) or a division by zero (0**x, x**0.5 at 0, ...); rewrite that term")
 
 
 def rebuilt(expressions, substitutions=None, leaf=None, call=None, numbers=None) -> list:

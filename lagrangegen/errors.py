@@ -39,6 +39,13 @@ class TooLarge(SpecError):
         super().__init__(None, message)
 
 
+class Undefined(SpecError):
+    """The derived equations hold log(0) or a division by zero (exit status 2)."""
+
+    def __init__(self, message: str):
+        super().__init__(None, message)
+
+
 def did_you_mean(word: str, candidates) -> str:
     """' (did you mean 'x'?)' for the candidate closest to a mistyped word, or '' where none is
     close: the same letters in another case, a word that begins the other (Jball, Jb), or one

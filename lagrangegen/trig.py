@@ -18,7 +18,7 @@ from collections import defaultdict
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, powers, terms, to_engine
+from lagrangegen.algebra import E, USE_SYMENGINE, Symbols, as_double, powers, terms, to_engine
 from lagrangegen.errors import TooLarge
 from lagrangegen.operations import count_ops
 
@@ -93,21 +93,35 @@ def _sine_cosine(terms: list) -> tuple[sp.Expr, sp.Expr]:
     return sine * other_cosine + cosine * other_sine, cosine * other_cosine - sine * other_sine
 
 
-def canonical(expr):
-    """The normal form of an engine expression, or of a sympy one (returned as sympy)."""
+def canonical(expr, doubles: bool = False):
+    """The normal form of an engine expression, or of a sympy one (returned as sympy).
+    `doubles`: sin and cos of numbers (a URDF's rpy angles, a DH twist of 1.14 rad) are taken as
+    their doubles (`canonical_in_doubles`)."""
     if isinstance(expr, sp.Basic):
         expr = expanded_trig(sp.sympify(expr))
         if USE_SYMENGINE:
-            return Symbols(expr.free_symbols).to_sympy(_canonical(to_engine(expr)))
-    return _canonical(expr)
+            return Symbols(expr.free_symbols).to_sympy(_canonical(to_engine(expr), doubles))
+    return _canonical(expr, doubles)
 
 
-def _canonical(expr):
+def canonical_in_doubles(expr):
+    """The normal form with sin and cos of numbers as their doubles: the expanded formulation of
+    generated code, which prints them so (algebra.as_double). Kept as atoms, each is one more
+    variable of the polynomial to expand (the UR5's expanded model: 1 s of its 3); text and
+    LaTeX keep them as written."""
+    return canonical(expr, doubles=True)
+
+
+def _canonical(expr, doubles: bool = False):
     """Expanded polynomial in sin/cos of the arguments present, sin**2 replaced by 1 - cos**2.
 
     Works in either engine; the arguments' own sums must be expanded already (expanded_trig)."""
     require_expandable(expr)  # first: walks of a large nested expression (atoms, xreplace) are slow too
     atoms = expr.atoms(E.sin, E.cos)
+    numbers = {a: as_double(a) for a in atoms if not a.args[0].free_symbols} if doubles and USE_SYMENGINE else {}
+    if numbers:
+        expr = expr.xreplace(numbers)
+        atoms = {a for a in atoms if a not in numbers}
     if not atoms:
         return E.expand(expr)
     arguments = sorted({a.args[0] for a in atoms}, key=str)

@@ -188,6 +188,8 @@ def test_generated_code_computes_no_function_of_numbers(tmp_path):
     path = tmp_path / "twisted.yaml"
     path.write_text(text)
     code = derive_for_code(load_spec(path))
+    assert code.alternative is not None  # the expanded formulation too, its kinematics in doubles
+    assert not re.search(r"\b(sin|cos)\(-?[0-9./]+\)", " ".join(map(str, code.alternative.engine.D)))
     module = import_python(code, tmp_path)
     require_tool("gcc")
     c_model = CModel(code, tmp_path)

@@ -171,3 +171,22 @@ def test_the_text_cost_printer_prints_as_str_does():
             assert _PRINTER.doprint(part) == str(part), part
     for number in (sp.Float(0.37), sp.Float(-2.5), sp.Float(0.37, 30)):
         assert _PRINTER.doprint(number) == str(number) and _PRINTER.doprint(number * a) == str(number * a)
+
+
+def test_the_form_for_code_takes_sin_and_cos_of_numbers_as_their_doubles():
+    """canonical_in_doubles (the expanded formulation of generated code): sin(1.5708) and
+    cos(1.14) become numbers, the value stays; plain canonical (text, LaTeX) keeps them."""
+    from lagrangegen.algebra import USE_SYMENGINE, to_engine
+    from lagrangegen.trig import canonical_in_doubles
+    if not USE_SYMENGINE:
+        return
+    twist, turn = sp.Rational(57, 50), sp.Rational(15708, 10000)
+    expr = to_engine((sp.cos(twist) * sp.sin(a) + sp.sin(turn) * sp.cos(a + b))**2 + k * sp.cos(turn) * sp.sin(b))
+    exact, doubled = canonical(expr), canonical_in_doubles(expr)
+    constant = lambda e: {f for f in e.atoms(type(to_engine(sp.sin(a))), type(to_engine(sp.cos(a))))
+                          if not f.args[0].free_symbols}
+    assert constant(exact) and not constant(doubled)
+    rng = random.Random(3)
+    for _ in range(5):
+        point = {to_engine(s): rng.uniform(-3, 3) for s in (a, b, k)}
+        assert abs(float(exact.subs(point)) - float(doubled.subs(point))) < 1e-12

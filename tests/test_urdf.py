@@ -445,6 +445,56 @@ def _deep_chain(links: int, moving: int) -> str:
     return '<robot name="deep">\n' + "\n".join(parts) + "\n</robot>\n"
 
 
+def _carried_chain(links: int) -> str:
+    """Three moving links, then `links` massive links on fixed joints, each turned and offset."""
+    inertial = ('<inertial><origin xyz="0.02 -0.01 0.03" rpy="0.1 0.2 0.3"/><mass value="0.4"/>'
+                '<inertia ixx="0.02" iyy="0.03" izz="0.025" ixy="0.001" ixz="-0.002" iyz="0.003"/></inertial>')
+    parts = [f'<link name="l{i}">{inertial}</link>' for i in range(links + 4)]
+    axes = ["0 0 1", "0 1 0", "1 0 0"]
+    parts += [f'<joint name="j{i}" type="{"revolute" if i <= 3 else "fixed"}"><parent link="l{i - 1}"/><child link="l{i}"/>'
+              f'<origin xyz="0.1 0.02 {0.05 * i}" rpy="0.3 {0.1 * i} -0.2"/><axis xyz="{axes[i % 3]}"/>'
+              '<limit effort="1" velocity="1" lower="-3" upper="3"/></joint>' for i in range(1, links + 4)]
+    return '<robot name="carried">\n' + "\n".join(parts) + "\n</robot>\n"
+
+
+def test_links_on_fixed_joints_are_merged_into_the_link_that_carries_them(tmp_path):
+    """Three moving links carrying 2 or 12 massive links on fixed joints: the same operations in
+    every recursive function to 2 % (the recursions see the carriers only, as Pinocchio's model
+    does; before, each carried link added its own motion and force: 12 links cost C 3.2 times,
+    Baxter's code had 19 % more operations), and the same D, C, G, inverse dynamics and frames as
+    Pinocchio's. (The frames differ, and the energy, whose weights are summed body by body.)"""
+    from lagrangegen.emit.code import CodeNames, routines
+    counts = {}
+    for links in (2, 12):
+        path = tmp_path / f"carried{links}.urdf"
+        path.write_text(_carried_chain(links))
+        equations = derive_for_code(load_spec(path))
+        counts[links] = {r.name: sum(r.operation_counts()) for r in routines(equations, CodeNames(equations))
+                         if "frame" not in r.name and "jacobian_" not in r.name and r.name != "energy"}
+        (tmp_path / str(links)).mkdir()
+        compare_with_pinocchio(str(path), pin.buildModelFromUrdf(str(path)), equations, tmp_path / str(links))
+    assert counts[2].keys() == counts[12].keys() and "inverse_dynamics_derivatives" in counts[2]
+    for name, few in counts[2].items():
+        assert abs(counts[12][name] - few) <= 0.02 * few, (name, few, counts[12][name])
+
+
+def test_a_joint_that_moves_no_mass_derives(tmp_path, run_cli):
+    """A last link without mass (Romeo's fingers): D is singular, the articulated-body algorithm's
+    pivot there is the number 0 once the constants fold; forward dynamics comes from the
+    factorization (which says so at run time), and every other function is written."""
+    text = _carried_chain(1).replace('<link name="l4">', '<link name="l4_massive">').replace(
+        'child link="l4"', 'child link="l4_massive"')
+    text = text.replace('<link name="l3">', '<link name="l3" hidden="">', 1)
+    massless = re.sub(r'<link name="l3" hidden="">.*?</link>', '<link name="l3"/>', text)
+    massless = massless.replace('<joint name="j4" type="fixed"><parent link="l3"/>', '<joint name="j4" type="fixed"><parent link="l0"/>')
+    path = tmp_path / "massless.urdf"
+    path.write_text(massless)
+    for form in ("c", "python"):
+        status, _, err = run_cli("derive", path, "--format", form, "--output", f"{tmp_path}/{form}/")
+        assert status == 0, err
+    assert "forward_dynamics" in (tmp_path / "c" / "carried.c").read_text()
+
+
 def test_deep_and_motionless_urdfs(tmp_path, run_cli):
     """A chain 1,000 links deep (past Python's recursion limit) derives; more links than a
     description may have bodies, and a robot with no moving joint, are located errors."""

@@ -66,19 +66,19 @@ def _derived(spec: Spec, limit: int | None, step, both: bool, functions=None, fo
         return recursive
     bound = inertia_bound(recursive_model) if recursive_model.joints is None else expanded_bound(recursive)
     if bound <= EXPAND_FOR_CODE_UP_TO_TERMS:
-        expanded = _expanded(spec, limit, step, wanted)
+        expanded = _expanded(spec, limit, step, wanted, doubles=not for_people)
         if expanded is not None:
             return replace(recursive, alternative=expanded) if both else expanded
     return recursive if recursive is not None else derive(recursive_model, step, tape=Tape(), functions=wanted)
 
 
-def _expanded(spec: Spec, limit: int | None, step, functions=None) -> Equations | None:
+def _expanded(spec: Spec, limit: int | None, step, functions=None, doubles: bool = False) -> Equations | None:
     """The expanded equations where D's expansion is affordable, D has at most `limit` terms and
     C expands too (left as sums of dD/dq, it is never cheaper nor more readable than the
-    recursions); else None."""
+    recursions); else None. `doubles`: for code (sin and cos of numbers as their doubles)."""
     try:
         step("building the model")
-        model = build_model(spec)
+        model = build_model(spec, doubles=doubles)
         sums = inertia_sums(model, [to_engine(s) for s in model.velocities])
         if expanded_terms(sums) > EXPAND_FOR_CODE_UP_TO_TERMS:
             return None

@@ -6,7 +6,8 @@ The parameters (`standard_parameters`):
   own frame (the one its com and inertia are given in: standard DH's frame at the link's far end,
   modified DH's and URDF's at the joint), in Pinocchio's order
       m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz   (inertia about the frame's origin);
-  links on fixed joints are merged into the link that carries them, as Pinocchio merges them;
+  links on fixed joints are merged into the link that carries them, as Pinocchio merges them
+  (model.chain.fixed_links_carried);
 - each body of a system described by explicit bodies: its mass, and its inertia about its centre
   of mass in its axes (1 entry planar, 6 spatial): its com is where the description puts it;
 - each motor: its rotor's inertia (the ratio stays in Y);
@@ -34,8 +35,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from lagrangegen.algebra import E, to_engine
-from lagrangegen.derivation.spatial import (_added, _force_cross, _inertia_in_parent, _inertia_times, _pair,
-                                        joint_kinematics, joint_motions, tree_parents)
+from lagrangegen.derivation.spatial import (_added, _force_cross, _inertia_times, _pair, joint_kinematics,
+                                        joint_motions)
 from lagrangegen.model.bodies import angular_acceleration, linear_acceleration
 from lagrangegen.model.inertia import placed
 from lagrangegen.model.kinematics import cross
@@ -106,20 +107,14 @@ def _links(model, qd, qdd, keep, columns, names, values) -> None:
     """The columns of each moving link (with the fixed ones it carries), 10 each."""
     joints = model.joints
     n = len(qd)
-    parents = tree_parents(joints)
     gravity = model.joints_gravity if model.joints_gravity is not None else E.zeros(3, 1)
     velocities, accelerations = joint_kinematics(joints, qd, gravity, keep, qdd)
     motions = joint_motions(joints, keep)
-    # each link's inertia carried to the moving link it rides on, one fixed joint at a time
-    composite = [joint.inertia for joint in joints]
-    for c in range(len(joints) - 1, -1, -1):
-        if joints[c].index is None and parents[c] >= 0:
-            composite[parents[c]] = _added(composite[parents[c]], _inertia_in_parent(composite[c], joints[c]))
     for k in (k for k, joint in enumerate(joints) if joint.index is not None):
-        joint = joints[k]
+        joint = joints[k]  # (with the links it carries on fixed joints: model.chain.fixed_links_carried)
         rotation, origin = joint.body_frame if joint.body_frame is not None else (E.eye(3), E.zeros(3, 1))
         inverse = (rotation.T, -(rotation.T * origin))
-        own = placed(composite[k], *inverse)  # in the link's own frame
+        own = placed(joint.inertia, *inverse)  # in the link's own frame
         velocity, acceleration = velocities[k], accelerations[k]
         for label, unit, value in zip(STANDARD, _unit_inertias(), _standard_vector(own)):
             inertia = placed(unit, rotation, origin)  # the unit parameter, in the recursion's frame

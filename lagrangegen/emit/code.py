@@ -18,6 +18,7 @@ from lagrangegen.algebra import (E, Tape, TapeIndex, cse, derivatives, intermedi
                                replaced, to_engine)
 from lagrangegen.emit.functions import ALL_RESULTS, FUNCTIONS, GeneratedFunction, functions_of
 from lagrangegen.derivation import Equations
+from lagrangegen.errors import Undefined
 from lagrangegen.derivation.spatial import columns, tree_parents as spatial_parents
 from lagrangegen.emit.printers import double_of, operation_counts
 from lagrangegen.model.constraints import TIME, constraint_outputs
@@ -295,8 +296,11 @@ def routines(equations: Equations, names: CodeNames, factorization_counts: bool 
         if function.solves and equations.engine.articulated is not None:
             qdd, pivots = equations.engine.articulated
             tape = prepared(equations, candidates[0][1])[0]
-            routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names, tape)
-            options.append((sum(routine.operation_counts()), True, routine))
+            try:
+                routine = _routine(function, {"qdd": qdd, "pivots": pivots}, equations, names, tape)
+                options.append((sum(routine.operation_counts()), True, routine))
+            except Undefined:  # a pivot is the number 0 (a joint moving no mass: D is singular, Romeo's
+                pass  # massless fingers): the factorization's code says so at run time
         # at equal cost the expanded form, which reads like the equations
         if options:
             chosen.append(min(options, key=lambda option: option[:2])[2])

@@ -31,7 +31,6 @@ from lagrangegen.derivation.spatial import columns, tree_parents
 from lagrangegen.emit.code import articulated, factorization_operations
 from lagrangegen.emit.functions import GeneratedFunction
 from lagrangegen.emit.printers import c_code
-from lagrangegen.model.inertia import placed
 
 # The functions that have a compact form, and the straight-line parts each needs beside the loops.
 COMPACT = ("D", "C", "G", "DCG", "inverse_dynamics", "forward_dynamics")
@@ -138,11 +137,8 @@ def link_table(equations: Equations, names) -> LinkTable | None:
             rotation0, offset0 = in_parent * rotation0 * turn, placed_offset + in_parent * offset0
             mass, moment, rotational = joint.inertia
             inertia = (mass, turn.T * moment, turn.T * rotational * turn)
-            if not motion:
+            if not motion:  # (its inertia is its carrier's already: model.chain.fixed_links_carried)
                 host.append((above, rotation0, offset0))
-                if above >= 0:  # (on the base, it never moves)
-                    rows[above]["inertia"] = tuple(x + y for x, y in zip(rows[above]["inertia"],
-                                                                        placed(inertia, rotation0, offset0)))
                 continue
             host.append((len(rows), E.eye(3), E.zeros(3, 1)))
             rows.append({"parent": above, "index": motion[0][0], "axis": 5 if prismatic else 2, "R": rotation0,

@@ -8,13 +8,13 @@ velocities are propagated in its own frame (model.kinematics).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from lagrangegen.algebra import E, to_engine
+from lagrangegen.algebra import E, rebuilt, to_engine
 from lagrangegen.model.bodies import Body, elementary_rotation, first_moment, inertia_matrix, rotation_matrix
-from lagrangegen.model.inertia import about_origin, com_form, moved
+from lagrangegen.model.inertia import about_origin, com_form, moved, placed
 from lagrangegen.model.kinematics import (Frame, angular_jacobian, child_frame, point_height, point_jacobian,
                                           point_rate, world_frame)
 from lagrangegen.model.namespace import SymbolTable
@@ -40,6 +40,36 @@ class Joint:
     # inertia in, in the frame the recursions place the link in (at its joint); None: the same
     body_frame: tuple | None = None
     com_form: tuple | None = None  # (com, inertia about it) in link axes where given so (model.inertia.moved)
+
+
+def fixed_links_carried(joints) -> tuple[Joint, ...]:
+    """The joints with each fixed joint's link, and all it carries, merged into the link that
+    carries it (its inertia placed in that link's axes and added), as Pinocchio merges them: the
+    recursions then compute no motion and no force of a link that only rides on another (a URDF's
+    sensor mounts, flanges, covers: Baxter has 37). The regressor's parameters are the merged
+    ones, as Pinocchio's. A link fixed to the base keeps its own: it never moves."""
+    joints = list(joints)
+    for k in range(len(joints) - 1, -1, -1):  # (children come after their parents)
+        joint = joints[k]
+        parent = k - 1 if joint.parent == -2 else joint.parent
+        mass, moment, rotational = joint.inertia
+        if joint.index is not None or parent < 0 or (mass == 0 and moment.is_zero_matrix and rotational.is_zero_matrix):
+            continue
+        carrier = joints[parent]
+        merged = tuple(a + b for a, b in zip(carrier.inertia, placed(joint.inertia, joint.rotation, joint.offset)))
+        joints[parent] = replace(carrier, inertia=_constants_folded(merged), com_form=None)
+        joints[k] = replace(joint, inertia=(E.Integer(0), E.zeros(3, 1), E.zeros(3, 3)), com_form=None)
+    return tuple(joints)
+
+
+def _constants_folded(inertia: tuple) -> tuple:
+    """A triple with its constants as doubles (algebra.rebuilt, as generated code takes them):
+    placed through a fixed joint's exact rotation, each entry is a sum of products of sin and
+    cos of its rpy angles, and through a dozen of them an expression every later walk of the
+    recursions would go through again (a chain carrying 12 links: minutes)."""
+    mass, moment, rotational = inertia
+    entries = rebuilt([mass, *moment, *rotational], numbers=())
+    return entries[0], E.Matrix(3, 1, entries[1:4]), E.Matrix(3, 3, entries[4:])
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ import sympy as sp
 from lagrangegen.algebra import E, Symbols, to_engine
 from lagrangegen.errors import Location, SpecError, did_you_mean
 from lagrangegen.spec.expressions import parse_expression
-from lagrangegen.model.kinematics import Form
+from lagrangegen.model.kinematics import Form, as_built
 from lagrangegen.spec.schema import Expr, Spec, free_flyer_body
 from lagrangegen.trig import canonical, expanded_trig
 
@@ -91,7 +91,7 @@ class SymbolTable:
                 raise SpecError(expr.where, f"{what} must not depend on velocities (dot(...))")
             self.require_differentiable(value, expr, what)
             self.require_real(value, expr, what)
-            self._positions[expr, what] = expanded_trig(value, required=self.form is canonical)
+            self._positions[expr, what] = expanded_trig(value, required=self.form is not as_built)
         return self._positions[expr, what]
 
     def require_real(self, value: sp.Expr, expr: Expr, what: str) -> None:

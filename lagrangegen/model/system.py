@@ -13,13 +13,13 @@ from lagrangegen.model.bodies import Body, build_bodies, in_space, tree_joints
 from lagrangegen.model.forces import input_column, tree_input_columns
 from lagrangegen.model.frames import NamedFrame, named_frames
 from lagrangegen.model.free_flyer import NQ_BASE, NV_BASE, FreeFlyer, velocity_symbols
-from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts
+from lagrangegen.model.chain import FrictionTerm, Joint, build_chain, coulomb_parts, fixed_links_carried
 from lagrangegen.model.constraints import ConstraintRow, build_constraints
 from lagrangegen.spec.names import IDENTIFIER
 from lagrangegen.model.kinematics import as_built
 from lagrangegen.model.namespace import LocatedValue, SymbolTable
 from lagrangegen.spec.schema import Spec, free_flyer_body
-from lagrangegen.trig import MAX_EXPANDED_TERMS, canonical, expanded_size, require_expandable
+from lagrangegen.trig import MAX_EXPANDED_TERMS, canonical, canonical_in_doubles, expanded_size, require_expandable
 
 
 @dataclass(frozen=True)
@@ -107,10 +107,11 @@ class Model:
         return tuple(seen)
 
 
-def build_model(spec: Spec, expanded: bool = True) -> Model:
+def build_model(spec: Spec, expanded: bool = True, doubles: bool = False) -> Model:
     """The model of a description; `expanded=False` leaves the kinematics as nested products
-    (see model.kinematics), the start of the recursive formulation for generated code."""
-    table = SymbolTable(spec, canonical if expanded else as_built)
+    (see model.kinematics), the start of the recursive formulation for generated code; `doubles`
+    (expanded, for generated code) takes sin and cos of numbers as their doubles."""
+    table = SymbolTable(spec, (canonical_in_doubles if doubles else canonical) if expanded else as_built)
     table.resolve_all()
     gravity = _gravity(spec, table)
     gravity = matrix_to_engine(gravity) if gravity is not None else None
@@ -162,6 +163,7 @@ def build_model(spec: Spec, expanded: bool = True) -> Model:
         extra_kinetic.append(value)
 
     joints = chain.joints if chain and not spec.bodies else tree
+    joints = fixed_links_carried(joints) if joints is not None else None
     by_name = {body.name: body for body in own_bodies}
     constraints = build_constraints(spec, table, _point_finder(spec, table, frames)) if spec.constraints else ()
     free = _free_flyer(spec, table)
