@@ -9,6 +9,7 @@ Set LAGRANGEGEN_ENGINE=sympy to force pure sympy.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 
@@ -182,15 +183,17 @@ def as_double(value):
     """A constant of the equations (sin(1.14), sqrt(2), pi) as the correctly rounded double of its
     value (80 bits worked): generated code then computes no function of numbers at every call
     (Python evaluates math.cos(1.5708) each time; C's products around it cannot fold, as a
-    compiler may not reassociate them). A value that is not real is left as it is. (SymEngine's
-    expressions: `rebuilt` walks them.)"""
+    compiler may not reassociate them). A value that is not real, or beyond a double, is left as
+    it is. (SymEngine's expressions: `rebuilt` walks them.)"""
     try:
         found = value.n(80)
         if not found.is_Number:  # (SymEngine does not evaluate every function: atan2)
             found = value._sympy_().evalf(25)
     except RuntimeError:  # (SymEngine: zoo)
         return value
-    return E.Float(float(found)) if found.is_Number and found.is_real else value
+    if not (found.is_Number and found.is_real) or not math.isfinite(float(found)):
+        return value  # (beyond a double: the printer says so, located)
+    return E.Float(float(found))
 
 
 _CSE_NAME = re.compile(r"x[0-9]+")  # the engine's CSE names its temporaries x0, x1, ...
