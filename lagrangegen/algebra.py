@@ -166,7 +166,8 @@ def rebuilt(expressions, substitutions=None, leaf=None, call=None, numbers=None)
             stack.pop()
             if not args:
                 value = leaf(node) if leaf is not None else node
-                done[node] = as_double(value) if evaluated and not value.is_Number and not value.free_symbols else value
+                constant = evaluated and not value.is_Number and not value.is_Symbol and not value.free_symbols
+                done[node] = as_double(value) if constant else value
                 continue
             value = node.func(*[done[a] for a in args])
             if evaluated and not value.is_Number and all(a.is_Number for a in value.args):

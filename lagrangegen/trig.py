@@ -118,7 +118,10 @@ def _canonical(expr, doubles: bool = False):
     Works in either engine; the arguments' own sums must be expanded already (expanded_trig)."""
     require_expandable(expr)  # first: walks of a large nested expression (atoms, xreplace) are slow too
     atoms = expr.atoms(E.sin, E.cos)
-    numbers = {a: as_double(a) for a in atoms if not a.args[0].free_symbols} if doubles and USE_SYMENGINE else {}
+    numbers = {}  # sin(c) -> its double, where it has one (not beyond a double, not complex)
+    for a in (a for a in atoms if doubles and USE_SYMENGINE and not a.args[0].free_symbols):
+        if (value := as_double(a)) is not a:
+            numbers[a] = value
     if numbers:
         expr = expr.xreplace(numbers)
         atoms = {a for a in atoms if a not in numbers}

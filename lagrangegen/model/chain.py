@@ -48,10 +48,12 @@ def fixed_links_carried(joints) -> tuple[Joint, ...]:
     recursions then compute no motion and no force of a link that only rides on another (a URDF's
     sensor mounts, flanges, covers: Baxter has 37). The regressor's parameters are the merged
     ones, as Pinocchio's. A link fixed to the base keeps its own: it never moves."""
+    from lagrangegen.derivation.spatial import tree_parents  # (derivation imports the model)
+
     joints = list(joints)
+    parents = tree_parents(joints)
     for k in range(len(joints) - 1, -1, -1):  # (children come after their parents)
-        joint = joints[k]
-        parent = k - 1 if joint.parent == -2 else joint.parent
+        joint, parent = joints[k], parents[k]
         mass, moment, rotational = joint.inertia
         if joint.index is not None or parent < 0 or (mass == 0 and moment.is_zero_matrix and rotational.is_zero_matrix):
             continue
